@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.20)
+project(busca VERSION 0.1.0 LANGUAGES C CXX)
+
+# busca: the Dailisan & Lim bus-car cellular automaton, and its SUMO coupling.
+# Module targets, dependencies pointing one way:
+#   busca_core (CA rules, RNG; libm only)
+#     <- busca_measure (observables, space-time buffers)
+#     <- busca_scenario (parameter table, runs, sweeps; pthreads)
+#     <- busca_io (the only libxml2/libpng user: CSV, XML, FCD, PNG, networks)
+#     <- busca_sumo (the only C++: libsumo bridge, and the C controller over it)
+#     <- busca (CLI; public headers only)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUSCA_WERROR "Treat warnings as errors" OFF)
+option(BUSCA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(BUSCA_WITH_SUMO "Build the SUMO bridge (needs the sumo package)" ON)
+
+set(BUSCA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+if(BUSCA_WERROR)
+  list(APPEND BUSCA_WARNINGS -Werror)
+endif()
+add_compile_options("$<$<COMPILE_LANGUAGE:C>:${BUSCA_WARNINGS}>")
+add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Wall;-Wextra;-Wshadow>")
+if(BUSCA_WERROR)
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-Werror>")
+endif()
+if(BUSCA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O2")
+set(CMAKE_CXX_FLAGS_RELEASE "-O2")
+
+add_subdirectory(src)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
