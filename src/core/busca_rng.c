@@ -1,0 +1,51 @@
+/* busca_rng.c - seeding and derived draws for xoshiro256** streams. */
+#include "busca_rng.h"
+
+#include <math.h>
+
+static uint64_t splitmix64(uint64_t *x) {
+  uint64_t z = (*x += 0x9e3779b97f4a7c15u);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+  return z ^ (z >> 31);
+}
+
+void busca_rng_seed(busca_rng *rng, uint64_t seed, uint64_t stream) {
+  /* Mix the stream index into the seed first so that nearby (seed, stream)
+   * pairs give unrelated states. */
+  uint64_t x = seed;
+  uint64_t mixed = splitmix64(&x) ^ (stream * 0xd1342543de82ef95u + 0x2545f4914f6cdd1du);
+  x = mixed;
+  for (int i = 0; i < 4; ++i) rng->s[i] = splitmix64(&x);
+  if (!(rng->s[0] | rng->s[1] | rng->s[2] | rng->s[3])) rng->s[0] = 1;
+}
+
+uint64_t busca_rng_threshold(double p) {
+  if (!(p > 0.0)) return 0;
+  if (p >= 1.0) return UINT64_MAX;
+  /* p * 2^64, computed in long double where available. */
+  long double t = (long double)p * 18446744073709551616.0L;
+  if (t >= 18446744073709551615.0L) return UINT64_MAX - 1;
+  return (uint64_t)t;
+}
+
+uint32_t busca_rng_below(busca_rng *rng, uint32_t n) {
+  uint64_t m = (uint64_t)(uint32_t)(busca_rng_next(rng) >> 32) * n;
+  uint32_t low = (uint32_t)m;
+  if (low < n) {
+    uint32_t threshold = (uint32_t)(-n) % n;
+    while (low < threshold) {
+      m = (uint64_t)(uint32_t)(busca_rng_next(rng) >> 32) * n;
+      low = (uint32_t)m;
+    }
+  }
+  return (uint32_t)(m >> 32);
+}
+
+int64_t busca_rng_geometric(busca_rng *rng, double log1m_p, int64_t cap) {
+  /* Inversion: floor(log(U) / log(1 - p)), U uniform in (0, 1]. */
+  double u = 1.0 - busca_rng_uniform(rng);
+  double k = floor(log(u) / log1m_p);
+  if (!(k < (double)cap)) return cap;
+  return (int64_t)k;
+}

@@ -1,0 +1,64 @@
+/* busca_rng.h - xoshiro256** random streams, one per realisation.
+ *
+ * A stream is seeded from (seed, stream index) through splitmix64, so that
+ * realisation k of a scenario with seed s always sees the same numbers,
+ * whatever thread runs it. No global state. */
+#ifndef BUSCA_RNG_H
+#define BUSCA_RNG_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct busca_rng {
+  uint64_t s[4];
+} busca_rng;
+
+/* Seeds rng from a scenario seed and a stream (realisation) index. */
+void busca_rng_seed(busca_rng *rng, uint64_t seed, uint64_t stream);
+
+/* Next 64 random bits. */
+static inline uint64_t busca_rng_next(busca_rng *rng) {
+  uint64_t *s = rng->s;
+  uint64_t x = s[1] * 5u;
+  uint64_t result = ((x << 7) | (x >> 57)) * 9u;
+  uint64_t t = s[1] << 17;
+  s[2] ^= s[0];
+  s[3] ^= s[1];
+  s[1] ^= s[2];
+  s[0] ^= s[3];
+  s[2] ^= t;
+  s[3] = (s[3] << 45) | (s[3] >> 19);
+  return result;
+}
+
+/* Uniform double in [0, 1) with 53 random bits. */
+static inline double busca_rng_uniform(busca_rng *rng) {
+  return (double)(busca_rng_next(rng) >> 11) * 0x1.0p-53;
+}
+
+/* Threshold t for Bernoulli(p) draws: `busca_rng_next(r) < t` has
+ * probability p (to 2^-64); p >= 1 gives UINT64_MAX and is special-cased by
+ * busca_rng_bernoulli. */
+uint64_t busca_rng_threshold(double p);
+
+/* One Bernoulli draw against a threshold from busca_rng_threshold. */
+static inline int busca_rng_bernoulli(busca_rng *rng, uint64_t threshold) {
+  if (threshold == UINT64_MAX) return 1;
+  if (threshold == 0) return 0;
+  return busca_rng_next(rng) < threshold;
+}
+
+/* Uniform integer in [0, n), n >= 1 (Lemire's nearly-divisionless method). */
+uint32_t busca_rng_below(busca_rng *rng, uint32_t n);
+
+/* Number of failures before the first success of Bernoulli(p) trials,
+ * 0 < p < 1, capped at cap. Same distribution as drawing trial by trial. */
+int64_t busca_rng_geometric(busca_rng *rng, double log1m_p, int64_t cap);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
