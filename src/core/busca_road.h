@@ -30,7 +30,7 @@ typedef enum busca_kind { BUSCA_CAR = 0, BUSCA_BUS = 1 } busca_kind;
 typedef struct busca_road_def {
   int cells;           /* L, cells per lane (>= 2) */
   int lanes;           /* N, 1..4 */
-  int vmax;            /* vmax, cells/step (1..64) */
+  int vmax;            /* vmax, cells/step (1..31: look-ahead fits a word) */
   double p_slow;       /* p_slow, random slowdown probability */
   int a_dec;           /* a_dec, bus braking for passengers, cells/step^2 */
   double density;      /* rho, requested vehicles per cell, in (0, 1] */

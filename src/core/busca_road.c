@@ -1,0 +1,424 @@
+/* busca_road.c - road life cycle, initial conditions, views and the
+ * invariant check. The step itself is in busca_step.c. */
+#include "busca_road.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "busca_road_internal.h"
+
+busca_road_def busca_road_def_default(void) {
+  busca_road_def d;
+  memset(&d, 0, sizeof d);
+  d.cells = 500;
+  d.lanes = 1;
+  d.vmax = 5;
+  d.p_slow = 0.1;
+  d.a_dec = 2;
+  d.density = 0.2;
+  d.bus_fraction = 1.0;
+  d.alpha = 0.01;
+  d.stop_spacing = 1;
+  d.capacity = 0;
+  d.dwell = 1;
+  d.p_lane = 1.0;
+  d.update = BUSCA_UPDATE_PARALLEL;
+  return d;
+}
+
+int64_t busca_floor_guarded(double x) {
+  /* A product such as 0.57 * 100 = 56.99999999999999 must floor to 57: allow
+   * a relative error of a few ulps before flooring. */
+  double guarded = x + fabs(x) * 1e-12 + 1e-12;
+  return (int64_t)floor(guarded);
+}
+
+int64_t busca_road_def_vehicles(const busca_road_def *def) {
+  return busca_floor_guarded(def->density * (double)def->cells * (double)def->lanes);
+}
+
+int64_t busca_road_def_buses(const busca_road_def *def) {
+  return busca_floor_guarded((double)busca_road_def_vehicles(def) * def->bus_fraction);
+}
+
+static int in_unit(double p) { return p >= 0.0 && p <= 1.0; }
+
+busca_status busca_road_def_validate(const busca_road_def *d, busca_diag *diag) {
+  if (d->cells < 2 || d->cells > 100000000)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %d for cells: allowed is an integer in [2, 100000000]",
+                          d->cells);
+  if (d->lanes < 1 || d->lanes > BUSCA_MAX_LANES)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %d for lanes: allowed is an integer in [1, 4]", d->lanes);
+  if (d->vmax < 1 || d->vmax > 31)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %d for vmax: allowed is an integer in [1, 31]", d->vmax);
+  if (!in_unit(d->p_slow))
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %g for p_slow: allowed is a number in [0, 1]", d->p_slow);
+  if (d->a_dec < 1 || d->a_dec > 64)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %d for a_dec: allowed is an integer in [1, 64]", d->a_dec);
+  if (!(d->density > 0.0 && d->density <= 1.0))
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %g for density: allowed is a number in (0, 1]", d->density);
+  if (!in_unit(d->bus_fraction))
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %g for bus_fraction: allowed is a number in [0, 1]",
+                          d->bus_fraction);
+  if (d->bus_fraction * d->lanes > 1.0 + 1e-12)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %g for bus_fraction: with %d lanes all buses must fit "
+                          "in lane 1, so allowed is at most 1/%d",
+                          d->bus_fraction, d->lanes, d->lanes);
+  if (!in_unit(d->alpha))
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %g for alpha: allowed is a number in [0, 1]", d->alpha);
+  if (d->stop_spacing < 1 || d->stop_spacing > d->cells)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %d for stop_spacing: allowed is an integer in [1, cells=%d]",
+                          d->stop_spacing, d->cells);
+  if (d->capacity < 0)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %d for capacity: allowed is an integer >= 1, or inf",
+                          d->capacity);
+  if (d->dwell < 1 || d->dwell > 1000000)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %d for dwell: allowed is an integer in [1, 1000000]",
+                          d->dwell);
+  if (!in_unit(d->p_lane))
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad value %g for p_lane: allowed is a number in [0, 1]", d->p_lane);
+  if (d->update != BUSCA_UPDATE_PARALLEL && d->update != BUSCA_UPDATE_SEQUENTIAL)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad update scheme %d: allowed is parallel or sequential",
+                          (int)d->update);
+  return BUSCA_OK;
+}
+
+static void *xcalloc(size_t n, size_t size, int *failed) {
+  void *p = calloc(n ? n : 1, size);
+  if (!p) *failed = 1;
+  return p;
+}
+
+busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
+  busca_status st = busca_road_def_validate(def, diag);
+  if (st != BUSCA_OK) return NULL;
+  busca_road *r = calloc(1, sizeof *r);
+  if (!r) {
+    busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory creating a road");
+    return NULL;
+  }
+  r->def = *def;
+  r->L = def->cells;
+  r->N = def->lanes;
+  r->cap = r->L * r->N;
+  size_t cap = (size_t)r->cap;
+  int failed = 0;
+  r->id = xcalloc(cap, sizeof(int32_t), &failed);
+  r->cell = xcalloc(cap, sizeof(int32_t), &failed);
+  r->lane = xcalloc(cap, sizeof(int32_t), &failed);
+  r->speed = xcalloc(cap, sizeof(int32_t), &failed);
+  r->vprev = xcalloc(cap, sizeof(int32_t), &failed);
+  r->load = xcalloc(cap, sizeof(int32_t), &failed);
+  r->dwell = xcalloc(cap, sizeof(int32_t), &failed);
+  r->ncell = xcalloc(cap, sizeof(int32_t), &failed);
+  r->kind = xcalloc(cap, sizeof(uint8_t), &failed);
+  r->changed = xcalloc(cap, sizeof(uint8_t), &failed);
+  r->order = xcalloc(cap, sizeof(int32_t), &failed);
+  r->scratch = xcalloc(cap, sizeof(int32_t), &failed);
+  r->occ = xcalloc(cap, sizeof(int32_t), &failed);
+  r->side = xcalloc((size_t)r->L, sizeof(int64_t), &failed);
+  r->side_words = (r->L + 63) / 64;
+  r->side_bits = xcalloc((size_t)r->side_words, sizeof(uint64_t), &failed);
+  r->waits = xcalloc((size_t)r->L, sizeof(int32_t), &failed);
+  if (failed) {
+    busca_road_destroy(r);
+    busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory creating a road of %d x %d cells",
+                   def->lanes, def->cells);
+    return NULL;
+  }
+  r->thr_slow = busca_rng_threshold(def->p_slow);
+  r->thr_lane = busca_rng_threshold(def->p_lane);
+  r->thr_alpha = busca_rng_threshold(def->alpha);
+  r->log1m_alpha = (def->alpha > 0.0 && def->alpha < 1.0) ? log1p(-def->alpha) : 0.0;
+  r->n_stops = (r->L + def->stop_spacing - 1) / def->stop_spacing;
+  r->K = def->vmax / def->a_dec;
+  r->S_const = def->a_dec * r->K * (r->K + 1) / 2;
+  r->look = 2 * def->vmax < r->L - 1 ? 2 * def->vmax : r->L - 1;
+  r->stats.waits = r->waits;
+  busca_rng_seed(&r->rng, 0, 0);
+  busca_road_clear(r);
+  return r;
+}
+
+void busca_road_destroy(busca_road *r) {
+  if (!r) return;
+  free(r->id);
+  free(r->cell);
+  free(r->lane);
+  free(r->speed);
+  free(r->vprev);
+  free(r->load);
+  free(r->dwell);
+  free(r->ncell);
+  free(r->kind);
+  free(r->changed);
+  free(r->order);
+  free(r->scratch);
+  free(r->occ);
+  free(r->side);
+  free(r->side_bits);
+  free(r->waits);
+  free(r);
+}
+
+void busca_road_seed(busca_road *r, uint64_t seed, uint64_t stream) {
+  busca_rng_seed(&r->rng, seed, stream);
+}
+
+void busca_road_clear(busca_road *r) {
+  r->n = r->n_bus = 0;
+  r->next_id = 0;
+  r->t = 0;
+  for (int32_t i = 0; i < r->cap; ++i) r->occ[i] = -1;
+  for (int32_t x = 0; x < r->L; ++x) r->side[x] = -1;
+  memset(r->side_bits, 0, (size_t)r->side_words * sizeof(uint64_t));
+  r->full_buses = r->waiting = 0;
+  r->total_spawned = r->total_boarded = r->initial_passengers = 0;
+  r->order_dirty = 0;
+  const int32_t *waits = r->stats.waits;
+  memset(&r->stats, 0, sizeof r->stats);
+  r->stats.waits = waits;
+}
+
+static int bus_full(const busca_road *r, int32_t i) {
+  return r->def.capacity > 0 && r->load[i] >= r->def.capacity;
+}
+
+/* Appends a vehicle without checks; the caller has validated the cell. */
+static void push_vehicle(busca_road *r, busca_kind kind, int32_t lane, int32_t cell,
+                         int32_t speed) {
+  int32_t i = r->n++;
+  r->id[i] = r->next_id++;
+  r->kind[i] = (uint8_t)kind;
+  r->lane[i] = lane;
+  r->cell[i] = cell;
+  r->speed[i] = speed;
+  r->vprev[i] = speed;
+  r->load[i] = 0;
+  r->dwell[i] = 0;
+  r->changed[i] = 0;
+  r->order[i] = i;
+  r->occ[lane * r->L + cell] = i;
+  if (kind == BUSCA_BUS) r->n_bus++;
+  r->order_dirty = 1;
+}
+
+/* Draws k distinct entries of a[0..m-1] into a[0..k-1] (partial Fisher-Yates). */
+static void choose_distinct(busca_rng *rng, int32_t *a, int32_t m, int32_t k) {
+  for (int32_t j = 0; j < k; ++j) {
+    int32_t pick = j + (int32_t)busca_rng_below(rng, (uint32_t)(m - j));
+    int32_t tmp = a[j];
+    a[j] = a[pick];
+    a[pick] = tmp;
+  }
+}
+
+busca_status busca_road_place_random(busca_road *r, busca_diag *diag) {
+  busca_road_clear(r);
+  int64_t n = busca_road_def_vehicles(&r->def);
+  int64_t n_bus = busca_road_def_buses(&r->def);
+  if (n > r->cap || n_bus > r->L)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "%lld vehicles do not fit on %d cells",
+                          (long long)n, r->cap);
+  /* Buses: distinct cells of lane 0. Marks in occ: -2 bus, -3 car. */
+  for (int32_t x = 0; x < r->L; ++x) r->scratch[x] = x;
+  choose_distinct(&r->rng, r->scratch, r->L, (int32_t)n_bus);
+  for (int32_t j = 0; j < n_bus; ++j) r->occ[r->scratch[j]] = -2;
+  /* Cars: distinct cells among the remaining ones of every lane. */
+  int32_t m = 0;
+  for (int32_t c = 0; c < r->cap; ++c)
+    if (r->occ[c] == -1) r->scratch[m++] = c;
+  choose_distinct(&r->rng, r->scratch, m, (int32_t)(n - n_bus));
+  for (int32_t j = 0; j < n - n_bus; ++j) r->occ[r->scratch[j]] = -3;
+  /* Number vehicles in ring order (cell, then lane). */
+  for (int32_t x = 0; x < r->L; ++x) {
+    for (int32_t l = 0; l < r->N; ++l) {
+      int32_t mark = r->occ[l * r->L + x];
+      if (mark == -1) continue;
+      r->occ[l * r->L + x] = -1;
+      push_vehicle(r, mark == -2 ? BUSCA_BUS : BUSCA_CAR, l, x, r->def.vmax);
+    }
+  }
+  r->order_dirty = 0;
+  return BUSCA_OK;
+}
+
+busca_status busca_road_add_vehicle(busca_road *r, busca_kind kind, int lane, int cell,
+                                    int speed, busca_diag *diag) {
+  const char *name = kind == BUSCA_BUS ? "bus" : "car";
+  if (kind != BUSCA_CAR && kind != BUSCA_BUS)
+    return busca_diag_set(diag, BUSCA_ERR_INVALID, "bad vehicle kind %d: allowed is car or bus",
+                          (int)kind);
+  if (lane < 0 || lane >= r->N)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "%s in lane %d: allowed is a lane in [1, %d]", name, lane + 1, r->N);
+  if (cell < 0 || cell >= r->L)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "%s at cell %d: allowed is a cell in [0, %d]", name, cell, r->L - 1);
+  if (speed < 0 || speed > r->def.vmax)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "%s with speed %d: allowed is a speed in [0, vmax=%d]", name, speed,
+                          r->def.vmax);
+  if (kind == BUSCA_BUS && lane != 0)
+    return busca_diag_set(diag, BUSCA_ERR_STATE,
+                          "bus in lane %d: buses must stay in lane 1, beside the sidewalk",
+                          lane + 1);
+  if (r->occ[lane * r->L + cell] >= 0)
+    return busca_diag_set(diag, BUSCA_ERR_STATE,
+                          "two vehicles in lane %d cell %d: a cell holds at most one",
+                          lane + 1, cell);
+  push_vehicle(r, kind, lane, cell, speed);
+  return BUSCA_OK;
+}
+
+static void side_set(busca_road *r, int32_t x, int64_t step) {
+  r->side[x] = step;
+  r->side_bits[x >> 6] |= (uint64_t)1 << (x & 63);
+  r->waiting++;
+}
+
+busca_status busca_road_add_passenger(busca_road *r, int cell, int64_t appeared,
+                                      busca_diag *diag) {
+  if (cell < 0 || cell >= r->L)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "passenger at cell %d: allowed is a cell in [0, %d]", cell, r->L - 1);
+  if (cell % r->def.stop_spacing != 0)
+    return busca_diag_set(diag, BUSCA_ERR_STATE,
+                          "passenger at cell %d: with stop_spacing %d passengers wait only at "
+                          "cells that are multiples of %d",
+                          cell, r->def.stop_spacing, r->def.stop_spacing);
+  if (r->side[cell] >= 0)
+    return busca_diag_set(diag, BUSCA_ERR_STATE,
+                          "two passengers at sidewalk cell %d: a cell holds at most one", cell);
+  side_set(r, cell, appeared > 0 ? appeared : 0);
+  r->initial_passengers++;
+  return BUSCA_OK;
+}
+
+const busca_road_def *busca_road_def_of(const busca_road *r) { return &r->def; }
+
+int64_t busca_road_time(const busca_road *r) { return r->t; }
+
+busca_vehicles busca_road_vehicles(const busca_road *r) {
+  busca_vehicles v;
+  v.n = r->n;
+  v.n_bus = r->n_bus;
+  v.id = r->id;
+  v.kind = r->kind;
+  v.lane = r->lane;
+  v.cell = r->cell;
+  v.speed = r->speed;
+  v.load = r->load;
+  v.dwell = r->dwell;
+  return v;
+}
+
+int32_t busca_road_vehicle_at(const busca_road *r, int lane, int cell) {
+  if (lane < 0 || lane >= r->N || cell < 0 || cell >= r->L) return -1;
+  return r->occ[lane * r->L + cell];
+}
+
+const int64_t *busca_road_sidewalk(const busca_road *r) { return r->side; }
+
+const busca_step_stats *busca_road_last_step(const busca_road *r) { return &r->stats; }
+
+int64_t busca_road_total_spawned(const busca_road *r) { return r->total_spawned; }
+
+int64_t busca_road_total_boarded(const busca_road *r) { return r->total_boarded; }
+
+void busca_road_force_general_kernel(busca_road *r, int on) { r->force_general = on != 0; }
+
+static busca_status check_vehicles(const busca_road *r, busca_diag *diag) {
+  int32_t buses = 0, full = 0;
+  for (int32_t i = 0; i < r->n; ++i) {
+    int32_t l = r->lane[i], x = r->cell[i];
+    if (l < 0 || l >= r->N || x < 0 || x >= r->L)
+      return busca_diag_set(diag, BUSCA_ERR_STATE, "vehicle %d off the road at lane %d cell %d",
+                            r->id[i], l + 1, x);
+    if (r->occ[l * r->L + x] != i)
+      return busca_diag_set(diag, BUSCA_ERR_STATE,
+                            "vehicle %d at lane %d cell %d shares or lost its cell", r->id[i],
+                            l + 1, x);
+    if (r->speed[i] < 0 || r->speed[i] > r->def.vmax)
+      return busca_diag_set(diag, BUSCA_ERR_STATE, "vehicle %d has speed %d", r->id[i],
+                            r->speed[i]);
+    if (r->kind[i] == BUSCA_BUS) {
+      buses++;
+      if (l != 0)
+        return busca_diag_set(diag, BUSCA_ERR_STATE, "bus %d left lane 1 for lane %d",
+                              r->id[i], l + 1);
+      if (bus_full(r, i)) full++;
+      if (r->def.capacity > 0 && r->load[i] > r->def.capacity)
+        return busca_diag_set(diag, BUSCA_ERR_STATE, "bus %d carries %d > capacity %d",
+                              r->id[i], r->load[i], r->def.capacity);
+    }
+  }
+  int32_t occupied = 0;
+  for (int32_t c = 0; c < r->cap; ++c)
+    if (r->occ[c] >= 0) occupied++;
+  if (occupied != r->n)
+    return busca_diag_set(diag, BUSCA_ERR_STATE, "%d cells occupied by %d vehicles", occupied,
+                          r->n);
+  if (buses != r->n_bus || full != r->full_buses)
+    return busca_diag_set(diag, BUSCA_ERR_STATE, "bus count %d/%d or full count %d/%d drifted",
+                          buses, r->n_bus, full, r->full_buses);
+  if (r->N == 1 && !r->order_dirty) {
+    /* Ring order: walking leaders visits every vehicle once around the ring. */
+    int64_t around = 0;
+    for (int32_t i = 0; i < r->n; ++i) {
+      int32_t gap = r->cell[(i + 1) % r->n] - r->cell[i];
+      around += gap <= 0 ? gap + r->L : gap;
+    }
+    if (r->n > 0 && around != r->L)
+      return busca_diag_set(diag, BUSCA_ERR_STATE, "single-lane ring order broken");
+  }
+  return BUSCA_OK;
+}
+
+static busca_status check_sidewalk(const busca_road *r, busca_diag *diag) {
+  int32_t waiting = 0;
+  for (int32_t x = 0; x < r->L; ++x) {
+    int has = r->side[x] >= 0;
+    int bit = (int)((r->side_bits[x >> 6] >> (x & 63)) & 1u);
+    if (has != bit)
+      return busca_diag_set(diag, BUSCA_ERR_STATE, "sidewalk bitmap disagrees at cell %d", x);
+    if (has) {
+      waiting++;
+      if (x % r->def.stop_spacing != 0)
+        return busca_diag_set(diag, BUSCA_ERR_STATE, "passenger off a stop at cell %d", x);
+      if (r->side[x] > r->t)
+        return busca_diag_set(diag, BUSCA_ERR_STATE, "passenger at cell %d from the future", x);
+    }
+  }
+  if (waiting != r->waiting)
+    return busca_diag_set(diag, BUSCA_ERR_STATE, "waiting count %d, sidewalk holds %d",
+                          r->waiting, waiting);
+  if (r->initial_passengers + r->total_spawned != r->total_boarded + r->waiting)
+    return busca_diag_set(diag, BUSCA_ERR_STATE,
+                          "passengers not conserved: %lld initial + %lld appeared != %lld "
+                          "boarded + %d waiting",
+                          (long long)r->initial_passengers, (long long)r->total_spawned,
+                          (long long)r->total_boarded, r->waiting);
+  return BUSCA_OK;
+}
+
+busca_status busca_road_check(const busca_road *r, busca_diag *diag) {
+  busca_status st = check_vehicles(r, diag);
+  if (st != BUSCA_OK) return st;
+  return check_sidewalk(r, diag);
+}

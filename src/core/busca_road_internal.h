@@ -1,0 +1,50 @@
+/* busca_road_internal.h - the road's layout, for the core's own files.
+ *
+ * Hot data is struct-of-arrays over vehicle indices 0..n-1; `occ` maps
+ * (lane, cell) to a vehicle index or -1 and is kept exact between steps;
+ * the sidewalk is an array of appearance steps (-1 empty) mirrored by a
+ * bitmap for the bounded passenger look-ahead. On single-lane roads the
+ * vehicle indices are in ring order (i+1 is i's leader, n-1's leader is 0),
+ * which no step can change since vehicles never overtake in one lane. */
+#ifndef BUSCA_ROAD_INTERNAL_H
+#define BUSCA_ROAD_INTERNAL_H
+
+#include "busca_rng.h"
+#include "busca_road.h"
+
+struct busca_road {
+  busca_road_def def;
+  int32_t L, N, cap; /* cells, lanes, L*N */
+  int32_t n, n_bus;
+
+  /* vehicles (capacity cap) */
+  int32_t *id, *cell, *lane, *speed, *vprev, *load, *dwell, *ncell;
+  uint8_t *kind, *changed;
+  int32_t *order;   /* processing order (shuffled on multi-lane roads) */
+  int32_t *scratch; /* L*N entries, for placement and re-sorting */
+
+  int32_t *occ;        /* [lane * L + cell] -> vehicle index, or -1 */
+  int64_t *side;       /* sidewalk appearance step, -1 empty */
+  uint64_t *side_bits; /* bit x set iff side[x] >= 0 */
+  int32_t side_words;
+
+  int32_t *waits; /* waits of this step's boardings (at most n_bus) */
+
+  busca_rng rng;
+  int64_t t;
+  uint64_t thr_slow, thr_lane, thr_alpha;
+  double log1m_alpha;
+  int32_t n_stops; /* stop cells 0, d, 2d, ... < L */
+  int32_t K;       /* floor(vmax / a_dec) */
+  int32_t S_const; /* a_dec K (K+1) / 2 */
+  int32_t look;    /* passenger look-ahead, min(2 vmax, L - 1) */
+
+  int32_t next_id;
+  int32_t full_buses, waiting;
+  int64_t total_spawned, total_boarded, initial_passengers;
+  int order_dirty;   /* vehicles added since the last ring-order sort */
+  int force_general; /* testing: general kernel on single-lane roads */
+  busca_step_stats stats;
+};
+
+#endif

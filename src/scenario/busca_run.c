@@ -1,0 +1,72 @@
+/* busca_run.c - one realisation: road set-up, transient, measurement. */
+#include "busca_run.h"
+
+#include <stdio.h>
+
+busca_status busca_state_apply(const busca_state *state, busca_road *road,
+                               busca_diag *diag) {
+  busca_road_clear(road);
+  for (size_t k = 0; k < state->count; ++k) {
+    const busca_state_item *it = &state->items[k];
+    busca_status st;
+    if (it->kind == BUSCA_ITEM_PASSENGER)
+      st = busca_road_add_passenger(road, it->cell, 0, diag);
+    else
+      st = busca_road_add_vehicle(road, it->kind == BUSCA_ITEM_BUS ? BUSCA_BUS : BUSCA_CAR,
+                                  it->lane, it->cell, it->speed, diag);
+    if (st != BUSCA_OK) {
+      if (diag) {
+        char message[sizeof diag->message];
+        snprintf(message, sizeof message, "%s", diag->message);
+        const char *src = state->source ? state->source : "state";
+        if (it->line > 0)
+          busca_diag_set_at(diag, st, src, it->line, "%s:%d: %s", src, it->line, message);
+        else
+          busca_diag_set_at(diag, st, src, 0, "%s: %s", src, message);
+      }
+      return st;
+    }
+  }
+  return BUSCA_OK;
+}
+
+static busca_status call_hook(const busca_run_hooks *hooks, const busca_road *road,
+                              busca_diag *diag) {
+  if (!hooks || !hooks->on_step) return BUSCA_OK;
+  return hooks->on_step(hooks->user, road, diag);
+}
+
+static busca_status run_steps(const busca_params *p, busca_road *road, busca_measure *m,
+                              const busca_run_hooks *hooks, int check, busca_diag *diag) {
+  busca_status st = call_hook(hooks, road, diag);
+  if (st == BUSCA_OK && check) st = busca_road_check(road, diag);
+  int64_t total = p->transient + p->steps;
+  for (int64_t t = 1; t <= total && st == BUSCA_OK; ++t) {
+    busca_road_step(road);
+    busca_measure_observe(m, road);
+    if (check) st = busca_road_check(road, diag);
+    if (st == BUSCA_OK) st = call_hook(hooks, road, diag);
+  }
+  return st;
+}
+
+busca_status busca_run_realisation(const busca_params *p, int32_t trial,
+                                   const busca_state *initial,
+                                   const busca_run_hooks *hooks, int check_invariants,
+                                   busca_observables *out, busca_diag *diag) {
+  busca_road *road = busca_road_create(&p->road, diag);
+  if (!road) return diag ? diag->status : BUSCA_ERR_INVALID;
+  busca_road_seed(road, p->seed, (uint64_t)trial);
+  busca_status st =
+      initial ? busca_state_apply(initial, road, diag) : busca_road_place_random(road, diag);
+  busca_measure *m = NULL;
+  if (st == BUSCA_OK) {
+    m = busca_measure_create(road, p->transient, p->steps, diag);
+    if (!m) st = diag ? diag->status : BUSCA_ERR_NOMEM;
+  }
+  if (st == BUSCA_OK) st = run_steps(p, road, m, hooks, check_invariants, diag);
+  if (st == BUSCA_OK && out) busca_measure_result(m, road, out);
+  busca_measure_destroy(m);
+  busca_road_destroy(road);
+  return st;
+}

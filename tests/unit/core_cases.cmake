@@ -1,0 +1,29 @@
+# One ctest entry per case of tests/unit/test_core.c.
+set(BUSCA_CORE_CASES
+  acceleration
+  car_deceleration
+  bus_loading
+  bus_case_too_fast
+  bus_case_brake_early
+  bus_case_otherwise
+  capacity
+  dwell
+  lane_change_no_slowdown
+  lane_change_safety
+  lane_change_largest_headway
+  buses_stay_in_lane_1
+  stop_spacing
+  spawn_beside_vehicle
+  nasch_exact
+  bus_stop_go_limit
+  invariants
+  kernels_agree
+  determinism
+  floor_guard
+  bad_parameters
+  arrivals
+  quantiles
+  flow_and_headways
+  t_cap
+  state_errors
+)

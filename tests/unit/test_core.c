@@ -1,0 +1,734 @@
+/* test_core.c - the CA rules of MODEL.md on hand-built states, exact limits,
+ * invariants, kernel agreement and determinism. Run as `test_core CASE`;
+ * one ctest entry per case (tests/unit/core_cases.cmake). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "busca_measure.h"
+#include "busca_params.h"
+#include "busca_rng.h"
+#include "busca_road.h"
+#include "busca_run.h"
+
+static int failures;
+#define CHECK(cond)                                                      \
+  do {                                                                   \
+    if (!(cond)) {                                                       \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
+      failures++;                                                        \
+    }                                                                    \
+  } while (0)
+#define CHECK_EQ(a, b)                                                   \
+  do {                                                                   \
+    long long a_ = (long long)(a), b_ = (long long)(b);                  \
+    if (a_ != b_) {                                                      \
+      fprintf(stderr, "%s:%d: %s == %lld, expected %s == %lld\n", __FILE__, __LINE__, #a, \
+              a_, #b, b_);                                               \
+      failures++;                                                        \
+    }                                                                    \
+  } while (0)
+#define CHECK_NEAR(a, b, tol)                                            \
+  do {                                                                   \
+    double a_ = (a), b_ = (b);                                           \
+    if (!(fabs(a_ - b_) <= (tol))) {                                     \
+      fprintf(stderr, "%s:%d: %s == %.10g, expected %.10g (tol %g)\n", __FILE__, __LINE__, \
+              #a, a_, b_, (double)(tol));                                \
+      failures++;                                                        \
+    }                                                                    \
+  } while (0)
+
+/* A deterministic def: no slowdown, no passengers appearing. */
+static busca_road_def quiet_def(int cells, int lanes) {
+  busca_road_def d = busca_road_def_default();
+  d.cells = cells;
+  d.lanes = lanes;
+  d.p_slow = 0.0;
+  d.alpha = 0.0;
+  d.bus_fraction = lanes > 1 ? 0.5 : 1.0;
+  return d;
+}
+
+static busca_road *make(busca_road_def d) {
+  busca_diag diag;
+  busca_road *r = busca_road_create(&d, &diag);
+  if (!r) {
+    fprintf(stderr, "create failed: %s\n", diag.message);
+    exit(2);
+  }
+  busca_road_seed(r, 42, 0);
+  return r;
+}
+
+static void add(busca_road *r, busca_kind k, int lane, int cell, int speed) {
+  busca_diag diag;
+  if (busca_road_add_vehicle(r, k, lane, cell, speed, &diag) != BUSCA_OK) {
+    fprintf(stderr, "add failed: %s\n", diag.message);
+    exit(2);
+  }
+}
+
+static void add_passenger(busca_road *r, int cell) {
+  busca_diag diag;
+  if (busca_road_add_passenger(r, cell, 0, &diag) != BUSCA_OK) {
+    fprintf(stderr, "add passenger failed: %s\n", diag.message);
+    exit(2);
+  }
+}
+
+/* Index of the vehicle with stable id `id`. */
+static int32_t by_id(const busca_road *r, int32_t id) {
+  busca_vehicles v = busca_road_vehicles(r);
+  for (int32_t i = 0; i < v.n; ++i)
+    if (v.id[i] == id) return i;
+  return -1;
+}
+
+static int speed_of(const busca_road *r, int32_t id) {
+  return busca_road_vehicles(r).speed[by_id(r, id)];
+}
+static int cell_of(const busca_road *r, int32_t id) {
+  return busca_road_vehicles(r).cell[by_id(r, id)];
+}
+static int lane_of(const busca_road *r, int32_t id) {
+  return busca_road_vehicles(r).lane[by_id(r, id)];
+}
+
+/* ---- rules on hand-built states ---------------------------------------- */
+
+static void test_acceleration(void) {
+  busca_road *r = make(quiet_def(50, 1));
+  add(r, BUSCA_CAR, 0, 0, 0);
+  int expected[] = {1, 2, 3, 4, 5, 5, 5};
+  int cell = 0;
+  for (int k = 0; k < 7; ++k) {
+    busca_road_step(r);
+    cell += expected[k];
+    CHECK_EQ(speed_of(r, 0), expected[k]);
+    CHECK_EQ(cell_of(r, 0), cell % 50);
+  }
+  busca_road_destroy(r);
+}
+
+static void test_car_deceleration(void) {
+  busca_road *r = make(quiet_def(50, 1));
+  add(r, BUSCA_CAR, 0, 0, 5);
+  add(r, BUSCA_CAR, 0, 3, 0);
+  busca_road_step(r);
+  /* car 0: min(5, dx=2) = 2; car 1 accelerates to 1 on an open road. */
+  CHECK_EQ(speed_of(r, 0), 2);
+  CHECK_EQ(cell_of(r, 0), 2);
+  CHECK_EQ(speed_of(r, 1), 1);
+  CHECK_EQ(cell_of(r, 1), 4);
+  busca_road_step(r);
+  /* car 0: v_prev 2 -> 3, dx = 1 -> 1; car 1: 2 */
+  CHECK_EQ(speed_of(r, 0), 1);
+  CHECK_EQ(speed_of(r, 1), 2);
+  busca_road_destroy(r);
+}
+
+static void test_bus_loading(void) {
+  busca_road *r = make(quiet_def(50, 1));
+  add(r, BUSCA_BUS, 0, 10, 3);
+  add_passenger(r, 10);
+  busca_road_step(r);
+  const busca_step_stats *s = busca_road_last_step(r);
+  CHECK_EQ(speed_of(r, 0), 0);
+  CHECK_EQ(cell_of(r, 0), 10);
+  CHECK_EQ(busca_road_vehicles(r).load[0], 1);
+  CHECK_EQ(busca_road_sidewalk(r)[10], -1);
+  CHECK_EQ(s->boarded, 1);
+  CHECK_EQ(s->waits[0], 1); /* appeared "at step 0", boarded in step 1 */
+  CHECK_EQ(s->waiting, 0);
+  /* a car ignores passengers */
+  busca_road *c = make(quiet_def(50, 1));
+  add(c, BUSCA_CAR, 0, 10, 3);
+  add_passenger(c, 10);
+  busca_road_step(c);
+  CHECK_EQ(speed_of(c, 0), 4);
+  CHECK_EQ(busca_road_sidewalk(c)[10], 0);
+  busca_road_destroy(c);
+  busca_road_destroy(r);
+}
+
+/* Runs a single bus from (cell, speed) towards a passenger at pcell and
+ * compares the speed sequence. */
+static void bus_sequence(int cell, int speed, int pcell, const int *expected, int steps,
+                         int passenger_boards) {
+  busca_road *r = make(quiet_def(60, 1));
+  add(r, BUSCA_BUS, 0, cell, speed);
+  add_passenger(r, pcell);
+  for (int k = 0; k < steps; ++k) {
+    busca_road_step(r);
+    if (speed_of(r, 0) != expected[k])
+      fprintf(stderr, "  step %d: speed %d, expected %d\n", k + 1, speed_of(r, 0), expected[k]);
+    CHECK_EQ(speed_of(r, 0), expected[k]);
+  }
+  CHECK_EQ(busca_road_total_boarded(r), passenger_boards);
+  busca_road_destroy(r);
+}
+
+static void test_bus_case_too_fast(void) {
+  /* v_prev = 5: S = 2*5 - 6 = 4 > p = 3: the passenger is passed by. */
+  int expected[] = {5, 5};
+  bus_sequence(10, 5, 13, expected, 2, 0);
+  /* v_prev = 4, p = 1: S = 2 > 1: passed by as well. */
+  int expected2[] = {5};
+  bus_sequence(10, 4, 11, expected2, 1, 0);
+}
+
+static void test_bus_case_brake_early(void) {
+  /* v_prev 4, p 5: S = 2 <= 5 and 4+2 >= 5 >= 2: min(5, max(4-2, 2)) = 2.
+   * then v_prev 2, p 3: S = -2, 2+2 >= 3 >= 2: min(3, max(0, 2)) = 2.
+   * then v_prev 2, p 1: 1 < a_dec: third case, min(3, 1) = 1 (beside).
+   * then boarding: 0. */
+  int expected[] = {2, 2, 1, 0, 1};
+  bus_sequence(10, 4, 15, expected, 5, 1);
+}
+
+static void test_bus_case_otherwise(void) {
+  /* v_prev 3, p 1: S = 0 <= 1; 1 < a_dec: v = min(4, dx, 1) = 1; boards. */
+  int expected[] = {1, 0, 1, 2};
+  bus_sequence(10, 3, 11, expected, 4, 1);
+  /* v_prev 0, p 4: S = -6; 0+2 < 4: v = min(1, 4) = 1; then v_prev 1, p 3:
+   * 1+2 >= 3 >= 2: min(2, max(-1, 2)) = 2; then p 1: min(3, 1) = 1, beside;
+   * boards. */
+  int expected2[] = {1, 2, 1, 0};
+  bus_sequence(10, 0, 14, expected2, 4, 1);
+}
+
+static void test_capacity(void) {
+  busca_road_def d = quiet_def(60, 1);
+  d.capacity = 1;
+  busca_road *r = make(d);
+  add(r, BUSCA_BUS, 0, 10, 0);
+  add_passenger(r, 11);
+  add_passenger(r, 13);
+  int expected[] = {1, 0, 1, 2, 3};
+  for (int k = 0; k < 5; ++k) {
+    busca_road_step(r);
+    CHECK_EQ(speed_of(r, 0), expected[k]);
+  }
+  /* full after the first boarding: passes the passenger at 13 */
+  CHECK_EQ(busca_road_total_boarded(r), 1);
+  CHECK_EQ(busca_road_sidewalk(r)[13], 0);
+  CHECK_EQ(busca_road_last_step(r)->full_buses, 1);
+  CHECK_EQ(cell_of(r, 0), 17);
+  busca_road_destroy(r);
+}
+
+static void test_dwell(void) {
+  int dwells[] = {1, 2, 4};
+  for (int k = 0; k < 3; ++k) {
+    busca_road_def d = quiet_def(60, 1);
+    d.dwell = dwells[k];
+    busca_road *r = make(d);
+    add(r, BUSCA_BUS, 0, 10, 2);
+    add_passenger(r, 10);
+    for (int s = 0; s < dwells[k]; ++s) {
+      busca_road_step(r);
+      CHECK_EQ(speed_of(r, 0), 0);
+      CHECK_EQ(cell_of(r, 0), 10);
+    }
+    busca_road_step(r);
+    CHECK_EQ(speed_of(r, 0), 1);
+    CHECK_EQ(cell_of(r, 0), 11);
+    busca_road_destroy(r);
+  }
+}
+
+static void test_lane_change_and_no_slowdown(void) {
+  /* p_slow = 1: every vehicle slows, except the car that changes lanes. */
+  busca_road_def d = quiet_def(60, 2);
+  d.p_slow = 1.0;
+  busca_road *r = make(d);
+  add(r, BUSCA_CAR, 0, 10, 5); /* id 0 */
+  add(r, BUSCA_CAR, 0, 12, 0); /* id 1, blocks: dx = 1 < 5 */
+  busca_road_step(r);
+  CHECK_EQ(lane_of(r, 0), 1);
+  CHECK_EQ(speed_of(r, 0), 5);
+  CHECK_EQ(cell_of(r, 0), 15);
+  CHECK_EQ(lane_of(r, 1), 0);
+  CHECK_EQ(speed_of(r, 1), 0); /* 0 -> 1 -> slowed to 0 */
+  CHECK_EQ(busca_road_last_step(r)->lane_changes, 1);
+  busca_road_destroy(r);
+}
+
+static void lane_change_case(int trail_cell, int trail_speed, int beside, int target_block,
+                             int expect_change) {
+  busca_road_def d = quiet_def(60, 2);
+  busca_road *r = make(d);
+  add(r, BUSCA_CAR, 0, 10, 0); /* id 0: v -> 1 */
+  add(r, BUSCA_CAR, 0, 11, 0); /* id 1: dx of car 0 is 0 */
+  if (trail_cell >= 0) add(r, BUSCA_CAR, 1, trail_cell, trail_speed);
+  if (beside) add(r, BUSCA_CAR, 1, 10, 0);
+  if (target_block >= 0) add(r, BUSCA_CAR, 1, target_block, 0);
+  busca_road_step(r);
+  CHECK_EQ(lane_of(r, 0), expect_change ? 1 : 0);
+  busca_road_destroy(r);
+}
+
+static void test_lane_change_safety(void) {
+  /* trailing car at 9 (g = 0) with v_j = 5: 0 + 1 >= 5 - 2 fails: no change */
+  lane_change_case(9, 5, 0, -1, 0);
+  /* trailing car at 7 (g = 2): 2 + 1 >= 3 holds: change */
+  lane_change_case(7, 5, 0, -1, 1);
+  /* trailing car at 9 with v_j = 4 (5 if it accelerated first in the
+   * order): 0 + 1 >= v_j - 2 fails either way */
+  lane_change_case(9, 4, 0, -1, 0);
+  /* trailing car beyond vmax cells back (cell 4): safe */
+  lane_change_case(4, 5, 0, -1, 1);
+  /* the cell beside is occupied: no change */
+  lane_change_case(-1, 0, 1, -1, 0);
+  /* target headway 0 (car at 11 in lane 2) is not larger than dx = 0 */
+  lane_change_case(-1, 0, 0, 11, 0);
+  /* p_lane = 0: never */
+  busca_road_def d = quiet_def(60, 2);
+  d.p_lane = 0.0;
+  busca_road *r = make(d);
+  add(r, BUSCA_CAR, 0, 10, 0);
+  add(r, BUSCA_CAR, 0, 11, 0);
+  busca_road_step(r);
+  CHECK_EQ(lane_of(r, 0), 0);
+  busca_road_destroy(r);
+}
+
+static void test_lane_change_largest_headway(void) {
+  /* three lanes, car in the middle, lane 1 headway 3, lane 3 headway 8 */
+  busca_road_def d = quiet_def(60, 3);
+  d.bus_fraction = 0.0;
+  busca_road *r = make(d);
+  add(r, BUSCA_CAR, 1, 10, 4); /* id 0 */
+  add(r, BUSCA_CAR, 1, 11, 0); /* dx = 0 */
+  add(r, BUSCA_CAR, 0, 14, 0); /* lane 1 headway 3 */
+  add(r, BUSCA_CAR, 2, 19, 0); /* lane 3 headway 8 */
+  busca_road_step(r);
+  CHECK_EQ(lane_of(r, 0), 2);
+  CHECK_EQ(cell_of(r, 0), 15);
+  busca_road_destroy(r);
+}
+
+static void test_buses_never_change_lane(void) {
+  busca_road_def d = quiet_def(60, 2);
+  busca_road *r = make(d);
+  add(r, BUSCA_BUS, 0, 10, 5);
+  add(r, BUSCA_CAR, 0, 11, 0);
+  busca_road_step(r);
+  CHECK_EQ(lane_of(r, 0), 0);
+  CHECK_EQ(speed_of(r, 0), 0);
+  busca_diag diag;
+  CHECK(busca_road_add_vehicle(r, BUSCA_BUS, 1, 30, 0, &diag) == BUSCA_ERR_STATE);
+  CHECK(strstr(diag.message, "lane 2") != NULL);
+  busca_road_destroy(r);
+}
+
+static void test_stop_spacing(void) {
+  busca_road_def d = quiet_def(20, 1);
+  d.alpha = 1.0;
+  d.stop_spacing = 5;
+  busca_road *r = make(d);
+  add(r, BUSCA_CAR, 0, 10, 0);
+  busca_road_step(r); /* spawn happens before the car moves off cell 10 */
+  const int64_t *side = busca_road_sidewalk(r);
+  for (int x = 0; x < 20; ++x) {
+    int expect = (x % 5 == 0) && x != 10;
+    CHECK_EQ(side[x] >= 0, expect);
+  }
+  busca_diag diag;
+  CHECK(busca_road_add_passenger(r, 7, 0, &diag) == BUSCA_ERR_STATE);
+  /* a bus only stops at stops: bus beside cell 3 passes to the stop at 5 */
+  busca_road *b = make(d);
+  add(b, BUSCA_BUS, 0, 2, 0);
+  busca_road_step(b); /* passengers at 0, 5, 10, 15; p = 3 */
+  CHECK_EQ(speed_of(b, 0), 1);
+  busca_road_destroy(b);
+  busca_road_destroy(r);
+}
+
+static void test_spawn_beside_vehicle(void) {
+  busca_road_def d = quiet_def(20, 2);
+  d.alpha = 1.0;
+  busca_road *r = make(d);
+  add(r, BUSCA_CAR, 0, 3, 0);
+  add(r, BUSCA_CAR, 1, 7, 0);
+  busca_road_step(r);
+  const int64_t *side = busca_road_sidewalk(r);
+  for (int x = 0; x < 20; ++x) CHECK_EQ(side[x] >= 0, x != 3);
+  CHECK_EQ(busca_road_last_step(r)->spawned, 19);
+  busca_road_destroy(r);
+}
+
+/* ---- exact limits -------------------------------------------------------- */
+
+static busca_params quiet_params(double rho, double f_bus, double alpha) {
+  busca_params p = busca_params_default();
+  p.road.density = rho;
+  p.road.bus_fraction = f_bus;
+  p.road.alpha = alpha;
+  p.road.p_slow = 0.0;
+  p.transient = 3000;
+  p.steps = 1000;
+  busca_diag diag;
+  if (busca_params_resolve(&p, &diag) != BUSCA_OK) {
+    fprintf(stderr, "resolve: %s\n", diag.message);
+    exit(2);
+  }
+  return p;
+}
+
+static void test_nasch_exact(void) {
+  double rhos[] = {0.04, 0.1, 0.16, 0.2, 0.3, 0.5, 0.7, 0.9, 0.98};
+  for (size_t k = 0; k < sizeof rhos / sizeof rhos[0]; ++k) {
+    for (int buses = 0; buses < 2; ++buses) {
+      /* f_B = 0, or buses with no passengers (alpha = 0): plain NaSch */
+      busca_params p = quiet_params(rhos[k], buses ? 1.0 : 0.0, 0.0);
+      p.road.cells = 200;
+      busca_observables o;
+      busca_diag diag;
+      CHECK(busca_run_realisation(&p, 0, NULL, NULL, 0, &o, &diag) == BUSCA_OK);
+      double rho = o.density;
+      double q = fmin(rho * 5.0, 1.0 - rho);
+      if (fabs(o.flow - q) > 1e-12)
+        fprintf(stderr, "  rho %g buses %d: flow %.12g expected %.12g\n", rho, buses, o.flow, q);
+      CHECK_NEAR(o.flow, q, 1e-12);
+    }
+  }
+}
+
+static void test_bus_stop_go_limit(void) {
+  int dwells[] = {1, 2, 4};
+  for (int k = 0; k < 3; ++k) {
+    busca_params p = quiet_params(0.1, 1.0, 1.0);
+    p.road.dwell = dwells[k];
+    busca_observables o;
+    CHECK(busca_run_realisation(&p, 0, NULL, NULL, 0, &o, NULL) == BUSCA_OK);
+    CHECK_NEAR(o.speed, 1.0 / (dwells[k] + 1), 2e-3);
+    /* from a standing start at the lowest density too */
+    busca_params q = quiet_params(0.02, 1.0, 1.0);
+    q.road.dwell = dwells[k];
+    busca_state_item items[10];
+    for (int b = 0; b < 10; ++b)
+      items[b] = (busca_state_item){BUSCA_ITEM_BUS, 0, 50 * b, 0, b + 2};
+    busca_state st = {10, items, "inline"};
+    CHECK(busca_run_realisation(&q, 0, &st, NULL, 0, &o, NULL) == BUSCA_OK);
+    CHECK_NEAR(o.speed, 1.0 / (dwells[k] + 1), 2e-3);
+  }
+}
+
+/* ---- invariants, agreement, determinism ------------------------------------ */
+
+typedef struct spawn_guard {
+  int32_t cells;
+  int64_t last_time;
+  uint8_t before[4096]; /* lane-1 occupancy before the step */
+  int violations;
+} spawn_guard;
+
+static busca_status guard_hook(void *user, const busca_road *road, busca_diag *diag) {
+  (void)diag;
+  spawn_guard *g = user;
+  int64_t t = busca_road_time(road);
+  const int64_t *side = busca_road_sidewalk(road);
+  if (t > 0)
+    for (int32_t x = 0; x < g->cells; ++x)
+      if (side[x] == t && g->before[x]) g->violations++;
+  for (int32_t x = 0; x < g->cells; ++x) g->before[x] = busca_road_vehicle_at(road, 0, x) >= 0;
+  g->last_time = t;
+  return BUSCA_OK;
+}
+
+static void test_invariants(void) {
+  busca_rng pick;
+  busca_rng_seed(&pick, 7, 0);
+  for (int k = 0; k < 120; ++k) {
+    busca_params p = busca_params_default();
+    p.road.cells = 40 + (int)busca_rng_below(&pick, 300);
+    p.road.lanes = 1 + (int)busca_rng_below(&pick, 4);
+    p.road.density = 0.02 + 0.96 * busca_rng_uniform(&pick);
+    p.road.bus_fraction = busca_rng_uniform(&pick) / p.road.lanes;
+    p.road.alpha = pow(10.0, -3.0 * busca_rng_uniform(&pick));
+    p.road.stop_spacing = 1 + (int)busca_rng_below(&pick, 6);
+    p.road.capacity = (int)busca_rng_below(&pick, 4) * 5;
+    p.road.dwell = 1 + (int)busca_rng_below(&pick, 3);
+    p.road.p_lane = busca_rng_uniform(&pick) < 0.5 ? 1.0 : 0.5;
+    p.road.update = (busca_update)(k % 2);
+    p.transient = 100;
+    p.steps = 200;
+    p.seed = (uint64_t)k;
+    busca_diag diag;
+    CHECK(busca_params_resolve(&p, &diag) == BUSCA_OK);
+    spawn_guard g;
+    memset(&g, 0, sizeof g);
+    g.cells = p.road.cells;
+    busca_run_hooks hooks = {&g, guard_hook};
+    busca_observables o;
+    busca_status st = busca_run_realisation(&p, 0, NULL, &hooks, 1, &o, &diag);
+    if (st != BUSCA_OK) fprintf(stderr, "  realisation %d: %s\n", k, diag.message);
+    CHECK(st == BUSCA_OK);
+    CHECK_EQ(g.violations, 0);
+    CHECK_EQ(o.vehicles, busca_road_def_vehicles(&p.road));
+  }
+}
+
+static int same_roads(const busca_road *a, const busca_road *b) {
+  busca_vehicles va = busca_road_vehicles(a), vb = busca_road_vehicles(b);
+  if (va.n != vb.n) return 0;
+  for (int32_t i = 0; i < va.n; ++i)
+    if (va.cell[i] != vb.cell[i] || va.speed[i] != vb.speed[i] || va.id[i] != vb.id[i] ||
+        va.load[i] != vb.load[i])
+      return 0;
+  const int64_t *sa = busca_road_sidewalk(a), *sb = busca_road_sidewalk(b);
+  for (int32_t x = 0; x < busca_road_def_of(a)->cells; ++x)
+    if (sa[x] != sb[x]) return 0;
+  return 1;
+}
+
+static void test_kernels_agree(void) {
+  for (int k = 0; k < 16; ++k) {
+    busca_road_def d = busca_road_def_default();
+    d.cells = 300;
+    d.density = 0.05 + 0.06 * k;
+    d.bus_fraction = (k % 4) / 3.0;
+    d.alpha = k % 3 == 0 ? 0.3 : 0.01;
+    d.stop_spacing = 1 + k % 3;
+    d.capacity = k % 5 == 0 ? 3 : 0;
+    d.dwell = 1 + k % 2;
+    d.update = (busca_update)(k % 2);
+    busca_road *a = make(d), *b = make(d);
+    busca_road_seed(a, 99, (uint64_t)k);
+    busca_road_seed(b, 99, (uint64_t)k);
+    busca_road_force_general_kernel(b, 1);
+    CHECK(busca_road_place_random(a, NULL) == BUSCA_OK);
+    CHECK(busca_road_place_random(b, NULL) == BUSCA_OK);
+    int agree = 1;
+    for (int t = 0; t < 400 && agree; ++t) {
+      busca_road_step(a);
+      busca_road_step(b);
+      agree = same_roads(a, b);
+    }
+    if (!agree) fprintf(stderr, "  case %d: kernels disagree\n", k);
+    CHECK(agree);
+    busca_road_destroy(a);
+    busca_road_destroy(b);
+  }
+}
+
+static void test_determinism(void) {
+  busca_params p = busca_params_default();
+  p.road.lanes = 2;
+  p.road.bus_fraction = 0.5;
+  p.road.density = 0.3;
+  p.road.alpha = 0.1;
+  p.transient = 200;
+  p.steps = 300;
+  CHECK(busca_params_resolve(&p, NULL) == BUSCA_OK);
+  busca_observables a, b, c;
+  CHECK(busca_run_realisation(&p, 3, NULL, NULL, 0, &a, NULL) == BUSCA_OK);
+  CHECK(busca_run_realisation(&p, 3, NULL, NULL, 0, &b, NULL) == BUSCA_OK);
+  CHECK(busca_run_realisation(&p, 4, NULL, NULL, 0, &c, NULL) == BUSCA_OK);
+  CHECK(memcmp(&a, &b, sizeof a) == 0);
+  CHECK(a.flow != c.flow || a.boarded != c.boarded);
+}
+
+/* ---- parameters, measurement ---------------------------------------------- */
+
+static void test_floor_guard(void) {
+  CHECK_EQ(busca_floor_guarded(0.57 * 100), 57);
+  CHECK_EQ(busca_floor_guarded(0.29 * 100), 29);
+  CHECK_EQ(busca_floor_guarded(56.5), 56);
+  busca_road_def d = busca_road_def_default();
+  d.cells = 100;
+  d.density = 0.57;
+  CHECK_EQ(busca_road_def_vehicles(&d), 57);
+  d.bus_fraction = 0.7;
+  CHECK_EQ(busca_road_def_buses(&d), 39); /* floor(57 * 0.7 = 39.9) */
+}
+
+static void expect_param_error(const char *key, const char *value, const char *needle) {
+  busca_params p = busca_params_default();
+  busca_diag diag;
+  busca_diag_clear(&diag);
+  CHECK(busca_params_set(&p, key, value, &diag) != BUSCA_OK);
+  if (!strstr(diag.message, needle))
+    fprintf(stderr, "  message '%s' lacks '%s'\n", diag.message, needle);
+  CHECK(strstr(diag.message, needle) != NULL);
+}
+
+static void test_bad_parameters(void) {
+  expect_param_error("density", "0", "(0, 1]");
+  expect_param_error("density", "1.5", "'1.5'");
+  expect_param_error("alpha", "-0.1", "[0, 1]");
+  expect_param_error("stop_spacing", "0", "stop_spacing");
+  expect_param_error("dwell", "0", "dwell");
+  expect_param_error("lanes", "5", "[1, 4]");
+  expect_param_error("cells", "12x", "cells");
+  expect_param_error("update", "random", "parallel or sequential");
+  expect_param_error("nonsense", "1", "unknown parameter 'nonsense'");
+  busca_params p = busca_params_default();
+  busca_diag diag;
+  CHECK(busca_params_set(&p, "--lanes", "2", &diag) == BUSCA_OK);
+  CHECK(busca_params_set(&p, "bus_fraction", "0.6", &diag) == BUSCA_OK);
+  CHECK(busca_params_resolve(&p, &diag) != BUSCA_OK);
+  CHECK(strstr(diag.message, "1/2") != NULL);
+  p = busca_params_default();
+  CHECK(busca_params_set(&p, "alpha", "0.1", &diag) == BUSCA_OK);
+  CHECK(busca_params_set(&p, "arrivals", "2", &diag) == BUSCA_OK);
+  CHECK(busca_params_resolve(&p, &diag) != BUSCA_OK);
+  CHECK(strstr(diag.message, "both") != NULL);
+}
+
+static void test_arrivals(void) {
+  busca_params p = busca_params_default();
+  busca_diag diag;
+  CHECK(busca_params_set(&p, "cells", "5120", &diag) == BUSCA_OK);
+  CHECK(busca_params_set(&p, "arrivals", "2", &diag) == BUSCA_OK);
+  CHECK(busca_params_set(&p, "stop_spacing", "256", &diag) == BUSCA_OK);
+  CHECK(busca_params_resolve(&p, &diag) == BUSCA_OK);
+  CHECK(p.road.alpha == 0.1);
+  busca_params q = busca_params_default();
+  CHECK(busca_params_resolve(&q, &diag) == BUSCA_OK);
+  CHECK(q.road.alpha == 0.01);
+  CHECK_NEAR(q.arrivals, 5.0, 1e-12);
+  char buf[64];
+  CHECK(busca_params_set(&q, "capacity", "inf", &diag) == BUSCA_OK);
+  busca_params_format(&q, busca_params_find("capacity"), buf, sizeof buf);
+  CHECK(!strcmp(buf, "inf"));
+  busca_params_format(&q, busca_params_find("p_slow"), buf, sizeof buf);
+  CHECK(!strcmp(buf, "0.1"));
+}
+
+static void test_quantiles(void) {
+  int64_t h[5] = {0, 1, 1, 1, 1}; /* values 1, 2, 3, 4 */
+  CHECK_NEAR(busca_histogram_quantile(h, 5, 0.5), 2.5, 1e-12);
+  CHECK_NEAR(busca_histogram_quantile(h, 5, 0.25), 1.75, 1e-12);
+  CHECK_NEAR(busca_histogram_quantile(h, 5, 0.75), 3.25, 1e-12);
+  int64_t one[3] = {0, 0, 7};
+  CHECK_NEAR(busca_histogram_quantile(one, 3, 0.25), 2.0, 1e-12);
+  int64_t none[2] = {0, 0};
+  CHECK(isnan(busca_histogram_quantile(none, 2, 0.5)));
+}
+
+static void test_measure_flow_and_headways(void) {
+  /* 10 buses evenly spaced on 100 cells at speed 5, no passengers, no
+   * slowdown: flow 0.5, a bus crosses cell 0 every 2 steps: CV 0. */
+  busca_params p = quiet_params(0.1, 1.0, 0.0);
+  p.road.cells = 100;
+  p.transient = 10;
+  p.steps = 100;
+  busca_state_item items[10];
+  for (int b = 0; b < 10; ++b) items[b] = (busca_state_item){BUSCA_ITEM_BUS, 0, 10 * b, 5, 0};
+  busca_state st = {10, items, NULL};
+  busca_observables o;
+  CHECK(busca_run_realisation(&p, 0, &st, NULL, 1, &o, NULL) == BUSCA_OK);
+  CHECK_NEAR(o.flow, 0.5, 1e-12);
+  CHECK_NEAR(o.speed_bus, 5.0, 1e-12);
+  CHECK(isnan(o.speed_car));
+  CHECK_NEAR(o.headway_mean, 2.0, 1e-12);
+  CHECK_NEAR(o.headway_cv, 0.0, 1e-12);
+  CHECK_EQ(o.bus_headways, 49);
+}
+
+typedef struct cap_watch {
+  int32_t buses;
+  int64_t first_full;
+} cap_watch;
+
+static busca_status cap_hook(void *user, const busca_road *road, busca_diag *diag) {
+  (void)diag;
+  cap_watch *w = user;
+  if (w->first_full < 0 && busca_road_time(road) > 0 &&
+      busca_road_last_step(road)->full_buses == w->buses)
+    w->first_full = busca_road_time(road);
+  return BUSCA_OK;
+}
+
+static void test_t_cap(void) {
+  busca_params p = busca_params_default();
+  p.road.density = 0.1;
+  p.road.alpha = 0.1;
+  p.road.capacity = 10;
+  p.transient = 100;
+  p.steps = 2000;
+  CHECK(busca_params_resolve(&p, NULL) == BUSCA_OK);
+  cap_watch w = {(int32_t)busca_road_def_buses(&p.road), -1};
+  busca_run_hooks hooks = {&w, cap_hook};
+  busca_observables o;
+  CHECK(busca_run_realisation(&p, 0, NULL, &hooks, 0, &o, NULL) == BUSCA_OK);
+  CHECK(o.t_cap > 0);
+  CHECK_EQ(o.t_cap, w.first_full);
+  CHECK_EQ(o.full_buses, o.buses);
+  p.road.capacity = 0;
+  CHECK(busca_run_realisation(&p, 0, NULL, NULL, 0, &o, NULL) == BUSCA_OK);
+  CHECK_EQ(o.t_cap, -1);
+}
+
+static void test_state_errors(void) {
+  busca_road *r = make(quiet_def(20, 2));
+  busca_state_item items[2] = {{BUSCA_ITEM_CAR, 0, 5, 0, 2}, {BUSCA_ITEM_BUS, 0, 5, 0, 3}};
+  busca_state st = {2, items, "s.csv"};
+  busca_diag diag;
+  CHECK(busca_state_apply(&st, r, &diag) == BUSCA_ERR_STATE);
+  CHECK(strstr(diag.message, "s.csv:3: two vehicles in lane 1 cell 5") != NULL);
+  CHECK_EQ(diag.line, 3);
+  items[1] = (busca_state_item){BUSCA_ITEM_BUS, 1, 6, 0, 3};
+  CHECK(busca_state_apply(&st, r, &diag) == BUSCA_ERR_STATE);
+  CHECK(strstr(diag.message, "bus in lane 2") != NULL);
+  items[1] = (busca_state_item){BUSCA_ITEM_CAR, 0, 25, 0, 4};
+  CHECK(busca_state_apply(&st, r, &diag) == BUSCA_ERR_RANGE);
+  CHECK(strstr(diag.message, "s.csv:4") != NULL);
+  busca_road_destroy(r);
+}
+
+typedef struct test_case {
+  const char *name;
+  void (*fn)(void);
+} test_case;
+
+static const test_case cases[] = {
+    {"acceleration", test_acceleration},
+    {"car_deceleration", test_car_deceleration},
+    {"bus_loading", test_bus_loading},
+    {"bus_case_too_fast", test_bus_case_too_fast},
+    {"bus_case_brake_early", test_bus_case_brake_early},
+    {"bus_case_otherwise", test_bus_case_otherwise},
+    {"capacity", test_capacity},
+    {"dwell", test_dwell},
+    {"lane_change_no_slowdown", test_lane_change_and_no_slowdown},
+    {"lane_change_safety", test_lane_change_safety},
+    {"lane_change_largest_headway", test_lane_change_largest_headway},
+    {"buses_stay_in_lane_1", test_buses_never_change_lane},
+    {"stop_spacing", test_stop_spacing},
+    {"spawn_beside_vehicle", test_spawn_beside_vehicle},
+    {"nasch_exact", test_nasch_exact},
+    {"bus_stop_go_limit", test_bus_stop_go_limit},
+    {"invariants", test_invariants},
+    {"kernels_agree", test_kernels_agree},
+    {"determinism", test_determinism},
+    {"floor_guard", test_floor_guard},
+    {"bad_parameters", test_bad_parameters},
+    {"arrivals", test_arrivals},
+    {"quantiles", test_quantiles},
+    {"flow_and_headways", test_measure_flow_and_headways},
+    {"t_cap", test_t_cap},
+    {"state_errors", test_state_errors},
+};
+
+int main(int argc, char **argv) {
+  size_t n = sizeof cases / sizeof cases[0];
+  if (argc == 2 && !strcmp(argv[1], "--list")) {
+    for (size_t k = 0; k < n; ++k) printf("%s\n", cases[k].name);
+    return 0;
+  }
+  int ran = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (argc > 1 && strcmp(argv[1], cases[k].name)) continue;
+    cases[k].fn();
+    ran++;
+  }
+  if (!ran) {
+    fprintf(stderr, "no such case: %s\n", argc > 1 ? argv[1] : "");
+    return 2;
+  }
+  return failures ? 1 : 0;
+}
