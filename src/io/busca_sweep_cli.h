@@ -1,0 +1,36 @@
+/* busca_sweep_cli.h - the `busca sweep` command.
+ *
+ *   busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet]
+ *
+ * Runs every grid point x trial of a scenario file (busca_scenario_xml.h)
+ * with busca_sweep and writes the result table (busca_csv.h), one row per
+ * realisation in realisation order, byte-identical for any thread count.
+ * With -o FILE rows go to FILE.partial (flushed row by row), renamed to FILE
+ * when complete; an existing FILE.partial of the same scenario is resumed
+ * after its last complete row. SIGINT/SIGTERM stop cleanly and keep the
+ * .partial. Progress goes to stderr when it is a terminal. */
+#ifndef BUSCA_SWEEP_CLI_H
+#define BUSCA_SWEEP_CLI_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Exit codes of busca_sweep_main. */
+enum {
+  BUSCA_SWEEP_EXIT_OK = 0,
+  BUSCA_SWEEP_EXIT_FAILURE = 1,   /* bad scenario, I/O or run error */
+  BUSCA_SWEEP_EXIT_USAGE = 2,     /* bad command line */
+  BUSCA_SWEEP_EXIT_INTERRUPTED = 130 /* 128 + SIGINT (143 for SIGTERM) */
+};
+
+/* Runs the command; argv[0] is the command name ("sweep"), options and the
+ * scenario path follow in any order. Errors are one line
+ * "busca sweep: <message>" on stderr; --help prints usage to stdout.
+ * Returns the exit code. */
+int busca_sweep_main(int argc, char **argv);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
