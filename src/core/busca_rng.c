@@ -1,7 +1,6 @@
 /* busca_rng.c - seeding and derived draws for xoshiro256** streams. */
 #include "busca_rng.h"
 
-#include <math.h>
 
 static uint64_t splitmix64(uint64_t *x) {
   uint64_t z = (*x += 0x9e3779b97f4a7c15u);
@@ -42,10 +41,25 @@ uint32_t busca_rng_below(busca_rng *rng, uint32_t n) {
   return (uint32_t)(m >> 32);
 }
 
-int64_t busca_rng_geometric(busca_rng *rng, double log1m_p, int64_t cap) {
-  /* Inversion: floor(log(U) / log(1 - p)), U uniform in (0, 1]. */
-  double u = 1.0 - busca_rng_uniform(rng);
-  double k = floor(log(u) / log1m_p);
-  if (!(k < (double)cap)) return cap;
-  return (int64_t)k;
+void busca_geometric_init(busca_geometric *g, double p) {
+  double q = 1.0 - p, power = 1.0;
+  for (int k = 0; k < BUSCA_GEOMETRIC_BLOCK; ++k) {
+    power *= q;
+    g->pow_q[k] = power;
+  }
+}
+
+int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng, int64_t cap) {
+  /* u uniform in [0, 1): the first success is trial k of the block iff
+   * q^(k+1) <= u < q^k; none in the block iff u < q^B. */
+  const int64_t B = BUSCA_GEOMETRIC_BLOCK;
+  for (int64_t base = 0; base < cap; base += B) {
+    double u = busca_rng_uniform(rng);
+    if (u < g->pow_q[B - 1]) continue;
+    /* k = number of entries > u (binary search without branches) */
+    int64_t k = 0;
+    for (int64_t step = B / 2; step > 0; step >>= 1) k += (g->pow_q[k + step - 1] > u) ? step : 0;
+    return base + k < cap ? base + k : cap;
+  }
+  return cap;
 }

@@ -54,9 +54,20 @@ static inline int busca_rng_bernoulli(busca_rng *rng, uint64_t threshold) {
 /* Uniform integer in [0, n), n >= 1 (Lemire's nearly-divisionless method). */
 uint32_t busca_rng_below(busca_rng *rng, uint32_t n);
 
-/* Number of failures before the first success of Bernoulli(p) trials,
- * 0 < p < 1, capped at cap. Same distribution as drawing trial by trial. */
-int64_t busca_rng_geometric(busca_rng *rng, double log1m_p, int64_t cap);
+/* Geometric draws for one success probability p in (0, 1): the number of
+ * failures before the first success of Bernoulli(p) trials, with the same
+ * distribution as drawing trial by trial. One uniform decides a block of 256
+ * trials at once (all failures with probability (1-p)^256); otherwise the
+ * first success in the block is found in a table of (1-p)^(k+1). */
+enum { BUSCA_GEOMETRIC_BLOCK = 256 };
+typedef struct busca_geometric {
+  double pow_q[BUSCA_GEOMETRIC_BLOCK]; /* (1 - p)^(k + 1), decreasing */
+} busca_geometric;
+
+void busca_geometric_init(busca_geometric *g, double p);
+
+/* One geometric draw, capped at cap. */
+int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng, int64_t cap);
 
 #ifdef __cplusplus
 }

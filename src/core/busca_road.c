@@ -132,8 +132,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->scratch = xcalloc(cap, sizeof(int32_t), &failed);
   r->occ = xcalloc(cap, sizeof(int32_t), &failed);
   r->side = xcalloc((size_t)r->L, sizeof(int64_t), &failed);
-  r->side_words = (r->L + 63) / 64;
-  r->side_bits = xcalloc((size_t)r->side_words, sizeof(uint64_t), &failed);
+  r->side8 = xcalloc((size_t)r->L + BUSCA_SIDE_PAD, 1, &failed);
   r->waits = xcalloc((size_t)r->L, sizeof(int32_t), &failed);
   if (failed) {
     busca_road_destroy(r);
@@ -144,7 +143,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->thr_slow = busca_rng_threshold(def->p_slow);
   r->thr_lane = busca_rng_threshold(def->p_lane);
   r->thr_alpha = busca_rng_threshold(def->alpha);
-  r->log1m_alpha = (def->alpha > 0.0 && def->alpha < 1.0) ? log1p(-def->alpha) : 0.0;
+  if (def->alpha > 0.0 && def->alpha < 1.0) busca_geometric_init(&r->spawn_gaps, def->alpha);
   r->n_stops = (r->L + def->stop_spacing - 1) / def->stop_spacing;
   r->K = def->vmax / def->a_dec;
   r->S_const = def->a_dec * r->K * (r->K + 1) / 2;
@@ -171,7 +170,7 @@ void busca_road_destroy(busca_road *r) {
   free(r->scratch);
   free(r->occ);
   free(r->side);
-  free(r->side_bits);
+  free(r->side8);
   free(r->waits);
   free(r);
 }
@@ -186,7 +185,7 @@ void busca_road_clear(busca_road *r) {
   r->t = 0;
   for (int32_t i = 0; i < r->cap; ++i) r->occ[i] = -1;
   for (int32_t x = 0; x < r->L; ++x) r->side[x] = -1;
-  memset(r->side_bits, 0, (size_t)r->side_words * sizeof(uint64_t));
+  memset(r->side8, 0, (size_t)r->L + BUSCA_SIDE_PAD);
   r->full_buses = r->waiting = 0;
   r->total_spawned = r->total_boarded = r->initial_passengers = 0;
   r->order_dirty = 0;
@@ -288,7 +287,7 @@ busca_status busca_road_add_vehicle(busca_road *r, busca_kind kind, int lane, in
 
 static void side_set(busca_road *r, int32_t x, int64_t step) {
   r->side[x] = step;
-  r->side_bits[x >> 6] |= (uint64_t)1 << (x & 63);
+  busca_side8_set(r, x, 1);
   r->waiting++;
 }
 
@@ -394,9 +393,8 @@ static busca_status check_sidewalk(const busca_road *r, busca_diag *diag) {
   int32_t waiting = 0;
   for (int32_t x = 0; x < r->L; ++x) {
     int has = r->side[x] >= 0;
-    int bit = (int)((r->side_bits[x >> 6] >> (x & 63)) & 1u);
-    if (has != bit)
-      return busca_diag_set(diag, BUSCA_ERR_STATE, "sidewalk bitmap disagrees at cell %d", x);
+    if (has != r->side8[x] || (x < r->look && has != r->side8[r->L + x]))
+      return busca_diag_set(diag, BUSCA_ERR_STATE, "sidewalk byte map disagrees at cell %d", x);
     if (has) {
       waiting++;
       if (x % r->def.stop_spacing != 0)

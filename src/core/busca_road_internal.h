@@ -3,7 +3,8 @@
  * Hot data is struct-of-arrays over vehicle indices 0..n-1; `occ` maps
  * (lane, cell) to a vehicle index or -1 and is kept exact between steps;
  * the sidewalk is an array of appearance steps (-1 empty) mirrored by a
- * bitmap for the bounded passenger look-ahead. On single-lane roads the
+ * byte map for the bounded passenger look-ahead, whose first `look` cells
+ * are repeated past its end so that a look-ahead never wraps. On single-lane roads the
  * vehicle indices are in ring order (i+1 is i's leader, n-1's leader is 0),
  * which no step can change since vehicles never overtake in one lane. */
 #ifndef BUSCA_ROAD_INTERNAL_H
@@ -11,6 +12,8 @@
 
 #include "busca_rng.h"
 #include "busca_road.h"
+
+enum { BUSCA_SIDE_PAD = 80 }; /* side8 bytes past L: mirror + word reads */
 
 struct busca_road {
   busca_road_def def;
@@ -25,15 +28,14 @@ struct busca_road {
 
   int32_t *occ;        /* [lane * L + cell] -> vehicle index, or -1 */
   int64_t *side;       /* sidewalk appearance step, -1 empty */
-  uint64_t *side_bits; /* bit x set iff side[x] >= 0 */
-  int32_t side_words;
+  uint8_t *side8; /* 1 iff side[x] >= 0; cells 0..look-1 mirrored at L.. */
 
   int32_t *waits; /* waits of this step's boardings (at most n_bus) */
 
   busca_rng rng;
   int64_t t;
   uint64_t thr_slow, thr_lane, thr_alpha;
-  double log1m_alpha;
+  busca_geometric spawn_gaps; /* gaps between Bernoulli(alpha) successes */
   int32_t n_stops; /* stop cells 0, d, 2d, ... < L */
   int32_t K;       /* floor(vmax / a_dec) */
   int32_t S_const; /* a_dec K (K+1) / 2 */
@@ -46,5 +48,11 @@ struct busca_road {
   int force_general; /* testing: general kernel on single-lane roads */
   busca_step_stats stats;
 };
+
+/* Sets the sidewalk byte map at cell x (and its mirror). */
+static inline void busca_side8_set(struct busca_road *r, int32_t x, uint8_t on) {
+  r->side8[x] = on;
+  if (x < r->look) r->side8[r->L + x] = on;
+}
 
 #endif

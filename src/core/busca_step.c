@@ -24,43 +24,92 @@
 static inline int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 static inline int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
 
-/* Bits k = 0..len-1 of the sidewalk bitmap at cells start, start+1, ...
- * (no wrap: start + len <= L), len <= 57. */
-static inline uint64_t bits_nowrap(const uint64_t *w, int32_t start, int32_t len) {
-  int32_t wi = start >> 6, sh = start & 63;
-  uint64_t v = w[wi] >> sh;
-  if (sh + len > 64) v |= w[wi + 1] << (64 - sh);
-  return v & (((uint64_t)1 << len) - 1);
+/* The rule constants, copied by each kernel into locals (registers): stores
+ * through the int32 vehicle arrays could otherwise alias the road's fields. */
+typedef struct rules {
+  int32_t L, vmax, a_dec, K, S_const, look, capacity, p_none;
+  uint64_t thr_slow;
+  uint64_t mask0, mask1; /* look-ahead bytes of the first two words */
+} rules;
+
+static inline uint64_t byte_mask(int32_t bytes) {
+  if (bytes <= 0) return 0;
+  return bytes >= 8 ? ~(uint64_t)0 : ((uint64_t)1 << (8 * bytes)) - 1;
+}
+
+static inline rules rules_of(const busca_road *r) {
+  rules k = {r->L, r->def.vmax, r->def.a_dec, r->K, r->S_const, r->look,
+             r->def.capacity, 2 * r->def.vmax + 1, r->thr_slow,
+             byte_mask(r->look), byte_mask(r->look - 8)};
+  return k;
+}
+
+static inline int32_t accelerate(int32_t v, int32_t vmax) { return v < vmax ? v + 1 : vmax; }
+
+static inline int is_full(int32_t load, int32_t capacity) {
+  return capacity > 0 && load >= capacity;
+}
+
+static inline uint64_t load_word(const uint8_t *p) {
+  uint64_t w;
+  memcpy(&w, p, sizeof w);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  w = __builtin_bswap64(w);
+#endif
+  return w;
 }
 
 /* Distance p to the nearest waiting passenger ahead of cell x (cells x+1 ..
- * x+look), or 2 vmax + 1 when there is none. */
-static inline int32_t passenger_ahead(const busca_road *r, int32_t x) {
-  int32_t start = x + 1 == r->L ? 0 : x + 1;
-  int32_t len = r->look;
-  uint64_t bits;
-  if (start + len <= r->L) {
-    bits = bits_nowrap(r->side_bits, start, len);
-  } else {
-    int32_t first = r->L - start;
-    bits = bits_nowrap(r->side_bits, start, first) |
-           (bits_nowrap(r->side_bits, 0, len - first) << first);
+ * x+look), or 2 vmax + 1 when there is none (MODEL.md). Reads the byte map
+ * a word at a time: bytes are 0 or 1, so the lowest set bit marks the
+ * first passenger; the mirrored cells past L make the window contiguous. */
+static inline int32_t passenger_ahead(const uint8_t *side8, const rules *k, int32_t x) {
+  const uint8_t *ahead = side8 + x + 1;
+  if (k->look <= 16) { /* vmax <= 8: two words, no loop */
+    uint64_t w0 = load_word(ahead) & k->mask0, w1 = load_word(ahead + 8) & k->mask1;
+    if (w0) return (__builtin_ctzll(w0) >> 3) + 1;
+    return w1 ? (__builtin_ctzll(w1) >> 3) + 9 : k->p_none;
   }
-  if (!bits) return 2 * r->def.vmax + 1;
-  return __builtin_ctzll(bits) + 1;
+  for (int32_t off = 0; off < k->look; off += 8) {
+    uint64_t w = load_word(ahead + off);
+    int32_t rem = k->look - off;
+    if (rem < 8) w &= ((uint64_t)1 << (8 * rem)) - 1;
+    if (w) return off + (__builtin_ctzll(w) >> 3) + 1;
+  }
+  return k->p_none;
 }
 
-static inline int bus_full(const busca_road *r, int32_t i) {
-  return r->def.capacity > 0 && r->load[i] >= r->def.capacity;
+/* MODEL.md step 4 for a non-full bus: lim = min(v, dx), p <= look the
+ * distance to the nearest passenger ahead, vp = v_prev. Case 1 (too fast to
+ * stop: S > p) leaves lim; case 2 brakes early but never harder than a_dec;
+ * otherwise the bus stops no further than the passenger. With no passenger
+ * within 2 vmax (p = 2 vmax + 1) every case gives lim. */
+static inline int32_t bus_brake(const rules *k, int32_t vp, int32_t lim, int32_t p) {
+  int32_t S = k->K * vp - k->S_const;
+  if (S > p) return lim;
+  if (vp + k->a_dec >= p && p >= k->a_dec) return min32(lim, max32(vp - k->a_dec, k->a_dec));
+  return min32(lim, p);
+}
+
+/* Bus loading: the passenger beside bus i boards. Rare; kept out of line. */
+static __attribute__((noinline)) void board(busca_road *r, int32_t i, int32_t x) {
+  r->waits[r->stats.boarded++] = (int32_t)(r->t - r->side[x]);
+  r->side[x] = -1;
+  busca_side8_set(r, x, 0);
+  r->waiting--;
+  r->total_boarded++;
+  r->load[i]++;
+  if (is_full(r->load[i], r->def.capacity)) r->full_buses++;
+  r->dwell[i] = r->def.dwell - 1;
 }
 
 /* MODEL.md step 1: a passenger may appear at each empty stop cell with an
  * empty lane-1 cell beside it. Bernoulli(alpha) per stop cell, drawn as
- * geometric gaps between candidate cells when alpha is small. */
+ * geometric gaps between the successes (MODEL.md's notes). */
 static inline void try_spawn(busca_road *r, int32_t x) {
   if (r->side[x] >= 0 || r->occ[x] >= 0) return;
   r->side[x] = r->t;
-  r->side_bits[x >> 6] |= (uint64_t)1 << (x & 63);
+  busca_side8_set(r, x, 1);
   r->waiting++;
   r->stats.spawned++;
 }
@@ -69,15 +118,14 @@ static void spawn(busca_road *r) {
   double alpha = r->def.alpha;
   int32_t d = r->def.stop_spacing;
   if (!(alpha > 0.0)) return;
-  if (alpha > 0.25) {
-    for (int32_t j = 0; j < r->n_stops; ++j)
-      if (busca_rng_bernoulli(&r->rng, r->thr_alpha)) try_spawn(r, j * d);
+  if (alpha >= 1.0) {
+    for (int32_t j = 0; j < r->n_stops; ++j) try_spawn(r, j * d);
     return;
   }
-  int64_t j = busca_rng_geometric(&r->rng, r->log1m_alpha, r->n_stops);
+  int64_t j = busca_geometric_draw(&r->spawn_gaps, &r->rng, r->n_stops);
   while (j < r->n_stops) {
     try_spawn(r, (int32_t)j * d);
-    j += 1 + busca_rng_geometric(&r->rng, r->log1m_alpha, r->n_stops);
+    j += 1 + busca_geometric_draw(&r->spawn_gaps, &r->rng, r->n_stops - j - 1);
   }
 }
 
@@ -90,52 +138,43 @@ static void shuffle_order(busca_road *r) {
   }
 }
 
-/* MODEL.md step 3, first two rules: acceleration (or dwelling), then bus
- * loading. Returns the new speed; records v_prev. */
-static inline int32_t accelerate_and_load(busca_road *r, int32_t i) {
+/* MODEL.md step 3, first two rules: acceleration (a dwelling bus counts
+ * down and stays at 0), then bus loading. Returns the new speed; records
+ * v_prev. */
+static inline int32_t accelerate_and_load(busca_road *r, const rules *k, int32_t i) {
   int32_t v = r->speed[i];
   r->vprev[i] = v;
-  r->changed[i] = 0;
-  if (r->kind[i] != BUSCA_BUS) return v + 1 < r->def.vmax ? v + 1 : r->def.vmax;
+  if (r->kind[i] != BUSCA_BUS) return accelerate(v, k->vmax);
   if (r->dwell[i] > 0) {
     r->dwell[i]--;
     v = 0;
   } else {
-    v = v + 1 < r->def.vmax ? v + 1 : r->def.vmax;
+    v = accelerate(v, k->vmax);
   }
   int32_t x = r->cell[i];
-  if (r->side[x] >= 0 && !bus_full(r, i)) {
-    r->waits[r->stats.boarded++] = (int32_t)(r->t - r->side[x]);
-    r->side[x] = -1;
-    r->side_bits[x >> 6] &= ~((uint64_t)1 << (x & 63));
-    r->waiting--;
-    r->total_boarded++;
-    r->load[i]++;
-    if (bus_full(r, i)) r->full_buses++;
-    r->dwell[i] = r->def.dwell - 1;
+  if (r->side8[x] && !is_full(r->load[i], k->capacity)) {
+    board(r, i, x);
     v = 0;
   }
   return v;
 }
 
-/* MODEL.md step 4 for a bus with accelerated speed v and headway dx. */
-static inline int32_t bus_decelerate(const busca_road *r, int32_t i, int32_t v, int32_t dx) {
+/* MODEL.md step 4, deceleration, for vehicle i with speed v and headway dx. */
+static inline int32_t decelerate(const busca_road *r, const rules *k, int32_t i, int32_t v,
+                                 int32_t dx) {
   int32_t lim = min32(v, dx);
-  if (bus_full(r, i)) return lim;
-  int32_t p = passenger_ahead(r, r->cell[i]);
-  if (p > r->look) return lim; /* none: every case reduces to min(v, dx) */
-  int32_t vp = r->vprev[i], a = r->def.a_dec;
-  int32_t S = r->K * vp - r->S_const;
-  if (S > p) return lim;
-  if (vp + a >= p && p >= a) return min32(lim, max32(vp - a, a));
-  return min32(lim, p);
+  if (r->kind[i] != BUSCA_BUS || lim == 0 || is_full(r->load[i], k->capacity)) return lim;
+  return bus_brake(k, r->vprev[i], lim, passenger_ahead(r->side8, k, r->cell[i]));
 }
 
-/* Deceleration and random slowdown (MODEL.md step 4). */
-static inline int32_t decelerate(busca_road *r, int32_t i, int32_t v, int32_t dx) {
-  v = r->kind[i] == BUSCA_BUS ? bus_decelerate(r, i, v, dx) : min32(v, dx);
-  if (v > 0 && !r->changed[i] && busca_rng_bernoulli(&r->rng, r->thr_slow)) v--;
-  return v;
+/* MODEL.md step 4, random slowdown. One draw per vehicle (also at v = 0,
+ * where it cannot change anything: drawing keeps the loop free of
+ * data-dependent branches); callers skip it after a lane change. */
+static inline int32_t slow_down(busca_rng *rng, uint64_t thr, int32_t v) {
+  if (thr == UINT64_MAX) return v - (v > 0);
+  if (thr == 0) return v;
+  uint64_t u = busca_rng_next(rng);
+  return v - ((v > 0) & (u < thr));
 }
 
 static inline void count_move(busca_road *r, int32_t i, int32_t from, int32_t v) {
@@ -150,46 +189,159 @@ static inline void count_move(busca_road *r, int32_t i, int32_t from, int32_t v)
   }
 }
 
-static inline int32_t advance(const busca_road *r, int32_t x, int32_t v) {
+static inline int32_t advance(int32_t L, int32_t x, int32_t v) {
   x += v;
-  return x >= r->L ? x - r->L : x;
+  return x >= L ? x - L : x;
 }
 
 /* ---- ring kernel (single lane) ----------------------------------------- */
 
-static inline int32_t ring_gap(const busca_road *r, int32_t i, int32_t leader_cell) {
-  int32_t dx = leader_cell - r->cell[i] - 1;
-  return dx < 0 ? dx + r->L : dx;
+static inline int32_t ring_gap(int32_t L, int32_t x, int32_t leader_cell) {
+  int32_t dx = leader_cell - x - 1;
+  return dx + ((dx >> 31) & L);
 }
 
-static void ring_parallel(busca_road *r) {
-  int32_t n = r->n;
-  for (int32_t i = 0; i < n; ++i) r->speed[i] = accelerate_and_load(r, i);
-  int32_t first_cell = n > 0 ? r->cell[0] : 0;
-  for (int32_t i = 0; i < n; ++i) {
-    int32_t leader_cell = i + 1 < n ? r->cell[i + 1] : first_cell;
-    int32_t x = r->cell[i];
-    int32_t v = decelerate(r, i, r->speed[i], ring_gap(r, i, leader_cell));
-    r->speed[i] = v;
-    count_move(r, i, x, v);
-    r->occ[x] = -1;
-    r->cell[i] = advance(r, x, v);
+/* Running totals of the ring kernel, kept in registers. */
+typedef struct ring_sums {
+  int64_t moved_bus, moved_car;
+  int32_t crossings;
+} ring_sums;
+
+/* What the ring kernel may assume of the road, so that the compiler can drop
+ * the tests that cannot succeed: which kinds exist, whether buses have a
+ * capacity, whether a dwell can outlast the boarding step (T_wait > 1). */
+enum { KINDS_MIXED = 0, KINDS_BUSES = 1, KINDS_CARS = 2 };
+
+/* Phases 3 (unless done early), 4 and 5 for vehicle i of a single-lane
+ * road whose leader stood at leader_old when the step began. */
+static inline __attribute__((always_inline)) void ring_vehicle(
+    busca_road *r, const rules *k, busca_rng *rng, ring_sums *sums, int32_t i,
+    int32_t leader_old, int phase3_done, int kinds, int limited, int long_dwell) {
+  int32_t *restrict cell = r->cell, *restrict speed = r->speed, *restrict occ = r->occ;
+  const int32_t x = cell[i];
+  const int bus = kinds == KINDS_BUSES ? 1 : kinds == KINDS_CARS ? 0 : r->kind[i] == BUSCA_BUS;
+  int32_t vp, v;
+  if (phase3_done) {
+    vp = r->vprev[i];
+    v = speed[i];
+  } else {
+    vp = speed[i];
+    v = accelerate(vp, k->vmax);
+    if (bus) {
+      if (long_dwell && r->dwell[i] > 0) {
+        r->dwell[i]--;
+        v = 0;
+      }
+      if (r->side8[x] && !(limited && is_full(r->load[i], k->capacity))) {
+        board(r, i, x);
+        v = 0;
+      }
+    }
   }
-  for (int32_t i = 0; i < n; ++i) r->occ[r->cell[i]] = i;
+  v = min32(v, ring_gap(k->L, x, leader_old));
+  if (bus && !(limited && is_full(r->load[i], k->capacity)))
+    v = bus_brake(k, vp, v, passenger_ahead(r->side8, k, x));
+  v = slow_down(rng, k->thr_slow, v);
+  speed[i] = v;
+  int32_t to = x + v;
+  if (bus) {
+    sums->moved_bus += v;
+    sums->crossings += to >= k->L;
+  } else {
+    sums->moved_car += v;
+  }
+  to = to >= k->L ? to - k->L : to;
+  cell[i] = to;
+  /* the last vehicle may already have moved into vehicle 0's old cell */
+  if (occ[x] == i) occ[x] = -1;
+  occ[to] = i;
+}
+
+/* Vehicles n-1 down to `early`, for one combination of assumptions. */
+static inline __attribute__((always_inline)) int32_t ring_main(
+    busca_road *r, const rules *k, busca_rng *rng, ring_sums *sums, int32_t early,
+    int kinds, int limited, int long_dwell) {
+  int32_t leader_old = r->cell[0];
+  for (int32_t i = r->n - 1; i >= early; --i) {
+    int32_t x = r->cell[i];
+    ring_vehicle(r, k, rng, sums, i, leader_old, 0, kinds, limited, long_dwell);
+    leader_old = x;
+  }
+  return leader_old;
+}
+
+#define RING_MAIN_VARIANT(name, kinds, limited, long_dwell)                       \
+  static __attribute__((noinline)) int32_t name(busca_road *r, const rules *k,     \
+                                                busca_rng *rng, ring_sums *sums,   \
+                                                int32_t early) {                   \
+    return ring_main(r, k, rng, sums, early, kinds, limited, long_dwell);          \
+  }
+RING_MAIN_VARIANT(ring_main_buses, KINDS_BUSES, 0, 0)
+RING_MAIN_VARIANT(ring_main_cars, KINDS_CARS, 0, 0)
+RING_MAIN_VARIANT(ring_main_mixed, KINDS_MIXED, 0, 0)
+RING_MAIN_VARIANT(ring_main_general, KINDS_MIXED, 1, 1)
+#undef RING_MAIN_VARIANT
+
+/* The hot loop of the benchmarks. Phases 3-5 fused in one pass over the
+ * vehicles in reverse ring order: when vehicle i is decelerated, every
+ * vehicle ahead of it has already done its phase 3 (loading), as the
+ * parallel update requires, and i's leader has moved, so its old cell is
+ * carried along. Vehicles at the start of the array within the look-ahead
+ * of the last one get their phase 3 first (the ring wraps). Slowdown draws
+ * come in reverse index order, as in general_parallel. Specialised loops
+ * serve the common cases (unlimited capacity, T_wait = 1). */
+static void ring_parallel(busca_road *r) {
+  const rules k = rules_of(r);
+  const int32_t n = r->n;
+  if (n == 0) return;
+  int32_t early = 0;
+  const int32_t x_last = r->cell[n - 1];
+  while (early < n - 1) {
+    int32_t ahead = r->cell[early] - x_last;
+    if (ahead <= 0) ahead += k.L;
+    if (ahead > k.look) break;
+    r->speed[early] = accelerate_and_load(r, &k, early);
+    early++;
+  }
+  busca_rng rng = r->rng;
+  ring_sums sums = {0, 0, 0};
+  int32_t leader_old;
+  if (k.capacity > 0 || r->def.dwell > 1)
+    leader_old = ring_main_general(r, &k, &rng, &sums, early);
+  else if (r->n_bus == n)
+    leader_old = ring_main_buses(r, &k, &rng, &sums, early);
+  else if (r->n_bus == 0)
+    leader_old = ring_main_cars(r, &k, &rng, &sums, early);
+  else
+    leader_old = ring_main_mixed(r, &k, &rng, &sums, early);
+  for (int32_t i = early - 1; i >= 0; --i) {
+    int32_t x = r->cell[i];
+    ring_vehicle(r, &k, &rng, &sums, i, leader_old, 1, KINDS_MIXED, 1, 1);
+    leader_old = x;
+  }
+  r->rng = rng;
+  busca_step_stats *s = &r->stats;
+  s->moved[0] = sums.moved_bus + sums.moved_car;
+  s->in_lane[0] = n;
+  s->moved_bus = sums.moved_bus;
+  s->moved_car = sums.moved_car;
+  s->bus_crossings = sums.crossings;
 }
 
 static void ring_sequential(busca_road *r) {
+  const rules k = rules_of(r);
   int32_t n = r->n;
   shuffle_order(r);
-  for (int32_t k = 0; k < n; ++k) {
-    int32_t i = r->order[k];
+  for (int32_t j = 0; j < n; ++j) {
+    int32_t i = r->order[j];
     int32_t x = r->cell[i];
-    int32_t v = accelerate_and_load(r, i);
-    v = decelerate(r, i, v, ring_gap(r, i, r->cell[i + 1 < n ? i + 1 : 0]));
+    int32_t v = accelerate_and_load(r, &k, i);
+    v = decelerate(r, &k, i, v, ring_gap(k.L, x, r->cell[i + 1 < n ? i + 1 : 0]));
+    v = slow_down(&r->rng, k.thr_slow, v);
     r->speed[i] = v;
     count_move(r, i, x, v);
     r->occ[x] = -1;
-    r->cell[i] = advance(r, x, v);
+    r->cell[i] = advance(k.L, x, v);
     r->occ[r->cell[i]] = i;
   }
 }
@@ -258,8 +410,9 @@ static void try_lane_change(busca_road *r, int32_t i, int32_t v) {
   r->stats.lane_changes++;
 }
 
-static inline int32_t phase_three(busca_road *r, int32_t i) {
-  int32_t v = accelerate_and_load(r, i);
+static inline int32_t phase_three(busca_road *r, const rules *k, int32_t i) {
+  r->changed[i] = 0;
+  int32_t v = accelerate_and_load(r, k, i);
   r->speed[i] = v;
   if (r->N > 1 && r->kind[i] == BUSCA_CAR) try_lane_change(r, i, v);
   return v;
@@ -269,36 +422,44 @@ static inline int32_t own_gap(const busca_road *r, int32_t i) {
   return gap_ahead(r, r->lane[i], r->cell[i], min32(r->def.vmax, r->L - 1));
 }
 
+/* Phase 4 for vehicle i: deceleration, then slowdown unless it changed lanes. */
+static inline int32_t phase_four(busca_road *r, const rules *k, int32_t i) {
+  int32_t v = decelerate(r, k, i, r->speed[i], own_gap(r, i));
+  return r->changed[i] ? v : slow_down(&r->rng, k->thr_slow, v);
+}
+
 static void general_parallel(busca_road *r) {
+  const rules k = rules_of(r);
   int32_t n = r->n;
   int shuffle = r->N > 1;
   if (shuffle) shuffle_order(r);
-  for (int32_t k = 0; k < n; ++k) phase_three(r, shuffle ? r->order[k] : k);
-  for (int32_t i = 0; i < n; ++i) {
-    int32_t v = decelerate(r, i, r->speed[i], own_gap(r, i));
+  for (int32_t j = 0; j < n; ++j) phase_three(r, &k, shuffle ? r->order[j] : j);
+  for (int32_t i = n - 1; i >= 0; --i) { /* reverse, as ring_parallel */
+    int32_t v = phase_four(r, &k, i);
     r->speed[i] = v;
     count_move(r, i, r->cell[i], v);
-    r->ncell[i] = advance(r, r->cell[i], v);
+    r->ncell[i] = advance(k.L, r->cell[i], v);
   }
-  for (int32_t i = 0; i < n; ++i) r->occ[r->lane[i] * r->L + r->cell[i]] = -1;
+  for (int32_t i = 0; i < n; ++i) r->occ[r->lane[i] * k.L + r->cell[i]] = -1;
   for (int32_t i = 0; i < n; ++i) {
     r->cell[i] = r->ncell[i];
-    r->occ[r->lane[i] * r->L + r->cell[i]] = i;
+    r->occ[r->lane[i] * k.L + r->cell[i]] = i;
   }
 }
 
 static void general_sequential(busca_road *r) {
+  const rules k = rules_of(r);
   shuffle_order(r);
-  for (int32_t k = 0; k < r->n; ++k) {
-    int32_t i = r->order[k];
-    phase_three(r, i);
+  for (int32_t j = 0; j < r->n; ++j) {
+    int32_t i = r->order[j];
+    phase_three(r, &k, i);
     int32_t x = r->cell[i];
-    int32_t v = decelerate(r, i, r->speed[i], own_gap(r, i));
+    int32_t v = phase_four(r, &k, i);
     r->speed[i] = v;
     count_move(r, i, x, v);
-    r->occ[r->lane[i] * r->L + x] = -1;
-    r->cell[i] = advance(r, x, v);
-    r->occ[r->lane[i] * r->L + r->cell[i]] = i;
+    r->occ[r->lane[i] * k.L + x] = -1;
+    r->cell[i] = advance(k.L, x, v);
+    r->occ[r->lane[i] * k.L + r->cell[i]] = i;
   }
 }
 
