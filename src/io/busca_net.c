@@ -29,6 +29,8 @@ extern char **environ;
 #define TWO_PI 6.283185307179586476925286766559
 /* Largest distance (m) between a lane's polyline and its arc. */
 #define SAGITTA_TOL 0.02
+/* Largest turn (rad) between two consecutive shape segments: 0.2 degrees. */
+#define ANGLE_TOL (0.2 * TWO_PI / 360.0)
 /* Bytes of netconvert output kept for error messages. */
 #define OUTPUT_KEEP 4096
 
@@ -45,29 +47,26 @@ busca_net_def busca_net_def_default(void) {
 }
 
 busca_status busca_net_def_check(const busca_net_def *def, busca_diag *diag) {
-  if (def == NULL)
-    return busca_diag_set(diag, BUSCA_ERR_INVALID, "network definition is NULL");
+  if (def == NULL) return busca_diag_set(diag, BUSCA_ERR_INVALID, "network definition is NULL");
   if (def->cells < 3)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "ring cells %d: a ring needs at least 3 cells",
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "ring cells %d: a ring needs at least 3 cells",
                           def->cells);
   if (def->lanes < 1 || def->lanes > BUSCA_NET_MAX_LANES)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE, "lanes %d: allowed 1..%d",
-                          def->lanes, BUSCA_NET_MAX_LANES);
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "lanes %d: allowed 1..%d", def->lanes,
+                          BUSCA_NET_MAX_LANES);
   if (def->edges != 0 && (def->edges < 3 || def->edges > def->cells))
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
                           "edges %d: allowed 0 (automatic) or 3..cells (%d); "
                           "netconvert needs 3 edges to close a ring",
                           def->edges, def->cells);
   if (!(def->cell_length > 0.0) || !isfinite(def->cell_length))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "cell length %g m: must be positive", def->cell_length);
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "cell length %g m: must be positive",
+                          def->cell_length);
   if (!(def->vmax > 0.0) || !isfinite(def->vmax))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "vmax %g m/s: must be positive", def->vmax);
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "vmax %g m/s: must be positive", def->vmax);
   if (!(def->lane_width > 0.0) || !isfinite(def->lane_width))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "lane width %g m: must be positive", def->lane_width);
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "lane width %g m: must be positive",
+                          def->lane_width);
   return BUSCA_OK;
 }
 
@@ -86,13 +85,10 @@ double busca_net_ring_length(const busca_net_def *def) {
   return (double)def->cells * def->cell_length;
 }
 
-double busca_net_radius(const busca_net_def *def) {
-  return busca_net_ring_length(def) / TWO_PI;
-}
+double busca_net_radius(const busca_net_def *def) { return busca_net_ring_length(def) / TWO_PI; }
 
 double busca_net_lane_radius(const busca_net_def *def, int lane) {
-  return busca_net_radius(def) +
-         ((double)(def->lanes - lane) - 0.5) * def->lane_width;
+  return busca_net_radius(def) + ((double)(def->lanes - lane) - 0.5) * def->lane_width;
 }
 
 int busca_net_edge_first_cell(const busca_net_def *def, int edge) {
@@ -105,14 +101,11 @@ double busca_net_edge_start(const busca_net_def *def, int edge) {
 }
 
 double busca_net_edge_length(const busca_net_def *def, int edge) {
-  int cells = busca_net_edge_first_cell(def, edge + 1) -
-              busca_net_edge_first_cell(def, edge);
+  int cells = busca_net_edge_first_cell(def, edge + 1) - busca_net_edge_first_cell(def, edge);
   return (double)cells * def->cell_length;
 }
 
-int busca_net_edge_id(int edge, char *buf, size_t size) {
-  return snprintf(buf, size, "e%d", edge);
-}
+int busca_net_edge_id(int edge, char *buf, size_t size) { return snprintf(buf, size, "e%d", edge); }
 
 int busca_net_lane_id(int edge, int lane, char *buf, size_t size) {
   return snprintf(buf, size, "e%d_%d", edge, lane);
@@ -121,9 +114,7 @@ int busca_net_lane_id(int edge, int lane, char *buf, size_t size) {
 int busca_net_edge_index(const char *edge_id) {
   long v;
   char *end;
-  if (edge_id == NULL || edge_id[0] != 'e' || edge_id[1] < '0' ||
-      edge_id[1] > '9')
-    return -1;
+  if (edge_id == NULL || edge_id[0] != 'e' || edge_id[1] < '0' || edge_id[1] > '9') return -1;
   errno = 0;
   v = strtol(edge_id + 1, &end, 10);
   if (errno != 0 || *end != '\0' || v > 1000000000L) return -1;
@@ -160,8 +151,8 @@ double busca_net_ring_pos(const busca_net_def *def, int edge, double pos) {
   return wrap(def, busca_net_edge_start(def, edge) + pos);
 }
 
-void busca_net_xy(const busca_net_def *def, double s, int lane, double *x,
-                  double *y, double *angle) {
+void busca_net_xy(const busca_net_def *def, double s, int lane, double *x, double *y,
+                  double *angle) {
   double theta = TWO_PI * wrap(def, s) / busca_net_ring_length(def);
   double r = busca_net_lane_radius(def, lane);
   if (x != NULL) *x = r * cos(theta);
@@ -179,8 +170,7 @@ void busca_net_xy(const busca_net_def *def, double s, int lane, double *x,
 
 /* Point on the node circle at ring position s (s = ring length maps to the
  * same point as 0, so shared nodes print identically). */
-static void circle_point(const busca_net_def *def, double s, double *x,
-                         double *y) {
+static void circle_point(const busca_net_def *def, double s, double *x, double *y) {
   double c = busca_net_ring_length(def);
   double r = busca_net_radius(def);
   double theta;
@@ -190,15 +180,19 @@ static void circle_point(const busca_net_def *def, double s, double *x,
   *y = r * sin(theta);
 }
 
-/* Polyline segments per edge so the outermost lane stays within SAGITTA_TOL. */
+/* Polyline segments per edge: the outermost lane stays within SAGITTA_TOL of
+ * its arc and each segment turns by at most ANGLE_TOL, so SUMO's segment
+ * directions stay within ANGLE_TOL / 2 of the arc's tangent. */
 static int segments_for(const busca_net_def *def, double edge_length) {
   double r_out = busca_net_radius(def) + def->lanes * def->lane_width;
   double c = busca_net_ring_length(def);
   double dtheta = TWO_PI * edge_length / c;
   double amax = 2.0 * acos(1.0 - SAGITTA_TOL / r_out);
-  double m = ceil(dtheta / amax);
+  double m;
+  if (amax > ANGLE_TOL) amax = ANGLE_TOL;
+  m = ceil(dtheta / amax - 1e-9);
   if (m < 1.0) m = 1.0;
-  if (m > 10000.0) m = 10000.0;
+  if (m > 100000.0) m = 100000.0;
   return (int)m;
 }
 
@@ -220,8 +214,7 @@ static int write_node(xmlTextWriterPtr w, const busca_net_def *def, int i) {
   rc |= xmlTextWriterWriteFormatAttribute(w, BAD_CAST "x", "%.4f", x) < 0;
   rc |= xmlTextWriterWriteFormatAttribute(w, BAD_CAST "y", "%.4f", y) < 0;
   rc |= xmlTextWriterWriteAttribute(w, BAD_CAST "type", BAD_CAST "priority") < 0;
-  rc |= xmlTextWriterWriteFormatAttribute(w, BAD_CAST "shape",
-                                          "%.4f,%.4f %.4f,%.4f %.4f,%.4f", ax,
+  rc |= xmlTextWriterWriteFormatAttribute(w, BAD_CAST "shape", "%.4f,%.4f %.4f,%.4f %.4f,%.4f", ax,
                                           ay, bx, by, ax, ay) < 0;
   rc |= xmlTextWriterEndElement(w) < 0;
   return rc ? -1 : 0;
@@ -263,8 +256,7 @@ static char *edge_shape(const busca_net_def *def, int edge) {
   return buf;
 }
 
-static int write_edge(xmlTextWriterPtr w, const busca_net_def *def, int i,
-                      int e) {
+static int write_edge(xmlTextWriterPtr w, const busca_net_def *def, int i, int e) {
   int rc = 0, k;
   char *shape = edge_shape(def, i);
   if (shape == NULL) return -1;
@@ -372,13 +364,12 @@ static const char *error_line(char *out) {
   return p;
 }
 
-static busca_status spawn_and_wait(const char *prog, char *const argv[],
-                                   char *out, size_t size, busca_diag *diag) {
+static busca_status spawn_and_wait(const char *prog, char *const argv[], char *out, size_t size,
+                                   busca_diag *diag) {
   int fds[2], rc, status = 0;
   pid_t pid;
   posix_spawn_file_actions_t fa;
-  if (pipe(fds) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "pipe: %s", strerror(errno));
+  if (pipe(fds) != 0) return busca_diag_set(diag, BUSCA_ERR_IO, "pipe: %s", strerror(errno));
   (void)fcntl(fds[0], F_SETFD, FD_CLOEXEC);
   (void)fcntl(fds[1], F_SETFD, FD_CLOEXEC);
   posix_spawn_file_actions_init(&fa);
@@ -390,47 +381,43 @@ static busca_status spawn_and_wait(const char *prog, char *const argv[],
   if (rc != 0) {
     close(fds[0]);
     return busca_diag_set(diag, BUSCA_ERR_IO,
-                          "cannot run '%s': %s (is SUMO's netconvert installed?)",
-                          prog, strerror(rc));
+                          "cannot run '%s': %s (is SUMO's netconvert installed?)", prog,
+                          strerror(rc));
   }
   drain(fds[0], out, size);
   close(fds[0]);
   while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR)
-      return busca_diag_set(diag, BUSCA_ERR_IO, "waitpid: %s", strerror(errno));
+    if (errno != EINTR) return busca_diag_set(diag, BUSCA_ERR_IO, "waitpid: %s", strerror(errno));
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return BUSCA_OK;
   if (WIFEXITED(status))
-    return busca_diag_set(diag, BUSCA_ERR_SUMO, "%s exited with status %d: %s",
-                          prog, WEXITSTATUS(status), error_line(out));
-  return busca_diag_set(diag, BUSCA_ERR_SUMO, "%s was killed by signal %d",
-                        prog, WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+    return busca_diag_set(diag, BUSCA_ERR_SUMO, "%s exited with status %d: %s", prog,
+                          WEXITSTATUS(status), error_line(out));
+  return busca_diag_set(diag, BUSCA_ERR_SUMO, "%s was killed by signal %d", prog,
+                        WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
-static busca_status run_netconvert(const busca_net_def *def, const tmpfiles *t,
-                                   busca_diag *diag) {
+static busca_status run_netconvert(const busca_net_def *def, const tmpfiles *t, busca_diag *diag) {
   const char *prog = def->netconvert ? def->netconvert : "netconvert";
   char out[OUTPUT_KEEP];
-  char *argv[] = {(char *)prog,
-                  "--node-files", (char *)t->nod,
-                  "--edge-files", (char *)t->edg,
-                  "--output-file", (char *)t->net,
-                  "--no-internal-links", "true",
-                  "--no-turnarounds", "true",
-                  "--offset.disable-normalization", "true",
-                  "--xml-validation", "never",
-                  "--no-warnings", "true",
-                  NULL};
+  char *argv[] = {(char *)prog,   "--node-files",
+                  (char *)t->nod, "--edge-files",
+                  (char *)t->edg, "--output-file",
+                  (char *)t->net, "--no-internal-links",
+                  "true",         "--no-turnarounds",
+                  "true",         "--offset.disable-normalization",
+                  "true",         "--xml-validation",
+                  "never",        "--no-warnings",
+                  "true",         NULL};
   return spawn_and_wait(prog, argv, out, sizeof out, diag);
 }
 
-static busca_status write_plain(const busca_net_def *def, const char *dir,
-                                tmpfiles *t, busca_diag *diag) {
+static busca_status write_plain(const busca_net_def *def, const char *dir, tmpfiles *t,
+                                busca_diag *diag) {
   if (make_temp(dir, "nod", t->nod, sizeof t->nod) != 0 ||
       make_temp(dir, "edg", t->edg, sizeof t->edg) != 0 ||
       make_temp(dir, "net", t->net, sizeof t->net) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO,
-                          "cannot create a temporary file in '%s': %s", dir,
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot create a temporary file in '%s': %s", dir,
                           strerror(errno));
   if (write_nodes(def, t->nod) != 0)
     return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s'", t->nod);
@@ -439,8 +426,7 @@ static busca_status write_plain(const busca_net_def *def, const char *dir,
   return BUSCA_OK;
 }
 
-busca_status busca_net_write(const busca_net_def *def, const char *path,
-                             busca_diag *diag) {
+busca_status busca_net_write(const busca_net_def *def, const char *path, busca_diag *diag) {
   tmpfiles t;
   char dir[4096];
   busca_status st = busca_net_def_check(def, diag);
@@ -452,8 +438,8 @@ busca_status busca_net_write(const busca_net_def *def, const char *path,
   st = write_plain(def, dir, &t, diag);
   if (st == BUSCA_OK) st = run_netconvert(def, &t, diag);
   if (st == BUSCA_OK && rename(t.net, path) != 0)
-    st = busca_diag_set(diag, BUSCA_ERR_IO, "cannot rename '%s' to '%s': %s",
-                        t.net, path, strerror(errno));
+    st = busca_diag_set(diag, BUSCA_ERR_IO, "cannot rename '%s' to '%s': %s", t.net, path,
+                        strerror(errno));
   else if (st == BUSCA_OK)
     t.net[0] = '\0';
   remove_temps(&t);

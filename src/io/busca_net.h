@@ -13,8 +13,10 @@
  * R + (N - k - 0.5) * lane_width. Every lane of an edge has the edge's length
  * (explicit `length`), so each lane of the ring is exactly L*cell_length long,
  * and a vehicle at position p on edge i is drawn at the fraction
- * p / length(i) of the edge's arc. The helpers below reproduce SUMO's x,y and
- * angle within 0.1 m / 0.1 degree without running SUMO. */
+ * p / length(i) of the edge's arc. Nodes get a zero-area custom shape so that
+ * netconvert does not cut the lane ends, and edge shapes have enough points
+ * that polylines stay within 0.02 m and 0.1 degree of the arcs: the helpers
+ * below reproduce SUMO's x,y within 0.1 m without running SUMO. */
 #ifndef BUSCA_NET_H
 #define BUSCA_NET_H
 
@@ -51,8 +53,7 @@ busca_status busca_net_def_check(const busca_net_def *def, busca_diag *diag);
 
 /* Writes the ring as a SUMO .net.xml at path: plain XML files and a netconvert
  * run in path's directory, then rename(), so path is never half-written. */
-busca_status busca_net_write(const busca_net_def *def, const char *path,
-                             busca_diag *diag);
+busca_status busca_net_write(const busca_net_def *def, const char *path, busca_diag *diag);
 
 /* Edge count actually used: def->edges, or min(64, max(3, cells / 4)) for 0. */
 int busca_net_edge_count(const busca_net_def *def);
@@ -92,10 +93,13 @@ int busca_net_locate(const busca_net_def *def, double s, double *pos);
  * s in [0, ring length). */
 double busca_net_ring_pos(const busca_net_def *def, int edge, double pos);
 
-/* x, y (m) and angle (degrees, 0 = north, clockwise: SUMO's convention) of
- * ring position s on lane k, as SUMO draws it; any output may be NULL. */
-void busca_net_xy(const busca_net_def *def, double s, int lane, double *x,
-                  double *y, double *angle);
+/* x, y (m) of ring position s on lane k as SUMO draws it, and the direction
+ * of travel there (degrees, 0 = north, clockwise: SUMO's convention); any
+ * output may be NULL. SUMO's vehicle angle is the direction from the
+ * vehicle's back to its front: for a vehicle of length l whose front is at s,
+ * that is the angle at s - l/2. */
+void busca_net_xy(const busca_net_def *def, double s, int lane, double *x, double *y,
+                  double *angle);
 
 #ifdef __cplusplus
 }
