@@ -1,0 +1,255 @@
+/* busca_sumo.h - C interface to SUMO (libsumo in-process, or libtraci).
+ *
+ * The same API is built twice: busca_sumo_bridge runs SUMO inside the process
+ * (libsumo); busca_sumo_bridge_traci drives a sumo / sumo-gui child over a
+ * socket (libtraci), for live viewing. Only one SUMO session can exist per
+ * process (a libsumo limit, enforced here for both); after busca_sumo_close a
+ * new session may be started. Every call returns a busca_status; on failure
+ * it fills the optional caller diag and keeps the message for
+ * busca_sumo_last_error(). No C++ exception crosses this interface, nothing
+ * aborts. Not thread-safe: call from one thread.
+ *
+ * Vehicles are addressed by integer handles 0..n-1, registered once (by
+ * busca_sumo_vehicle_add or busca_sumo_vehicle_register); edges by their index
+ * in the list given to busca_sumo_edges_register. The bulk read fills caller
+ * arrays indexed by handle. */
+#ifndef BUSCA_SUMO_H
+#define BUSCA_SUMO_H
+
+#include "busca_status.h"
+
+#ifdef __cplusplus
+#define BUSCA_SUMO_NOEXCEPT noexcept /* the C++ definitions never throw */
+extern "C" {
+#else
+#define BUSCA_SUMO_NOEXCEPT
+#endif
+
+/* Stop flags for busca_sumo_vehicle_set_stop (SUMO's STOP_* bits). */
+#define BUSCA_SUMO_STOP_DEFAULT 0
+#define BUSCA_SUMO_STOP_PARKING 1
+/* Stop-state bit meaning "currently stopped" (Vehicle::getStopState). */
+#define BUSCA_SUMO_STOPSTATE_STOPPED 1
+
+/* How busca_sumo_read gets vehicle variables. */
+typedef enum busca_sumo_read_mode {
+  BUSCA_SUMO_READ_GETTERS,      /* one getter per value over cached ids */
+  BUSCA_SUMO_READ_SUBSCRIPTIONS /* SUMO variable subscriptions */
+} busca_sumo_read_mode;
+
+/* A vehicle type copied from a base type; negative numbers and NULL strings
+ * keep the base type's value. */
+typedef struct busca_sumo_vtype {
+  const char *id;
+  const char *base;                     /* type to copy; NULL = "DEFAULT_VEHTYPE" */
+  double length, min_gap;               /* m */
+  double max_speed;                     /* m/s */
+  double accel, decel, emergency_decel; /* m/s^2 */
+  double tau;                           /* s; keep >= step length */
+  double sigma;                         /* driver imperfection, 0..1 */
+  double speed_factor;                  /* SUMO's default type draws it per vehicle */
+  double speed_dev;                     /* 0 makes every vehicle use speed_factor */
+  const char *vclass;                   /* "passenger", "bus", ... */
+  const char *car_follow_model;         /* must be NULL: see busca_sumo_vtype_add */
+  int color_rgb;                        /* 0xRRGGBB for sumo-gui; -1 keeps */
+} busca_sumo_vtype;
+
+/* A vehicle to insert; negative depart values select SUMO's defaults. */
+typedef struct busca_sumo_vehicle {
+  const char *id;
+  const char *route;
+  const char *type;    /* NULL = "DEFAULT_VEHTYPE" */
+  int depart_lane;     /* lane index; < 0: "first" */
+  double depart_pos;   /* m on the route's first edge; < 0: "base" */
+  double depart_speed; /* m/s; < 0: 0 */
+  double depart;       /* s; < 0: now */
+} busca_sumo_vehicle;
+
+/* Caller arrays for busca_sumo_read, each of busca_sumo_vehicle_count()
+ * entries, indexed by handle; NULL arrays are not read. A vehicle that is not
+ * on a registered edge (not inserted yet, teleporting, removed) gets edge -1,
+ * lane -1 and NaN position; speed and distance are NaN if it is unknown. */
+typedef struct busca_sumo_state {
+  int *edge;        /* index in the registered edge list */
+  int *lane;        /* lane index, 0 = rightmost */
+  double *pos;      /* position of the front on the lane, m */
+  double *speed;    /* m/s */
+  double *distance; /* odometer since insertion, m (Vehicle::getDistance) */
+} busca_sumo_state;
+
+/* Simulation-wide counters for the last step. */
+typedef struct busca_sumo_counters {
+  int teleports_starting; /* vehicles that started a teleport */
+  int colliding;          /* vehicles involved in collisions */
+  int in_network;         /* vehicles in the network (Vehicle::getIDCount) */
+  int arrived;            /* vehicles that arrived */
+} busca_sumo_counters;
+
+/* ---- session ---------------------------------------------------------- */
+
+/* "libsumo" or "libtraci": the backend this library was built for. */
+const char *busca_sumo_backend(void) BUSCA_SUMO_NOEXCEPT;
+
+/* Starts SUMO with program (NULL = "sumo"; "sumo-gui" needs libtraci) and
+ * the options argv[0..argc-1], e.g. {"-n", "ring.net.xml", "--step-length",
+ * "1.65"}. Fails if a session is running. With libsumo, SUMO's "Error:"
+ * lines are captured into the message (fd 2 is redirected during start and
+ * what SUMO printed is passed on to stderr if the start succeeds). */
+busca_status busca_sumo_start(const char *program, int argc, const char *const *argv,
+                              busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Advances the simulation by one step. */
+busca_status busca_sumo_step(busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Ends the session and forgets handles and edges; a no-op if none runs. */
+busca_status busca_sumo_close(busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Non-zero while a session is running. */
+int busca_sumo_running(void) BUSCA_SUMO_NOEXCEPT;
+
+/* Current simulation time in seconds. */
+busca_status busca_sumo_time(double *time, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Message of the most recent failed call ("" if none failed yet). */
+const char *busca_sumo_last_error(void) BUSCA_SUMO_NOEXCEPT;
+
+/* ---- network ---------------------------------------------------------- */
+
+/* Registers the edge list used for edge indices (replaces any earlier one);
+ * every id must exist in the network. */
+busca_status busca_sumo_edges_register(int n, const char *const *edge_ids,
+                                       busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Number of registered edges. */
+int busca_sumo_edge_count(void) BUSCA_SUMO_NOEXCEPT;
+
+/* Number of lanes of an edge. */
+busca_status busca_sumo_edge_lane_count(const char *edge_id, int *lanes,
+                                        busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Length (m) of a lane and whether vClass "bus" may use it (either may be
+ * NULL). */
+busca_status busca_sumo_lane_info(const char *lane_id, double *length, int *bus_allowed,
+                                  busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Vehicles on a lane and their mean speed (m/s) in the last step. */
+busca_status busca_sumo_lane_stats(const char *lane_id, int *vehicles, double *mean_speed,
+                                   busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* ---- setup ------------------------------------------------------------ */
+
+/* Adds a route from an edge id list. */
+busca_status busca_sumo_route_add(const char *route_id, int n, const char *const *edge_ids,
+                                  busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* All numbers negative, strings NULL, color -1: a plain copy of the base. */
+busca_sumo_vtype busca_sumo_vtype_default(void) BUSCA_SUMO_NOEXCEPT;
+
+/* Adds a type by VehicleType::copy and setters. SUMO 1.15 cannot change a
+ * type's car-following model at run time: a non-empty car_follow_model gives
+ * BUSCA_ERR_UNSUPPORTED; define such types in an additional file (-a). */
+busca_status busca_sumo_vtype_add(const busca_sumo_vtype *type,
+                                  busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Vehicle with id, route and type NULL, and all depart values negative. */
+busca_sumo_vehicle busca_sumo_vehicle_default(void) BUSCA_SUMO_NOEXCEPT;
+
+/* Adds a vehicle (inserted at the next step) and registers it: *handle may be
+ * NULL. */
+busca_status busca_sumo_vehicle_add(const busca_sumo_vehicle *vehicle, int *handle,
+                                    busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Registers an existing vehicle id (e.g. from a route file); returns the
+ * existing handle if already registered. */
+busca_status busca_sumo_vehicle_register(const char *vehicle_id, int *handle,
+                                         busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Number of registered vehicles (handles are 0..count-1). */
+int busca_sumo_vehicle_count(void) BUSCA_SUMO_NOEXCEPT;
+
+/* Id of a registered vehicle, or NULL for a bad handle. */
+const char *busca_sumo_vehicle_id(int handle) BUSCA_SUMO_NOEXCEPT;
+
+/* ---- per step --------------------------------------------------------- */
+
+/* Vehicles still waiting for insertion (Simulation::getPendingVehicles);
+ * after the first step a non-zero count means insertions failed. */
+busca_status busca_sumo_pending_count(int *pending, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Reads every registered vehicle into the non-NULL arrays of *out; *missing
+ * (may be NULL) receives how many were not on a registered edge. */
+busca_status busca_sumo_read(const busca_sumo_state *out, int *missing,
+                             busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Selects how busca_sumo_read gets values (default: getters for libsumo,
+ * subscriptions for libtraci, where each getter is a socket round trip). */
+busca_status busca_sumo_set_read_mode(busca_sumo_read_mode mode,
+                                      busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Simulation-wide counters of the last step. */
+busca_status busca_sumo_counters_read(busca_sumo_counters *out,
+                                      busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* ---- one vehicle ------------------------------------------------------ */
+
+/* Adds a stop with the front at pos (m) on registered edge `edge`, lane
+ * `lane`, for duration s (>= 0), flags BUSCA_SUMO_STOP_*. */
+busca_status busca_sumo_vehicle_set_stop(int handle, int edge, double pos, int lane,
+                                         double duration, int flags,
+                                         busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Cancels the next stop: resumes if stopped there, else removes it (a no-op
+ * if the vehicle has no stop). */
+busca_status busca_sumo_vehicle_cancel_stop(int handle, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Resumes a vehicle that is stopped (an error if it is not). */
+busca_status busca_sumo_vehicle_resume(int handle, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* SUMO's stop-state bits (BUSCA_SUMO_STOPSTATE_STOPPED, ...). */
+busca_status busca_sumo_vehicle_stop_state(int handle, int *state,
+                                           busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* *stopped = 1 if the vehicle is currently stopped, else 0. */
+busca_status busca_sumo_vehicle_is_stopped(int handle, int *stopped,
+                                           busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Sets the speed (m/s) the vehicle follows; negative gives control back. */
+busca_status busca_sumo_vehicle_set_speed(int handle, double speed,
+                                          busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Sets SUMO's speed-mode bits (safety checks honoured by set_speed). */
+busca_status busca_sumo_vehicle_set_speed_mode(int handle, int mode,
+                                               busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Sets SUMO's lane-change-mode bits (0 forbids own lane changes). */
+busca_status busca_sumo_vehicle_set_lane_change_mode(int handle, int mode,
+                                                     busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Replaces the whole route by a route id whose first edge is the current one;
+ * the route index becomes 0. Use it to refresh loops: add one route per start
+ * edge once (e.g. "loop<i>", some laps from edge i) and reuse them. */
+busca_status busca_sumo_vehicle_set_route_id(int handle, const char *route_id,
+                                             busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Replaces the rest of the route by an edge list starting with the current
+ * edge. SUMO keeps the edges already passed (index unchanged): the route grows
+ * with each call, so prefer set_route_id for periodic refreshes. */
+busca_status busca_sumo_vehicle_set_route(int handle, int n, const char *const *edge_ids,
+                                          busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Registered index of the vehicle's current edge, -1 if none. */
+busca_status busca_sumo_vehicle_road(int handle, int *edge, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Index of the current edge within the vehicle's route. */
+busca_status busca_sumo_vehicle_route_index(int handle, int *index,
+                                            busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Drawn position (m) and angle (degrees, 0 = north, clockwise); outputs may
+ * be NULL. */
+busca_status busca_sumo_vehicle_xy(int handle, double *x, double *y, double *angle,
+                                   busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,979 @@
+/* busca_sumo_bridge.cpp - the C interface of busca_sumo.h over libsumo, or
+ * over libtraci when compiled with BUSCA_SUMO_TRACI.
+ *
+ * Invariants: every extern "C" function is noexcept and runs its body inside
+ * guarded(), which turns any exception into a status and a message; the
+ * session state below is touched only by these functions (one thread); SUMO
+ * is called only while g.phase == RUNNING, so SUMO's ProcessError for "no
+ * simulation loaded" is never provoked; handles index g.vehicles, edge
+ * indices index g.edges, and both are cleared at close. */
+#ifdef BUSCA_SUMO_TRACI
+#include <libsumo/libtraci.h>
+namespace sumo = libtraci;
+#define BACKEND_NAME "libtraci"
+#else
+#include <libsumo/libsumo.h>
+namespace sumo = libsumo;
+#define BACKEND_NAME "libsumo"
+#endif
+
+#include "busca_sumo.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+extern char **environ;
+
+namespace {
+
+enum class Phase { idle, running, closed };
+
+/* Variables subscribed in BUSCA_SUMO_READ_SUBSCRIPTIONS mode, as mask bits. */
+enum : unsigned { V_EDGE = 1, V_LANE = 2, V_POS = 4, V_SPEED = 8, V_DIST = 16 };
+
+struct Session {
+  Phase phase = Phase::idle;
+  std::vector<std::string> vehicles; /* handle -> id */
+  std::unordered_map<std::string, int> vehicle_of;
+  std::vector<int> edge_hint;       /* handle -> last edge */
+  std::vector<unsigned> subscribed; /* handle -> variable mask */
+  std::vector<std::string> edges;   /* edge index -> id */
+  std::unordered_map<std::string, int> edge_of;
+  busca_sumo_read_mode read_mode = BUSCA_SUMO_READ_GETTERS;
+  pid_t child = -1; /* libtraci: the sumo process we started */
+};
+
+Session g;
+char g_last_error[1024] = "";
+
+const double NaN = std::numeric_limits<double>::quiet_NaN();
+
+busca_sumo_read_mode default_read_mode() {
+#ifdef BUSCA_SUMO_TRACI
+  return BUSCA_SUMO_READ_SUBSCRIPTIONS;
+#else
+  return BUSCA_SUMO_READ_GETTERS;
+#endif
+}
+
+/* Records a failure: last-error string and the caller's diag. */
+busca_status fail(busca_diag *diag, busca_status st, const char *what, const char *msg) noexcept {
+  std::snprintf(g_last_error, sizeof g_last_error, "%s: %s", what, msg);
+  return busca_diag_set(diag, st, "%s", g_last_error);
+}
+
+/* Runs body, turning every exception into a status. */
+template <class F> busca_status guarded(busca_diag *diag, const char *what, F &&body) noexcept {
+  try {
+    return body();
+  } catch (const libsumo::TraCIException &e) {
+    return fail(diag, BUSCA_ERR_SUMO, what, e.what());
+  } catch (const libsumo::FatalTraCIError &e) {
+    return fail(diag, BUSCA_ERR_SUMO, what, e.what());
+  } catch (const std::bad_alloc &) {
+    return fail(diag, BUSCA_ERR_NOMEM, what, "out of memory");
+  } catch (const std::exception &e) {
+    return fail(diag, BUSCA_ERR_SUMO, what, e.what());
+  } catch (...) {
+    return fail(diag, BUSCA_ERR_SUMO, what, "unknown C++ exception");
+  }
+}
+
+/* Thrown inside guarded() bodies for busca's own argument/state errors. */
+struct Error {
+  busca_status status;
+  std::string message;
+};
+
+/* libtraci writes to a socket: a SUMO that died must not kill us with
+ * SIGPIPE. The signal is blocked in this thread during each call, and one
+ * raised meanwhile is consumed; a no-op for libsumo. */
+class SigpipeGuard {
+public:
+  SigpipeGuard() noexcept {
+#ifdef BUSCA_SUMO_TRACI
+    sigset_t pending;
+    sigemptyset(&pipe_);
+    sigaddset(&pipe_, SIGPIPE);
+    sigemptyset(&pending);
+    was_pending_ = sigpending(&pending) == 0 && sigismember(&pending, SIGPIPE) == 1;
+    active_ = pthread_sigmask(SIG_BLOCK, &pipe_, &old_) == 0;
+#endif
+  }
+  ~SigpipeGuard() {
+#ifdef BUSCA_SUMO_TRACI
+    if (!active_) return;
+    sigset_t pending;
+    sigemptyset(&pending);
+    if (!was_pending_ && sigpending(&pending) == 0 && sigismember(&pending, SIGPIPE) == 1) {
+      struct timespec zero = {0, 0};
+      sigtimedwait(&pipe_, nullptr, &zero);
+    }
+    pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+#endif
+  }
+  SigpipeGuard(const SigpipeGuard &) = delete;
+  SigpipeGuard &operator=(const SigpipeGuard &) = delete;
+
+private:
+#ifdef BUSCA_SUMO_TRACI
+  sigset_t pipe_, old_;
+  bool was_pending_ = false, active_ = false;
+#endif
+};
+
+template <class F> busca_status run(busca_diag *diag, const char *what, F &&body) noexcept {
+  SigpipeGuard sigpipe;
+  return guarded(diag, what, [&]() -> busca_status {
+    try {
+      body();
+      return BUSCA_OK;
+    } catch (const Error &e) {
+      return fail(diag, e.status, what, e.message.c_str());
+    }
+  });
+}
+
+void require_running() {
+  if (g.phase != Phase::running)
+    throw Error{BUSCA_ERR_STATE, g.phase == Phase::idle
+                                     ? "no SUMO session is running (call busca_sumo_start first)"
+                                     : "the SUMO session was closed (start a new one first)"};
+}
+
+template <class T> void require_out(T *p, const char *name) {
+  if (p == nullptr) throw Error{BUSCA_ERR_INVALID, std::string(name) + " is NULL"};
+}
+
+std::string require_str(const char *s, const char *name) {
+  if (s == nullptr || s[0] == '\0')
+    throw Error{BUSCA_ERR_INVALID, std::string(name) + " is NULL or empty"};
+  return std::string(s);
+}
+
+const std::string &vehicle(int handle) {
+  require_running();
+  if (handle < 0 || handle >= static_cast<int>(g.vehicles.size()))
+    throw Error{BUSCA_ERR_RANGE, "vehicle handle " + std::to_string(handle) + " not in 0.." +
+                                     std::to_string(static_cast<long>(g.vehicles.size()) - 1)};
+  return g.vehicles[static_cast<size_t>(handle)];
+}
+
+const std::string &edge(int index) {
+  if (index < 0 || index >= static_cast<int>(g.edges.size()))
+    throw Error{BUSCA_ERR_RANGE, "edge index " + std::to_string(index) + " not in 0.." +
+                                     std::to_string(static_cast<long>(g.edges.size()) - 1) +
+                                     " (register edges with busca_sumo_edges_register)"};
+  return g.edges[static_cast<size_t>(index)];
+}
+
+std::vector<std::string> id_list(int n, const char *const *ids, const char *name) {
+  if (n < 0 || (n > 0 && ids == nullptr))
+    throw Error{BUSCA_ERR_INVALID,
+                std::string(name) + ": bad list (n = " + std::to_string(n) + ")"};
+  std::vector<std::string> out;
+  out.reserve(static_cast<size_t>(n));
+  for (int i = 0; i < n; i++) out.push_back(require_str(ids[i], name));
+  return out;
+}
+
+std::string number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/* Index of road id for handle h: the previous edge or its successor first. */
+int edge_index(size_t h, const std::string &road) {
+  int hint = g.edge_hint[h];
+  int n = static_cast<int>(g.edges.size());
+  if (hint >= 0 && hint < n) {
+    if (g.edges[static_cast<size_t>(hint)] == road) return hint;
+    int next = hint + 1 == n ? 0 : hint + 1;
+    if (g.edges[static_cast<size_t>(next)] == road) {
+      g.edge_hint[h] = next;
+      return next;
+    }
+  }
+  auto it = g.edge_of.find(road);
+  int e = it == g.edge_of.end() ? -1 : it->second;
+  g.edge_hint[h] = e;
+  return e;
+}
+
+void forget_session() {
+  g.vehicles.clear();
+  g.vehicle_of.clear();
+  g.edge_hint.clear();
+  g.subscribed.clear();
+  g.edges.clear();
+  g.edge_of.clear();
+}
+
+int register_vehicle(const std::string &id) {
+  auto it = g.vehicle_of.find(id);
+  if (it != g.vehicle_of.end()) return it->second;
+  int h = static_cast<int>(g.vehicles.size());
+  g.vehicles.push_back(id);
+  g.edge_hint.push_back(-1);
+  g.subscribed.push_back(0);
+  g.vehicle_of.emplace(id, h);
+  return h;
+}
+
+/* SUMO's "Error: ..." lines (and their indented continuations), joined. */
+std::string error_lines(const std::string &text) {
+  std::string out;
+  bool in_error = false;
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) nl = text.size();
+    std::string line = text.substr(start, nl - start);
+    start = nl + 1;
+    if (line.compare(0, 6, "Error:") == 0) {
+      in_error = true;
+      line = line.substr(line.size() > 7 ? 7 : 6);
+    } else if (!(in_error && !line.empty() && line[0] == ' ')) {
+      in_error = false;
+      continue;
+    }
+    size_t b = line.find_first_not_of(' ');
+    if (b == std::string::npos) continue;
+    if (!out.empty()) out += ' ';
+    out += line.substr(b);
+  }
+  return out;
+}
+
+/* ---- starting and ending a session ---------------------------------------- */
+#ifndef BUSCA_SUMO_TRACI
+
+/* libsumo: fd 2 is captured during start to get SUMO's error lines. */
+
+class StderrCapture {
+public:
+  void begin() {
+    std::fflush(stderr);
+    std::cerr.flush();
+    tmp_ = std::tmpfile();
+    if (tmp_ == nullptr) return;
+    saved_ = dup(STDERR_FILENO);
+    if (saved_ < 0 || dup2(fileno(tmp_), STDERR_FILENO) < 0) {
+      if (saved_ >= 0) close(saved_);
+      saved_ = -1;
+      std::fclose(tmp_);
+      tmp_ = nullptr;
+    }
+  }
+  /* Restores fd 2 and returns what was written meanwhile. */
+  std::string end() noexcept {
+    std::string text;
+    if (tmp_ == nullptr) return text;
+    std::fflush(stderr);
+    std::cerr.flush();
+    dup2(saved_, STDERR_FILENO);
+    close(saved_);
+    saved_ = -1;
+    try {
+      char buf[4096];
+      size_t n;
+      std::rewind(tmp_);
+      while ((n = std::fread(buf, 1, sizeof buf, tmp_)) > 0 && text.size() < 65536)
+        text.append(buf, n);
+    } catch (...) {
+    }
+    std::fclose(tmp_);
+    tmp_ = nullptr;
+    return text;
+  }
+  ~StderrCapture() { end(); }
+
+private:
+  FILE *tmp_ = nullptr;
+  int saved_ = -1;
+};
+
+void write_stderr(const std::string &text) noexcept {
+  size_t done = 0;
+  while (done < text.size()) {
+    ssize_t n = write(STDERR_FILENO, text.data() + done, text.size() - done);
+    if (n <= 0) break;
+    done += static_cast<size_t>(n);
+  }
+}
+
+void start_session(const std::vector<std::string> &cmd) {
+  StderrCapture cap;
+  cap.begin();
+  try {
+    sumo::Simulation::start(cmd);
+  } catch (const std::exception &e) {
+    std::string details = error_lines(cap.end());
+    std::string msg = e.what();
+    if (!details.empty()) msg += ": " + details;
+    throw Error{BUSCA_ERR_SUMO, msg};
+  }
+  write_stderr(cap.end());
+}
+
+void end_session() { sumo::Simulation::close(); }
+
+#else /* libtraci: our own sumo child, so that its early exit is noticed */
+
+/* Seconds to wait for a starting SUMO to accept the connection. */
+const double CONNECT_TIMEOUT = 120.0;
+
+/* A free TCP port on the loopback interface. */
+int free_port() {
+  int fd = socket(AF_INET, SOCK_STREAM, 0), port = -1;
+  struct sockaddr_in a;
+  socklen_t len = sizeof a;
+  if (fd < 0) throw Error{BUSCA_ERR_IO, std::string("socket: ") + std::strerror(errno)};
+  std::memset(&a, 0, sizeof a);
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  if (bind(fd, reinterpret_cast<struct sockaddr *>(&a), sizeof a) == 0 &&
+      getsockname(fd, reinterpret_cast<struct sockaddr *>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  close(fd);
+  if (port <= 0) throw Error{BUSCA_ERR_IO, "no free TCP port for TraCI"};
+  return port;
+}
+
+/* A new temporary file for SUMO's --error-log ("" if none can be made). */
+std::string temp_log() {
+  const char *dir = std::getenv("TMPDIR");
+  std::string path = std::string(dir && dir[0] ? dir : "/tmp") + "/busca_sumo_XXXXXX";
+  std::vector<char> buf(path.begin(), path.end());
+  buf.push_back('\0');
+  int fd = mkstemp(buf.data());
+  if (fd < 0) return "";
+  close(fd);
+  return std::string(buf.data());
+}
+
+std::string read_file(const std::string &path) {
+  std::string text;
+  FILE *f = path.empty() ? nullptr : std::fopen(path.c_str(), "r");
+  if (f == nullptr) return text;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && text.size() < 65536) text.append(buf, n);
+  std::fclose(f);
+  return text;
+}
+
+pid_t spawn(const std::vector<std::string> &cmd) {
+  std::vector<char *> argv;
+  for (const std::string &a : cmd) argv.push_back(const_cast<char *>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid;
+  int rc = posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (rc != 0) throw Error{BUSCA_ERR_SUMO, "cannot run '" + cmd[0] + "': " + std::strerror(rc)};
+  return pid;
+}
+
+/* Connects to the child on port, failing as soon as it exits. */
+void connect_child(pid_t pid, int port, const std::string &log) {
+  auto t0 = std::chrono::steady_clock::now();
+  for (;;) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      g.child = -1;
+      std::string details = error_lines(read_file(log));
+      std::string msg = "SUMO exited (status " +
+                        std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                        ") before accepting the TraCI connection";
+      msg += details.empty() ? " (its messages are on stderr)" : ": " + details;
+      throw Error{BUSCA_ERR_SUMO, msg};
+    }
+    try {
+      sumo::Simulation::init(port, 0, "localhost", "default", nullptr);
+      return;
+    } catch (const std::exception &) {
+      std::chrono::duration<double> waited = std::chrono::steady_clock::now() - t0;
+      if (waited.count() > CONNECT_TIMEOUT) throw;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+/* Waits up to 5 s for the child to exit, then terminates it. */
+void reap_child() noexcept {
+  if (g.child <= 0) return;
+  pid_t pid = g.child;
+  g.child = -1;
+  for (int i = 0; i < 100; i++) {
+    if (waitpid(pid, nullptr, WNOHANG) != 0) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  kill(pid, SIGTERM);
+  waitpid(pid, nullptr, 0);
+}
+
+void start_session(const std::vector<std::string> &cmd_in) {
+  std::vector<std::string> cmd = cmd_in;
+  int port = free_port();
+  bool own_log = true;
+  for (const std::string &a : cmd) own_log = own_log && a != "--error-log";
+  std::string log = own_log ? temp_log() : "";
+  cmd.push_back("--remote-port");
+  cmd.push_back(std::to_string(port));
+  if (!log.empty()) {
+    cmd.push_back("--error-log");
+    cmd.push_back(log);
+  }
+  try {
+    g.child = spawn(cmd);
+    connect_child(g.child, port, log);
+  } catch (...) {
+    if (!log.empty()) unlink(log.c_str());
+    if (g.child > 0) kill(g.child, SIGTERM);
+    reap_child();
+    throw;
+  }
+  if (!log.empty()) unlink(log.c_str()); /* SUMO keeps writing to the open file */
+}
+
+void end_session() {
+  try {
+    sumo::Simulation::close();
+  } catch (...) {
+    reap_child();
+    throw;
+  }
+  reap_child();
+}
+#endif
+
+/* ---- bulk read ---------------------------------------------------------- */
+
+void mark_missing(const busca_sumo_state *out, size_t h) {
+  if (out->edge) out->edge[h] = -1;
+  if (out->lane) out->lane[h] = -1;
+  if (out->pos) out->pos[h] = NaN;
+  if (out->speed) out->speed[h] = NaN;
+  if (out->distance) out->distance[h] = NaN;
+}
+
+/* A vehicle that is known but not on a registered edge (teleporting). */
+bool off_road(const busca_sumo_state *out, size_t h, int e) {
+  if (e >= 0) return false;
+  if (out->lane) out->lane[h] = -1;
+  if (out->pos) out->pos[h] = NaN;
+  return true;
+}
+
+int read_getters(const busca_sumo_state *out) {
+  int missing = 0;
+  bool need_edge = out->edge != nullptr || out->lane != nullptr || out->pos != nullptr;
+  for (size_t h = 0; h < g.vehicles.size(); h++) {
+    const std::string &id = g.vehicles[h];
+    try {
+      int e = 0;
+      if (need_edge) {
+        e = edge_index(h, sumo::Vehicle::getRoadID(id));
+        if (out->edge) out->edge[h] = e;
+      }
+      if (!off_road(out, h, e)) {
+        if (out->lane) out->lane[h] = sumo::Vehicle::getLaneIndex(id);
+        if (out->pos) out->pos[h] = sumo::Vehicle::getLanePosition(id);
+      } else {
+        missing++;
+      }
+      if (out->speed) out->speed[h] = sumo::Vehicle::getSpeed(id);
+      if (out->distance) out->distance[h] = sumo::Vehicle::getDistance(id);
+    } catch (const libsumo::TraCIException &) { /* not in the simulation */
+      mark_missing(out, h);
+      missing++;
+    }
+  }
+  return missing;
+}
+
+unsigned wanted_mask(const busca_sumo_state *out) {
+  unsigned m = 0;
+  if (out->edge || out->lane || out->pos) m |= V_EDGE;
+  if (out->lane) m |= V_LANE;
+  if (out->pos) m |= V_POS;
+  if (out->speed) m |= V_SPEED;
+  if (out->distance) m |= V_DIST;
+  return m;
+}
+
+std::vector<int> mask_vars(unsigned m) {
+  std::vector<int> v;
+  if (m & V_EDGE) v.push_back(libsumo::VAR_ROAD_ID);
+  if (m & V_LANE) v.push_back(libsumo::VAR_LANE_INDEX);
+  if (m & V_POS) v.push_back(libsumo::VAR_LANEPOSITION);
+  if (m & V_SPEED) v.push_back(libsumo::VAR_SPEED);
+  if (m & V_DIST) v.push_back(libsumo::VAR_DISTANCE);
+  return v;
+}
+
+/* Subscribes handles whose subscription lacks some wanted variable. */
+void ensure_subscribed(unsigned mask) {
+  std::vector<int> vars;
+  for (size_t h = 0; h < g.vehicles.size(); h++) {
+    if ((g.subscribed[h] & mask) == mask) continue;
+    unsigned m = g.subscribed[h] | mask;
+    if (vars.empty() || mask_vars(m) != vars) vars = mask_vars(m);
+    try {
+      sumo::Vehicle::subscribe(g.vehicles[h], vars);
+      g.subscribed[h] = m;
+    } catch (const libsumo::TraCIException &) { /* not inserted yet */
+    }
+  }
+}
+
+double as_double(const libsumo::TraCIResults &r, int var) {
+  auto it = r.find(var);
+  if (it == r.end()) return NaN;
+  auto d = dynamic_cast<const libsumo::TraCIDouble *>(it->second.get());
+  return d ? d->value : NaN;
+}
+
+int as_int(const libsumo::TraCIResults &r, int var) {
+  auto it = r.find(var);
+  if (it == r.end()) return -1;
+  auto d = dynamic_cast<const libsumo::TraCIInt *>(it->second.get());
+  return d ? d->value : -1;
+}
+
+void read_one_result(const busca_sumo_state *out, size_t h, const libsumo::TraCIResults &r,
+                     int *missing) {
+  int e = 0;
+  if (out->edge || out->lane || out->pos) {
+    auto it = r.find(libsumo::VAR_ROAD_ID);
+    auto s = it == r.end() ? nullptr : dynamic_cast<const libsumo::TraCIString *>(it->second.get());
+    e = s ? edge_index(h, s->value) : -1;
+    if (out->edge) out->edge[h] = e;
+  }
+  if (!off_road(out, h, e)) {
+    if (out->lane) out->lane[h] = as_int(r, libsumo::VAR_LANE_INDEX);
+    if (out->pos) out->pos[h] = as_double(r, libsumo::VAR_LANEPOSITION);
+  } else {
+    (*missing)++;
+  }
+  if (out->speed) out->speed[h] = as_double(r, libsumo::VAR_SPEED);
+  if (out->distance) out->distance[h] = as_double(r, libsumo::VAR_DISTANCE);
+}
+
+int read_subscriptions(const busca_sumo_state *out) {
+  int missing = 0;
+  ensure_subscribed(wanted_mask(out));
+  const libsumo::SubscriptionResults all = sumo::Vehicle::getAllSubscriptionResults();
+  for (size_t h = 0; h < g.vehicles.size(); h++) {
+    auto it = all.find(g.vehicles[h]);
+    if (it == all.end() || it->second.empty()) {
+      mark_missing(out, h);
+      missing++;
+      continue;
+    }
+    read_one_result(out, h, it->second, &missing);
+  }
+  return missing;
+}
+
+void unsubscribe_all() {
+  for (size_t h = 0; h < g.vehicles.size(); h++) {
+    if (g.subscribed[h] == 0) continue;
+    try {
+      sumo::Vehicle::unsubscribe(g.vehicles[h]);
+    } catch (const libsumo::TraCIException &) {
+    }
+    g.subscribed[h] = 0;
+  }
+}
+
+/* ---- vehicle types ------------------------------------------------------ */
+
+void set_type_numbers(const std::string &id, const busca_sumo_vtype *t) {
+  using VT = sumo::VehicleType;
+  if (t->length >= 0) VT::setLength(id, t->length);
+  if (t->min_gap >= 0) VT::setMinGap(id, t->min_gap);
+  if (t->max_speed >= 0) VT::setMaxSpeed(id, t->max_speed);
+  if (t->accel >= 0) VT::setAccel(id, t->accel);
+  if (t->emergency_decel >= 0 && t->decel >= 0 && t->decel > t->emergency_decel) {
+    VT::setDecel(id, t->decel); /* SUMO warns; the caller asked for it */
+    VT::setEmergencyDecel(id, t->emergency_decel);
+  } else {
+    if (t->emergency_decel >= 0) VT::setEmergencyDecel(id, t->emergency_decel);
+    if (t->decel >= 0) VT::setDecel(id, t->decel);
+  }
+  if (t->tau >= 0) VT::setTau(id, t->tau);
+  if (t->sigma >= 0) VT::setImperfection(id, t->sigma);
+  if (t->speed_factor >= 0) VT::setSpeedFactor(id, t->speed_factor);
+  if (t->speed_dev >= 0) VT::setSpeedDeviation(id, t->speed_dev);
+}
+
+void add_type(const busca_sumo_vtype *t) {
+  require_running();
+  require_out(t, "vehicle type");
+  std::string id = require_str(t->id, "vehicle type id");
+  if (t->car_follow_model != nullptr && t->car_follow_model[0] != '\0')
+    throw Error{BUSCA_ERR_UNSUPPORTED, "vehicle type '" + id +
+                                           "': SUMO 1.15 cannot set carFollowModel '" +
+                                           t->car_follow_model +
+                                           "' at run time; define a type with that model in an "
+                                           "additional file (-a) and use it as base"};
+  std::string base = t->base ? t->base : "DEFAULT_VEHTYPE";
+  sumo::VehicleType::copy(base, id);
+  set_type_numbers(id, t);
+  if (t->vclass != nullptr && t->vclass[0] != '\0')
+    sumo::VehicleType::setVehicleClass(id, t->vclass);
+  if (t->color_rgb >= 0)
+    sumo::VehicleType::setColor(id,
+                                libsumo::TraCIColor((t->color_rgb >> 16) & 255,
+                                                    (t->color_rgb >> 8) & 255, t->color_rgb & 255));
+}
+
+void add_vehicle(const busca_sumo_vehicle *v, int *handle) {
+  require_running();
+  require_out(v, "vehicle");
+  std::string id = require_str(v->id, "vehicle id");
+  std::string route = require_str(v->route, "vehicle route");
+  std::string type = v->type ? v->type : "DEFAULT_VEHTYPE";
+  std::string depart = v->depart < 0 ? "now" : number(v->depart);
+  std::string lane = v->depart_lane < 0 ? "first" : std::to_string(v->depart_lane);
+  std::string pos = v->depart_pos < 0 ? "base" : number(v->depart_pos);
+  std::string speed = v->depart_speed < 0 ? "0" : number(v->depart_speed);
+  sumo::Vehicle::add(id, route, type, depart, lane, pos, speed);
+  int h = register_vehicle(id);
+  if (handle) *handle = h;
+}
+
+void cancel_stop(const std::string &id) {
+  int state = sumo::Vehicle::getStopState(id);
+  if (state & BUSCA_SUMO_STOPSTATE_STOPPED) {
+    sumo::Vehicle::resume(id);
+    return;
+  }
+  if (!sumo::Vehicle::getStops(id, 1).empty()) sumo::Vehicle::replaceStop(id, 0, "");
+}
+
+} // namespace
+
+/* ======================================================================== */
+
+extern "C" {
+
+const char *busca_sumo_backend(void) noexcept { return BACKEND_NAME; }
+
+busca_status busca_sumo_start(const char *program, int argc, const char *const *argv,
+                              busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_start", [&] {
+    if (g.phase == Phase::running)
+      throw Error{BUSCA_ERR_STATE, "a SUMO session is already running in this process; "
+                                   "libsumo supports one"};
+    std::vector<std::string> cmd{program ? program : "sumo"};
+    std::vector<std::string> opts = id_list(argc, argv, "SUMO option");
+    cmd.insert(cmd.end(), opts.begin(), opts.end());
+    forget_session();
+    start_session(cmd);
+    g.phase = Phase::running;
+    g.read_mode = default_read_mode();
+  });
+}
+
+busca_status busca_sumo_step(busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_step", [&] {
+    require_running();
+    sumo::Simulation::step();
+  });
+}
+
+busca_status busca_sumo_close(busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_close", [&] {
+    if (g.phase != Phase::running) return;
+    g.phase = Phase::closed;
+    forget_session();
+    end_session();
+  });
+}
+
+int busca_sumo_running(void) noexcept { return g.phase == Phase::running; }
+
+busca_status busca_sumo_time(double *time, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_time", [&] {
+    require_out(time, "time");
+    require_running();
+    *time = sumo::Simulation::getTime();
+  });
+}
+
+const char *busca_sumo_last_error(void) noexcept { return g_last_error; }
+
+busca_status busca_sumo_edges_register(int n, const char *const *edge_ids,
+                                       busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_edges_register", [&] {
+    require_running();
+    std::vector<std::string> ids = id_list(n, edge_ids, "edge id");
+    std::unordered_map<std::string, int> index;
+    for (size_t i = 0; i < ids.size(); i++) {
+      sumo::Edge::getLaneNumber(ids[i]); /* throws for an unknown edge */
+      if (!index.emplace(ids[i], static_cast<int>(i)).second)
+        throw Error{BUSCA_ERR_INVALID, "edge '" + ids[i] + "' listed twice"};
+    }
+    g.edges = std::move(ids);
+    g.edge_of = std::move(index);
+    for (int &hint : g.edge_hint) hint = -1;
+  });
+}
+
+int busca_sumo_edge_count(void) noexcept { return static_cast<int>(g.edges.size()); }
+
+busca_status busca_sumo_edge_lane_count(const char *edge_id, int *lanes,
+                                        busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_edge_lane_count", [&] {
+    require_out(lanes, "lanes");
+    require_running();
+    *lanes = sumo::Edge::getLaneNumber(require_str(edge_id, "edge id"));
+  });
+}
+
+busca_status busca_sumo_lane_info(const char *lane_id, double *length, int *bus_allowed,
+                                  busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_lane_info", [&] {
+    require_running();
+    std::string id = require_str(lane_id, "lane id");
+    double len = sumo::Lane::getLength(id);
+    if (length) *length = len;
+    if (bus_allowed) {
+      std::vector<std::string> allowed = sumo::Lane::getAllowed(id);
+      std::vector<std::string> denied = sumo::Lane::getDisallowed(id);
+      bool ok = allowed.empty();
+      for (const std::string &c : allowed) ok = ok || c == "bus";
+      for (const std::string &c : denied) ok = ok && c != "bus";
+      *bus_allowed = ok ? 1 : 0;
+    }
+  });
+}
+
+busca_status busca_sumo_lane_stats(const char *lane_id, int *vehicles, double *mean_speed,
+                                   busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_lane_stats", [&] {
+    require_running();
+    std::string id = require_str(lane_id, "lane id");
+    if (vehicles) *vehicles = sumo::Lane::getLastStepVehicleNumber(id);
+    if (mean_speed) *mean_speed = sumo::Lane::getLastStepMeanSpeed(id);
+  });
+}
+
+busca_status busca_sumo_route_add(const char *route_id, int n, const char *const *edge_ids,
+                                  busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_route_add", [&] {
+    require_running();
+    std::string id = require_str(route_id, "route id");
+    std::vector<std::string> ids = id_list(n, edge_ids, "edge id");
+    if (ids.empty()) throw Error{BUSCA_ERR_INVALID, "route '" + id + "' has no edges"};
+    sumo::Route::add(id, ids);
+  });
+}
+
+busca_sumo_vtype busca_sumo_vtype_default(void) noexcept {
+  busca_sumo_vtype t;
+  t.id = nullptr;
+  t.base = nullptr;
+  t.length = t.min_gap = t.max_speed = -1.0;
+  t.accel = t.decel = t.emergency_decel = -1.0;
+  t.tau = t.sigma = t.speed_factor = t.speed_dev = -1.0;
+  t.vclass = nullptr;
+  t.car_follow_model = nullptr;
+  t.color_rgb = -1;
+  return t;
+}
+
+busca_status busca_sumo_vtype_add(const busca_sumo_vtype *type, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vtype_add", [&] { add_type(type); });
+}
+
+busca_sumo_vehicle busca_sumo_vehicle_default(void) noexcept {
+  busca_sumo_vehicle v;
+  v.id = nullptr;
+  v.route = nullptr;
+  v.type = nullptr;
+  v.depart_lane = -1;
+  v.depart_pos = -1.0;
+  v.depart_speed = -1.0;
+  v.depart = -1.0;
+  return v;
+}
+
+busca_status busca_sumo_vehicle_add(const busca_sumo_vehicle *vehicle, int *handle,
+                                    busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_add", [&] { add_vehicle(vehicle, handle); });
+}
+
+busca_status busca_sumo_vehicle_register(const char *vehicle_id, int *handle,
+                                         busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_register", [&] {
+    require_running();
+    int h = register_vehicle(require_str(vehicle_id, "vehicle id"));
+    if (handle) *handle = h;
+  });
+}
+
+int busca_sumo_vehicle_count(void) noexcept { return static_cast<int>(g.vehicles.size()); }
+
+const char *busca_sumo_vehicle_id(int handle) noexcept {
+  if (handle < 0 || handle >= static_cast<int>(g.vehicles.size())) return nullptr;
+  return g.vehicles[static_cast<size_t>(handle)].c_str();
+}
+
+busca_status busca_sumo_pending_count(int *pending, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_pending_count", [&] {
+    require_out(pending, "pending");
+    require_running();
+    *pending = static_cast<int>(sumo::Simulation::getPendingVehicles().size());
+  });
+}
+
+busca_status busca_sumo_read(const busca_sumo_state *out, int *missing, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_read", [&] {
+    require_out(out, "state");
+    require_running();
+    int m =
+        g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS ? read_subscriptions(out) : read_getters(out);
+    if (missing) *missing = m;
+  });
+}
+
+busca_status busca_sumo_set_read_mode(busca_sumo_read_mode mode, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_set_read_mode", [&] {
+    require_running();
+    if (mode != BUSCA_SUMO_READ_GETTERS && mode != BUSCA_SUMO_READ_SUBSCRIPTIONS)
+      throw Error{BUSCA_ERR_INVALID, "unknown read mode " + std::to_string(mode)};
+    if (mode == BUSCA_SUMO_READ_GETTERS) unsubscribe_all();
+    g.read_mode = mode;
+  });
+}
+
+busca_status busca_sumo_counters_read(busca_sumo_counters *out, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_counters_read", [&] {
+    require_out(out, "counters");
+    require_running();
+    out->teleports_starting = sumo::Simulation::getStartingTeleportNumber();
+    out->colliding = sumo::Simulation::getCollidingVehiclesNumber();
+    out->in_network = sumo::Vehicle::getIDCount();
+    out->arrived = sumo::Simulation::getArrivedNumber();
+  });
+}
+
+busca_status busca_sumo_vehicle_set_stop(int handle, int edge_index_, double pos, int lane,
+                                         double duration, int flags, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_set_stop", [&] {
+    const std::string &id = vehicle(handle);
+    const std::string &e = edge(edge_index_);
+    if (!(duration >= 0)) throw Error{BUSCA_ERR_RANGE, "stop duration must be >= 0 s"};
+    sumo::Vehicle::setStop(id, e, pos, lane, duration, flags);
+  });
+}
+
+busca_status busca_sumo_vehicle_cancel_stop(int handle, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_cancel_stop", [&] { cancel_stop(vehicle(handle)); });
+}
+
+busca_status busca_sumo_vehicle_resume(int handle, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_resume", [&] { sumo::Vehicle::resume(vehicle(handle)); });
+}
+
+busca_status busca_sumo_vehicle_stop_state(int handle, int *state, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_stop_state", [&] {
+    require_out(state, "state");
+    *state = sumo::Vehicle::getStopState(vehicle(handle));
+  });
+}
+
+busca_status busca_sumo_vehicle_is_stopped(int handle, int *stopped, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_is_stopped", [&] {
+    require_out(stopped, "stopped");
+    int s = sumo::Vehicle::getStopState(vehicle(handle));
+    *stopped = (s & BUSCA_SUMO_STOPSTATE_STOPPED) ? 1 : 0;
+  });
+}
+
+busca_status busca_sumo_vehicle_set_speed(int handle, double speed, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_set_speed",
+             [&] { sumo::Vehicle::setSpeed(vehicle(handle), speed); });
+}
+
+busca_status busca_sumo_vehicle_set_speed_mode(int handle, int mode, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_set_speed_mode",
+             [&] { sumo::Vehicle::setSpeedMode(vehicle(handle), mode); });
+}
+
+busca_status busca_sumo_vehicle_set_lane_change_mode(int handle, int mode,
+                                                     busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_set_lane_change_mode",
+             [&] { sumo::Vehicle::setLaneChangeMode(vehicle(handle), mode); });
+}
+
+busca_status busca_sumo_vehicle_set_route_id(int handle, const char *route_id,
+                                             busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_set_route_id", [&] {
+    const std::string &id = vehicle(handle);
+    sumo::Vehicle::setRouteID(id, require_str(route_id, "route id"));
+  });
+}
+
+busca_status busca_sumo_vehicle_set_route(int handle, int n, const char *const *edge_ids,
+                                          busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_set_route", [&] {
+    const std::string &id = vehicle(handle);
+    std::vector<std::string> ids = id_list(n, edge_ids, "edge id");
+    if (ids.empty()) throw Error{BUSCA_ERR_INVALID, "route has no edges"};
+    sumo::Vehicle::setRoute(id, ids);
+  });
+}
+
+busca_status busca_sumo_vehicle_road(int handle, int *edge_out, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_road", [&] {
+    require_out(edge_out, "edge");
+    const std::string &id = vehicle(handle);
+    *edge_out = edge_index(static_cast<size_t>(handle), sumo::Vehicle::getRoadID(id));
+  });
+}
+
+busca_status busca_sumo_vehicle_route_index(int handle, int *index, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_route_index", [&] {
+    require_out(index, "index");
+    *index = sumo::Vehicle::getRouteIndex(vehicle(handle));
+  });
+}
+
+busca_status busca_sumo_vehicle_xy(int handle, double *x, double *y, double *angle,
+                                   busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_xy", [&] {
+    const std::string &id = vehicle(handle);
+    libsumo::TraCIPosition p = sumo::Vehicle::getPosition(id);
+    if (x) *x = p.x;
+    if (y) *y = p.y;
+    if (angle) *angle = sumo::Vehicle::getAngle(id);
+  });
+}
+
+} // extern "C"
