@@ -175,31 +175,59 @@ done:
   return rc;
 }
 
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double median(double *v, int n) {
+  qsort(v, (size_t)n, sizeof *v, cmp_double);
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+#define MAX_REPEATS 15
+
 int main(int argc, char **argv) {
   static bench b;
   static const char *names[] = {"step only", "getters", "subscriptions"};
-  result r[3];
-  int mode;
+  double step_s[3][MAX_REPEATS], read_s[3][MAX_REPEATS], over_s[MAX_REPEATS];
+  result r;
+  int mode, k, repeats;
   b.net = argc > 1 ? argv[1] : BUSCA_BENCH_NET;
   b.steps = argc > 2 ? atoi(argv[2]) : 1000;
   b.vehicles = argc > 3 ? atoi(argv[3]) : 1024;
-  if (b.steps < 1 || b.vehicles < 1) {
-    fprintf(stderr, "usage: bench_bridge [net.xml] [steps >= 1] [vehicles >= 1]\n");
+  repeats = argc > 4 ? atoi(argv[4]) : 3;
+  if (b.steps < 1 || b.vehicles < 1 || repeats < 1 || repeats > MAX_REPEATS) {
+    fprintf(stderr, "usage: bench_bridge [net.xml] [steps >= 1] [vehicles >= 1] [repeats 1..%d]\n",
+            MAX_REPEATS);
     return 2;
   }
-  printf("bench_bridge: %s (%s), %d vehicles, %d steps of 1.65 s\n", b.net, busca_sumo_backend(),
-         b.vehicles, b.steps);
-  for (mode = 0; mode < 3; mode++) {
-    if (run(&b, mode, &r[mode])) return 1;
-    printf("%-14s SUMO %7.1f steps/s (%.3f ms/step)", names[mode], b.steps / r[mode].step_s,
-           1e3 * r[mode].step_s / b.steps);
-    if (mode != 0) {
-      double per_step = r[mode].read_s / b.steps;
-      printf("; read %.3f ms/step = %.3f us/vehicle = %.3f us per value (4 values)", 1e3 * per_step,
-             1e6 * per_step / b.vehicles, 1e6 * per_step / b.vehicles / 4);
+  printf("bench_bridge: %s (%s), %d vehicles, %d steps of 1.65 s, median of %d runs\n", b.net,
+         busca_sumo_backend(), b.vehicles, b.steps, repeats);
+  for (k = 0; k < repeats; k++) {
+    for (mode = 0; mode < 3; mode++) {
+      if (run(&b, mode, &r)) return 1;
+      if (r.missing || r.collisions || r.teleports)
+        printf("  (%s run %d: missing %d, collisions %d, teleports %d)\n", names[mode], k,
+               r.missing, r.collisions, r.teleports);
+      step_s[mode][k] = r.step_s / b.steps;
+      read_s[mode][k] = r.read_s / b.steps;
     }
-    printf("; missing %d, collisions %d, teleports %d\n", r[mode].missing, r[mode].collisions,
-           r[mode].teleports);
   }
+  for (mode = 0; mode < 3; mode++) {
+    double st, rd, total;
+    /* subscriptions are computed inside the step: count the step's growth */
+    for (k = 0; k < repeats; k++) over_s[k] = step_s[mode][k] + read_s[mode][k] - step_s[0][k];
+    total = median(over_s, repeats);
+    st = median(step_s[mode], repeats);
+    rd = median(read_s[mode], repeats);
+    printf("%-14s step %.3f ms (%.0f steps/s)", names[mode], 1e3 * st, 1.0 / st);
+    if (mode != 0)
+      printf("; read call %.3f ms = %.3f us/value; cost over stepping %.3f ms/step = %.3f us/value",
+             1e3 * rd, 1e6 * rd / b.vehicles / 4, 1e3 * total, 1e6 * total / b.vehicles / 4);
+    printf("\n");
+  }
+  printf("(a value is one of edge, lane, position, speed for one vehicle: %d per step)\n",
+         4 * b.vehicles);
   return 0;
 }
