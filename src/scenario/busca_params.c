@@ -168,6 +168,10 @@ busca_status busca_params_set(busca_params *p, const char *key, const char *valu
 
 /* Shortest decimal that reads back as exactly x. */
 static void format_double(double x, char *buf, size_t size) {
+  if (x == floor(x) && fabs(x) < 1e15) {
+    snprintf(buf, size, "%.0f", x);
+    return;
+  }
   for (int prec = 1; prec <= 17; ++prec) {
     snprintf(buf, size, "%.*g", prec, x);
     if (strtod(buf, NULL) == x) return;

@@ -1,0 +1,55 @@
+/* cli.h - the busca command's shared pieces: parameter flags from the
+ * parameter table, error reporting, progress on a terminal. The command
+ * uses only the modules' public headers. */
+#ifndef BUSCA_CLI_H
+#define BUSCA_CLI_H
+
+#include <stdint.h>
+
+#include "busca_params.h"
+#include "busca_status.h"
+
+/* Prints "busca <command>: <message>" on stderr (one line). */
+void cli_error(const char *command, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* If argv[*i] is a parameter flag ("--density 0.3" or "--density=0.3"),
+ * sets it, advances *i past its value and returns 1; 0 if it is not one;
+ * -1 after reporting an error (bad value, missing value). */
+int cli_param_flag(const char *command, int argc, char **argv, int *i, busca_params *p);
+
+/* Value of option argv[*i] ("--opt VALUE" or "--opt=VALUE") if its name is
+ * `name`: returns the value and advances *i; NULL if argv[*i] is another
+ * option; reports and sets *bad when the value is missing. */
+const char *cli_option(const char *command, int argc, char **argv, int *i, const char *name,
+                       int *bad);
+
+/* Parses a whole decimal integer in [min, max]; reports and returns 0 on error. */
+int cli_integer(const char *command, const char *name, const char *text, int64_t min,
+                int64_t max, int64_t *out);
+
+/* Prints every parameter flag with its help and default, for --help. */
+void cli_print_param_flags(void);
+
+/* Progress on stderr, only when stderr is a terminal, at most ~5 per second. */
+typedef struct cli_progress {
+  int enabled;
+  double start, last;
+} cli_progress;
+void cli_progress_init(cli_progress *p);
+void cli_progress_update(cli_progress *p, const char *what, double done, double total);
+void cli_progress_done(cli_progress *p);
+
+double cli_now(void);
+
+/* The commands. */
+int cli_run_main(int argc, char **argv);
+int cli_bench_main(int argc, char **argv);
+int cli_net_main(int argc, char **argv);
+int cli_sumo_main(int argc, char **argv);
+int cli_fcd_main(int argc, char **argv);
+
+#endif

@@ -1,0 +1,47 @@
+/* main.c - the busca command: dispatches to its subcommands. */
+#include <stdio.h>
+#include <string.h>
+
+#include "busca_sweep_cli.h"
+#include "cli.h"
+
+static const char usage[] =
+    "busca - the Dailisan & Lim bus-car cellular automaton, and its SUMO coupling\n"
+    "\n"
+    "usage: busca COMMAND [OPTIONS]   (busca COMMAND --help for each)\n"
+    "\n"
+    "commands:\n"
+    "  run      one scenario: realisations of the CA, a CSV row each\n"
+    "  sweep    a parameter grid from a scenario file, on all cores\n"
+    "  bench    speed and memory figures of the CA core\n"
+    "  net      generate a SUMO ring network\n"
+    "  sumo     the CA's bus rules on SUMO vehicles (coupled run)\n"
+    "  fcd      flow, speeds and a space-time diagram from an FCD file\n"
+    "\n"
+    "With no arguments, `busca run` runs the built-in default scenario.\n";
+
+int main(int argc, char **argv) {
+  if (argc < 2) return cli_run_main(1, (char *[]){"run", NULL});
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+    fputs(usage, stdout);
+    return 0;
+  }
+  if (!strcmp(cmd, "--version")) {
+    puts("busca 0.1.0");
+    return 0;
+  }
+  if (!strcmp(cmd, "run")) return cli_run_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "sweep")) return busca_sweep_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "bench")) return cli_bench_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);
+#ifdef BUSCA_HAVE_SUMO_CLI
+  if (!strcmp(cmd, "sumo")) return cli_sumo_main(argc - 1, argv + 1);
+#endif
+#ifdef BUSCA_HAVE_FCD_CLI
+  if (!strcmp(cmd, "fcd")) return cli_fcd_main(argc - 1, argv + 1);
+#endif
+  fprintf(stderr, "busca: unknown command '%s': allowed are run, sweep, bench, net, sumo, fcd\n",
+          cmd);
+  return 2;
+}
