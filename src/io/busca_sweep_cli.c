@@ -30,7 +30,7 @@ typedef struct options {
   const char *scenario;
   const char *output; /* NULL or "-" = stdout */
   int threads;        /* 0 = online CPUs */
-  int resume, quiet, help;
+  int resume, quiet, help, dry_run;
 } options;
 
 typedef struct cli {
@@ -68,6 +68,7 @@ static void usage(FILE *fp) {
   const busca_param_info *t = busca_params_table(&n);
   fprintf(fp,
           "usage: busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet]\n"
+          "                            [--dry-run]\n"
           "\n"
           "Runs every grid point x trial of a scenario file and writes one CSV row\n"
           "per realisation, in realisation order (r = point * trials + trial): the\n"
@@ -83,6 +84,7 @@ static void usage(FILE *fp) {
           "                     belongs to this scenario; --resume makes a\n"
           "                     mismatch an error instead of starting afresh)\n"
           "  -q, --quiet        no progress line and no summary on stderr\n"
+          "  -n, --dry-run      check the scenario, print its size and cost, run nothing\n"
           "  -h, --help         this text\n"
           "\n"
           "Progress is shown on stderr when it is a terminal. Ctrl-C (SIGINT) or\n"
@@ -159,6 +161,8 @@ static int parse_args(int argc, char **argv, options *o) {
       only_positional = 1;
     } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
       o->help = 1;
+    } else if (!strcmp(a, "-n") || !strcmp(a, "--dry-run")) {
+      o->dry_run = 1;
     } else if (!strcmp(a, "--resume")) {
       o->resume = 1;
     } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
@@ -233,6 +237,24 @@ static int check_points(const busca_scenario *sc) {
     }
   }
   return 1;
+}
+
+/* --dry-run: points, realisations and vehicle-updates on stdout. */
+static int dry_run(const busca_scenario *sc) {
+  size_t points = busca_scenario_points(sc);
+  double updates = 0;
+  for (size_t k = 0; k < points; k++) {
+    busca_params p;
+    if (busca_scenario_point_params(sc, k, &p, NULL) != BUSCA_OK ||
+        busca_params_resolve(&p, NULL) != BUSCA_OK)
+      return BUSCA_SWEEP_EXIT_FAILURE; /* check_points passed: cannot happen */
+    updates += (double)busca_road_def_vehicles(&p.road) * (double)(p.transient + p.steps) *
+               (double)p.trials;
+  }
+  printf("%s: %zu points x %d trials = %lld realisations, %.3g vehicle-updates\n",
+         sc->source, points, (int)sc->base.trials,
+         (long long)points * (long long)sc->base.trials, updates);
+  return fflush(stdout) == 0 ? BUSCA_SWEEP_EXIT_OK : BUSCA_SWEEP_EXIT_FAILURE;
 }
 
 /* Resume -------------------------------------------------------------------- */
@@ -548,14 +570,16 @@ static int sweep_to(cli *c, const options *o, const char *partial, int64_t start
     return BUSCA_SWEEP_EXIT_FAILURE;
   }
   if (!o->quiet)
-    report("%lld realisations%s%s in %.1f s on %d threads%s%s", (long long)sum.delivered,
-           start ? " (resumed)" : "", o->output ? "" : " done", sum.elapsed, sum.threads,
+    report("%lld realisation%s%s%s in %.1f s on %d thread%s%s%s", (long long)sum.delivered,
+           sum.delivered == 1 ? "" : "s", start ? " (resumed)" : "",
+           o->output ? "" : " done", sum.elapsed, sum.threads, sum.threads == 1 ? "" : "s",
            o->output ? ", written to " : "", o->output ? o->output : "");
   return BUSCA_SWEEP_EXIT_OK;
 }
 
 static int sweep_scenario(const options *o, const busca_scenario *sc) {
   if (!check_points(sc)) return BUSCA_SWEEP_EXIT_FAILURE;
+  if (o->dry_run) return dry_run(sc);
   char header[8192];
   if (busca_csv_header_format(header, sizeof header) >= sizeof header) {
     report("internal error: CSV header too long");

@@ -1,10 +1,11 @@
 /* busca_sweep_cli.h - the `busca sweep` command.
  *
- *   busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet]
+ *   busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet] [--dry-run]
  *
  * Runs every grid point x trial of a scenario file (busca_scenario_xml.h)
  * with busca_sweep and writes the result table (busca_csv.h), one row per
- * realisation in realisation order, byte-identical for any thread count.
+ * realisation in realisation order, byte-identical for any thread count
+ * (--dry-run only checks the file and prints its size and cost).
  * With -o FILE rows go to FILE.partial (flushed row by row), renamed to FILE
  * when complete; an existing FILE.partial of the same scenario is resumed
  * after its last complete row. SIGINT/SIGTERM stop cleanly and keep the
