@@ -9,6 +9,8 @@ target_link_libraries(test_sweep busca_io)
 foreach(case IN LISTS BUSCA_SWEEP_CASES)
   add_test(NAME sweep_${case} COMMAND test_sweep ${case})
 endforeach()
+# every scenarios/*.xml parses and passes the point checks
+add_test(NAME sweep_scenarios COMMAND test_sweep scenarios ${PROJECT_SOURCE_DIR}/scenarios)
 
 find_package(LibXml2 REQUIRED)
 set(BUSCA_PLOT_CASES fundamental log_axis edges file)

@@ -3,6 +3,7 @@
  * test_sweep <case>. */
 #define _POSIX_C_SOURCE 200809L
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
@@ -843,6 +844,40 @@ static int case_cli_help(void) {
   return 0;
 }
 
+/* Every scenario file in the directory given on the command line parses
+ * and passes the point checks (busca sweep --dry-run). */
+static const char *case_arg = NULL;
+
+static int case_scenarios(void) {
+  CHECK(case_arg != NULL);
+  CHECK(make_tmpdir());
+  DIR *dp = opendir(case_arg);
+  CHECK(dp != NULL);
+  int files = 0;
+  struct dirent *e;
+  while ((e = readdir(dp)) != NULL) {
+    size_t n = strlen(e->d_name);
+    if (n < 5 || strcmp(e->d_name + n - 4, ".xml")) continue;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", case_arg, e->d_name);
+    char *argv[] = {"sweep", "--dry-run", path, NULL};
+    int rc = run_cli(3, argv);
+    char *out = captured("stdout.txt");
+    if (rc != 0) {
+      char *err = captured("err.txt");
+      fprintf(stderr, "%s: %s", e->d_name, err ? err : "?\n");
+      free(err);
+    }
+    CHECK(rc == 0 && out && strstr(out, "realisations"));
+    free(out);
+    files++;
+  }
+  closedir(dp);
+  CHECK(files >= 1);
+  remove_tmpdir();
+  return 0;
+}
+
 /* Driver ------------------------------------------------------------------ */
 
 typedef struct test_case {
@@ -865,16 +900,18 @@ static const test_case cases[] = {
     {"cli_bad_path", case_cli_bad_path},
     {"cli_bad_args", case_cli_bad_args},
     {"cli_help", case_cli_help},
+    {"scenarios", case_scenarios}, /* test_sweep scenarios DIR */
 };
 
 int main(int argc, char **argv) {
   size_t n = sizeof cases / sizeof cases[0];
-  if (argc != 2) {
-    fprintf(stderr, "usage: test_sweep CASE\ncases:");
+  if (argc != 2 && argc != 3) {
+    fprintf(stderr, "usage: test_sweep CASE [ARG]\ncases:");
     for (size_t i = 0; i < n; i++) fprintf(stderr, " %s", cases[i].name);
     fprintf(stderr, "\n");
     return 2;
   }
+  if (argc == 3) case_arg = argv[2];
   for (size_t i = 0; i < n; i++)
     if (strcmp(argv[1], cases[i].name) == 0) return cases[i].fn();
   fprintf(stderr, "test_sweep: no case '%s'\n", argv[1]);
