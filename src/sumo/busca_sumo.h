@@ -181,10 +181,9 @@ busca_status busca_sumo_pending_count(int *pending, busca_diag *diag) BUSCA_SUMO
 busca_status busca_sumo_read(const busca_sumo_state *out, int *missing,
                              busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
-/* Selects how busca_sumo_read gets values (default: getters for libsumo,
- * subscriptions for libtraci, where each getter is a socket round trip). */
-busca_status busca_sumo_set_read_mode(busca_sumo_read_mode mode,
-                                      busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+/* Selects how busca_sumo_read gets values, a busca_sumo_read_mode (default:
+ * getters for libsumo, subscriptions for libtraci). */
+busca_status busca_sumo_set_read_mode(int mode, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
 /* Simulation-wide counters of the last step. */
 busca_status busca_sumo_counters_read(busca_sumo_counters *out,

@@ -862,13 +862,13 @@ busca_status busca_sumo_read(const busca_sumo_state *out, int *missing, busca_di
   });
 }
 
-busca_status busca_sumo_set_read_mode(busca_sumo_read_mode mode, busca_diag *diag) noexcept {
+busca_status busca_sumo_set_read_mode(int mode, busca_diag *diag) noexcept {
   return run(diag, "busca_sumo_set_read_mode", [&] {
     require_running();
     if (mode != BUSCA_SUMO_READ_GETTERS && mode != BUSCA_SUMO_READ_SUBSCRIPTIONS)
       throw Error{BUSCA_ERR_INVALID, "unknown read mode " + std::to_string(mode)};
     if (mode == BUSCA_SUMO_READ_GETTERS) unsubscribe_all();
-    g.read_mode = mode;
+    g.read_mode = static_cast<busca_sumo_read_mode>(mode);
   });
 }
 

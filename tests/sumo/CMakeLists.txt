@@ -3,7 +3,11 @@
 # writes its files under its own directory in this build directory.
 find_package(LibXml2 REQUIRED)
 
-set(BUSCA_SUMO_TEST_ENV SUMO_HOME=/usr/share/sumo)
+# SUMO_HOME for SUMO's data files; LSan suppressions for leaks inside SUMO's
+# libraries (used when built with BUSCA_SANITIZE).
+set(BUSCA_SUMO_TEST_ENV
+  SUMO_HOME=/usr/share/sumo
+  LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0)
 set(BUSCA_SUMO_TEST_DEFS
   BUSCA_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}"
   BUSCA_NET_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../net")

@@ -75,9 +75,8 @@ static int make_ring(int lanes) {
 }
 
 static busca_status start_net(const char *path, busca_diag *diag) {
-  const char *opts[] = {"-n",     path,          "--step-length",      "1.0", "--no-step-log",
-                        "true",   "--seed",      "1",                  "--time-to-teleport",
-                        "-1",     "--no-warnings", "true"};
+  const char *opts[] = {"-n",     path, "--step-length",      "1.0", "--no-step-log", "true",
+                        "--seed", "1",  "--time-to-teleport", "-1",  "--no-warnings", "true"};
   return busca_sumo_start(NULL, (int)(sizeof opts / sizeof opts[0]), opts, diag);
 }
 
@@ -341,7 +340,7 @@ static void test_stops(void) {
   CHECK_OK(busca_sumo_vehicle_set_stop(h, 10, 15.0, 0, 30.0, BUSCA_SUMO_STOP_DEFAULT, &diag),
            &diag);
   CHECK_OK(busca_sumo_vehicle_cancel_stop(h, &diag), &diag);
-  CHECK(step_until_stopped(h, 1, 80, &diag) == -1); /* more than a lap */
+  CHECK(step_until_stopped(h, 1, 80, &diag) == -1);          /* more than a lap */
   CHECK_OK(busca_sumo_vehicle_cancel_stop(h, &diag), &diag); /* no stop: no-op */
   /* stops with resume */
   CHECK_OK(busca_sumo_vehicle_road(h, &edge[0], &diag), &diag);
@@ -405,8 +404,7 @@ static void test_read_modes(void) {
     }
   }
   CHECK(d1[0] > 10.0);
-  CHECK_FAILS(busca_sumo_set_read_mode((busca_sumo_read_mode)7, &diag), BUSCA_ERR_INVALID,
-              "read mode", &diag);
+  CHECK_FAILS(busca_sumo_set_read_mode(7, &diag), BUSCA_ERR_INVALID, "read mode", &diag);
   CHECK_OK(busca_sumo_close(&diag), &diag);
 }
 
@@ -510,12 +508,18 @@ typedef struct test_case {
 } test_case;
 
 static const test_case cases[] = {
-    {"lifecycle", test_lifecycle},       {"bad_network", test_bad_network},
-    {"bad_option", test_bad_option},     {"second_start", test_second_start},
-    {"before_start", test_before_start}, {"pending", test_pending},
-    {"restart", test_restart},           {"stops", test_stops},
-    {"vtype", test_vtype},               {"read_modes", test_read_modes},
-    {"handles", test_handles},           {"counters", test_counters},
+    {"lifecycle", test_lifecycle},
+    {"bad_network", test_bad_network},
+    {"bad_option", test_bad_option},
+    {"second_start", test_second_start},
+    {"before_start", test_before_start},
+    {"pending", test_pending},
+    {"restart", test_restart},
+    {"stops", test_stops},
+    {"vtype", test_vtype},
+    {"read_modes", test_read_modes},
+    {"handles", test_handles},
+    {"counters", test_counters},
     {"routes", test_routes},
 };
 
