@@ -90,11 +90,13 @@ typedef struct busca_sumo_counters {
 /* "libsumo" or "libtraci": the backend this library was built for. */
 const char *busca_sumo_backend(void) BUSCA_SUMO_NOEXCEPT;
 
-/* Starts SUMO with program (NULL = "sumo"; "sumo-gui" needs libtraci) and
- * the options argv[0..argc-1], e.g. {"-n", "ring.net.xml", "--step-length",
- * "1.65"}. Fails if a session is running. With libsumo, SUMO's "Error:"
- * lines are captured into the message (fd 2 is redirected during start and
- * what SUMO printed is passed on to stderr if the start succeeds). */
+/* Starts SUMO with the options argv[0..argc-1], e.g. {"-n", "ring.net.xml",
+ * "--step-length", "1.65"}; program NULL means "sumo" ("sumo-gui" works with
+ * libtraci only: libsumo gives BUSCA_ERR_UNSUPPORTED). Fails if a session is
+ * running. SUMO's "Error:" lines go into the message: libsumo redirects fd 2
+ * during start (and passes SUMO's output on to stderr if the start succeeds),
+ * libtraci reads the child's --error-log. The libtraci child inherits stdout
+ * and stderr, and runs with --remote-port on a free loopback port. */
 busca_status busca_sumo_start(const char *program, int argc, const char *const *argv,
                               busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 

@@ -690,6 +690,13 @@ busca_status busca_sumo_start(const char *program, int argc, const char *const *
       throw Error{BUSCA_ERR_STATE, "a SUMO session is already running in this process; "
                                    "libsumo supports one"};
     std::vector<std::string> cmd{program ? program : "sumo"};
+#ifndef BUSCA_SUMO_TRACI
+    /* libsumo's in-process GUI aborts the process when there is no display */
+    if (cmd[0].find("gui") != std::string::npos)
+      throw Error{BUSCA_ERR_UNSUPPORTED, "'" + cmd[0] +
+                                             "' needs the libtraci bridge "
+                                             "(busca_sumo_bridge_traci); libsumo runs plain sumo"};
+#endif
     std::vector<std::string> opts = id_list(argc, argv, "SUMO option");
     cmd.insert(cmd.end(), opts.begin(), opts.end());
     forget_session();

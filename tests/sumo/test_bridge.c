@@ -74,10 +74,15 @@ static int make_ring(int lanes) {
   return st == BUSCA_OK;
 }
 
+/* Additional file for the next start_ring ("" for none). */
+static char additional[4096];
+
 static busca_status start_net(const char *path, busca_diag *diag) {
-  const char *opts[] = {"-n",     path, "--step-length",      "1.0", "--no-step-log", "true",
-                        "--seed", "1",  "--time-to-teleport", "-1",  "--no-warnings", "true"};
-  return busca_sumo_start(NULL, (int)(sizeof opts / sizeof opts[0]), opts, diag);
+  const char *opts[] = {"-n",     path,      "--step-length",      "1.0", "--no-step-log", "true",
+                        "--seed", "1",       "--time-to-teleport", "-1",  "--no-warnings", "true",
+                        "-a",     additional};
+  int n = (int)(sizeof opts / sizeof opts[0]);
+  return busca_sumo_start(NULL, additional[0] ? n : n - 2, opts, diag);
 }
 
 static char edge_names[MAX_EDGES][16];
@@ -500,6 +505,53 @@ static void test_routes(void) {
   CHECK_OK(busca_sumo_close(&diag), &diag);
 }
 
+/* A type defined in an additional file keeps its car-following model when
+ * copied: an IDM car accelerates more slowly near vmax than a Krauss one. */
+static void test_vtype_additional(void) {
+  busca_diag diag;
+  busca_sumo_vtype t = busca_sumo_vtype_default();
+  double speed[2] = {0, 0};
+  busca_sumo_state out = {NULL, NULL, NULL, speed, NULL};
+  FILE *f;
+  int i;
+  snprintf(additional, sizeof additional, "%s/types.add.xml", case_dir);
+  f = fopen(additional, "w");
+  CHECK(f != NULL);
+  if (f == NULL) return;
+  fputs("<additional>\n  <vType id=\"idm_base\" carFollowModel=\"IDM\" accel=\"2.6\" "
+        "decel=\"4.5\" maxSpeed=\"16.67\" speedDev=\"0\"/>\n</additional>\n",
+        f);
+  fclose(f);
+  if (!make_ring(1) || !start_ring(&diag)) return;
+  t.id = "idm", t.base = "idm_base", t.length = 5.0, t.min_gap = 0.5, t.tau = 1.0;
+  CHECK_OK(busca_sumo_vtype_add(&t, &diag), &diag);
+  CHECK(add_at("krauss", 0, "car", 0.0, 0, &diag) == 0);
+  CHECK(add_at("idm", 0, "idm", 550.0, 0, &diag) == 1);
+  for (i = 0; i < 7; i++) CHECK_OK(busca_sumo_step(&diag), &diag);
+  CHECK_OK(busca_sumo_read(&out, NULL, &diag), &diag);
+  printf("after 6 s from rest: Krauss %.2f m/s, IDM %.2f m/s\n", speed[0], speed[1]);
+  CHECK(speed[0] > 15.0 && speed[1] < speed[0] - 1.0);
+  CHECK_OK(busca_sumo_close(&diag), &diag);
+}
+
+/* sumo-gui: libsumo refuses it (its GUI would abort without a display);
+ * libtraci runs it, and without a display it fails with a status. */
+static void test_gui(void) {
+  busca_diag diag;
+  const char *opts[] = {"-n", net_path, "--start", "true", "--quit-on-end", "true"};
+  if (!make_ring(1)) return;
+  if (!is_traci()) {
+    CHECK_FAILS(busca_sumo_start("sumo-gui", 6, opts, &diag), BUSCA_ERR_UNSUPPORTED, "libtraci",
+                &diag);
+    return;
+  }
+  unsetenv("DISPLAY");
+  CHECK_FAILS(busca_sumo_start("sumo-gui", 6, opts, &diag), BUSCA_ERR_SUMO, "busca_sumo_start",
+              &diag);
+  printf("sumo-gui without a display: %s\n", diag.message);
+  CHECK(!busca_sumo_running());
+}
+
 /* ---- driver --------------------------------------------------------------- */
 
 typedef struct test_case {
@@ -521,6 +573,8 @@ static const test_case cases[] = {
     {"handles", test_handles},
     {"counters", test_counters},
     {"routes", test_routes},
+    {"vtype_additional", test_vtype_additional},
+    {"gui", test_gui},
 };
 
 int main(int argc, char **argv) {
