@@ -1,0 +1,11 @@
+# Command-line tests: the busca command as a user runs it (exit codes, one-
+# line errors, no half-written outputs, determinism, stored answers).
+set(BUSCA_CLI_CASES
+  help default_run scenario_run bad_values bad_files no_partial_output
+  determinism state_run outputs sweep_threads regression)
+foreach(case IN LISTS BUSCA_CLI_CASES)
+  add_test(NAME cli_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_${case} PROPERTIES LABELS cli)
+endforeach()

@@ -1,0 +1,167 @@
+#!/bin/sh
+# cli_test.sh CASE BUSCA SOURCE_DIR - the busca command as a user runs it.
+# Each case prints what it checks and exits non-zero on the first failure.
+set -u
+case_name=$1
+B=$2
+SRC=$3
+DATA=$SRC/tests/data/cli
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/busca-cli.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK" || exit 2
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# expect_error NEEDLE CMD...: non-zero exit, exactly one line on stderr
+# containing NEEDLE, nothing on stdout.
+expect_error() {
+  needle=$1
+  shift
+  if "$@" >out.txt 2>err.txt; then fail "'$*' succeeded"; fi
+  lines=$(wc -l <err.txt)
+  [ "$lines" -eq 1 ] || fail "'$*' wrote $lines stderr lines: $(cat err.txt)"
+  grep -qF -- "$needle" err.txt || fail "'$*': '$(cat err.txt)' lacks '$needle'"
+  [ ! -s out.txt ] || fail "'$*' wrote to stdout: $(head -c 200 out.txt)"
+  echo "ok: $* -> $(cat err.txt)"
+}
+
+# column FILE NAME ROW: value of column NAME in data row ROW (1-based).
+column() {
+  awk -F, -v name="$2" -v row="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
+    NR == row + 1 { print $c }' "$1"
+}
+
+case $case_name in
+help)
+  for cmd in run sweep bench net; do
+    "$B" $cmd --help >h.txt 2>&1 || fail "busca $cmd --help exited non-zero"
+    grep -q "usage" h.txt || fail "busca $cmd --help prints no usage"
+  done
+  "$B" --help | grep -q "commands:" || fail "busca --help lists no commands"
+  expect_error "unknown command 'frobnicate'" "$B" frobnicate
+  ;;
+default_run)
+  "$B" >d.csv || fail "busca with no arguments failed"
+  [ "$(wc -l <d.csv)" -eq 2 ] || fail "default run: expected header + 1 row"
+  head -1 d.csv | grep -q "^model,car_following,step_length,point,trial,cells" || fail "header"
+  [ "$(column d.csv density 1)" = "0.2" ] || fail "realised density $(column d.csv density 1)"
+  [ "$(column d.csv vehicles 1)" = "100" ] || fail "vehicles"
+  echo "ok: default run gives one row, density 0.2, 100 vehicles"
+  ;;
+scenario_run)
+  "$B" run "$SRC/scenarios/default.xml" --steps 200 >s.csv || fail "run default.xml"
+  [ "$(column s.csv cells 1)" = "500" ] || fail "cells from the scenario"
+  [ "$(column s.csv steps 1)" = "200" ] || fail "flags override the scenario"
+  expect_error "busca sweep" "$B" run "$DATA/small_sweep.xml"
+  ;;
+bad_values)
+  expect_error "(0, 1]" "$B" run --density 0
+  expect_error "'1.5'" "$B" run --density 1.5
+  expect_error "1/2" "$B" run --lanes 2 --bus-fraction 0.6
+  expect_error "alpha" "$B" run --alpha -0.1
+  expect_error "stop_spacing" "$B" run --stop-spacing 0
+  expect_error "dwell" "$B" run --dwell 0
+  expect_error "lanes" "$B" run --lanes 5
+  expect_error "unknown option '--bogus'" "$B" run --bogus 1
+  expect_error "needs a value" "$B" run --cells
+  expect_error "parallel or sequential" "$B" run --update random
+  expect_error "both alpha" "$B" run --alpha 0.1 --arrivals 2
+  expect_error "arrivals" "$B" run --cells 100 --arrivals 200
+  expect_error "--seconds" "$B" bench --seconds 0
+  expect_error "-o" "$B" net --cells 100
+  ;;
+bad_files)
+  expect_error "bad_scenario.xml:" "$B" run "$DATA/bad_scenario.xml"
+  expect_error "1.7" "$B" run "$DATA/bad_scenario_value.xml"
+  expect_error "bad_state_two.csv:3: two vehicles in lane 1 cell 10" \
+    "$B" run --state "$DATA/bad_state_two.csv"
+  expect_error "bad_state_bus_lane.csv:3: bus in lane 2" \
+    "$B" run --lanes 2 --bus-fraction 0.5 --state "$DATA/bad_state_bus_lane.csv"
+  expect_error "bad_state_kind.csv:3" "$B" run --state "$DATA/bad_state_kind.csv"
+  expect_error "missing.csv" "$B" run --state missing.csv
+  expect_error "missing.xml" "$B" sweep missing.xml
+  ;;
+no_partial_output)
+  echo keep >out.csv
+  expect_error "no-such-dir" "$B" run -o out.csv --trajectory no-such-dir/t.csv
+  [ "$(cat out.csv)" = keep ] || fail "a failed run replaced out.csv"
+  expect_error "two vehicles" "$B" run -o new.csv --trajectory t.csv \
+    --state "$DATA/bad_state_two.csv"
+  [ ! -e new.csv ] || fail "a failed run left new.csv"
+  [ ! -e t.csv ] || fail "a failed run left t.csv"
+  leftovers=$(ls -A | grep -v -e '^out.csv$' -e '^out.txt$' -e '^err.txt$' || true)
+  [ -z "$leftovers" ] || fail "temporary files left: $leftovers"
+  echo "ok: failed runs leave no output and keep existing files"
+  ;;
+determinism)
+  for u in parallel sequential; do
+    "$B" run --lanes 2 --bus-fraction 0.5 --update $u --seed 5 --steps 500 --transient 100 \
+      --trials 3 -o a.csv || fail "run a"
+    "$B" run --lanes 2 --bus-fraction 0.5 --update $u --seed 5 --steps 500 --transient 100 \
+      --trials 3 -o b.csv || fail "run b"
+    "$B" run --lanes 2 --bus-fraction 0.5 --update $u --seed 6 --steps 500 --transient 100 \
+      --trials 3 -o c.csv || fail "run c"
+    cmp -s a.csv b.csv || fail "same seed, different CSV ($u)"
+    if cmp -s a.csv c.csv; then fail "different seeds, same CSV ($u)"; fi
+    echo "ok: $u update: same seed same CSV, other seed other CSV"
+  done
+  ;;
+state_run)
+  "$B" run --state "$DATA/state_one_bus.csv" --transient 0 --steps 20 --p-slow 0 --alpha 0 \
+    -o s.csv --trajectory t.csv || fail "state run"
+  [ "$(column s.csv vehicles 1)" = 1 ] || fail "one vehicle"
+  [ "$(column s.csv boarded 1)" = 1 ] || fail "the passenger boards"
+  # accelerates 1, then p = 3: brake early to 2, then 1 beside, boards
+  awk -F, 'NR > 1 && $1 <= 4 { printf "%s:%s ", $5, $6 } END { print "" }' t.csv >seq.txt
+  grep -q "^10:0 11:1 13:2 14:1 14:0 $" seq.txt || fail "bus path $(cat seq.txt)"
+  echo "ok: explicit state: the bus brakes for and boards the passenger"
+  ;;
+outputs)
+  "$B" run --lanes 2 --bus-fraction 0.5 --density 0.3 --alpha 0.1 --transient 0 --steps 50 \
+    --trajectory t.csv --timeseries ts.csv --spacetime st.png --fcd f.xml -o r.csv || fail run
+  [ "$(wc -l <t.csv)" -eq $((51 * 300 + 1)) ] || fail "trajectory rows $(wc -l <t.csv)"
+  [ "$(wc -l <ts.csv)" -eq 51 ] || fail "time series rows $(wc -l <ts.csv)"
+  [ "$(od -An -tx1 -N8 st.png | tr -d ' ')" = 89504e470d0a1a0a ] || fail "PNG signature"
+  grep -q "<fcd-export" f.xml && tail -1 f.xml | grep -q "</fcd-export>" || fail "FCD document"
+  [ "$(grep -c "<timestep" f.xml)" -eq 51 ] || fail "FCD timesteps"
+  echo "ok: trajectories, time series, PNG and FCD written whole"
+  ;;
+sweep_threads)
+  "$B" sweep "$DATA/small_sweep.xml" --threads 1 -o s1.csv || fail "sweep 1 thread"
+  "$B" sweep "$DATA/small_sweep.xml" --threads 2 -o s2.csv || fail "sweep 2 threads"
+  cmp -s s1.csv s2.csv || fail "1 thread and 2 threads differ"
+  [ "$(wc -l <s1.csv)" -eq 13 ] || fail "expected 12 rows"
+  [ ! -e s1.csv.partial ] || fail ".partial left"
+  # a sweep row is reproduced by busca run with the same parameters and seed
+  "$B" run --cells 200 --transient 200 --steps 300 --density 0.3 --alpha 0.1 --seed 7 \
+    --trials 2 -o r.csv || fail "run"
+  want=$(awk -F, 'NR == 3 { $4 = ""; print }' OFS=, r.csv)
+  got=$(awk -F, -v d=0.3 -v a=0.1 'NR > 1 && $11 == d && $13 == a && $5 == 1 { $4 = ""; print }' \
+    OFS=, s1.csv)
+  [ -n "$got" ] && [ "$want" = "$got" ] || fail "sweep row differs from busca run: $got / $want"
+  echo "ok: sweep identical on 1 and 2 threads; rows reproducible with busca run"
+  ;;
+regression)
+  "$B" run "$DATA/regression.xml" -o now.csv || fail "run"
+  awk -F, -v tol=1e-9 'NR == FNR { want[FNR] = $0; next }
+    { n = split(want[FNR], w, ","); m = split($0, g, ",")
+      if (n != m) { print "line " FNR ": " m " fields, stored " n; bad = 1; next }
+      for (i = 1; i <= n; i++) {
+        if (w[i] == g[i]) continue
+        if (w[i] ~ /^-?[0-9.eE+-]+$/ && g[i] ~ /^-?[0-9.eE+-]+$/) {
+          d = w[i] - g[i]; if (d < 0) d = -d; s = w[i] < 0 ? -w[i] : w[i]
+          if (d <= tol * (s > 1 ? s : 1)) continue
+        }
+        print "line " FNR " field " i ": " g[i] ", stored " w[i]; bad = 1
+      } }
+    END { exit bad }' "$DATA/regression.csv" now.csv || fail "differs from the stored answers"
+  echo "ok: matches tests/data/cli/regression.csv"
+  ;;
+*)
+  fail "no such case: $case_name"
+  ;;
+esac
+exit 0
