@@ -169,7 +169,8 @@ busca_status busca_sumo_vehicle_register(const char *vehicle_id, int *handle,
 /* Number of registered vehicles (handles are 0..count-1). */
 int busca_sumo_vehicle_count(void) BUSCA_SUMO_NOEXCEPT;
 
-/* Id of a registered vehicle, or NULL for a bad handle. */
+/* Id of a registered vehicle, or NULL for a bad handle; valid until the next
+ * registration or close. */
 const char *busca_sumo_vehicle_id(int handle) BUSCA_SUMO_NOEXCEPT;
 
 /* ---- per step --------------------------------------------------------- */

@@ -11,7 +11,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #ifndef BUSCA_TEST_TMP
 #define BUSCA_TEST_TMP "."
@@ -552,6 +554,46 @@ static void test_gui(void) {
   CHECK(!busca_sumo_running());
 }
 
+/* Pid of this process's first child (from /proc), or -1. */
+static long first_child(void) {
+  char path[64];
+  long pid = -1;
+  FILE *f;
+  snprintf(path, sizeof path, "/proc/%ld/task/%ld/children", (long)getpid(), (long)getpid());
+  f = fopen(path, "r");
+  if (f == NULL) return -1;
+  if (fscanf(f, "%ld", &pid) != 1) pid = -1;
+  fclose(f);
+  return pid;
+}
+
+/* libtraci: a SUMO child that dies gives errors, not a crash (SIGPIPE), and
+ * a new session can be started afterwards. */
+static void test_child_killed(void) {
+  busca_diag diag;
+  long pid;
+  int k, st = BUSCA_OK;
+  if (!make_ring(1) || !start_ring(&diag)) return;
+  CHECK(add_at("car", 0, "car", 0.0, 0, &diag) == 0);
+  CHECK_OK(busca_sumo_step(&diag), &diag);
+  if (!is_traci()) { /* nothing to kill: SUMO is in this process */
+    CHECK_OK(busca_sumo_close(&diag), &diag);
+    return;
+  }
+  pid = first_child();
+  CHECK(pid > 0);
+  if (pid <= 0) return;
+  kill((pid_t)pid, SIGKILL);
+  for (k = 0; k < 20 && st == BUSCA_OK; k++) st = busca_sumo_step(&diag);
+  CHECK(st == BUSCA_ERR_SUMO);
+  printf("after the child was killed: %s\n", diag.message);
+  busca_sumo_close(&diag); /* may report the broken connection */
+  CHECK(!busca_sumo_running());
+  if (!start_ring(&diag)) return;
+  CHECK_OK(busca_sumo_step(&diag), &diag);
+  CHECK_OK(busca_sumo_close(&diag), &diag);
+}
+
 /* ---- driver --------------------------------------------------------------- */
 
 typedef struct test_case {
@@ -575,6 +617,7 @@ static const test_case cases[] = {
     {"routes", test_routes},
     {"vtype_additional", test_vtype_additional},
     {"gui", test_gui},
+    {"child_killed", test_child_killed},
 };
 
 int main(int argc, char **argv) {
