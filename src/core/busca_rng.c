@@ -28,6 +28,21 @@ uint64_t busca_rng_threshold(double p) {
   return (uint64_t)t;
 }
 
+uint64_t busca_rng_bernoulli_mask(busca_rng *rng, uint64_t threshold) {
+  if (threshold == UINT64_MAX) return UINT64_MAX; /* p = 1 */
+  uint64_t undecided = UINT64_MAX, success = 0;
+  for (int level = 63; level >= 0 && undecided; --level) {
+    uint64_t u = busca_rng_next(rng); /* bit `level` of each lane's U */
+    if ((threshold >> level) & 1u) {
+      success |= undecided & ~u; /* U's bit 0 < threshold's 1: U < threshold */
+      undecided &= u;
+    } else {
+      undecided &= ~u; /* U's bit 1 > threshold's 0: U > threshold */
+    }
+  }
+  return success; /* lanes still undecided have U == threshold: not below */
+}
+
 uint32_t busca_rng_below(busca_rng *rng, uint32_t n) {
   uint64_t m = (uint64_t)(uint32_t)(busca_rng_next(rng) >> 32) * n;
   uint32_t low = (uint32_t)m;

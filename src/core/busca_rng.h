@@ -51,6 +51,37 @@ static inline int busca_rng_bernoulli(busca_rng *rng, uint64_t threshold) {
   return busca_rng_next(rng) < threshold;
 }
 
+/* 64 independent Bernoulli draws at once, bit k of the result being
+ * 1 with probability threshold / 2^64 (as busca_rng_bernoulli). Each lane
+ * compares a uniform U with the threshold bit by bit from the top, drawing
+ * a random bit only while undecided: about 8 words for 64 draws instead of
+ * 64, with the same exact probability. */
+uint64_t busca_rng_bernoulli_mask(busca_rng *rng, uint64_t threshold);
+
+/* A stream of Bernoulli bits served 64 at a time. */
+typedef struct busca_bits {
+  uint64_t threshold, bits;
+  int left;
+} busca_bits;
+
+static inline void busca_bits_init(busca_bits *b, uint64_t threshold) {
+  b->threshold = threshold;
+  b->bits = 0;
+  b->left = 0;
+}
+
+/* Next Bernoulli bit of the stream. */
+static inline int busca_bits_next(busca_bits *b, busca_rng *rng) {
+  if (b->left == 0) {
+    b->bits = busca_rng_bernoulli_mask(rng, b->threshold);
+    b->left = 64;
+  }
+  int bit = (int)(b->bits & 1u);
+  b->bits >>= 1;
+  b->left--;
+  return bit;
+}
+
 /* Uniform integer in [0, n), n >= 1 (Lemire's nearly-divisionless method). */
 uint32_t busca_rng_below(busca_rng *rng, uint32_t n);
 

@@ -149,7 +149,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->S_const = def->a_dec * r->K * (r->K + 1) / 2;
   r->look = 2 * def->vmax < r->L - 1 ? 2 * def->vmax : r->L - 1;
   r->stats.waits = r->waits;
-  busca_rng_seed(&r->rng, 0, 0);
+  busca_road_seed(r, 0, 0);
   busca_road_clear(r);
   return r;
 }
@@ -177,6 +177,7 @@ void busca_road_destroy(busca_road *r) {
 
 void busca_road_seed(busca_road *r, uint64_t seed, uint64_t stream) {
   busca_rng_seed(&r->rng, seed, stream);
+  busca_bits_init(&r->slow_bits, r->thr_slow);
 }
 
 void busca_road_clear(busca_road *r) {

@@ -33,6 +33,7 @@ struct busca_road {
   int32_t *waits; /* waits of this step's boardings (at most n_bus) */
 
   busca_rng rng;
+  busca_bits slow_bits; /* random slowdown draws, Bernoulli(p_slow) */
   int64_t t;
   uint64_t thr_slow, thr_lane, thr_alpha;
   busca_geometric spawn_gaps; /* gaps between Bernoulli(alpha) successes */

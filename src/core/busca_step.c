@@ -85,6 +85,8 @@ static inline int32_t passenger_ahead(const uint8_t *side8, const rules *k, int3
  * otherwise the bus stops no further than the passenger. With no passenger
  * within 2 vmax (p = 2 vmax + 1) every case gives lim. */
 static inline int32_t bus_brake(const rules *k, int32_t vp, int32_t lim, int32_t p) {
+  /* all three cases computed, then selected: the case is data-dependent and
+   * a branch on it would mispredict */
   int32_t S = k->K * vp - k->S_const;
   if (S > p) return lim;
   if (vp + k->a_dec >= p && p >= k->a_dec) return min32(lim, max32(vp - k->a_dec, k->a_dec));
@@ -167,14 +169,11 @@ static inline int32_t decelerate(const busca_road *r, const rules *k, int32_t i,
   return bus_brake(k, r->vprev[i], lim, passenger_ahead(r->side8, k, r->cell[i]));
 }
 
-/* MODEL.md step 4, random slowdown. One draw per vehicle (also at v = 0,
- * where it cannot change anything: drawing keeps the loop free of
- * data-dependent branches); callers skip it after a lane change. */
-static inline int32_t slow_down(busca_rng *rng, uint64_t thr, int32_t v) {
-  if (thr == UINT64_MAX) return v - (v > 0);
-  if (thr == 0) return v;
-  uint64_t u = busca_rng_next(rng);
-  return v - ((v > 0) & (u < thr));
+/* MODEL.md step 4, random slowdown. One Bernoulli(p_slow) bit per vehicle
+ * (also at v = 0, where it cannot change anything: drawing keeps the loop
+ * free of data-dependent branches); callers skip it after a lane change. */
+static inline int32_t slow_down(busca_bits *bits, busca_rng *rng, int32_t v) {
+  return v - ((v > 0) & busca_bits_next(bits, rng));
 }
 
 static inline void count_move(busca_road *r, int32_t i, int32_t from, int32_t v) {
@@ -212,69 +211,82 @@ typedef struct ring_sums {
  * capacity, whether a dwell can outlast the boarding step (T_wait > 1). */
 enum { KINDS_MIXED = 0, KINDS_BUSES = 1, KINDS_CARS = 2 };
 
+/* The arrays the ring kernel walks, as locals (restrict: no two alias). */
+typedef struct ring_arrays {
+  int32_t *restrict cell, *restrict speed, *restrict occ;
+} ring_arrays;
+
 /* Phases 3 (unless done early), 4 and 5 for vehicle i of a single-lane
- * road whose leader stood at leader_old when the step began. */
+ * road whose leader stood at leader_old when the step began. The rules come
+ * by value and the running state by pointer to locals of the caller, so
+ * that after inlining they all live in registers. */
 static inline __attribute__((always_inline)) void ring_vehicle(
-    busca_road *r, const rules *k, busca_rng *rng, ring_sums *sums, int32_t i,
-    int32_t leader_old, int phase3_done, int kinds, int limited, int long_dwell) {
-  int32_t *restrict cell = r->cell, *restrict speed = r->speed, *restrict occ = r->occ;
-  const int32_t x = cell[i];
+    busca_road *r, const rules k, ring_arrays a, busca_rng *rng, busca_bits *bits,
+    ring_sums *sums, int32_t i, int32_t leader_old, int phase3_done, int kinds, int limited,
+    int long_dwell) {
+  const int32_t x = a.cell[i];
   const int bus = kinds == KINDS_BUSES ? 1 : kinds == KINDS_CARS ? 0 : r->kind[i] == BUSCA_BUS;
   int32_t vp, v;
   if (phase3_done) {
     vp = r->vprev[i];
-    v = speed[i];
+    v = a.speed[i];
   } else {
-    vp = speed[i];
-    v = accelerate(vp, k->vmax);
+    vp = a.speed[i];
+    v = accelerate(vp, k.vmax);
     if (bus) {
       if (long_dwell && r->dwell[i] > 0) {
         r->dwell[i]--;
         v = 0;
       }
-      if (r->side8[x] && !(limited && is_full(r->load[i], k->capacity))) {
+      if (r->side8[x] && !(limited && is_full(r->load[i], k.capacity))) {
         board(r, i, x);
         v = 0;
       }
     }
   }
-  v = min32(v, ring_gap(k->L, x, leader_old));
-  if (bus && !(limited && is_full(r->load[i], k->capacity)))
-    v = bus_brake(k, vp, v, passenger_ahead(r->side8, k, x));
-  v = slow_down(rng, k->thr_slow, v);
-  speed[i] = v;
+  v = min32(v, ring_gap(k.L, x, leader_old));
+  if (bus && !(limited && is_full(r->load[i], k.capacity)))
+    v = bus_brake(&k, vp, v, passenger_ahead(r->side8, &k, x));
+  v = slow_down(bits, rng, v);
+  a.speed[i] = v;
   int32_t to = x + v;
   if (bus) {
     sums->moved_bus += v;
-    sums->crossings += to >= k->L;
+    sums->crossings += to >= k.L;
   } else {
     sums->moved_car += v;
   }
-  to = to >= k->L ? to - k->L : to;
-  cell[i] = to;
+  to = to >= k.L ? to - k.L : to;
+  a.cell[i] = to;
   /* the last vehicle may already have moved into vehicle 0's old cell */
-  if (occ[x] == i) occ[x] = -1;
-  occ[to] = i;
+  if (a.occ[x] == i) a.occ[x] = -1;
+  a.occ[to] = i;
 }
 
 /* Vehicles n-1 down to `early`, for one combination of assumptions. */
 static inline __attribute__((always_inline)) int32_t ring_main(
-    busca_road *r, const rules *k, busca_rng *rng, ring_sums *sums, int32_t early,
-    int kinds, int limited, int long_dwell) {
-  int32_t leader_old = r->cell[0];
+    busca_road *r, const rules *rules_in, busca_rng *rng, busca_bits *bits_io,
+    ring_sums *sums_io, int32_t early, int kinds, int limited, int long_dwell) {
+  const rules k = *rules_in;
+  const ring_arrays a = {r->cell, r->speed, r->occ};
+  busca_bits bits = *bits_io;
+  ring_sums sums = *sums_io;
+  int32_t leader_old = a.cell[0];
   for (int32_t i = r->n - 1; i >= early; --i) {
-    int32_t x = r->cell[i];
-    ring_vehicle(r, k, rng, sums, i, leader_old, 0, kinds, limited, long_dwell);
+    int32_t x = a.cell[i];
+    ring_vehicle(r, k, a, rng, &bits, &sums, i, leader_old, 0, kinds, limited, long_dwell);
     leader_old = x;
   }
+  *bits_io = bits;
+  *sums_io = sums;
   return leader_old;
 }
 
-#define RING_MAIN_VARIANT(name, kinds, limited, long_dwell)                       \
-  static __attribute__((noinline)) int32_t name(busca_road *r, const rules *k,     \
-                                                busca_rng *rng, ring_sums *sums,   \
-                                                int32_t early) {                   \
-    return ring_main(r, k, rng, sums, early, kinds, limited, long_dwell);          \
+#define RING_MAIN_VARIANT(name, kinds, limited, long_dwell)                           \
+  static __attribute__((noinline)) int32_t name(busca_road *r, const rules *k,         \
+                                                busca_rng *rng, busca_bits *bits,      \
+                                                ring_sums *sums, int32_t early) {      \
+    return ring_main(r, k, rng, bits, sums, early, kinds, limited, long_dwell);        \
   }
 RING_MAIN_VARIANT(ring_main_buses, KINDS_BUSES, 0, 0)
 RING_MAIN_VARIANT(ring_main_cars, KINDS_CARS, 0, 0)
@@ -304,22 +316,25 @@ static void ring_parallel(busca_road *r) {
     early++;
   }
   busca_rng rng = r->rng;
+  busca_bits bits = r->slow_bits;
   ring_sums sums = {0, 0, 0};
   int32_t leader_old;
   if (k.capacity > 0 || r->def.dwell > 1)
-    leader_old = ring_main_general(r, &k, &rng, &sums, early);
+    leader_old = ring_main_general(r, &k, &rng, &bits, &sums, early);
   else if (r->n_bus == n)
-    leader_old = ring_main_buses(r, &k, &rng, &sums, early);
+    leader_old = ring_main_buses(r, &k, &rng, &bits, &sums, early);
   else if (r->n_bus == 0)
-    leader_old = ring_main_cars(r, &k, &rng, &sums, early);
+    leader_old = ring_main_cars(r, &k, &rng, &bits, &sums, early);
   else
-    leader_old = ring_main_mixed(r, &k, &rng, &sums, early);
+    leader_old = ring_main_mixed(r, &k, &rng, &bits, &sums, early);
+  const ring_arrays a = {r->cell, r->speed, r->occ};
   for (int32_t i = early - 1; i >= 0; --i) {
     int32_t x = r->cell[i];
-    ring_vehicle(r, &k, &rng, &sums, i, leader_old, 1, KINDS_MIXED, 1, 1);
+    ring_vehicle(r, k, a, &rng, &bits, &sums, i, leader_old, 1, KINDS_MIXED, 1, 1);
     leader_old = x;
   }
   r->rng = rng;
+  r->slow_bits = bits;
   busca_step_stats *s = &r->stats;
   s->moved[0] = sums.moved_bus + sums.moved_car;
   s->in_lane[0] = n;
@@ -337,7 +352,7 @@ static void ring_sequential(busca_road *r) {
     int32_t x = r->cell[i];
     int32_t v = accelerate_and_load(r, &k, i);
     v = decelerate(r, &k, i, v, ring_gap(k.L, x, r->cell[i + 1 < n ? i + 1 : 0]));
-    v = slow_down(&r->rng, k.thr_slow, v);
+    v = slow_down(&r->slow_bits, &r->rng, v);
     r->speed[i] = v;
     count_move(r, i, x, v);
     r->occ[x] = -1;
@@ -425,7 +440,7 @@ static inline int32_t own_gap(const busca_road *r, int32_t i) {
 /* Phase 4 for vehicle i: deceleration, then slowdown unless it changed lanes. */
 static inline int32_t phase_four(busca_road *r, const rules *k, int32_t i) {
   int32_t v = decelerate(r, k, i, r->speed[i], own_gap(r, i));
-  return r->changed[i] ? v : slow_down(&r->rng, k->thr_slow, v);
+  return r->changed[i] ? v : slow_down(&r->slow_bits, &r->rng, v);
 }
 
 static void general_parallel(busca_road *r) {
