@@ -26,13 +26,15 @@ static const bench_case cases[] = {
 
 static void usage(void) {
   printf(
-      "usage: busca bench [--seconds S] [--cells L] [--update parallel|sequential]\n"
+      "usage: busca bench [--seconds S] [--cells L] [--case K] [--update parallel|sequential]\n"
       "\n"
       "Measures the CA core on one thread: vehicle-updates per second for the\n"
       "issue's three cases (1 lane, f_B=1, alpha=0.01, rho=0.2 and 0.5; 2 lanes,\n"
       "f_B=0.5, alpha=0.1, rho=0.3), after a 3000-step transient, each for about\n"
-      "S seconds (default 2), the best of three rounds; memory of one road; and\n"
-      "the heap growth during the step loop (must be 0).\n");
+      "S seconds (default 2), the best of three rounds; the heap one road takes\n"
+      "(measured with mallinfo2 around busca_road_create); and the heap growth\n"
+      "during the step loop (must be 0). --case K runs only case K (1..3), e.g.\n"
+      "under perf.\n");
 }
 
 static size_t heap_in_use(void) {
@@ -56,17 +58,10 @@ static double time_round(busca_road *road, double seconds, size_t *heap_growth) 
   return (double)n * (double)steps / elapsed;
 }
 
-static size_t road_bytes(const busca_road_def *d) {
-  /* what busca_road_create allocates: 9 int32 + 2 byte arrays per vehicle
-   * slot (L N slots), the occupancy grid, the sidewalk (8 + 1 bytes a cell)
-   * and the boarding buffer */
-  size_t slots = (size_t)d->cells * (size_t)d->lanes;
-  return slots * (9 * 4 + 2) + slots * 4 + (size_t)d->cells * (8 + 1 + 4) + 80;
-}
-
 int cli_bench_main(int argc, char **argv) {
   double seconds = 2.0;
   int cells = 500;
+  int64_t only = -1; /* --case: one case (1-based), -1 = all */
   busca_update update = BUSCA_UPDATE_PARALLEL;
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
@@ -86,6 +81,9 @@ int cli_bench_main(int argc, char **argv) {
     } else if ((v = cli_option(CMD, argc, argv, &i, "--cells", &bad))) {
       if (!cli_integer(CMD, "--cells", v, 10, 10000000, &n)) return 2;
       cells = (int)n;
+    } else if ((v = cli_option(CMD, argc, argv, &i, "--case", &bad))) {
+      if (!cli_integer(CMD, "--case", v, 1, (int64_t)(sizeof cases / sizeof cases[0]), &only))
+        return 2;
     } else if ((v = cli_option(CMD, argc, argv, &i, "--update", &bad))) {
       if (!strcmp(v, "parallel")) update = BUSCA_UPDATE_PARALLEL;
       else if (!strcmp(v, "sequential")) update = BUSCA_UPDATE_SEQUENTIAL;
@@ -104,6 +102,7 @@ int cli_bench_main(int argc, char **argv) {
   printf("%-46s %9s %14s %12s %12s\n", "case", "vehicles", "M updates/s", "road KiB",
          "step allocs");
   for (size_t c = 0; c < sizeof cases / sizeof cases[0]; ++c) {
+    if (only > 0 && (int64_t)c + 1 != only) continue;
     busca_road_def d = busca_road_def_default();
     d.cells = cells;
     d.lanes = cases[c].lanes;
@@ -112,7 +111,9 @@ int cli_bench_main(int argc, char **argv) {
     d.alpha = cases[c].alpha;
     d.update = update;
     busca_diag diag;
+    size_t heap_before = heap_in_use();
     busca_road *road = busca_road_create(&d, &diag);
+    size_t road_heap = heap_in_use() - heap_before; /* measured, not computed */
     if (!road) {
       cli_error(CMD, "%s", diag.message);
       return 1;
@@ -133,7 +134,7 @@ int cli_bench_main(int argc, char **argv) {
       if (l) snprintf(l, sizeof name - (size_t)(l - name), "L=%d%s", cells, strchr(l, ','));
     }
     printf("%-46s %9d %14.1f %12.1f %12zu\n", name, busca_road_vehicles(road).n, best / 1e6,
-           (double)road_bytes(&d) / 1024.0, growth);
+           (double)road_heap / 1024.0, growth);
     fflush(stdout);
     busca_road_destroy(road);
   }

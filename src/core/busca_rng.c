@@ -62,6 +62,12 @@ void busca_geometric_init(busca_geometric *g, double p) {
     power *= q;
     g->pow_q[k] = power;
   }
+  int k = 0; /* entries >= (j + 1) / GUIDE, j decreasing: k only grows */
+  for (int j = BUSCA_GEOMETRIC_GUIDE - 1; j >= 0; --j) {
+    double bound = (double)(j + 1) / BUSCA_GEOMETRIC_GUIDE; /* exact: power of 2 */
+    while (k < BUSCA_GEOMETRIC_BLOCK && g->pow_q[k] >= bound) ++k;
+    g->guide[j] = (uint16_t)k;
+  }
 }
 
 int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng, int64_t cap) {
@@ -71,9 +77,9 @@ int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng, int64_t c
   for (int64_t base = 0; base < cap; base += B) {
     double u = busca_rng_uniform(rng);
     if (u < g->pow_q[B - 1]) continue;
-    /* k = number of entries > u (binary search without branches) */
-    int64_t k = 0;
-    for (int64_t step = B / 2; step > 0; step >>= 1) k += (g->pow_q[k + step - 1] > u) ? step : 0;
+    /* k = number of entries > u: at least those >= the slice's upper end */
+    int64_t k = g->guide[(int)(u * BUSCA_GEOMETRIC_GUIDE)];
+    while (k < B && g->pow_q[k] > u) ++k;
     return base + k < cap ? base + k : cap;
   }
   return cap;

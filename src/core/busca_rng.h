@@ -87,12 +87,16 @@ uint32_t busca_rng_below(busca_rng *rng, uint32_t n);
 
 /* Geometric draws for one success probability p in (0, 1): the number of
  * failures before the first success of Bernoulli(p) trials, with the same
- * distribution as drawing trial by trial. One uniform decides a block of 256
- * trials at once (all failures with probability (1-p)^256); otherwise the
- * first success in the block is found in a table of (1-p)^(k+1). */
-enum { BUSCA_GEOMETRIC_BLOCK = 256 };
+ * distribution as drawing trial by trial. One uniform u decides a block of
+ * 256 trials at once (all failures with probability (1-p)^256); otherwise
+ * the first success in the block is the number of table entries
+ * (1-p)^(k+1) above u, found from a guide table indexed by u's leading bits
+ * (Chen and Asau's indexed search: on average one or two comparisons). */
+enum { BUSCA_GEOMETRIC_BLOCK = 256, BUSCA_GEOMETRIC_GUIDE = 512 };
 typedef struct busca_geometric {
   double pow_q[BUSCA_GEOMETRIC_BLOCK]; /* (1 - p)^(k + 1), decreasing */
+  /* guide[j] = entries >= (j + 1) / GUIDE: all above any u in that slice */
+  uint16_t guide[BUSCA_GEOMETRIC_GUIDE];
 } busca_geometric;
 
 void busca_geometric_init(busca_geometric *g, double p);

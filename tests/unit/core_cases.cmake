@@ -26,4 +26,5 @@ set(BUSCA_CORE_CASES
   flow_and_headways
   t_cap
   state_errors
+  geometric_draws
 )

@@ -680,6 +680,55 @@ static void test_state_errors(void) {
   busca_road_destroy(r);
 }
 
+/* Geometric spawning gaps: the guided table search gives exactly the count
+ * of table entries above u (checked against a linear count for the same u),
+ * and the draws have the geometric mean (1-p)/p; the 64-lane slowdown
+ * masks are Bernoulli(p). */
+static void test_geometric_draws(void) {
+  const double ps[] = {1e-4, 1e-3, 0.01, 0.1, 0.3, 0.5, 0.9, 0.999};
+  for (size_t c = 0; c < sizeof ps / sizeof ps[0]; ++c) {
+    static busca_geometric g;
+    busca_geometric_init(&g, ps[c]);
+    busca_rng rng, copy;
+    busca_rng_seed(&rng, 11, c);
+    for (int t = 0; t < 100000; ++t) {
+      copy = rng;
+      int64_t got = busca_geometric_draw(&g, &rng, 256);
+      /* reference: the first uniform decides the first block */
+      double u = busca_rng_uniform(&copy);
+      int64_t want = 0;
+      if (u < g.pow_q[BUSCA_GEOMETRIC_BLOCK - 1]) {
+        want = -1; /* no success in the block: capped at 256 */
+      } else {
+        while (want < BUSCA_GEOMETRIC_BLOCK && g.pow_q[want] > u) ++want;
+      }
+      if (want < 0) want = 256;
+      if (got != want) {
+        CHECK_EQ(got, want);
+        break;
+      }
+    }
+    /* uncapped mean over many draws */
+    double sum = 0.0, sum2 = 0.0;
+    const int draws = 200000;
+    for (int t = 0; t < draws; ++t) {
+      double k = (double)busca_geometric_draw(&g, &rng, INT64_MAX / 2);
+      sum += k;
+      sum2 += k * k;
+    }
+    double mean = sum / draws, var = sum2 / draws - mean * mean;
+    double want_mean = (1.0 - ps[c]) / ps[c];
+    CHECK_NEAR(mean, want_mean, 5.0 * sqrt(var / draws) + 1e-9);
+    /* slowdown masks: 64 Bernoulli(p) bits per word */
+    uint64_t thr = (uint64_t)(ps[c] * 18446744073709551616.0);
+    int64_t ones = 0;
+    const int words = 20000;
+    for (int t = 0; t < words; ++t) ones += __builtin_popcountll(busca_rng_bernoulli_mask(&rng, thr));
+    double n_bits = 64.0 * words, frac = (double)ones / n_bits;
+    CHECK_NEAR(frac, ps[c], 5.0 * sqrt(ps[c] * (1.0 - ps[c]) / n_bits));
+  }
+}
+
 typedef struct test_case {
   const char *name;
   void (*fn)(void);
@@ -712,6 +761,7 @@ static const test_case cases[] = {
     {"flow_and_headways", test_measure_flow_and_headways},
     {"t_cap", test_t_cap},
     {"state_errors", test_state_errors},
+    {"geometric_draws", test_geometric_draws},
 };
 
 int main(int argc, char **argv) {
