@@ -266,8 +266,18 @@ static inline __attribute__((always_inline)) void ring_vehicle(
 /* Vehicles n-1 down to `early`, for one combination of assumptions. */
 static inline __attribute__((always_inline)) int32_t ring_main(
     busca_road *r, const rules *rules_in, busca_rng *rng, busca_bits *bits_io,
-    ring_sums *sums_io, int32_t early, int kinds, int limited, int long_dwell) {
-  const rules k = *rules_in;
+    ring_sums *sums_io, int32_t early, int kinds, int limited, int long_dwell, int paper) {
+  rules k = *rules_in;
+  if (paper) { /* MODEL.md's vmax = 5, a_dec = 2 as constants: fewer live registers */
+    k.vmax = 5;
+    k.a_dec = 2;
+    k.K = 2;
+    k.S_const = 6;
+    k.look = 10;
+    k.p_none = 11;
+    k.mask0 = ~(uint64_t)0;
+    k.mask1 = 0xffff;
+  }
   const ring_arrays a = {r->cell, r->speed, r->occ};
   busca_bits bits = *bits_io;
   ring_sums sums = *sums_io;
@@ -282,16 +292,18 @@ static inline __attribute__((always_inline)) int32_t ring_main(
   return leader_old;
 }
 
-#define RING_MAIN_VARIANT(name, kinds, limited, long_dwell)                           \
+#define RING_MAIN_VARIANT(name, kinds, limited, long_dwell, paper)                    \
   static __attribute__((noinline)) int32_t name(busca_road *r, const rules *k,         \
                                                 busca_rng *rng, busca_bits *bits,      \
                                                 ring_sums *sums, int32_t early) {      \
-    return ring_main(r, k, rng, bits, sums, early, kinds, limited, long_dwell);        \
+    return ring_main(r, k, rng, bits, sums, early, kinds, limited, long_dwell, paper); \
   }
-RING_MAIN_VARIANT(ring_main_buses, KINDS_BUSES, 0, 0)
-RING_MAIN_VARIANT(ring_main_cars, KINDS_CARS, 0, 0)
-RING_MAIN_VARIANT(ring_main_mixed, KINDS_MIXED, 0, 0)
-RING_MAIN_VARIANT(ring_main_general, KINDS_MIXED, 1, 1)
+RING_MAIN_VARIANT(ring_main_buses, KINDS_BUSES, 0, 0, 0)
+RING_MAIN_VARIANT(ring_main_cars, KINDS_CARS, 0, 0, 0)
+RING_MAIN_VARIANT(ring_main_mixed, KINDS_MIXED, 0, 0, 0)
+RING_MAIN_VARIANT(ring_main_general, KINDS_MIXED, 1, 1, 0)
+RING_MAIN_VARIANT(ring_main_buses_paper, KINDS_BUSES, 0, 0, 1)
+RING_MAIN_VARIANT(ring_main_mixed_paper, KINDS_MIXED, 0, 0, 1)
 #undef RING_MAIN_VARIANT
 
 /* The hot loop of the benchmarks. Phases 3-5 fused in one pass over the
@@ -321,10 +333,13 @@ static void ring_parallel(busca_road *r) {
   int32_t leader_old;
   if (k.capacity > 0 || r->def.dwell > 1)
     leader_old = ring_main_general(r, &k, &rng, &bits, &sums, early);
-  else if (r->n_bus == n)
-    leader_old = ring_main_buses(r, &k, &rng, &bits, &sums, early);
   else if (r->n_bus == 0)
     leader_old = ring_main_cars(r, &k, &rng, &bits, &sums, early);
+  else if (k.vmax == 5 && k.a_dec == 2 && k.look == 10)
+    leader_old = r->n_bus == n ? ring_main_buses_paper(r, &k, &rng, &bits, &sums, early)
+                               : ring_main_mixed_paper(r, &k, &rng, &bits, &sums, early);
+  else if (r->n_bus == n)
+    leader_old = ring_main_buses(r, &k, &rng, &bits, &sums, early);
   else
     leader_old = ring_main_mixed(r, &k, &rng, &bits, &sums, early);
   const ring_arrays a = {r->cell, r->speed, r->occ};

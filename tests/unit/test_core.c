@@ -485,16 +485,25 @@ static int same_roads(const busca_road *a, const busca_road *b) {
 }
 
 static void test_kernels_agree(void) {
-  for (int k = 0; k < 16; ++k) {
+  for (int k = 0; k < 28; ++k) {
     busca_road_def d = busca_road_def_default();
     d.cells = 300;
-    d.density = 0.05 + 0.06 * k;
+    d.density = 0.05 + 0.06 * (k % 16);
     d.bus_fraction = (k % 4) / 3.0;
     d.alpha = k % 3 == 0 ? 0.3 : 0.01;
     d.stop_spacing = 1 + k % 3;
     d.capacity = k % 5 == 0 ? 3 : 0;
     d.dwell = 1 + k % 2;
     d.update = (busca_update)(k % 2);
+    if (k >= 16) { /* the ring kernel's specialised loops: parallel, T_wait = 1, c = inf,
+                      all buses or mixed, with MODEL.md's vmax = 5, a_dec = 2 and others */
+      d.update = BUSCA_UPDATE_PARALLEL;
+      d.dwell = 1;
+      d.capacity = 0;
+      d.bus_fraction = k % 2 ? 1.0 : 0.5;
+      d.vmax = (int32_t[]){5, 5, 3, 7, 5, 9}[(k - 16) % 6];
+      d.a_dec = (int32_t[]){2, 2, 1, 2, 1, 3}[(k - 16) % 6];
+    }
     busca_road *a = make(d), *b = make(d);
     busca_road_seed(a, 99, (uint64_t)k);
     busca_road_seed(b, 99, (uint64_t)k);
