@@ -15,6 +15,7 @@ static const char usage[] =
     "  sweep    a parameter grid from a scenario file, on all cores\n"
     "  bench    speed and memory figures of the CA core\n"
     "  net      generate a SUMO ring network\n"
+    "  plot     line plots (SVG) from result CSVs, averaged over trials\n"
     "  sumo     the CA's bus rules on SUMO vehicles (coupled run)\n"
     "  fcd      flow, speeds and a space-time diagram from an FCD file\n"
     "\n"
@@ -35,13 +36,15 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "sweep")) return busca_sweep_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "bench")) return cli_bench_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "plot")) return cli_plot_main(argc - 1, argv + 1);
 #ifdef BUSCA_HAVE_SUMO_CLI
   if (!strcmp(cmd, "sumo")) return cli_sumo_main(argc - 1, argv + 1);
 #endif
 #ifdef BUSCA_HAVE_FCD_CLI
   if (!strcmp(cmd, "fcd")) return cli_fcd_main(argc - 1, argv + 1);
 #endif
-  fprintf(stderr, "busca: unknown command '%s': allowed are run, sweep, bench, net, sumo, fcd\n",
+  fprintf(stderr,
+          "busca: unknown command '%s': allowed are run, sweep, bench, net, plot, sumo, fcd\n",
           cmd);
   return 2;
 }

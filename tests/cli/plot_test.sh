@@ -1,0 +1,214 @@
+#!/bin/sh
+# plot_test.sh CASE BUSCA SOURCE_DIR - `busca plot` as a user runs it: the
+# averaged series (exact, through --table), the SVG's series and legend,
+# filters, one-line errors and no output left behind by a failure.
+set -u
+case_name=$1
+B=$2
+SRC=$3
+DATA=$SRC/tests/data/plot
+MEANS=$DATA/means.csv
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/busca-plot.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK" || exit 2
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# expect_error NEEDLE CMD...: exit status 2, exactly one line on stderr
+# containing NEEDLE, nothing on stdout.
+expect_error() {
+  needle=$1
+  shift
+  "$@" >out.txt 2>err.txt
+  rc=$?
+  [ "$rc" -eq 2 ] || fail "'$*' exited $rc, expected 2"
+  lines=$(wc -l <err.txt)
+  [ "$lines" -eq 1 ] || fail "'$*' wrote $lines stderr lines: $(cat err.txt)"
+  grep -qF -- "$needle" err.txt || fail "'$*': '$(cat err.txt)' lacks '$needle'"
+  [ ! -s out.txt ] || fail "'$*' wrote to stdout: $(head -c 200 out.txt)"
+  echo "ok: $* -> $(cat err.txt)"
+}
+
+# same_table GOT WANT: same header, same text fields, numbers equal to 1e-12
+# (relative), empty fields empty in both.
+same_table() {
+  awk -F, -v tol=1e-12 'NR == FNR { want[FNR] = $0; nw = FNR; next }
+    { ng = FNR
+      if (FNR == 1) { if ($0 != want[1]) { print "header " $0 " / " want[1]; bad = 1 }; next }
+      n = split(want[FNR], w, ","); m = split($0, g, ",")
+      if (n != m) { print "line " FNR ": " m " fields, want " n; bad = 1; next }
+      for (i = 1; i <= n; i++) {
+        if (w[i] == g[i]) continue
+        if (w[i] != "" && g[i] != "" && w[i] ~ /^-?[0-9.eE+-]+$/ && g[i] ~ /^-?[0-9.eE+-]+$/) {
+          d = w[i] - g[i]; if (d < 0) d = -d; s = w[i] < 0 ? -w[i] : w[i]
+          if (d <= tol * (s > 1 ? s : 1)) continue
+        }
+        print "line " FNR " field " i ": got " g[i] ", want " w[i]; bad = 1
+      } }
+    END { if (ng != nw) { print ng " lines, want " nw; bad = 1 }; exit bad }' "$2" "$1" ||
+    fail "$1 differs from the expected table"
+}
+
+case $case_name in
+help)
+  "$B" plot --help >h.txt || fail "busca plot --help exited non-zero"
+  grep -q "^usage: busca plot" h.txt || fail "no usage line"
+  grep -q "standard error" h.txt || fail "--help does not say the bars are standard errors"
+  for opt in -x -y --by --where --mean --raw --no-errors --dashed --logx --logy --xlabel \
+    --ylabel --title --xmin --xmax --ymin --ymax --width --height --table -o; do
+    grep -q -- "$opt" h.txt || fail "--help does not mention $opt"
+  done
+  "$B" --help | grep -q "plot" || fail "busca --help does not list plot"
+  echo "ok: busca plot --help documents every option"
+  ;;
+table_means)
+  # trials of a point averaged: mean, standard error s/sqrt(n), n; rows in
+  # any order; series sorted by value; a point of one row has no error
+  "$B" plot "$MEANS" -x density_requested -y flow --by alpha --table >t.csv || fail "table"
+  cat >want.csv <<'EOF'
+alpha,density_requested,flow,flow_se,n
+0.01,0.1,0.3,0.05773502691896258,3
+0.01,0.2,0.6,0.1,2
+0.1,0.1,0.1,,1
+0.1,0.2,0.3,0.05,2
+EOF
+  same_table t.csv want.csv
+  # --raw keeps every row, sorted by x within the series, input order on ties
+  "$B" plot "$MEANS" -x density_requested -y flow --by alpha --raw --table -o r.csv || fail raw
+  cat >want.csv <<'EOF'
+alpha,density_requested,flow,flow_se,n
+0.01,0.1,0.2,,1
+0.01,0.1,0.4,,1
+0.01,0.1,0.3,,1
+0.01,0.2,0.5,,1
+0.01,0.2,0.7,,1
+0.1,0.1,0.1,,1
+0.1,0.2,0.25,,1
+0.1,0.2,0.35,,1
+EOF
+  same_table r.csv want.csv
+  # no --by: one series over all rows; a quoted field with a comma is one field
+  "$B" plot "$MEANS" -x density_requested -y flow --mean --table >a.csv || fail "no --by"
+  cat >want.csv <<'EOF'
+density_requested,flow,flow_se,n
+0.1,0.25,0.06454972243679029,4
+0.2,0.45,0.09789450103725608,4
+EOF
+  same_table a.csv want.csv
+  echo "ok: --table gives the means, standard errors and counts computed by hand"
+  ;;
+missing_values)
+  # an empty y (t_cap never reached) is a missing value: left out of the mean
+  "$B" plot "$MEANS" -x density_requested -y t_cap --by alpha --table >t.csv || fail "t_cap"
+  cat >want.csv <<'EOF'
+alpha,density_requested,t_cap,t_cap_se,n
+0.01,0.1,200,100,2
+0.01,0.2,300,100,2
+0.1,0.1,50,,1
+0.1,0.2,70,10,2
+EOF
+  same_table t.csv want.csv
+  echo "ok: empty fields are skipped, not averaged as zeros"
+  ;;
+filters)
+  # --where: the same column twice means either value, other columns all
+  "$B" plot "$MEANS" -x density_requested -y flow --by alpha --where alpha=0.01 --table \
+    >w.csv || fail "where"
+  [ "$(cut -d, -f1 w.csv | sort -u | tr '\n' ' ')" = "0.01 alpha " ] ||
+    fail "one series: $(cat w.csv)"
+  "$B" plot "$MEANS" -x density_requested -y flow --by alpha --where alpha=1e-2 \
+    --where alpha=10^-1 --table >w.csv || fail "where or"
+  [ "$(wc -l <w.csv)" -eq 5 ] || fail "either alpha: $(cat w.csv)"
+  "$B" plot "$MEANS" -x density_requested -y flow --where density_requested=0.1 \
+    --where alpha=0.100000001 --table >w.csv || fail "where and"
+  [ "$(sed -n 2p w.csv)" = "0.1,0.1,,1" ] || fail "both columns: $(cat w.csv)"
+  "$B" plot "$MEANS" -x density_requested -y flow --by note --where note="a, quoted" --table \
+    >w.csv || fail "where text"
+  [ "$(sed -n 2p w.csv)" = '"a, quoted",0.2,0.5,,1' ] || fail "text value: $(cat w.csv)"
+  echo "ok: --where filters numerically (10^E, six digits), as text, OR within a column"
+  ;;
+sweep_svg)
+  "$B" sweep "$SRC/tests/data/cli/small_sweep.xml" --threads 1 --quiet -o s.csv || fail "sweep"
+  "$B" plot s.csv -x density_requested -y flow --by alpha --title "small sweep" \
+    -o fd.svg || fail "plot"
+  head -c 200 fd.svg | grep -q "<svg" || fail "not an SVG"
+  [ "$(grep -c 'class="series"' fd.svg)" -eq 2 ] || fail "expected 2 series"
+  [ "$(grep -c '<polyline' fd.svg)" -eq 2 ] || fail "expected one polyline per series"
+  # three densities: three points on each line
+  awk '/<polyline/ { sub(/.*points="/, ""); sub(/".*/, ""); if (split($0, p, " ") != 3) bad = 1 }
+    END { exit bad }' fd.svg || fail "a polyline without 3 points"
+  grep -q '>alpha=0.01<' fd.svg || fail "legend alpha=0.01"
+  grep -q '>alpha=0.1<' fd.svg || fail "legend alpha=0.1"
+  grep -q '>small sweep<' fd.svg || fail "title"
+  grep -q '>density_requested<' fd.svg || fail "x label defaults to the column"
+  # error bars (2 trials per point) unless --no-errors
+  grep -q 'V[0-9.-]*M' fd.svg || fail "no error bars"
+  "$B" plot s.csv -x density_requested -y flow --by alpha --no-errors -o ne.svg || fail "plot"
+  if grep -q 'V[0-9.-]*M' ne.svg; then fail "--no-errors still draws error bars"; fi
+  # --dashed picks a series by its --by value; --logx gives decade labels
+  "$B" plot s.csv -x alpha -y speed --by density_requested --dashed 0.6 --logx \
+    --xlabel "arrival rate" --width 800 --height 400 -o sa.svg || fail "plot log"
+  [ "$(grep -c 'class="series"' sa.svg)" -eq 3 ] || fail "expected 3 series by density"
+  [ "$(grep -c '<g fill="none" stroke-width="1.5" stroke-dasharray' sa.svg)" -eq 1 ] ||
+    fail "expected one dashed series"
+  grep -q '<tspan[^>]*>-1<' sa.svg || fail "no 10^-1 tick on the log axis"
+  grep -q 'width="800" height="400"' sa.svg || fail "size"
+  grep -q '>arrival rate<' sa.svg || fail "x label"
+  echo "ok: one polyline per series, legend labels, error bars, dashed, log axis"
+  ;;
+errors)
+  S="$MEANS -x density_requested -y flow"
+  expect_error "unknown column 'flo' for -y" "$B" plot $S -y flo -o o.svg
+  expect_error "allowed are model, point, trial, density_requested, alpha, flow, t_cap, note" \
+    "$B" plot $S --by alfa -o o.svg
+  expect_error "unknown column 'x' for --where" "$B" plot $S --where x=1 -o o.svg
+  expect_error "no rows left after --where alpha=0.5" "$B" plot $S --where alpha=0.5 -o o.svg
+  expect_error "value 'ca' of column 'model' (-x) is not a number" \
+    "$B" plot "$MEANS" -x model -y flow -o o.svg
+  expect_error "bad_number.csv:2: value 'fast'" \
+    "$B" plot "$DATA/bad_number.csv" -x density_requested -y flow -o o.svg
+  expect_error "bad_fields.csv:3: 2 fields, the header has 3" \
+    "$B" plot "$DATA/bad_fields.csv" -x density_requested -y flow -o o.svg
+  expect_error "missing.csv" "$B" plot missing.csv -x a -y b -o o.svg
+  expect_error "missing -y" "$B" plot "$MEANS" -x density_requested -o o.svg
+  expect_error "no output file" "$B" plot $S
+  expect_error "no input" "$B" plot -x a -y b -o o.svg
+  expect_error "unknown option '--bogus'" "$B" plot $S --bogus -o o.svg
+  expect_error "needs a value" "$B" plot $S -o
+  expect_error "'10' for --width" "$B" plot $S --width 10 -o o.svg
+  expect_error "'1e9' for --height" "$B" plot $S --height 1e9 -o o.svg
+  expect_error "'abc' for --xmin" "$B" plot $S --xmin abc -o o.svg
+  expect_error "'inf' for --ymax" "$B" plot $S --ymax inf -o o.svg
+  expect_error "--xmin 1 must be below --xmax 0" "$B" plot $S --xmin 1 --xmax 0 -o o.svg
+  expect_error "--logy needs positive" "$B" plot $S --logy --ymin 0 -o o.svg
+  expect_error "'alpha' for --where: allowed is COLUMN=VALUE" "$B" plot $S --where alpha -o o.svg
+  expect_error "--dashed '0' needs --by" "$B" plot $S --dashed 0 -o o.svg
+  expect_error "must be a --by column" "$B" plot $S --by alpha --dashed model=ca -o o.svg
+  expect_error "no series has alpha=0.5" "$B" plot $S --by alpha --dashed 0.5 -o o.svg
+  ;;
+no_partial_output)
+  echo keep >keep.svg
+  expect_error "unknown column" "$B" plot "$MEANS" -x density_requested -y nope -o keep.svg
+  [ "$(cat keep.svg)" = keep ] || fail "a failed plot replaced keep.svg"
+  expect_error "no rows left" "$B" plot "$MEANS" -x density_requested -y flow \
+    --where alpha=7 -o new.svg
+  [ ! -e new.svg ] || fail "a failed plot left new.svg"
+  expect_error "not a number" "$B" plot "$DATA/bad_number.csv" -x density_requested -y flow \
+    --table -o new.csv
+  [ ! -e new.csv ] || fail "a failed --table left new.csv"
+  if "$B" plot "$MEANS" -x density_requested -y flow -o no-such-dir/p.svg 2>err.txt; then
+    fail "writing into a missing directory succeeded"
+  fi
+  [ "$(wc -l <err.txt)" -eq 1 ] && grep -q "no-such-dir" err.txt || fail "message: $(cat err.txt)"
+  leftovers=$(ls -A | grep -v -e '^keep.svg$' -e '^out.txt$' -e '^err.txt$' || true)
+  [ -z "$leftovers" ] || fail "files left behind: $leftovers"
+  echo "ok: failed plots leave no output and keep existing files"
+  ;;
+*)
+  fail "no such case: $case_name"
+  ;;
+esac
+exit 0
