@@ -5,6 +5,7 @@
 
 #include "busca_net.h"
 #include "busca_sumo.h"
+#include "../check.h"
 
 #include <errno.h>
 #include <math.h>
@@ -23,28 +24,9 @@
 #define MAX_EDGES 64
 #define LAPS 3
 
-static int failures;
 static char case_dir[2048];
 static busca_net_def ring;
 static char net_path[4096];
-
-#define CHECK(cond)                                                                                \
-  do {                                                                                             \
-    if (!(cond)) {                                                                                 \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                     \
-      failures++;                                                                                  \
-    }                                                                                              \
-  } while (0)
-
-#define CHECK_OK(expr, diag)                                                                       \
-  do {                                                                                             \
-    busca_status st_ = (expr);                                                                     \
-    if (st_ != BUSCA_OK) {                                                                         \
-      fprintf(stderr, "%s:%d: %s: %s (%s)\n", __FILE__, __LINE__, #expr, busca_status_str(st_),    \
-              (diag)->message);                                                                    \
-      failures++;                                                                                  \
-    }                                                                                              \
-  } while (0)
 
 /* expr must fail with status want and a message containing word. */
 #define CHECK_FAILS(expr, want, word, diag)                                                        \

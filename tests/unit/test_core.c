@@ -11,33 +11,7 @@
 #include "busca_rng.h"
 #include "busca_road.h"
 #include "busca_run.h"
-
-static int failures;
-#define CHECK(cond)                                                      \
-  do {                                                                   \
-    if (!(cond)) {                                                       \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      failures++;                                                        \
-    }                                                                    \
-  } while (0)
-#define CHECK_EQ(a, b)                                                   \
-  do {                                                                   \
-    long long a_ = (long long)(a), b_ = (long long)(b);                  \
-    if (a_ != b_) {                                                      \
-      fprintf(stderr, "%s:%d: %s == %lld, expected %s == %lld\n", __FILE__, __LINE__, #a, \
-              a_, #b, b_);                                               \
-      failures++;                                                        \
-    }                                                                    \
-  } while (0)
-#define CHECK_NEAR(a, b, tol)                                            \
-  do {                                                                   \
-    double a_ = (a), b_ = (b);                                           \
-    if (!(fabs(a_ - b_) <= (tol))) {                                     \
-      fprintf(stderr, "%s:%d: %s == %.10g, expected %.10g (tol %g)\n", __FILE__, __LINE__, \
-              #a, a_, b_, (double)(tol));                                \
-      failures++;                                                        \
-    }                                                                    \
-  } while (0)
+#include "../check.h"
 
 /* A deterministic def: no slowdown, no passengers appearing. */
 static busca_road_def quiet_def(int cells, int lanes) {

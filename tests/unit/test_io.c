@@ -24,40 +24,12 @@
 #include "busca_png.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
+#include "../check.h"
 
 #ifndef BUSCA_TEST_DATA
 #define BUSCA_TEST_DATA "tests/data"
 #endif
 
-static int failures;
-
-#define CHECK(cond)                                                      \
-  do {                                                                   \
-    if (!(cond)) {                                                       \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      failures++;                                                        \
-    }                                                                    \
-  } while (0)
-
-#define CHECK_STR(a, b)                                                      \
-  do {                                                                       \
-    const char *a_ = (a), *b_ = (b);                                         \
-    if (!a_ || !b_ || strcmp(a_, b_) != 0) {                                 \
-      fprintf(stderr, "%s:%d: '%s' != '%s'\n", __FILE__, __LINE__,           \
-              a_ ? a_ : "(null)", b_ ? b_ : "(null)");                       \
-      failures++;                                                            \
-    }                                                                        \
-  } while (0)
-
-#define CHECK_HAS(haystack, needle)                                              \
-  do {                                                                           \
-    const char *h_ = (haystack);                                                 \
-    if (!h_ || !strstr(h_, (needle))) {                                          \
-      fprintf(stderr, "%s:%d: '%s' does not contain '%s'\n", __FILE__, __LINE__, \
-              h_ ? h_ : "(null)", (needle));                                     \
-      failures++;                                                                \
-    }                                                                            \
-  } while (0)
 
 /* Helpers ------------------------------------------------------------------ */
 

@@ -4,6 +4,7 @@
 
 #include "busca_net.h"
 #include "busca_sumo.h"
+#include "../check.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -23,28 +24,7 @@
 #define BUSCA_NET_DIR "net"
 #endif
 
-static int failures;
 static char case_dir[2048]; /* BUSCA_TEST_TMP/test_net_<case>: files of this case */
-
-#define CHECK(cond)                                                                                \
-  do {                                                                                             \
-    if (!(cond)) {                                                                                 \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                     \
-      failures++;                                                                                  \
-    }                                                                                              \
-  } while (0)
-
-#define CHECK_OK(expr, diag)                                                                       \
-  do {                                                                                             \
-    busca_status st_ = (expr);                                                                     \
-    if (st_ != BUSCA_OK) {                                                                         \
-      fprintf(stderr, "%s:%d: %s: %s (%s)\n", __FILE__, __LINE__, #expr, busca_status_str(st_),    \
-              (diag)->message);                                                                    \
-      failures++;                                                                                  \
-    }                                                                                              \
-  } while (0)
-
-#define CHECK_NEAR(a, b, tol) CHECK(fabs((a) - (b)) <= (tol))
 
 static void tmp_path(char *buf, size_t size, const char *name) {
   snprintf(buf, size, "%s/%s", case_dir, name);
