@@ -1,0 +1,174 @@
+/* busca_fcd_read.h - streaming reader of SUMO FCD files, and the analysis
+ * of an FCD run on a busca ring: flow, speeds, space-time diagram.
+ *
+ * Reader: a pull parser over libxml2's xmlTextReader (no DOM, constant
+ * memory for files of any size; network access disabled; libxml2 never
+ * prints: its errors become a busca_diag with the file and line). The
+ * document is <fcd-export> holding <timestep time="..."> elements, each
+ * holding <vehicle id x y angle type speed pos lane .../> records, as
+ * `sumo --fcd-output` and busca_fcd.h write them. Other elements inside a
+ * timestep (<person>, <container>) and extra vehicle attributes (slope,
+ * acceleration, ...) are skipped. Errors (BUSCA_ERR_PARSE, message
+ * "file:line: ..."): malformed XML, a root that is not <fcd-export>, a
+ * <vehicle> outside a <timestep>, a nested <timestep>, a missing attribute
+ * of those eight, a non-numeric or non-finite number, a lane id not of the
+ * ring's form "e<edge>_<index>". Plain XML only (decompress .gz first; "-"
+ * reads standard input).
+ *
+ * Analysis: the timesteps whose time t satisfies from < t <= to (from
+ * exclusive, to inclusive; times within BUSCA_FCD_TIME_EPS of a bound count
+ * as equal to it). A timestep's speeds describe the motion of the interval
+ * that ends at it, so CA steps T_tau+1 .. T_tau+T, written at times
+ * 1.65 k, are exactly the window (1.65 T_tau, 1.65 (T_tau+T)]: the flow of
+ * `busca run --transient A --steps B --fcd F` is that of the FCD analysed
+ * with from = 1.65 A (to the 2-decimal rounding of the FCD's speeds). The
+ * default window is the whole file; note that a CA file's timestep 0 holds
+ * the initial state (speeds vmax, no motion), so from = 0 skips it. */
+#ifndef BUSCA_FCD_READ_H
+#define BUSCA_FCD_READ_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "busca_measure.h"
+#include "busca_net.h"
+#include "busca_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Reader ------------------------------------------------------------------ */
+
+typedef struct busca_fcd_reader busca_fcd_reader;
+
+typedef enum busca_fcd_event {
+  BUSCA_FCD_END = 0,      /* end of the document (well-formed, root closed) */
+  BUSCA_FCD_TIMESTEP = 1, /* a <timestep> starts: busca_fcd_reader_time */
+  BUSCA_FCD_VEHICLE = 2   /* a <vehicle> of the current timestep */
+} busca_fcd_event;
+
+/* One vehicle record. Strings are valid until the next call to
+ * busca_fcd_reader_next. */
+typedef struct busca_fcd_vehicle {
+  const char *id, *type, *lane; /* lane id "e<edge>_<lane_index>" */
+  int edge, lane_index;         /* parsed from the lane id */
+  double x, y, angle;           /* m, m, degrees (SUMO's convention) */
+  double speed;                 /* m/s */
+  double pos;                   /* m, front position on the lane */
+  double time;                  /* s, of the enclosing timestep */
+  long line;                    /* line of the <vehicle> tag */
+} busca_fcd_vehicle;
+
+/* Opens path ("-" = standard input) for reading; NULL and diag on failure. */
+busca_fcd_reader *busca_fcd_reader_open(const char *path, busca_diag *diag);
+
+/* Reads from memory (not copied: must outlive the reader); `name` is used in
+ * messages. For tests and fuzz drivers. */
+busca_fcd_reader *busca_fcd_reader_open_memory(const char *data, size_t size,
+                                               const char *name, busca_diag *diag);
+
+/* Frees the reader (NULL is a no-op); closes the file it opened. */
+void busca_fcd_reader_close(busca_fcd_reader *r);
+
+/* Advances to the next timestep or vehicle, or to the end (*event
+ * BUSCA_FCD_END, then again on every call). BUSCA_ERR_PARSE or BUSCA_ERR_IO
+ * with "file:line: ..." in diag; the reader is then unusable. */
+busca_status busca_fcd_reader_next(busca_fcd_reader *r, busca_fcd_event *event,
+                                   busca_diag *diag);
+
+/* Time (s) of the current timestep; NaN before the first. */
+double busca_fcd_reader_time(const busca_fcd_reader *r);
+
+/* The current record (after BUSCA_FCD_VEHICLE). */
+const busca_fcd_vehicle *busca_fcd_reader_vehicle(const busca_fcd_reader *r);
+
+/* Line of the current <timestep> or <vehicle> tag (1-based). */
+long busca_fcd_reader_line(const busca_fcd_reader *r);
+
+/* Bytes consumed from the input so far, and its size (-1 when unknown:
+ * pipes, standard input). */
+int64_t busca_fcd_reader_bytes(const busca_fcd_reader *r);
+int64_t busca_fcd_reader_size(const busca_fcd_reader *r);
+
+/* Timesteps and vehicle records read so far. */
+int64_t busca_fcd_reader_timesteps(const busca_fcd_reader *r);
+int64_t busca_fcd_reader_records(const busca_fcd_reader *r);
+
+/* The name used in messages (the path, "stdin", or the memory name). */
+const char *busca_fcd_reader_name(const busca_fcd_reader *r);
+
+/* Analysis ---------------------------------------------------------------- */
+
+/* Window bounds closer than this (s) to a timestep's time count as equal to
+ * it (SUMO's time resolution is 1 ms). */
+#define BUSCA_FCD_TIME_EPS 5e-4
+
+typedef struct busca_fcd_opts {
+  double from; /* window start (exclusive), s; -INFINITY = from the start */
+  double to;   /* window end (inclusive), s; INFINITY = to the end */
+  /* Space-time diagram, two ways (either or both may be NULL):
+   * - spacetime: a caller's buffer (busca_spacetime_create with the ring's
+   *   cells and lanes); the k-th timestep of the window fills row k, rows
+   *   past its `steps` are not recorded; the sidewalk rows stay empty.
+   * - spacetime_out: receives a new buffer (free with
+   *   busca_spacetime_destroy) with one row per timestep of the window and
+   *   first_step = round(t_first / dt) (0 with a single timestep): for a CA
+   *   file analysed from 1.65 T_tau that is T_tau + 1, as the CA's own
+   *   buffer of steps T_tau+1 .. T_tau+T. Needs about twice its size while
+   *   growing; over spacetime_max_bytes (0 = no limit) is BUSCA_ERR_RANGE. */
+  busca_spacetime *spacetime;
+  busca_spacetime **spacetime_out;
+  int64_t spacetime_max_bytes;
+  /* Called once per timestep read and at the end with bytes consumed and
+   * input size (-1 unknown); may be NULL. */
+  void (*progress)(void *user, int64_t bytes, int64_t size);
+  void *progress_user;
+} busca_fcd_opts;
+
+/* The whole file, no space-time diagram, no progress. */
+busca_fcd_opts busca_fcd_opts_default(void);
+
+/* Results over the window. Missing values (no buses, a single timestep's
+ * dt, lanes beyond N) are NaN. Speeds in cells/step convert m/s with the
+ * ring's cell length and BUSCA_STEP_SECONDS (1.65 s). */
+typedef struct busca_fcd_result {
+  int64_t timesteps;             /* timesteps in the window */
+  double first_time, last_time;  /* s */
+  double dt;                     /* spacing (s), uniform (checked) */
+  int64_t records;               /* vehicle records in the window */
+  int64_t vehicles, vehicles_min; /* max and min per timestep */
+  int vehicles_constant;         /* 1 when every timestep has as many */
+  int64_t buses, cars;           /* max per timestep (type "bus" / other) */
+  double density;                /* mean vehicles per timestep / (L N) */
+  /* CA units: mean over timesteps of sum(speed x 1.65 / cell_length) / (L N);
+   * per lane (SUMO index k = CA lane k+1) over L. */
+  double flow, flow_lane[BUSCA_MAX_LANES];
+  double flow_veh_h_lane;        /* mean sum(speed) / (ring length x N) x 3600 */
+  double speed, speed_bus, speed_car;          /* cells/step, mean of records */
+  double speed_ms, speed_bus_ms, speed_car_ms; /* m/s */
+  int64_t spacetime_rows;        /* rows written to opts->spacetime */
+  int64_t bytes;                 /* input bytes read (reading stops at the
+                                    first timestep after `to`) */
+} busca_fcd_result;
+
+/* Reads the FCD at path for the ring `net` (cells L, lanes N <= 4, edges as
+ * `busca net` makes them, cell_length) and fills out. Errors besides the
+ * reader's (message "file:line: ..."): a lane whose edge index is >= E or
+ * whose lane index is >= N, a pos outside its edge (wrong --cells/--edges),
+ * non-increasing or non-uniform timesteps in the window, no timestep in the
+ * window, a bad net definition or window, no memory. */
+busca_status busca_fcd_analyse(const char *path, const busca_net_def *net,
+                               const busca_fcd_opts *opts, busca_fcd_result *out,
+                               busca_diag *diag);
+
+/* Same on an open reader (read to its end or to the window's end; the
+ * caller still closes it). */
+busca_status busca_fcd_analyse_reader(busca_fcd_reader *r, const busca_net_def *net,
+                                      const busca_fcd_opts *opts, busca_fcd_result *out,
+                                      busca_diag *diag);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
