@@ -37,12 +37,10 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "bench")) return cli_bench_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "plot")) return cli_plot_main(argc - 1, argv + 1);
-#ifdef BUSCA_HAVE_SUMO_CLI
+#ifdef BUSCA_HAVE_SUMO
   if (!strcmp(cmd, "sumo")) return cli_sumo_main(argc - 1, argv + 1);
 #endif
-#ifdef BUSCA_HAVE_FCD_CLI
   if (!strcmp(cmd, "fcd")) return cli_fcd_main(argc - 1, argv + 1);
-#endif
   fprintf(stderr,
           "busca: unknown command '%s': allowed are run, sweep, bench, net, plot, sumo, fcd\n",
           cmd);

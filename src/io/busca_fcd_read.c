@@ -442,6 +442,7 @@ busca_fcd_opts busca_fcd_opts_default(void) {
   memset(&o, 0, sizeof o);
   o.from = -INFINITY;
   o.to = INFINITY;
+  o.check_geometry = 1;
   return o;
 }
 
@@ -497,9 +498,30 @@ static busca_status check_inputs(const busca_net_def *net, const busca_fcd_opts 
   return BUSCA_OK;
 }
 
+static double ratio(double num, double den) { return den > 0 ? num / den : NAN; }
+
+/* Hands the timestep just read to opts->on_timestep. */
+static busca_status report_timestep(const analysis *a) {
+  busca_fcd_timestep ts;
+  double LN = (double)a->cells * a->lanes;
+  ts.time = a->last_time;
+  ts.vehicles = a->ts_n;
+  ts.buses = a->ts_bus_n;
+  ts.cars = a->ts_car_n;
+  ts.density = (double)a->ts_n / LN;
+  ts.flow = a->ts_speed * a->to_cells / LN;
+  for (int k = 0; k < BUSCA_MAX_LANES; ++k)
+    ts.flow_lane[k] = k < a->lanes ? a->ts_lane[k] * a->to_cells / a->cells : NAN;
+  ts.speed_ms = ratio(a->ts_speed, (double)a->ts_n);
+  ts.speed = ts.speed_ms * a->to_cells;
+  ts.speed_bus = ratio(a->ts_bus, (double)a->ts_bus_n) * a->to_cells;
+  ts.speed_car = ratio(a->ts_car, (double)a->ts_car_n) * a->to_cells;
+  return a->opts->on_timestep(a->opts->timestep_user, &ts, a->diag);
+}
+
 /* Adds the timestep just read to the totals. */
-static void finish_timestep(analysis *a) {
-  if (!a->in_window) return;
+static busca_status finish_timestep(analysis *a) {
+  if (!a->in_window) return BUSCA_OK;
   a->in_window = 0;
   a->sum_speed += a->ts_speed;
   for (int k = 0; k < BUSCA_MAX_LANES; ++k) a->sum_lane[k] += a->ts_lane[k];
@@ -512,6 +534,10 @@ static void finish_timestep(analysis *a) {
   if (a->timesteps == 1 || a->ts_n < a->veh_min) a->veh_min = a->ts_n;
   if (a->timesteps == 1 || a->ts_bus_n > a->bus_max) a->bus_max = a->ts_bus_n;
   if (a->timesteps == 1 || a->ts_car_n > a->car_max) a->car_max = a->ts_car_n;
+  if (!a->opts->on_timestep) return BUSCA_OK;
+  busca_status st = report_timestep(a);
+  if (st != BUSCA_OK) a->r->failed = 1;
+  return st;
 }
 
 static busca_status fail_line(analysis *a, busca_status st, const char *fmt, ...)
@@ -587,7 +613,8 @@ static busca_status check_spacing(analysis *a, double t) {
 
 /* A <timestep>: closes the previous one; 1 in *stop past the window. */
 static busca_status on_timestep(analysis *a, int *stop) {
-  finish_timestep(a);
+  busca_status st = finish_timestep(a);
+  if (st != BUSCA_OK) return st;
   double t = busca_fcd_reader_time(a->r);
   if (!isnan(a->prev_time) && !(t > a->prev_time))
     return fail_line(a, BUSCA_ERR_PARSE,
@@ -598,7 +625,7 @@ static busca_status on_timestep(analysis *a, int *stop) {
     return BUSCA_OK;
   }
   if (!(t > a->opts->from + BUSCA_FCD_TIME_EPS)) return BUSCA_OK;
-  busca_status st = check_spacing(a, t);
+  st = check_spacing(a, t);
   if (st != BUSCA_OK) return st;
   a->in_window = 1;
   a->last_time = t;
@@ -623,6 +650,19 @@ static busca_status on_vehicle(analysis *a) {
                      "vehicle '%.80s' at pos %.2f on lane '%.40s', outside its edge of "
                      "%.2f m: the ring is not %d cells in %d edges (check cells/edges)",
                      v->id, v->pos, v->lane, len, a->cells, a->edges);
+  double s = busca_net_ring_pos(a->net, v->edge, v->pos);
+  if (a->opts->check_geometry) {
+    double x, y;
+    busca_net_xy(a->net, s, v->lane_index, &x, &y, NULL);
+    double off = hypot(v->x - x, v->y - y);
+    if (off > BUSCA_FCD_XY_TOLERANCE)
+      return fail_line(a, BUSCA_ERR_RANGE,
+                       "vehicle '%.80s' at x,y %.2f,%.2f is %.2f m from lane '%.40s' pos "
+                       "%.2f on a ring of %d cells, %d lanes, %d edges (%.2f,%.2f): wrong "
+                       "cells/lanes/edges, or other coordinates (skip the geometry check)",
+                       v->id, v->x, v->y, off, v->lane, v->pos, a->cells, a->lanes, a->edges,
+                       x, y);
+  }
   if (!a->in_window) return BUSCA_OK;
   int bus = !strcmp(v->type, "bus");
   a->ts_speed += v->speed;
@@ -636,7 +676,6 @@ static busca_status on_vehicle(analysis *a) {
     a->ts_car_n++;
   }
   if (a->row || a->grown_row) {
-    double s = busca_net_ring_pos(a->net, v->edge, v->pos);
     long cell = (long)floor((s + CELL_EPS) / a->net->cell_length);
     if (cell >= a->cells) cell -= a->cells;
     if (cell < 0) cell = 0;
@@ -647,8 +686,6 @@ static busca_status on_vehicle(analysis *a) {
   }
   return BUSCA_OK;
 }
-
-static double ratio(double num, double den) { return den > 0 ? num / den : NAN; }
 
 static void fill_result(const analysis *a, busca_fcd_result *out) {
   double T = (double)a->timesteps, LN = (double)a->cells * a->lanes;
@@ -704,8 +741,8 @@ static busca_status read_all(analysis *a) {
       st = on_vehicle(a);
     }
   } while (st == BUSCA_OK && ev != BUSCA_FCD_END && !stop);
+  if (st == BUSCA_OK) st = finish_timestep(a);
   if (st != BUSCA_OK) return st;
-  finish_timestep(a);
   if (o->progress) o->progress(o->progress_user, a->r->bytes, a->r->size);
   if (a->timesteps == 0) {
     if (busca_fcd_reader_timesteps(a->r) == 0)

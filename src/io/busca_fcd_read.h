@@ -13,7 +13,10 @@
  * <vehicle> outside a <timestep>, a nested <timestep>, a missing attribute
  * of those eight, a non-numeric or non-finite number, a lane id not of the
  * ring's form "e<edge>_<index>". Plain XML only (decompress .gz first; "-"
- * reads standard input).
+ * reads standard input). Lines are those of the tag's end (the start tag's
+ * line for one-line tags); past line 65535 libxml2 no longer stores element
+ * lines, so there they are the line of the whitespace before the tag: exact
+ * for files with one element per line, as SUMO and busca_fcd.h write them.
  *
  * Analysis: the timesteps whose time t satisfies from < t <= to (from
  * exclusive, to inclusive; times within BUSCA_FCD_TIME_EPS of a bound count
@@ -104,6 +107,17 @@ const char *busca_fcd_reader_name(const busca_fcd_reader *r);
  * it (SUMO's time resolution is 1 ms). */
 #define BUSCA_FCD_TIME_EPS 5e-4
 
+/* One timestep of the window: its own figures, units as busca_fcd_result
+ * (NaN where a kind is absent or a lane is beyond N). */
+typedef struct busca_fcd_timestep {
+  double time;                      /* s */
+  int64_t vehicles, buses, cars;    /* records of the timestep */
+  double density;                   /* vehicles / (L N) */
+  double flow, flow_lane[BUSCA_MAX_LANES]; /* cells/step, as the result's */
+  double speed, speed_bus, speed_car;      /* cells/step */
+  double speed_ms;                  /* m/s */
+} busca_fcd_timestep;
+
 typedef struct busca_fcd_opts {
   double from; /* window start (exclusive), s; -INFINITY = from the start */
   double to;   /* window end (inclusive), s; INFINITY = to the end */
@@ -124,9 +138,27 @@ typedef struct busca_fcd_opts {
    * input size (-1 unknown); may be NULL. */
   void (*progress)(void *user, int64_t bytes, int64_t size);
   void *progress_user;
+  /* Called with each timestep of the window once its records are read
+   * (for time series); may be NULL. A non-OK status stops the analysis and
+   * is returned (set diag). */
+  busca_status (*on_timestep)(void *user, const busca_fcd_timestep *ts,
+                              busca_diag *diag);
+  void *timestep_user;
+  /* 1 (default): every record's x,y must lie within BUSCA_FCD_XY_TOLERANCE
+   * of where its lane and pos are on the ring (busca_net_xy), which catches
+   * a wrong L, N or E that positions alone cannot; 0 for files with other
+   * coordinates (a shifted network, --fcd-output.geo). */
+  int check_geometry;
 } busca_fcd_opts;
 
-/* The whole file, no space-time diagram, no progress. */
+/* Largest distance (m) allowed between a record's x,y and the ring's
+ * geometry: SUMO's x,y agree with busca_net_xy within 0.1 m, and printing
+ * rounds to 0.01 m; one cell more or less on the ring moves a lane's
+ * radius by 5.5 / (2 pi) = 0.88 m. */
+#define BUSCA_FCD_XY_TOLERANCE 0.5
+
+
+/* The whole file, no space-time diagram, no progress, geometry checked. */
 busca_fcd_opts busca_fcd_opts_default(void);
 
 /* Results over the window. Missing values (no buses, a single timestep's
@@ -156,6 +188,7 @@ typedef struct busca_fcd_result {
  * `busca net` makes them, cell_length) and fills out. Errors besides the
  * reader's (message "file:line: ..."): a lane whose edge index is >= E or
  * whose lane index is >= N, a pos outside its edge (wrong --cells/--edges),
+ * x,y off the ring's geometry (when opts->check_geometry),
  * non-increasing or non-uniform timesteps in the window, no timestep in the
  * window, a bad net definition or window, no memory. */
 busca_status busca_fcd_analyse(const char *path, const busca_net_def *net,

@@ -2,7 +2,7 @@
 # (busca_fcd.h). Included from tests/CMakeLists.txt; one ctest entry per
 # case of test_fcd.c; data in tests/data/fcd.
 set(BUSCA_FCD_CASES
-    parse_memory parse_file errors big_lines truncated window spacetime_buffer
+    parse_memory parse_file errors geometry big_lines truncated window spacetime_buffer
     roundtrip_one_lane roundtrip_two_lanes constant_memory)
 add_executable(test_fcd ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_fcd.c)
 target_link_libraries(test_fcd busca_io)

@@ -18,6 +18,8 @@
 #include "busca_params.h"
 #include "busca_run.h"
 
+#include "../check.h"
+
 /* Under AddressSanitizer malloc is ASan's, which mallinfo2 does not see:
  * ask ASan's allocator (declared here: its header is not always installed). */
 #if defined(__SANITIZE_ADDRESS__)
@@ -34,36 +36,6 @@ size_t __sanitizer_get_current_allocated_bytes(void);
 #ifndef BUSCA_TEST_DATA
 #define BUSCA_TEST_DATA "tests/data"
 #endif
-
-static int failures;
-
-#define CHECK(cond)                                                             \
-  do {                                                                          \
-    if (!(cond)) {                                                              \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      failures++;                                                               \
-    }                                                                           \
-  } while (0)
-
-#define CHECK_NEAR(a, b, tol)                                                          \
-  do {                                                                                 \
-    double a_ = (a), b_ = (b), t_ = (tol);                                             \
-    if (!(fabs(a_ - b_) <= t_)) {                                                      \
-      fprintf(stderr, "%s:%d: %s = %.12g, expected %.12g (tolerance %.3g)\n", __FILE__, \
-              __LINE__, #a, a_, b_, t_);                                               \
-      failures++;                                                                      \
-    }                                                                                  \
-  } while (0)
-
-#define CHECK_HAS(haystack, needle)                                              \
-  do {                                                                           \
-    const char *h_ = (haystack);                                                 \
-    if (!h_ || !strstr(h_, (needle))) {                                          \
-      fprintf(stderr, "%s:%d: '%s' does not contain '%s'\n", __FILE__, __LINE__, \
-              h_ ? h_ : "(null)", (needle));                                     \
-      failures++;                                                                \
-    }                                                                            \
-  } while (0)
 
 /* Helpers ------------------------------------------------------------------ */
 
@@ -92,7 +64,9 @@ static busca_status analyse_text(const char *xml, const busca_net_def *net,
   busca_diag_clear(diag);
   busca_fcd_reader *r = busca_fcd_reader_open_memory(xml, strlen(xml), "mem.xml", diag);
   if (!r) return diag->status;
-  busca_status st = busca_fcd_analyse_reader(r, net, opts, res, diag);
+  busca_fcd_opts plain = busca_fcd_opts_default();
+  plain.check_geometry = 0; /* the texts here do not bother with x,y */
+  busca_status st = busca_fcd_analyse_reader(r, net, opts ? opts : &plain, res, diag);
   busca_fcd_reader_close(r);
   return st;
 }
@@ -175,14 +149,30 @@ static void test_parse_memory(void) {
   busca_fcd_reader_close(r);
 }
 
+/* Keeps the timesteps handed to on_timestep. */
+typedef struct series {
+  int n;
+  busca_fcd_timestep ts[4];
+} series;
+
+static busca_status keep_timestep(void *user, const busca_fcd_timestep *ts, busca_diag *diag) {
+  series *s = user;
+  if (s->n == 4) return busca_diag_set(diag, BUSCA_ERR_IO, "cannot keep more");
+  s->ts[s->n++] = *ts;
+  return BUSCA_OK;
+}
+
 /* The hand-computed results of tests/data/fcd/ring12.xml. */
 static void test_parse_file(void) {
   busca_net_def net = ring12();
   busca_fcd_result res;
   busca_diag diag;
   busca_spacetime *st = NULL;
+  series ser = {0};
   busca_fcd_opts opts = busca_fcd_opts_default();
   opts.spacetime_out = &st;
+  opts.on_timestep = keep_timestep;
+  opts.timestep_user = &ser;
   const char *path = BUSCA_TEST_DATA "/fcd/ring12.xml";
   busca_status s = busca_fcd_analyse(path, &net, &opts, &res, &diag);
   CHECK(s == BUSCA_OK);
@@ -210,6 +200,21 @@ static void test_parse_file(void) {
   CHECK_NEAR(res.speed, 2.625, 1e-12);
   CHECK_NEAR(res.speed_bus, 0.75, 1e-12);
   CHECK_NEAR(res.speed_car, 4.5, 1e-12);
+  /* the time series: one entry per timestep */
+  CHECK(ser.n == 3);
+  CHECK(ser.ts[0].time == 0.0 && ser.ts[1].time == 1.65 && ser.ts[2].time == 3.3);
+  CHECK(ser.ts[0].vehicles == 2 && ser.ts[0].buses == 1 && ser.ts[0].cars == 1);
+  CHECK_NEAR(ser.ts[0].density, 2.0 / 24.0, 1e-12);
+  CHECK_NEAR(ser.ts[0].flow, 10.0 * 0.3 / 24.0, 1e-12);
+  CHECK_NEAR(ser.ts[1].flow, 25.0 * 0.3 / 24.0, 1e-12);
+  CHECK_NEAR(ser.ts[1].flow_lane[0], 5.0 * 0.3 / 12.0, 1e-12);
+  CHECK_NEAR(ser.ts[1].flow_lane[1], 20.0 * 0.3 / 12.0, 1e-12);
+  CHECK(isnan(ser.ts[1].flow_lane[2]));
+  CHECK_NEAR(ser.ts[1].speed, 12.5 * 0.3, 1e-12);
+  CHECK_NEAR(ser.ts[1].speed_ms, 12.5, 1e-12);
+  CHECK_NEAR(ser.ts[1].speed_bus, 1.5, 1e-12);
+  CHECK_NEAR(ser.ts[1].speed_car, 6.0, 1e-12);
+  CHECK(ser.ts[2].vehicles == 0 && ser.ts[2].flow == 0.0 && isnan(ser.ts[2].speed));
   CHECK(st != NULL);
   if (!st) return;
   /* bus: lane 0 cell 0, then pos 8.25 -> cell 1; car: e1 pos 11 = ring 33 m
@@ -287,6 +292,29 @@ static void test_errors(void) {
   expect_error(HEAD "</fcd-export>", BUSCA_ERR_RANGE, "mem.xml: no timesteps in the file");
 }
 
+/* x,y against the ring: a wrong L or N that keeps every lane id and pos
+ * valid is still caught; the check can be turned off. */
+static void test_geometry(void) {
+  const char *path = BUSCA_TEST_DATA "/fcd/ring12.xml";
+  busca_fcd_result res;
+  busca_diag diag;
+  busca_net_def net = ring12();
+  net.cells = 13; /* edges of 4, 4, 5 cells: every pos still fits */
+  CHECK(busca_fcd_analyse(path, &net, NULL, &res, &diag) == BUSCA_ERR_RANGE);
+  CHECK_HAS(diag.message, "ring12.xml:10: vehicle 'bus0' at x,y 15.30,0.00 is 0.88 m from "
+                          "lane 'e0_0' pos 0.00 on a ring of 13 cells, 2 lanes, 3 edges");
+  net = ring12();
+  net.lanes = 3;
+  CHECK(busca_fcd_analyse(path, &net, NULL, &res, &diag) == BUSCA_ERR_RANGE);
+  CHECK_HAS(diag.message, "is 3.20 m from lane 'e0_0'");
+  busca_fcd_opts o = busca_fcd_opts_default();
+  o.check_geometry = 0;
+  CHECK(busca_fcd_analyse(path, &net, &o, &res, &diag) == BUSCA_OK && res.records == 4);
+  CHECK(isnan(res.flow_lane[3]) && res.flow_lane[2] == 0.0);
+  net = ring12();
+  CHECK(busca_fcd_analyse(path, &net, NULL, &res, &diag) == BUSCA_OK);
+}
+
 /* Line numbers past 65535 (libxml2 keeps 16 bits unless told otherwise),
  * for records and for malformed XML. */
 static void test_big_lines(void) {
@@ -328,7 +356,9 @@ static void test_truncated(void) {
     busca_diag diag;
     busca_fcd_result res;
     busca_fcd_reader *r = busca_fcd_reader_open_memory(cut, k, "cut.xml", &diag);
-    busca_status st = r ? busca_fcd_analyse_reader(r, &net, NULL, &res, &diag) : diag.status;
+    busca_fcd_opts o = busca_fcd_opts_default();
+    o.check_geometry = 0;
+    busca_status st = r ? busca_fcd_analyse_reader(r, &net, &o, &res, &diag) : diag.status;
     busca_fcd_reader_close(r);
     if (st == BUSCA_OK || !strstr(diag.message, "cut.xml")) {
       if (!bad++) fprintf(stderr, "prefix of %zu bytes: %s\n", k, diag.message);
@@ -353,6 +383,7 @@ static void test_window(void) {
   busca_fcd_result res;
   busca_diag diag;
   busca_fcd_opts o = busca_fcd_opts_default();
+  o.check_geometry = 0;
   o.from = 0.0;
   o.to = 4.95;
   CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_OK); /* stops before line 7 */
@@ -383,6 +414,7 @@ static void test_window(void) {
       "<timestep time=\"6\"/>\n<timestep time=\"7\"/>\n</fcd-export>";
   CHECK(analyse_text(gaps, &net, NULL, &res, &diag) == BUSCA_ERR_PARSE);
   o = busca_fcd_opts_default();
+  o.check_geometry = 0;
   o.from = 0.0;
   CHECK(analyse_text(gaps, &net, &o, &res, &diag) == BUSCA_OK);
   CHECK(res.timesteps == 3 && res.dt == 1.0);
@@ -422,6 +454,15 @@ static void test_spacetime_buffer(void) {
         BUSCA_ERR_RANGE);
   CHECK_HAS(diag.message, "ring12.xml:18: the space-time diagram of more than 2 timesteps");
   CHECK(grown == NULL);
+  series full;
+  memset(&full, 0, sizeof full);
+  full.n = 4;
+  o = busca_fcd_opts_default();
+  o.on_timestep = keep_timestep;
+  o.timestep_user = &full;
+  CHECK(busca_fcd_analyse(BUSCA_TEST_DATA "/fcd/ring12.xml", &net, &o, &res, &diag) ==
+        BUSCA_ERR_IO);
+  CHECK_HAS(diag.message, "cannot keep more");
   CHECK(busca_fcd_analyse("fcd_missing.xml", &net, NULL, &res, &diag) == BUSCA_ERR_IO);
   CHECK_HAS(diag.message, "cannot open 'fcd_missing.xml'");
 }
@@ -623,6 +664,7 @@ static void test_constant_memory(void) {
   net.cell_length = BUSCA_CELL_METRES;
   heap_probe h = {0};
   busca_fcd_opts o = busca_fcd_opts_default();
+  o.check_geometry = 0; /* synthetic x,y */
   o.progress = probe_heap;
   o.progress_user = &h;
   h.base = h.peak = heap_in_use();
@@ -656,6 +698,7 @@ static const test_case cases[] = {
     {"parse_memory", test_parse_memory},
     {"parse_file", test_parse_file},
     {"errors", test_errors},
+    {"geometry", test_geometry},
     {"big_lines", test_big_lines},
     {"truncated", test_truncated},
     {"window", test_window},
