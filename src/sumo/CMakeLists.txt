@@ -25,3 +25,4 @@ add_executable(bench_bridge_traci ${CMAKE_CURRENT_SOURCE_DIR}/bench_bridge.c)
 target_link_libraries(bench_bridge_traci PRIVATE busca_sumo_bridge_traci)
 target_compile_definitions(bench_bridge_traci PRIVATE
   BUSCA_BENCH_NET="${CMAKE_CURRENT_SOURCE_DIR}/../../net/ring5120_1.net.xml")
+include(${CMAKE_CURRENT_SOURCE_DIR}/cosim.cmake)

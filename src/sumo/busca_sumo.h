@@ -184,6 +184,15 @@ busca_status busca_sumo_pending_count(int *pending, busca_diag *diag) BUSCA_SUMO
 busca_status busca_sumo_read(const busca_sumo_state *out, int *missing,
                              busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
+/* Reads only the vehicles handles[0..n-1], always with getters (whatever
+ * the read mode): distance[h] (odometer, m) and lane[h] (lane index) for each
+ * listed handle h, into arrays indexed by handle (either may be NULL). A
+ * vehicle not in the simulation gets NaN and -1; *missing (may be NULL)
+ * counts them. Cheaper than busca_sumo_read when positions can be kept from
+ * the odometer: one getter per value, no edge lookup. */
+busca_status busca_sumo_read_subset(int n, const int *handles, double *distance, int *lane,
+                                    int *missing, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
 /* Selects how busca_sumo_read gets values, a busca_sumo_read_mode (default:
  * getters for libsumo, subscriptions for libtraci). */
 busca_status busca_sumo_set_read_mode(int mode, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
@@ -199,6 +208,11 @@ busca_status busca_sumo_counters_read(busca_sumo_counters *out,
 busca_status busca_sumo_vehicle_set_stop(int handle, int edge, double pos, int lane,
                                          double duration, int flags,
                                          busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Adds a stop at the additional file's <busStop id="stop_id"> for
+ * duration s (>= 0): the vehicle stops with its front at the stop's end. */
+busca_status busca_sumo_vehicle_set_bus_stop(int handle, const char *stop_id, double duration,
+                                             busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
 /* Cancels the next stop: resumes if stopped there, else removes it (a no-op
  * if the vehicle has no stop). */

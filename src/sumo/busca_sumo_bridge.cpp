@@ -869,6 +869,29 @@ busca_status busca_sumo_read(const busca_sumo_state *out, int *missing, busca_di
   });
 }
 
+busca_status busca_sumo_read_subset(int n, const int *handles, double *distance, int *lane,
+                                    int *missing, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_read_subset", [&] {
+    require_running();
+    if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
+    if (n > 0) require_out(handles, "handles");
+    int m = 0;
+    for (int k = 0; k < n; k++) {
+      const std::string &id = vehicle(handles[k]);
+      size_t h = static_cast<size_t>(handles[k]);
+      try {
+        if (distance) distance[h] = sumo::Vehicle::getDistance(id);
+        if (lane) lane[h] = sumo::Vehicle::getLaneIndex(id);
+      } catch (const libsumo::TraCIException &) { /* not in the simulation */
+        if (distance) distance[h] = std::nan("");
+        if (lane) lane[h] = -1;
+        m++;
+      }
+    }
+    if (missing) *missing = m;
+  });
+}
+
 busca_status busca_sumo_set_read_mode(int mode, busca_diag *diag) noexcept {
   return run(diag, "busca_sumo_set_read_mode", [&] {
     require_running();
@@ -897,6 +920,16 @@ busca_status busca_sumo_vehicle_set_stop(int handle, int edge_index_, double pos
     const std::string &e = edge(edge_index_);
     if (!(duration >= 0)) throw Error{BUSCA_ERR_RANGE, "stop duration must be >= 0 s"};
     sumo::Vehicle::setStop(id, e, pos, lane, duration, flags);
+  });
+}
+
+busca_status busca_sumo_vehicle_set_bus_stop(int handle, const char *stop_id, double duration,
+                                             busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_set_bus_stop", [&] {
+    const std::string &id = vehicle(handle);
+    std::string stop = require_str(stop_id, "bus stop id");
+    if (!(duration >= 0)) throw Error{BUSCA_ERR_RANGE, "stop duration must be >= 0 s"};
+    sumo::Vehicle::setStop(id, stop, 1.0, 0, duration, libsumo::STOP_BUS_STOP);
   });
 }
 

@@ -1,0 +1,887 @@
+/* busca_cosim.c - the SUMO co-simulation controller (see busca_cosim.h).
+ *
+ * Invariants kept between calls: s[i] = fmod(s0[i] + dist[i], ring) is the
+ * front of vehicle i on the ring; a sidewalk cell holds at most one
+ * passenger, and a passenger is claimed by at most one bus (the one in phase
+ * APPROACH whose target it is); buses are in lane 0; every vehicle is in the
+ * network. Nothing here prints. */
+#define _POSIX_C_SOURCE 200809L
+
+#include "busca_cosim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "busca_atomic.h"
+#include "busca_net.h"
+#include "busca_rng.h"
+#include "busca_road.h"
+#include "busca_sumo.h"
+
+/* Laps of a loop route; refreshed when fewer than two are left. */
+#define LOOP_LAPS 8
+/* Vehicle body and gap (m): length 5 + minGap 0.5 = one cell. */
+#define VEH_LENGTH 5.0
+#define VEH_MIN_GAP 0.5
+/* A vehicle slower than this (m/s) counts as standing. */
+#define STANDING 0.1
+
+static const char *const cf_models[] = {"Krauss", "KraussOrig1", "KraussPS", "KraussX",
+                                        "SmartSK", "Daniel1",    "IDM",      "IDMM",
+                                        "EIDM",    "PWagner2009", "BKerner", "Wiedemann",
+                                        "W99",     "ACC",        "CACC",     NULL};
+
+struct busca_cosim {
+  busca_cosim_def def;
+  busca_params p;
+  int32_t trial;
+  busca_net_def net;
+  int edges, lanes, cells, k; /* k = SUMO steps per CA step */
+  double ring, dt, a_ms;      /* ring length m, step s, a_dec in m/s^2 */
+  int window;                 /* bus look-ahead, cells */
+  char net_path[4096], add_path[4096];
+  int running;
+  /* vehicles */
+  int32_t n, n_bus;
+  int32_t *id;
+  uint8_t *kind;
+  int *handles, *lane, *lane_prev;
+  double *s0, *dist, *dist_prev, *s, *speed, *refresh_at;
+  /* buses (indexed by vehicle; unused for cars) */
+  int *load, *target;
+  uint8_t *phase;
+  int64_t *boarded, *passed, *last_passed;
+  double *stop_pos, *stop_time, *leave_time;
+  /* sidewalk */
+  int64_t *appeared;
+  int32_t *claimed;
+  uint8_t *occupied;
+  busca_rng rng;
+  uint64_t alpha_threshold;
+  /* time */
+  int64_t step;      /* CA steps done */
+  int64_t substeps;  /* SUMO steps done (the first at t = 0 included) */
+  double time;       /* simulated s after the last SUMO step */
+  /* measurement (window: CA steps transient+1 .. transient+steps) */
+  double flow_sum, flow_lane_sum[BUSCA_MAX_LANES], bus_speed_sum, car_speed_sum;
+  int64_t window_substeps;
+  int64_t *wait_hist, hist_len, boarded_win, spawned_win, lane_changes, t_cap;
+  int64_t headways;
+  double last_crossing, headway_sum, headway_sumsq;
+  busca_cosim_totals totals;
+};
+
+/* ---- definitions ---------------------------------------------------------- */
+
+busca_cosim_def busca_cosim_def_default(void) {
+  busca_cosim_def d;
+  memset(&d, 0, sizeof d);
+  d.params = busca_params_default();
+  d.car_following = "Krauss";
+  d.step_length = BUSCA_STEP_SECONDS;
+  d.sigma = 0.5;
+  d.control = 1;
+  return d;
+}
+
+const char *const *busca_cosim_car_following_models(void) { return cf_models; }
+
+busca_status busca_cosim_check_car_following(const char *name, busca_diag *diag) {
+  for (int i = 0; name && cf_models[i]; ++i)
+    if (!strcmp(name, cf_models[i])) return BUSCA_OK;
+  char list[512] = "";
+  for (int i = 0; cf_models[i]; ++i) {
+    strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+    strncat(list, cf_models[i], sizeof list - strlen(list) - 1);
+  }
+  return busca_diag_set(diag, BUSCA_ERR_INVALID, "unknown car-following model '%s': allowed are %s",
+                        name ? name : "(null)", list);
+}
+
+/* Substeps per CA step for a valid step length, else 0. */
+static int substeps_of(double step_length) {
+  if (!(step_length > 0) || step_length > BUSCA_STEP_SECONDS + 1e-9) return 0;
+  double ms = step_length * 1000.0;
+  long ims = lround(ms);
+  if (ims < 1 || fabs(ms - (double)ims) > 1e-6 || 1650 % ims != 0) return 0;
+  return (int)(1650 / ims);
+}
+
+busca_status busca_cosim_check_step_length(double step_length, busca_diag *diag) {
+  if (substeps_of(step_length)) return BUSCA_OK;
+  return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                        "bad step length %g s: allowed is 1.65 s divided by a whole number, in "
+                        "whole milliseconds (1.65, 0.825, 0.55, 0.33, 0.275, 0.165, 0.15, 0.11, "
+                        "0.075, 0.066, 0.055, 0.05, ..., 0.001)",
+                        step_length);
+}
+
+busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag) {
+  if (isnan(def->params.road.alpha))
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "parameters not resolved (alpha unset): call busca_params_resolve");
+  busca_status st = busca_road_def_validate(&def->params.road, diag);
+  if (st != BUSCA_OK) return st;
+  st = busca_cosim_check_car_following(def->car_following, diag);
+  if (st != BUSCA_OK) return st;
+  st = busca_cosim_check_step_length(def->step_length, diag);
+  if (st != BUSCA_OK) return st;
+  if (!(def->sigma >= 0 && def->sigma <= 1))
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad sigma %g: allowed is a number in [0, 1]",
+                          def->sigma);
+  if (!def->work_dir || !def->work_dir[0])
+    return busca_diag_set(diag, BUSCA_ERR_INVALID, "no work directory for the SUMO files");
+  if (def->params.road.lanes > BUSCA_MAX_LANES)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad lanes %d: allowed is 1..%d",
+                          def->params.road.lanes, BUSCA_MAX_LANES);
+  return BUSCA_OK;
+}
+
+/* ---- small helpers ---------------------------------------------------------- */
+
+static double cell_pos(int cell) { return BUSCA_CELL_METRES * cell; }
+
+static int nearest_cell(const busca_cosim *c, double s) {
+  int x = (int)floor(s / BUSCA_CELL_METRES + 0.5);
+  return x >= c->cells ? x - c->cells : x;
+}
+
+/* Ring distance from a ahead to b, in [0, ring). */
+static double ahead(const busca_cosim *c, double a, double b) {
+  double g = fmod(b - a, c->ring);
+  return g < 0 ? g + c->ring : g;
+}
+
+/* Edge and position for a front at ring position s; a front at an edge's
+ * very start is put at the end of the previous edge (the whole body on it). */
+static int place_on_edge(const busca_cosim *c, double s, double *pos) {
+  int e = busca_net_locate(&c->net, s, pos);
+  if (*pos < 1e-6) {
+    e = (e + c->edges - 1) % c->edges;
+    *pos = busca_net_edge_length(&c->net, e);
+  }
+  return e;
+}
+
+static const char *veh_name(const busca_cosim *c, int32_t i, char *buf, size_t size) {
+  snprintf(buf, size, "%s%d", c->kind[i] == BUSCA_BUS ? "bus" : "car", (int)c->id[i]);
+  return buf;
+}
+
+/* ---- set-up ------------------------------------------------------------------ */
+
+static void *xcalloc(size_t n, size_t size, int *ok) {
+  void *p = calloc(n ? n : 1, size);
+  if (!p) *ok = 0;
+  return p;
+}
+
+static busca_status alloc_arrays(busca_cosim *c, busca_diag *diag) {
+  size_t n = (size_t)c->n, L = (size_t)c->cells;
+  int ok = 1;
+  c->id = xcalloc(n, sizeof *c->id, &ok);
+  c->kind = xcalloc(n, 1, &ok);
+  c->handles = xcalloc(n, sizeof(int), &ok);
+  c->lane = xcalloc(n, sizeof(int), &ok);
+  c->lane_prev = xcalloc(n, sizeof(int), &ok);
+  c->s0 = xcalloc(n, sizeof(double), &ok);
+  c->dist = xcalloc(n, sizeof(double), &ok);
+  c->dist_prev = xcalloc(n, sizeof(double), &ok);
+  c->s = xcalloc(n, sizeof(double), &ok);
+  c->speed = xcalloc(n, sizeof(double), &ok);
+  c->refresh_at = xcalloc(n, sizeof(double), &ok);
+  c->load = xcalloc(n, sizeof(int), &ok);
+  c->target = xcalloc(n, sizeof(int), &ok);
+  c->phase = xcalloc(n, 1, &ok);
+  c->boarded = xcalloc(n, sizeof(int64_t), &ok);
+  c->passed = xcalloc(n, sizeof(int64_t), &ok);
+  c->last_passed = xcalloc(n, sizeof(int64_t), &ok);
+  c->stop_pos = xcalloc(n, sizeof(double), &ok);
+  c->stop_time = xcalloc(n, sizeof(double), &ok);
+  c->leave_time = xcalloc(n, sizeof(double), &ok);
+  c->appeared = xcalloc(L, sizeof(int64_t), &ok);
+  c->claimed = xcalloc(L, sizeof(int32_t), &ok);
+  c->occupied = xcalloc(L, 1, &ok);
+  c->hist_len = c->p.transient + c->p.steps + 2;
+  c->wait_hist = xcalloc((size_t)c->hist_len, sizeof(int64_t), &ok);
+  if (!ok) return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory for %d vehicles", c->n);
+  return BUSCA_OK;
+}
+
+/* The CA's initial condition for (seed, trial): vehicles and passengers. */
+static busca_status initial_state(busca_cosim *c, const busca_state *initial, busca_diag *diag) {
+  busca_road *road = busca_road_create(&c->p.road, diag);
+  if (!road) return diag ? diag->status : BUSCA_ERR_NOMEM;
+  busca_road_seed(road, c->p.seed, (uint64_t)c->trial);
+  busca_status st =
+      initial ? busca_state_apply(initial, road, diag) : busca_road_place_random(road, diag);
+  if (st == BUSCA_OK) {
+    busca_vehicles v = busca_road_vehicles(road);
+    c->n = v.n;
+    c->n_bus = v.n_bus;
+    st = alloc_arrays(c, diag);
+    for (int32_t j = 0; st == BUSCA_OK && j < v.n; ++j) {
+      int32_t i = j;
+      c->id[i] = v.id[j];
+      c->kind[i] = v.kind[j];
+      c->lane[i] = c->lane_prev[i] = v.lane[j];
+      c->s0[i] = c->s[i] = cell_pos(v.cell[j]);
+      c->speed[i] = v.speed[j] * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS;
+    }
+    const int64_t *side = busca_road_sidewalk(road);
+    for (int x = 0; st == BUSCA_OK && x < c->cells; ++x) {
+      c->appeared[x] = side[x];
+      c->claimed[x] = -1;
+    }
+  }
+  busca_road_destroy(road);
+  return st;
+}
+
+/* Largest speed from which a follower stops within gap g behind a standing
+ * leader, Krauss-style (v tau + v^2 / 2b <= g). */
+static double safe_speed(double g, double b, double tau) {
+  if (g <= 0) return 0;
+  return -b * tau + sqrt(b * tau * b * tau + 2 * b * g);
+}
+
+static const double *sort_pos;
+static int cmp_pos(const void *a, const void *b) {
+  double x = sort_pos[*(const int *)a], y = sort_pos[*(const int *)b];
+  return (x > y) - (x < y);
+}
+
+/* Depart speeds: the CA's, capped by the safe speed to the leader in the
+ * same lane (a jam at vmax has no continuous counterpart). */
+static void depart_speeds(busca_cosim *c, double tau) {
+  int *order = malloc(sizeof *order * (size_t)(c->n ? c->n : 1));
+  if (!order) return; /* speeds stay the CA's; insertion then reports */
+  for (int l = 0; l < c->lanes; ++l) {
+    int m = 0;
+    for (int i = 0; i < c->n; ++i)
+      if (c->lane[i] == l) order[m++] = i;
+    sort_pos = c->s0;
+    qsort(order, (size_t)m, sizeof *order, cmp_pos);
+    for (int j = 0; j < m; ++j) {
+      int i = order[j], lead = order[(j + 1) % m];
+      double gap = m == 1 ? c->ring : ahead(c, c->s0[i], c->s0[lead]);
+      if (m > 1 && gap == 0) gap = c->ring;
+      double v = safe_speed(gap - VEH_LENGTH - VEH_MIN_GAP, c->a_ms, tau);
+      if (c->speed[i] > v) c->speed[i] = v;
+    }
+  }
+  free(order);
+}
+
+static void write_vtype(FILE *fp, const busca_cosim *c, const char *id, const char *vclass,
+                        const char *color, double tau) {
+  double vmax = c->p.road.vmax * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS;
+  double accel = BUSCA_CELL_METRES / (BUSCA_STEP_SECONDS * BUSCA_STEP_SECONDS);
+  fprintf(fp,
+          "  <vType id=\"%s\" vClass=\"%s\" length=\"%.17g\" minGap=\"%.17g\" maxSpeed=\"%.17g\" "
+          "accel=\"%.17g\" decel=\"%.17g\" tau=\"%.17g\" sigma=\"%.17g\" speedFactor=\"1\" "
+          "speedDev=\"0\" carFollowModel=\"%s\" color=\"%s\"/>\n",
+          id, vclass, VEH_LENGTH, VEH_MIN_GAP, vmax, accel, c->a_ms, tau, c->def.sigma,
+          c->def.car_following, color);
+}
+
+static void write_bus_stops(FILE *fp, const busca_cosim *c) {
+  if (c->p.road.stop_spacing <= 1) return;
+  for (int x = 0; x < c->cells; x += c->p.road.stop_spacing) {
+    double end;
+    int e = place_on_edge(c, cell_pos(x), &end);
+    double start = end - BUSCA_CELL_METRES;
+    fprintf(fp, "  <busStop id=\"stop%d\" lane=\"e%d_0\" startPos=\"%.17g\" endPos=\"%.17g\"/>\n",
+            x / c->p.road.stop_spacing, e, start > 0 ? start : 0.0, end);
+  }
+}
+
+static void write_routes(FILE *fp, const busca_cosim *c) {
+  for (int e = 0; e < c->edges; ++e) {
+    fprintf(fp, "  <route id=\"loop%d\" edges=\"", e);
+    for (int k = 0; k <= LOOP_LAPS * c->edges; ++k)
+      fprintf(fp, k ? " e%d" : "e%d", (e + k) % c->edges);
+    fputs("\"/>\n", fp);
+  }
+}
+
+static void write_vehicles(FILE *fp, const busca_cosim *c) {
+  for (int32_t i = 0; i < c->n; ++i) {
+    char name[32];
+    double pos;
+    int e = place_on_edge(c, c->s0[i], &pos);
+    fprintf(fp,
+            "  <vehicle id=\"%s\" type=\"%s\" route=\"loop%d\" depart=\"0\" departLane=\"%d\" "
+            "departPos=\"%.17g\" departSpeed=\"%.17g\" insertionChecks=\"none\"/>\n",
+            veh_name(c, i, name, sizeof name), c->kind[i] == BUSCA_BUS ? "bus" : "car", e,
+            c->lane[i], pos, c->speed[i]);
+  }
+}
+
+static busca_status write_additional(busca_cosim *c, double tau, busca_diag *diag) {
+  busca_atomic *a = busca_atomic_open(c->add_path, diag);
+  if (!a) return diag ? diag->status : BUSCA_ERR_IO;
+  FILE *fp = busca_atomic_file(a);
+  fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- generated by busca sumo -->\n"
+        "<additional>\n", fp);
+  write_vtype(fp, c, "car", "passenger", "yellow", tau);
+  write_vtype(fp, c, "bus", "bus", "red", tau);
+  write_bus_stops(fp, c);
+  write_routes(fp, c);
+  write_vehicles(fp, c);
+  fputs("</additional>\n", fp);
+  return busca_atomic_commit(a, diag);
+}
+
+static busca_status start_sumo(busca_cosim *c, busca_diag *diag) {
+  char step[32], seed[32];
+  snprintf(step, sizeof step, "%.3f", c->dt);
+  /* SUMO's own stream (sigma) from (seed, trial), as a positive int */
+  busca_rng r;
+  busca_rng_seed(&r, c->p.seed, (uint64_t)c->trial);
+  snprintf(seed, sizeof seed, "%d", (int)(busca_rng_next(&r) >> 34));
+  const char *opts[] = {"-n",
+                        c->net_path,
+                        "-a",
+                        c->add_path,
+                        "--step-length",
+                        step,
+                        "--time-to-teleport",
+                        "-1",
+                        "--no-step-log",
+                        "true",
+                        "--no-warnings",
+                        "true",
+                        "--seed",
+                        seed,
+                        "--start",
+                        "true",
+                        "--fcd-output",
+                        c->def.fcd_output ? c->def.fcd_output : ""};
+  int gui = c->def.program && strstr(c->def.program, "gui");
+  const char *argv[sizeof opts / sizeof opts[0]];
+  int m = 0;
+  for (int i = 0; i < (int)(sizeof opts / sizeof opts[0]); i += 2) {
+    if (!strcmp(opts[i], "--start") && !gui) continue; /* a sumo-gui option */
+    if (!strcmp(opts[i], "--fcd-output") && !c->def.fcd_output) continue;
+    argv[m++] = opts[i];
+    argv[m++] = opts[i + 1];
+  }
+  busca_status st = busca_sumo_start(c->def.program, m, argv, diag);
+  if (st != BUSCA_OK) return st;
+  c->running = 1;
+  return BUSCA_OK;
+}
+
+static busca_status register_all(busca_cosim *c, busca_diag *diag) {
+  const char **edge_ids = malloc(sizeof *edge_ids * (size_t)c->edges);
+  char *names = malloc((size_t)c->edges * 16);
+  if (!edge_ids || !names) {
+    free(edge_ids);
+    free(names);
+    return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
+  }
+  for (int e = 0; e < c->edges; ++e) {
+    busca_net_edge_id(e, names + 16 * e, 16);
+    edge_ids[e] = names + 16 * e;
+  }
+  busca_status st = busca_sumo_edges_register(c->edges, edge_ids, diag);
+  free(edge_ids);
+  free(names);
+  for (int32_t i = 0; st == BUSCA_OK && i < c->n; ++i) {
+    char name[32];
+    st = busca_sumo_vehicle_register(veh_name(c, i, name, sizeof name), &c->handles[i], diag);
+  }
+  return st;
+}
+
+/* After SUMO's first step: every vehicle inserted, none pending. */
+static busca_status check_inserted(busca_cosim *c, busca_diag *diag) {
+  int pending = 0, missing = 0;
+  busca_status st = busca_sumo_pending_count(&pending, diag);
+  if (st == BUSCA_OK)
+    st = busca_sumo_read_subset(c->n, c->handles, c->dist, c->lane, &missing, diag);
+  if (st != BUSCA_OK) return st;
+  if (pending == 0 && missing == 0) return BUSCA_OK;
+  for (int32_t i = 0; i < c->n; ++i)
+    if (c->lane[i] < 0) {
+      char name[32];
+      return busca_diag_set(diag, BUSCA_ERR_SUMO,
+                            "vehicle %s was not inserted at t=0 (%d of %d missing, %d pending): "
+                            "is its cell and lane valid on the ring?",
+                            veh_name(c, i, name, sizeof name), missing, c->n, pending);
+    }
+  return busca_diag_set(diag, BUSCA_ERR_SUMO, "%d vehicles pending insertion at t=0", pending);
+}
+
+static busca_status setup_vehicles(busca_cosim *c, busca_diag *diag) {
+  busca_status st = register_all(c, diag);
+  if (st == BUSCA_OK) st = busca_sumo_step(diag);
+  c->substeps = 1;
+  c->time = 0;
+  if (st == BUSCA_OK) st = check_inserted(c, diag);
+  for (int32_t i = 0; st == BUSCA_OK && i < c->n; ++i) {
+    c->dist_prev[i] = c->dist[i];
+    c->refresh_at[i] = (LOOP_LAPS - 2) * c->ring;
+    c->target[i] = -1;
+    c->last_passed[i] = -1;
+    c->stop_pos[i] = c->stop_time[i] = c->leave_time[i] = NAN;
+    if (c->kind[i] == BUSCA_BUS)
+      st = busca_sumo_vehicle_set_lane_change_mode(c->handles[i], 0, diag);
+    else if (c->p.road.p_lane == 0)
+      st = busca_sumo_vehicle_set_lane_change_mode(c->handles[i], 0, diag);
+  }
+  return st;
+}
+
+/* Initial passengers (a state file's) are not spawns of the run. */
+static void init_measure(busca_cosim *c) {
+  c->t_cap = -1;
+  c->last_crossing = -1;
+}
+
+busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
+                                const busca_state *initial, busca_diag *diag) {
+  busca_status st = busca_cosim_def_check(def, diag);
+  if (st != BUSCA_OK) return NULL;
+  busca_cosim *c = calloc(1, sizeof *c);
+  if (!c) {
+    busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
+    return NULL;
+  }
+  c->def = *def;
+  c->p = def->params;
+  c->trial = trial;
+  c->cells = c->p.road.cells;
+  c->lanes = c->p.road.lanes;
+  c->dt = def->step_length;
+  c->k = substeps_of(def->step_length);
+  c->a_ms = c->p.road.a_dec * BUSCA_CELL_METRES / (BUSCA_STEP_SECONDS * BUSCA_STEP_SECONDS);
+  c->net = busca_net_def_default();
+  c->net.cells = c->cells;
+  c->net.lanes = c->lanes;
+  c->net.edges = def->edges;
+  c->net.vmax = c->p.road.vmax * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS + 0.01;
+  c->edges = busca_net_edge_count(&c->net);
+  c->ring = busca_net_ring_length(&c->net);
+  double vmax_ms = c->p.road.vmax * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS;
+  double reach = vmax_ms * vmax_ms / (2 * c->a_ms) + vmax_ms * c->dt;
+  c->window = (int)ceil(reach / BUSCA_CELL_METRES) + 1;
+  if (c->window < 2 * c->p.road.vmax) c->window = 2 * c->p.road.vmax;
+  if (c->window > c->cells) c->window = c->cells;
+  c->alpha_threshold = busca_rng_threshold(c->p.road.alpha);
+  /* the passenger stream: (seed, trial) shifted off the placement stream */
+  busca_rng_seed(&c->rng, c->p.seed ^ 0x5eed5eed5eed5eedull, (uint64_t)trial);
+  snprintf(c->net_path, sizeof c->net_path, "%s/ring%d_%d.net.xml", def->work_dir, c->cells,
+           c->lanes);
+  snprintf(c->add_path, sizeof c->add_path, "%s/cosim.add.xml", def->work_dir);
+  double tau = c->dt > 1.0 ? c->dt : 1.0;
+  st = initial_state(c, initial, diag);
+  if (st == BUSCA_OK) {
+    depart_speeds(c, tau);
+    st = busca_net_write(&c->net, c->net_path, diag);
+  }
+  if (st == BUSCA_OK) st = write_additional(c, tau, diag);
+  if (st == BUSCA_OK) st = start_sumo(c, diag);
+  if (st == BUSCA_OK) st = setup_vehicles(c, diag);
+  if (st != BUSCA_OK) {
+    busca_diag keep = diag ? *diag : (busca_diag){0};
+    busca_cosim_destroy(c, NULL);
+    if (diag) *diag = keep;
+    return NULL;
+  }
+  init_measure(c);
+  return c;
+}
+
+busca_status busca_cosim_destroy(busca_cosim *c, busca_diag *diag) {
+  if (!c) return BUSCA_OK;
+  busca_status st = c->running ? busca_sumo_close(diag) : BUSCA_OK;
+  void *arrays[] = {c->id,         c->kind,      c->handles,   c->lane,      c->lane_prev,
+                    c->s0,         c->dist,      c->dist_prev, c->s,         c->speed,
+                    c->refresh_at, c->load,      c->target,    c->phase,     c->boarded,
+                    c->passed,     c->last_passed, c->stop_pos, c->stop_time, c->leave_time,
+                    c->appeared,   c->claimed,   c->occupied,  c->wait_hist};
+  for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) free(arrays[i]);
+  free(c);
+  return st;
+}
+
+/* ---- one CA step --------------------------------------------------------------- */
+
+static int in_window(const busca_cosim *c, int64_t t) {
+  return t > c->p.transient && t <= c->p.transient + c->p.steps;
+}
+
+/* MODEL.md step 1 at the start of CA step t: a Bernoulli(alpha) draw for
+ * every stop cell (always drawn, so the stream does not depend on the
+ * traffic); a passenger appears where the cell is empty and no lane-0
+ * vehicle has it as its nearest cell. */
+static void spawn(busca_cosim *c, int64_t t) {
+  memset(c->occupied, 0, (size_t)c->cells);
+  for (int32_t i = 0; i < c->n; ++i)
+    if (c->lane[i] == 0) c->occupied[nearest_cell(c, c->s[i])] = 1;
+  int d = c->p.road.stop_spacing;
+  for (int x = 0; x < c->cells; x += d) {
+    if (!busca_rng_bernoulli(&c->rng, c->alpha_threshold)) continue;
+    if (c->appeared[x] >= 0 || c->occupied[x]) continue;
+    c->appeared[x] = t;
+    c->totals.spawned++;
+    if (in_window(c, t)) c->spawned_win++;
+  }
+}
+
+static busca_status lost_vehicle(busca_cosim *c, const char *what, busca_diag *diag) {
+  int missing = 0;
+  int *lane = malloc(sizeof *lane * (size_t)(c->n ? c->n : 1));
+  if (lane && busca_sumo_read_subset(c->n, c->handles, NULL, lane, &missing, NULL) == BUSCA_OK)
+    for (int32_t i = 0; i < c->n; ++i)
+      if (lane[i] < 0 || lane[i] >= c->lanes) {
+        char name[32];
+        free(lane);
+        return busca_diag_set(diag, BUSCA_ERR_SUMO, "vehicle %s %s at t=%.2f s",
+                              veh_name(c, i, name, sizeof name), what, c->time);
+      }
+  free(lane);
+  return busca_diag_set(diag, BUSCA_ERR_SUMO, "a vehicle %s at t=%.2f s", what, c->time);
+}
+
+static busca_status check_counters(busca_cosim *c, busca_diag *diag) {
+  busca_sumo_counters k;
+  busca_status st = busca_sumo_counters_read(&k, diag);
+  if (st != BUSCA_OK) return st;
+  if (k.colliding > 0)
+    return busca_diag_set(diag, BUSCA_ERR_SUMO,
+                          "SUMO reports a collision of %d vehicles at t=%.2f s", k.colliding,
+                          c->time);
+  if (k.teleports_starting > 0) return lost_vehicle(c, "teleported", diag);
+  if (k.in_network != c->n || k.arrived > 0) return lost_vehicle(c, "left the network", diag);
+  return BUSCA_OK;
+}
+
+/* Positions and speeds from the odometer; lane changes; buses in lane 0. */
+static busca_status read_vehicles(busca_cosim *c, int64_t t, busca_diag *diag) {
+  int missing = 0;
+  busca_status st = busca_sumo_read_subset(c->n, c->handles, c->dist,
+                                           c->lanes > 1 ? c->lane : NULL, &missing, diag);
+  if (st != BUSCA_OK) return st;
+  if (missing) return lost_vehicle(c, "left the network", diag);
+  for (int32_t i = 0; i < c->n; ++i) {
+    c->speed[i] = (c->dist[i] - c->dist_prev[i]) / c->dt;
+    c->dist_prev[i] = c->dist[i];
+    double s = fmod(c->s0[i] + c->dist[i], c->ring);
+    if (c->kind[i] == BUSCA_BUS && s < c->s[i] && in_window(c, t)) {
+      /* crossing ring position 0 (the cell boundary L-1 -> 0) */
+      double frac = c->speed[i] > 0 ? s / (c->speed[i] * c->dt) : 0;
+      double when = (c->time - frac * c->dt) / BUSCA_STEP_SECONDS;
+      if (c->last_crossing >= 0) {
+        double h = when - c->last_crossing;
+        c->headways++;
+        c->headway_sum += h;
+        c->headway_sumsq += h * h;
+      }
+      c->last_crossing = when;
+    }
+    c->s[i] = s;
+  }
+  if (c->lanes > 1)
+    for (int32_t i = 0; i < c->n; ++i) {
+      if (c->lane[i] != c->lane_prev[i]) {
+        if (c->kind[i] == BUSCA_BUS) {
+          char name[32];
+          return busca_diag_set(diag, BUSCA_ERR_STATE, "bus %s left lane 0 at t=%.2f s",
+                                veh_name(c, i, name, sizeof name), c->time);
+        }
+        if (in_window(c, t)) c->lane_changes++;
+        c->lane_prev[i] = c->lane[i];
+      }
+    }
+  return BUSCA_OK;
+}
+
+static void measure_substep(busca_cosim *c, int64_t t) {
+  if (!in_window(c, t)) return;
+  const double to_cells = BUSCA_STEP_SECONDS / BUSCA_CELL_METRES;
+  double lane_sum[BUSCA_MAX_LANES] = {0}, bus = 0, car = 0;
+  for (int32_t i = 0; i < c->n; ++i) {
+    double v = c->speed[i] * to_cells;
+    lane_sum[c->lane[i]] += v;
+    if (c->kind[i] == BUSCA_BUS) bus += v;
+    else car += v;
+  }
+  double total = 0;
+  for (int l = 0; l < c->lanes; ++l) {
+    c->flow_lane_sum[l] += lane_sum[l] / c->cells;
+    total += lane_sum[l];
+  }
+  c->flow_sum += total / ((double)c->cells * c->lanes);
+  c->bus_speed_sum += bus;
+  c->car_speed_sum += car;
+  c->window_substeps++;
+}
+
+static int bus_full(const busca_cosim *c, int32_t i) {
+  return c->p.road.capacity > 0 && c->load[i] >= c->p.road.capacity;
+}
+
+/* Gives bus i a SUMO stop at passenger cell x; 0 if SUMO refused it. */
+static int give_stop(busca_cosim *c, int32_t i, int x) {
+  double duration = c->p.road.dwell * BUSCA_STEP_SECONDS;
+  busca_status st;
+  if (c->p.road.stop_spacing > 1) {
+    char id[32];
+    snprintf(id, sizeof id, "stop%d", x / c->p.road.stop_spacing);
+    st = busca_sumo_vehicle_set_bus_stop(c->handles[i], id, duration, NULL);
+  } else {
+    double pos;
+    int e = place_on_edge(c, cell_pos(x), &pos);
+    st = busca_sumo_vehicle_set_stop(c->handles[i], e, pos, 0, duration,
+                                     BUSCA_SUMO_STOP_DEFAULT, NULL);
+  }
+  if (st != BUSCA_OK) {
+    c->totals.stops_refused++;
+    return 0;
+  }
+  c->totals.stops++;
+  c->phase[i] = BUSCA_COSIM_APPROACH;
+  c->target[i] = x;
+  c->claimed[x] = i;
+  return 1;
+}
+
+static void note_passed(busca_cosim *c, int32_t i, int x) {
+  if (c->last_passed[i] == x) return;
+  c->last_passed[i] = x;
+  c->passed[i]++;
+  c->totals.passed++;
+}
+
+/* A free bus below capacity looks for the nearest unclaimed passenger ahead
+ * (within the look-ahead window) that it can stop for braking at most a_dec;
+ * nearer ones are passed by. */
+static void bus_look(busca_cosim *c, int32_t i) {
+  double v = c->speed[i], brake = v * v / (2 * c->a_ms);
+  int x = (int)ceil(c->s[i] / BUSCA_CELL_METRES - 1e-9) % c->cells;
+  int d = c->p.road.stop_spacing;
+  int r = x % d;
+  if (r) x = (x + d - r) % c->cells;
+  for (int k = 0; k <= c->window; k += d, x = (x + d) % c->cells) {
+    if (c->appeared[x] < 0 || c->claimed[x] >= 0) continue;
+    double g = ahead(c, c->s[i], cell_pos(x));
+    if (g > c->ring / 2) g -= c->ring; /* just behind the front: passed */
+    if (g > c->window * BUSCA_CELL_METRES) return;
+    if (g < brake || (g < 0.5 && v >= STANDING) || g < -0.5) {
+      if (g >= -0.5) note_passed(c, i, x);
+      continue;
+    }
+    if (give_stop(c, i, x)) return;
+    note_passed(c, i, x);
+  }
+}
+
+static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag *diag) {
+  if (c->phase[i] == BUSCA_COSIM_FREE) {
+    if (!bus_full(c, i)) bus_look(c, i);
+    return BUSCA_OK;
+  }
+  int stopped = 0;
+  busca_status st = busca_sumo_vehicle_is_stopped(c->handles[i], &stopped, diag);
+  if (st != BUSCA_OK) return st;
+  if (c->phase[i] == BUSCA_COSIM_APPROACH) {
+    int x = c->target[i];
+    if (stopped) { /* MODEL.md bus loading: board, stand T_wait steps */
+      int64_t wait = t - c->appeared[x];
+      if (in_window(c, t)) {
+        c->boarded_win++;
+        c->wait_hist[wait < c->hist_len ? wait : c->hist_len - 1]++;
+      }
+      c->appeared[x] = -1;
+      c->claimed[x] = -1;
+      c->load[i]++;
+      c->boarded[i]++;
+      c->totals.boarded++;
+      c->phase[i] = BUSCA_COSIM_DWELL;
+      c->target[i] = -1;
+      c->stop_pos[i] = c->s[i];
+      c->stop_time[i] = c->time;
+      c->leave_time[i] = NAN;
+    } else if (ahead(c, cell_pos(x), c->s[i]) < c->ring / 2 &&
+               ahead(c, cell_pos(x), c->s[i]) > BUSCA_CELL_METRES) {
+      /* drove past its stop without stopping: give the passenger back */
+      st = busca_sumo_vehicle_cancel_stop(c->handles[i], diag);
+      c->claimed[x] = -1;
+      c->phase[i] = BUSCA_COSIM_FREE;
+      c->target[i] = -1;
+      note_passed(c, i, x);
+    }
+    return st;
+  }
+  if (!stopped) { /* SUMO ended the stop after T_wait x 1.65 s */
+    c->phase[i] = BUSCA_COSIM_FREE;
+    c->leave_time[i] = c->time;
+    if (!bus_full(c, i)) bus_look(c, i);
+  }
+  return BUSCA_OK;
+}
+
+/* Loops last LOOP_LAPS laps: give a vehicle a fresh one from its current
+ * edge when fewer than two are left (buses only while free, so no stop is
+ * lost with the old route). */
+static busca_status refresh_routes(busca_cosim *c, busca_diag *diag) {
+  for (int32_t i = 0; i < c->n; ++i) {
+    if (c->dist[i] < c->refresh_at[i]) continue;
+    if (c->kind[i] == BUSCA_BUS && c->phase[i] != BUSCA_COSIM_FREE) continue;
+    int e = -1;
+    char route[32];
+    busca_status st = busca_sumo_vehicle_road(c->handles[i], &e, diag);
+    if (st != BUSCA_OK) return st;
+    if (e < 0) continue; /* between edges: try again next step */
+    snprintf(route, sizeof route, "loop%d", e);
+    st = busca_sumo_vehicle_set_route_id(c->handles[i], route, diag);
+    if (st != BUSCA_OK) return st;
+    c->refresh_at[i] = c->dist[i] + (LOOP_LAPS - 2) * c->ring;
+    c->totals.route_refreshes++;
+  }
+  return BUSCA_OK;
+}
+
+static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
+  busca_status st = busca_sumo_step(diag);
+  c->substeps++;
+  c->totals.sumo_steps = c->substeps;
+  c->time = (double)(c->substeps - 1) * c->dt;
+  if (st != BUSCA_OK || !c->def.control) return st;
+  st = check_counters(c, diag);
+  if (st == BUSCA_OK) st = read_vehicles(c, t, diag);
+  if (st != BUSCA_OK) return st;
+  measure_substep(c, t);
+  for (int32_t i = 0; i < c->n && st == BUSCA_OK; ++i)
+    if (c->kind[i] == BUSCA_BUS) st = bus_substep(c, i, t, diag);
+  if (st == BUSCA_OK) st = refresh_routes(c, diag);
+  return st;
+}
+
+busca_status busca_cosim_step(busca_cosim *c, busca_diag *diag) {
+  int64_t t = c->step + 1;
+  if (c->def.control) spawn(c, t);
+  busca_status st = BUSCA_OK;
+  for (int j = 0; j < c->k && st == BUSCA_OK; ++j) st = substep(c, t, diag);
+  if (st != BUSCA_OK) return st;
+  c->step = t;
+  if (c->t_cap < 0 && c->p.road.capacity > 0 && c->n_bus > 0) {
+    int32_t full = 0;
+    for (int32_t i = 0; i < c->n; ++i) full += c->kind[i] == BUSCA_BUS && bus_full(c, i);
+    if (full == c->n_bus) c->t_cap = t;
+  }
+  return BUSCA_OK;
+}
+
+/* ---- views ------------------------------------------------------------------------ */
+
+int64_t busca_cosim_time(const busca_cosim *c) { return c->step; }
+double busca_cosim_sim_time(const busca_cosim *c) { return c->time; }
+int32_t busca_cosim_vehicle_count(const busca_cosim *c) { return c->n; }
+const int64_t *busca_cosim_sidewalk(const busca_cosim *c) { return c->appeared; }
+void busca_cosim_totals_get(const busca_cosim *c, busca_cosim_totals *out) { *out = c->totals; }
+
+void busca_cosim_vehicle_get(const busca_cosim *c, int32_t i, busca_cosim_vehicle *out) {
+  int bus = c->kind[i] == BUSCA_BUS;
+  out->id = c->id[i];
+  out->kind = bus ? BUSCA_BUS : BUSCA_CAR;
+  out->lane = c->lane[i];
+  out->pos = c->s[i];
+  out->cell = nearest_cell(c, c->s[i]);
+  out->speed = c->speed[i];
+  out->load = bus ? c->load[i] : 0;
+  out->phase = bus ? (busca_cosim_phase)c->phase[i] : BUSCA_COSIM_FREE;
+  out->target = bus ? c->target[i] : -1;
+  out->boarded = bus ? c->boarded[i] : 0;
+  out->passed = bus ? c->passed[i] : 0;
+  out->stop_pos = bus ? c->stop_pos[i] : NAN;
+  out->stop_time = bus ? c->stop_time[i] : NAN;
+  out->leave_time = bus ? c->leave_time[i] : NAN;
+}
+
+void busca_cosim_spacetime_record(const busca_cosim *c, busca_spacetime *st) {
+  int64_t row = c->step - st->first_step;
+  if (row < 0 || row >= st->steps || st->cells != c->cells || st->lanes != c->lanes) return;
+  size_t L = (size_t)c->cells;
+  uint8_t *road = st->road + (size_t)row * L * (size_t)c->lanes;
+  uint8_t *side = st->sidewalk + (size_t)row * L;
+  memset(road, BUSCA_ST_EMPTY, L * (size_t)c->lanes);
+  for (int32_t i = 0; i < c->n; ++i)
+    road[(size_t)c->lane[i] * L + (size_t)nearest_cell(c, c->s[i])] =
+        c->kind[i] == BUSCA_BUS ? BUSCA_ST_BUS : BUSCA_ST_CAR;
+  for (size_t x = 0; x < L; ++x) side[x] = c->appeared[x] >= 0 ? BUSCA_ST_PASSENGER : 0;
+  if (row + 1 > st->recorded) st->recorded = row + 1;
+}
+
+static void wait_stats(const busca_cosim *c, busca_observables *o) {
+  int64_t n = 0, max = -1;
+  double sum = 0;
+  for (int64_t w = 0; w < c->hist_len; ++w) {
+    n += c->wait_hist[w];
+    sum += (double)w * (double)c->wait_hist[w];
+    if (c->wait_hist[w]) max = w;
+  }
+  o->boarded = c->boarded_win;
+  o->wait_mean = n ? sum / (double)n : NAN;
+  o->wait_median = busca_histogram_quantile(c->wait_hist, c->hist_len, 0.5);
+  o->wait_q1 = busca_histogram_quantile(c->wait_hist, c->hist_len, 0.25);
+  o->wait_q3 = busca_histogram_quantile(c->wait_hist, c->hist_len, 0.75);
+  o->wait_max = max;
+}
+
+void busca_cosim_result(const busca_cosim *c, busca_observables *o) {
+  memset(o, 0, sizeof *o);
+  double m = (double)c->window_substeps;
+  o->vehicles = c->n;
+  o->buses = c->n_bus;
+  o->density = (double)c->n / ((double)c->cells * c->lanes);
+  o->flow = m > 0 ? c->flow_sum / m : NAN;
+  for (int l = 0; l < BUSCA_MAX_LANES; ++l)
+    o->flow_lane[l] = l < c->lanes && m > 0 ? c->flow_lane_sum[l] / m : NAN;
+  o->speed = o->density > 0 ? o->flow / o->density : NAN;
+  o->speed_bus = c->n_bus && m > 0 ? c->bus_speed_sum / (m * c->n_bus) : NAN;
+  o->speed_car = c->n > c->n_bus && m > 0 ? c->car_speed_sum / (m * (c->n - c->n_bus)) : NAN;
+  wait_stats(c, o);
+  o->spawned = c->spawned_win;
+  int64_t waiting = 0, full = 0;
+  for (int x = 0; x < c->cells; ++x) waiting += c->appeared[x] >= 0;
+  for (int32_t i = 0; i < c->n; ++i) full += c->kind[i] == BUSCA_BUS && bus_full(c, i);
+  o->still_waiting = waiting;
+  o->full_buses = full;
+  o->t_cap = c->t_cap;
+  o->bus_headways = c->headways;
+  if (c->headways > 0) {
+    double mean = c->headway_sum / (double)c->headways;
+    double var = c->headway_sumsq / (double)c->headways - mean * mean;
+    o->headway_mean = mean;
+    o->headway_cv = c->headways > 1 && mean > 0 ? sqrt(var > 0 ? var : 0) / mean : NAN;
+  } else {
+    o->headway_mean = o->headway_cv = NAN;
+  }
+  o->lane_changes = c->lane_changes;
+}
+
+busca_status busca_cosim_run(const busca_cosim_def *def, int32_t trial,
+                             const busca_state *initial, busca_spacetime *st,
+                             const busca_cosim_hooks *hooks, busca_observables *out,
+                             busca_diag *diag) {
+  busca_cosim *c = busca_cosim_create(def, trial, initial, diag);
+  if (!c) return diag ? diag->status : BUSCA_ERR_SUMO;
+  int64_t total = c->p.transient + c->p.steps;
+  busca_status s = BUSCA_OK;
+  if (st) busca_cosim_spacetime_record(c, st);
+  if (hooks && hooks->on_step) s = hooks->on_step(hooks->user, c, diag);
+  while (s == BUSCA_OK && c->step < total) {
+    s = busca_cosim_step(c, diag);
+    if (s == BUSCA_OK && st) busca_cosim_spacetime_record(c, st);
+    if (s == BUSCA_OK && hooks && hooks->on_step) s = hooks->on_step(hooks->user, c, diag);
+  }
+  if (s == BUSCA_OK && out) busca_cosim_result(c, out);
+  busca_status close = busca_cosim_destroy(c, s == BUSCA_OK ? diag : NULL);
+  return s != BUSCA_OK ? s : close;
+}

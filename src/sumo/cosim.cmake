@@ -1,0 +1,15 @@
+# The co-simulation controller (C) over the bridge, and its benchmark.
+#   busca_sumo        controller + libsumo bridge (linked into `busca`)
+#   busca_sumo_traci  the same over libtraci (a sumo / sumo-gui child), for
+#                     `busca sumo --gui` through the busca-sumo-gui helper
+#   bench_cosim       coupling overhead: coupled run vs plain SUMO stepping
+add_library(busca_sumo STATIC ${CMAKE_CURRENT_SOURCE_DIR}/busca_cosim.c)
+target_include_directories(busca_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(busca_sumo PUBLIC busca_sumo_bridge busca_io m)
+
+add_library(busca_sumo_traci STATIC ${CMAKE_CURRENT_SOURCE_DIR}/busca_cosim.c)
+target_include_directories(busca_sumo_traci PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(busca_sumo_traci PUBLIC busca_sumo_bridge_traci busca_io m)
+
+add_executable(bench_cosim ${CMAKE_CURRENT_SOURCE_DIR}/bench_cosim.c)
+target_link_libraries(bench_cosim PRIVATE busca_sumo)
