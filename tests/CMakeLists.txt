@@ -12,6 +12,7 @@ foreach(fragment io_cases sweep_cases fcd_cases)
   endif()
 endforeach()
 
+add_subdirectory(fuzz)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()

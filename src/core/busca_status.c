@@ -21,10 +21,28 @@ void busca_diag_clear(busca_diag *diag) {
   memset(diag, 0, sizeof *diag);
 }
 
+/* Messages are one line: embedded line breaks and tabs (libxml2's own
+ * messages have them) become single spaces, trailing blanks are dropped, and
+ * a message with no text at all says "unknown error". */
+static void one_line(char *msg) {
+  char *w = msg;
+  for (const char *r = msg; *r; ++r) {
+    if (*r == '\n' || *r == '\r' || *r == '\t') {
+      if (w > msg && w[-1] != ' ') *w++ = ' ';
+    } else {
+      *w++ = *r;
+    }
+  }
+  while (w > msg && w[-1] == ' ') --w;
+  *w = '\0';
+  if (!*msg) snprintf(msg, 16, "unknown error");
+}
+
 static void diag_vset(busca_diag *diag, busca_status status, const char *file,
                       int line, const char *fmt, va_list ap) {
   diag->status = status;
   vsnprintf(diag->message, sizeof diag->message, fmt, ap);
+  one_line(diag->message);
   snprintf(diag->file, sizeof diag->file, "%s", file ? file : "");
   diag->line = line;
 }
