@@ -17,3 +17,12 @@ foreach(case IN ITEMS help table_means missing_values filters sweep_svg errors n
                    ${CMAKE_SOURCE_DIR})
   set_tests_properties(plot_${case} PROPERTIES LABELS cli)
 endforeach()
+
+# busca run --fcd and busca fcd: round trip, errors, SUMO's schema (skipped, 77,
+# without xmllint from libxml2-utils).
+foreach(case IN ITEMS help roundtrip bad_values truncated schema)
+  add_test(NAME fcd_cli_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fcd_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fcd_cli_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endforeach()

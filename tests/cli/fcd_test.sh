@@ -1,0 +1,167 @@
+#!/bin/sh
+# fcd_test.sh CASE BUSCA SOURCE_DIR - `busca run --fcd` and `busca fcd` as a
+# user runs them. Each case prints what it checks and exits non-zero on the
+# first failure (77 = skipped: a tool it needs is missing).
+set -u
+case_name=$1
+B=$2
+SRC=$3
+DATA=$SRC/tests/data/fcd
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/busca-fcd.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK" || exit 2
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# expect_error NEEDLE CMD...: non-zero exit, exactly one line on stderr
+# containing NEEDLE, nothing on stdout.
+expect_error() {
+  needle=$1
+  shift
+  if "$@" >out.txt 2>err.txt; then fail "'$*' succeeded"; fi
+  lines=$(wc -l <err.txt)
+  [ "$lines" -eq 1 ] || fail "'$*' wrote $lines stderr lines: $(cat err.txt)"
+  grep -qF -- "$needle" err.txt || fail "'$*': '$(cat err.txt)' lacks '$needle'"
+  [ ! -s out.txt ] || fail "'$*' wrote to stdout: $(head -c 200 out.txt)"
+  echo "ok: $* -> $(cat err.txt)"
+}
+
+# column FILE NAME ROW: value of column NAME in data row ROW (1-based).
+column() {
+  awk -F, -v name="$2" -v row="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
+    NR == row + 1 { print $c }' "$1"
+}
+
+# near NAME A B TOL: |A - B| <= TOL, or fail.
+near() {
+  awk -v a="$2" -v b="$3" -v t="$4" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && b != "" && d <= t) }' ||
+    fail "$1: $2 vs $3 (tolerance $4)"
+  echo "ok: $1 $2 ~ $3 (tolerance $4)"
+}
+
+# The CA run of the round trips: 2 lanes, half buses, 200 cells, 120
+# measured steps after 40 (FCD of the whole run, timestep 0 = initial state).
+ca_run() {
+  "$B" run --cells 200 --lanes 2 --density 0.25 --bus-fraction 0.5 --alpha 0.05 \
+    --transient 40 --steps 120 --seed 3 -o run.csv --fcd ca.fcd.xml ||
+    fail "busca run --fcd failed"
+}
+
+case $case_name in
+help)
+  "$B" fcd --help >h.txt 2>&1 || fail "busca fcd --help exited non-zero"
+  grep -q "^usage: busca fcd FILE" h.txt || fail "busca fcd --help prints no usage"
+  grep -q -- "--from" h.txt || fail "busca fcd --help lacks --from"
+  "$B" fcd -h | grep -q "usage" || fail "busca fcd -h"
+  "$B" --help | grep -q "fcd" || fail "busca --help does not list fcd"
+  echo "ok: busca fcd --help"
+  ;;
+roundtrip)
+  # speeds are written with 2 decimals (m/s): each record is off by at most
+  # 0.005 m/s = 0.0015 cells/step, so flow by 0.0015 x density and a lane's
+  # flow by 0.0015 x n / L (n = 100 vehicles, L = 200 cells)
+  ca_run
+  "$B" fcd ca.fcd.xml --cells 200 --lanes 2 --from 66 -o fcd.csv --timeseries ts.csv \
+    --spacetime st.png || fail "busca fcd failed"
+  [ "$(wc -l <fcd.csv)" -eq 2 ] || fail "fcd.csv: expected header + 1 row"
+  [ "$(column fcd.csv timesteps 1)" = 120 ] || fail "timesteps $(column fcd.csv timesteps 1)"
+  [ "$(column fcd.csv first_time 1)" = 67.65 ] || fail "first_time $(column fcd.csv first_time 1)"
+  [ "$(column fcd.csv dt 1)" = 1.65 ] || fail "dt $(column fcd.csv dt 1)"
+  for c in vehicles buses density; do
+    [ "$(column fcd.csv $c 1)" = "$(column run.csv $c 1)" ] ||
+      fail "$c: fcd $(column fcd.csv $c 1) run $(column run.csv $c 1)"
+  done
+  near flow "$(column fcd.csv flow 1)" "$(column run.csv flow 1)" 0.000375000001
+  near flow_lane1 "$(column fcd.csv flow_lane1 1)" "$(column run.csv flow_lane1 1)" 0.00075000001
+  near flow_lane2 "$(column fcd.csv flow_lane2 1)" "$(column run.csv flow_lane2 1)" 0.00075000001
+  for c in speed speed_bus speed_car; do
+    near $c "$(column fcd.csv $c 1)" "$(column run.csv $c 1)" 0.0015000001
+  done
+  [ -z "$(column fcd.csv flow_lane3 1)" ] || fail "flow_lane3 of a 2-lane ring is not empty"
+  [ "$(wc -l <ts.csv)" -eq 121 ] || fail "ts.csv: expected header + 120 rows"
+  [ "$(column ts.csv time 1)" = 67.65 ] || fail "time series starts at $(column ts.csv time 1)"
+  head -c 8 st.png | od -An -c | grep -q "P   N   G" || fail "st.png is not a PNG"
+  # the same from standard input, and the whole file includes timestep 0
+  "$B" fcd - --cells 200 --lanes 2 --from 66 <ca.fcd.xml >stdin.csv || fail "fcd from stdin"
+  [ "$(column stdin.csv flow 1)" = "$(column fcd.csv flow 1)" ] || fail "stdin flow differs"
+  [ "$(column stdin.csv file 1)" = "-" ] || fail "stdin file column"
+  "$B" fcd ca.fcd.xml --cells 200 --lanes 2 >all.csv || fail "fcd whole file"
+  [ "$(column all.csv timesteps 1)" = 161 ] || fail "whole file: $(column all.csv timesteps 1) timesteps"
+  echo "ok: busca fcd of busca run --fcd gives the run's flow and speeds"
+  ;;
+bad_values)
+  ca_run
+  F=ca.fcd.xml
+  expect_error "no FCD file" "$B" fcd --cells 200 --lanes 2
+  expect_error "give --cells L" "$B" fcd $F --lanes 2
+  expect_error "give --lanes N" "$B" fcd $F --cells 200
+  expect_error "'x' for --cells" "$B" fcd $F --cells x --lanes 2
+  expect_error "'5' for --lanes: allowed is an integer in [1, 4]" "$B" fcd $F --cells 200 --lanes 5
+  expect_error "bad --edges 300: allowed is 3..200" "$B" fcd $F --cells 200 --lanes 2 --edges 300
+  expect_error "bad --from 'soon'" "$B" fcd $F --cells 200 --lanes 2 --from soon
+  expect_error "bad --to 'inf'" "$B" fcd $F --cells 200 --lanes 2 --to inf
+  expect_error "--to 1 is not after --from 5" "$B" fcd $F --cells 200 --lanes 2 --from 5 --to 1
+  expect_error "unknown option '--bogus'" "$B" fcd $F --cells 200 --lanes 2 --bogus
+  expect_error "needs a value" "$B" fcd $F --cells 200 --lanes
+  expect_error "more than one FCD file" "$B" fcd $F $F --cells 200 --lanes 2
+  expect_error "more than one output on standard output" "$B" fcd $F --cells 200 --lanes 2 \
+    --timeseries -
+  expect_error "cannot open 'missing.xml'" "$B" fcd missing.xml --cells 200 --lanes 2
+  expect_error "no timestep in the window" "$B" fcd $F --cells 200 --lanes 2 --from 1000
+  # the wrong ring: lane ids, positions, x,y
+  expect_error "and 1 lane (index 0..0)" "$B" fcd $F --cells 200 --lanes 1
+  expect_error "on a ring of 200 cells, 2 lanes, 10 edges" "$B" fcd $F --cells 200 --lanes 2 \
+    --edges 10
+  expect_error "0.88 m from lane" "$B" fcd $F --cells 201 --lanes 2
+  "$B" fcd $F --cells 201 --lanes 2 --no-geometry-check >/dev/null ||
+    fail "--no-geometry-check does not skip the x,y check"
+  expect_error "regression.xml:6: root element <busca-scenario> is not <fcd-export>" "$B" fcd \
+    "$SRC/tests/data/cli/regression.xml" --cells 200 --lanes 2
+  ;;
+truncated)
+  # a cut file: an error with the file and a line, and no output file at all
+  ca_run
+  head -c 300000 ca.fcd.xml >cut.xml
+  expect_error "cut.xml:" "$B" fcd cut.xml --cells 200 --lanes 2 -o out.csv --timeseries ts.csv \
+    --spacetime st.png
+  grep -Eq "cut\.xml:[0-9]+: malformed XML" err.txt || fail "no line number: $(cat err.txt)"
+  line=$(sed 's/.*cut\.xml:\([0-9]*\):.*/\1/' err.txt)
+  total=$(wc -l <cut.xml)
+  [ "$line" -ge "$total" ] && [ "$line" -le $((total + 1)) ] ||
+    fail "error at line $line, the file has $total lines"
+  for f in out.csv ts.csv st.png; do [ ! -e $f ] || fail "$f written after an error"; done
+  [ -z "$(ls | grep tmp)" ] || fail "temporary files left: $(ls)"
+  # an earlier output is left as it was
+  echo keep >out.csv
+  expect_error "cut.xml:" "$B" fcd cut.xml --cells 200 --lanes 2 -o out.csv
+  [ "$(cat out.csv)" = keep ] || fail "out.csv changed by a failed run"
+  # a bad record in the middle of a valid file: its line
+  awk 'NR == 1000 { sub(/lane="e[0-9]*_/, "lane=\"x_") } { print }' ca.fcd.xml >bad.xml
+  expect_error "bad.xml:1000: vehicle '" "$B" fcd bad.xml --cells 200 --lanes 2
+  ;;
+schema)
+  # the CA's FCD against SUMO's own schema (xmllint from libxml2-utils)
+  command -v xmllint >/dev/null 2>&1 || { echo "skip: no xmllint"; exit 77; }
+  XSD=/usr/share/sumo/data/xsd/fcd_file.xsd
+  [ -r $XSD ] || { echo "skip: no $XSD"; exit 77; }
+  "$B" run --cells 100 --lanes 2 --density 0.3 --bus-fraction 0.5 --transient 5 --steps 20 \
+    --fcd ca.fcd.xml -o /dev/null || fail "busca run --fcd"
+  xmllint --noout --nonet --schema $XSD ca.fcd.xml 2>err.txt || fail "invalid: $(head -3 err.txt)"
+  grep -q "validates" err.txt || fail "xmllint: $(cat err.txt)"
+  # a window of steps
+  "$B" run --cells 100 --transient 5 --steps 20 --from 10 --to 12 --fcd w.xml -o /dev/null ||
+    fail "busca run --fcd --from --to"
+  xmllint --noout --nonet --schema $XSD w.xml 2>/dev/null || fail "window file invalid"
+  [ "$(grep -c '<timestep' w.xml)" -eq 3 ] || fail "steps 10..12 are 3 timesteps"
+  grep -q '<timestep time="16.50">' w.xml || fail "step 10 is at 16.50 s"
+  echo "ok: busca run --fcd validates against $XSD"
+  ;;
+*)
+  echo "unknown case '$case_name'" >&2
+  exit 2
+  ;;
+esac
+exit 0
