@@ -262,10 +262,22 @@ enum {
 
 static const char *const attr_names[8] = {"id", "x", "y", "angle", "type", "speed", "pos", "lane"};
 
+/* Index of a vehicle attribute in attr_names, -1 for others; one string
+ * compare per attribute (this runs for every attribute of every record). */
 static int attr_index(const char *name) {
-  for (int k = 0; k < 8; ++k)
-    if (!strcmp(name, attr_names[k])) return k;
-  return -1;
+  int k;
+  switch (name[0]) {
+  case 'i': k = 0; break;
+  case 'x': k = 1; break;
+  case 'y': k = 2; break;
+  case 'a': k = 3; break;
+  case 't': k = 4; break;
+  case 's': k = 5; break;
+  case 'p': k = 6; break;
+  case 'l': k = 7; break;
+  default: return -1;
+  }
+  return strcmp(name + 1, attr_names[k] + 1) ? -1 : k;
 }
 
 /* Stores one attribute of a <vehicle>; returns 0 or a failure status. */
