@@ -48,3 +48,4 @@ foreach(case IN LISTS BUSCA_NET_CASES)
   set_tests_properties(sumo_net_${case} PROPERTIES
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 120)
 endforeach()
+include(${CMAKE_CURRENT_SOURCE_DIR}/cosim_cases.cmake)

@@ -1,0 +1,3 @@
+<busca-scenario name="bad">
+  <sumo car_follow="IDM"/>
+</busca-scenario>

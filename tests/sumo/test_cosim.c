@@ -1,0 +1,485 @@
+/* test_cosim.c - the co-simulation controller on hand-built states and short
+ * runs. One case per run: test_cosim <case>; each case writes its SUMO files
+ * under its own directory in the build tree. */
+#define _POSIX_C_SOURCE 200809L
+
+#include "busca_cosim.h"
+#include "busca_fcd_read.h"
+#include "busca_statefile.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#ifndef BUSCA_TEST_TMP
+#define BUSCA_TEST_TMP "."
+#endif
+
+static int failures;
+static char case_dir[2048];
+
+#define CHECK(cond)                                                                                \
+  do {                                                                                             \
+    if (!(cond)) {                                                                                 \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                     \
+      failures++;                                                                                  \
+    }                                                                                              \
+  } while (0)
+
+#define CHECK_OK(expr, diag)                                                                       \
+  do {                                                                                             \
+    busca_status st_ = (expr);                                                                     \
+    if (st_ != BUSCA_OK) {                                                                         \
+      fprintf(stderr, "%s:%d: %s: %s (%s)\n", __FILE__, __LINE__, #expr, busca_status_str(st_),    \
+              (diag)->message);                                                                    \
+      failures++;                                                                                  \
+    }                                                                                              \
+  } while (0)
+
+/* A def on a small ring, no spawning unless asked. */
+static busca_cosim_def small_def(int cells, int lanes, double step_length) {
+  busca_cosim_def d = busca_cosim_def_default();
+  d.params.road.cells = cells;
+  d.params.road.lanes = lanes;
+  d.params.road.alpha = 0;
+  d.params.transient = 0;
+  d.params.steps = 1000;
+  d.step_length = step_length;
+  d.sigma = 0;
+  d.work_dir = case_dir;
+  if (lanes > 1) d.params.road.bus_fraction = 1.0 / lanes;
+  return d;
+}
+
+/* Resolves the parameters once the case has set them. */
+static void resolve(busca_cosim_def *d) {
+  busca_diag diag;
+  if (busca_params_resolve(&d->params, &diag) != BUSCA_OK) {
+    fprintf(stderr, "resolve: %s\n", diag.message);
+    failures++;
+  }
+}
+
+static busca_state parse_state(const char *text) {
+  busca_state s;
+  busca_diag diag;
+  memset(&s, 0, sizeof s);
+  CHECK_OK(busca_statefile_parse(text, strlen(text), "test-state", &s, &diag), &diag);
+  return s;
+}
+
+/* Index of the first bus. */
+static int32_t first_bus(const busca_cosim *c) {
+  for (int32_t i = 0; i < busca_cosim_vehicle_count(c); ++i) {
+    busca_cosim_vehicle v;
+    busca_cosim_vehicle_get(c, i, &v);
+    if (v.kind == BUSCA_BUS) return i;
+  }
+  return -1;
+}
+
+/* Ring distance |a - b| (m). */
+static double ring_dist(double a, double b, double ring) {
+  double d = fabs(a - b);
+  return d > ring / 2 ? ring - d : d;
+}
+
+/* One bus at full speed, one passenger 30 cells ahead (165 m: far beyond
+ * the 34 m braking distance): the bus stops beside the passenger's cell,
+ * boards it, stands T_wait CA steps and drives on. */
+static void board_case(double step_length) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, step_length);
+  d.params.road.dwell = 3;
+  busca_state s = parse_state("kind,lane,cell,speed\nbus,1,0,5\npassenger,,30,\n");
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    busca_state_free(&s);
+    return;
+  }
+  CHECK(busca_cosim_sidewalk(c)[30] == 0);
+  busca_cosim_vehicle v;
+  int steps = 0;
+  for (; steps < 60; ++steps) {
+    CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    busca_cosim_vehicle_get(c, first_bus(c), &v);
+    if (v.boarded == 1 && !isnan(v.leave_time) && v.speed > 1.0) break;
+  }
+  busca_cosim_totals t;
+  busca_cosim_totals_get(c, &t);
+  printf("boarded %lld after %d CA steps: stood at %.2f m (cell 30 at 165 m) from t=%.3f s to "
+         "%.3f s (%.3f s), passed %lld\n",
+         (long long)v.boarded, steps, v.stop_pos, v.stop_time, v.leave_time,
+         v.leave_time - v.stop_time, (long long)t.passed);
+  CHECK(v.boarded == 1 && v.load == 1);
+  CHECK(ring_dist(v.stop_pos, 165.0, 1100.0) <= 5.5);
+  CHECK(v.leave_time - v.stop_time >= 3 * 1.65 - 1e-6);
+  CHECK(v.leave_time - v.stop_time <= 3 * 1.65 + 2 * step_length + 1e-6);
+  CHECK(v.phase == BUSCA_COSIM_FREE);
+  CHECK(busca_cosim_sidewalk(c)[30] == -1);
+  CHECK(t.passed == 0 && t.stops == 1 && t.stops_refused == 0 && t.boarded == 1);
+  busca_observables o;
+  busca_cosim_result(c, &o);
+  CHECK(o.boarded == 1 && o.wait_max >= 1 && o.wait_max <= 10);
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+  busca_state_free(&s);
+}
+
+static void test_board(void) { board_case(0.165); }
+static void test_board_coarse(void) { board_case(1.65); }
+
+/* A passenger 3 cells (16.5 m) ahead of a bus at 16.67 m/s, which needs
+ * 34 m to stop at a_dec: passed by at speed; one lap later the bus comes
+ * back and stops for it. */
+static void test_too_close(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 0.165);
+  busca_state s = parse_state("kind,lane,cell,speed\nbus,1,0,5\npassenger,,3,\n");
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    busca_state_free(&s);
+    return;
+  }
+  busca_cosim_vehicle v;
+  double slowest = 1e9;
+  for (int k = 0; k < 5; ++k) {
+    CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    busca_cosim_vehicle_get(c, first_bus(c), &v);
+    if (v.speed < slowest) slowest = v.speed;
+  }
+  printf("after 5 CA steps: bus at %.1f m, slowest %.2f m/s, passed %lld, boarded %lld\n",
+         v.pos, slowest, (long long)v.passed, (long long)v.boarded);
+  CHECK(v.passed == 1 && v.boarded == 0);
+  CHECK(slowest > 15.0);
+  CHECK(v.pos > 16.5 + 5.5);
+  CHECK(busca_cosim_sidewalk(c)[3] == 0);
+  int k = 0;
+  for (; k < 80 && v.boarded == 0; ++k) {
+    CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    busca_cosim_vehicle_get(c, first_bus(c), &v);
+  }
+  printf("boarded on the next lap, %d CA steps later, at %.2f m\n", k, v.stop_pos);
+  CHECK(v.boarded == 1 && ring_dist(v.stop_pos, 16.5, 1100.0) <= 5.5);
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+  busca_state_free(&s);
+}
+
+/* Capacity 1: the bus boards the first passenger and then, full, passes
+ * the second without stopping. */
+static void test_full(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 0.55);
+  d.params.road.capacity = 1;
+  busca_state s = parse_state("kind,lane,cell,speed\nbus,1,0,5\npassenger,,30,\npassenger,,70,\n");
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    busca_state_free(&s);
+    return;
+  }
+  busca_cosim_vehicle v;
+  int stood_after_first = 0;
+  for (int k = 0; k < 60; ++k) { /* > 1.5 laps */
+    CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    busca_cosim_vehicle_get(c, first_bus(c), &v);
+    if (v.boarded == 1 && v.phase == BUSCA_COSIM_FREE && v.speed < 0.1) stood_after_first++;
+  }
+  busca_observables o;
+  busca_cosim_result(c, &o);
+  printf("full bus: boarded %lld, load %d, still waiting %lld, t_cap %lld, stood %d\n",
+         (long long)v.boarded, v.load, (long long)o.still_waiting, (long long)o.t_cap,
+         stood_after_first);
+  CHECK(v.boarded == 1 && v.load == 1 && v.passed == 0);
+  CHECK(busca_cosim_sidewalk(c)[70] == 0 && busca_cosim_sidewalk(c)[30] == -1);
+  CHECK(o.full_buses == 1 && o.still_waiting == 1 && o.t_cap >= 1 && o.t_cap < 20);
+  CHECK(stood_after_first == 0);
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+  busca_state_free(&s);
+}
+
+/* Designated stops every 5 cells: passengers appear only there, buses stand
+ * only beside them (SUMO <busStop>s), and board. */
+static void test_spacing(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 0.55);
+  d.params.road.density = 0.1;
+  d.params.road.stop_spacing = 5;
+  d.params.road.alpha = 0.05;
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, NULL, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    return;
+  }
+  int bad_passenger = 0, bad_stop = 0, dwell_seen = 0;
+  for (int k = 0; k < 150; ++k) {
+    CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    const int64_t *side = busca_cosim_sidewalk(c);
+    for (int x = 0; x < 200; ++x)
+      if (side[x] >= 0 && x % 5 != 0) bad_passenger++;
+    for (int32_t i = 0; i < busca_cosim_vehicle_count(c); ++i) {
+      busca_cosim_vehicle v;
+      busca_cosim_vehicle_get(c, i, &v);
+      if (v.phase != BUSCA_COSIM_DWELL) continue;
+      dwell_seen++;
+      double stop = 27.5 * floor(v.stop_pos / 27.5 + 0.5);
+      if (fabs(v.stop_pos - stop) > 5.5) bad_stop++;
+    }
+  }
+  busca_cosim_totals t;
+  busca_cosim_totals_get(c, &t);
+  printf("stop spacing 5: spawned %lld, boarded %lld, stops %lld (refused %lld), dwelling seen "
+         "%d, off-stop passengers %d, off-stop dwells %d\n",
+         (long long)t.spawned, (long long)t.boarded, (long long)t.stops,
+         (long long)t.stops_refused, dwell_seen, bad_passenger, bad_stop);
+  CHECK(t.spawned > 20 && t.boarded > 10 && dwell_seen > 0);
+  CHECK(bad_passenger == 0 && bad_stop == 0 && t.stops_refused == 0);
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+}
+
+/* rho = 0.5 on two lanes, mixed: every step all vehicles are there (the
+ * controller checks SUMO's counters: no teleport, no collision, none lost),
+ * buses stay in lane 0, cars change lanes, buses board. */
+static void test_long_run(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(500, 2, 1.65);
+  d.params.road.density = 0.5;
+  d.params.road.bus_fraction = 0.2;
+  d.params.road.alpha = 0.02;
+  d.params.transient = 300;
+  d.params.steps = 1700;
+  d.sigma = 0.5;
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, NULL, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    return;
+  }
+  int bus_off_lane = 0;
+  int32_t n = busca_cosim_vehicle_count(c);
+  busca_status st = BUSCA_OK;
+  for (int k = 0; k < 2000 && st == BUSCA_OK; ++k) {
+    st = busca_cosim_step(c, &diag);
+    for (int32_t i = 0; i < n; ++i) {
+      busca_cosim_vehicle v;
+      busca_cosim_vehicle_get(c, i, &v);
+      if (v.kind == BUSCA_BUS && v.lane != 0) bus_off_lane++;
+    }
+  }
+  CHECK_OK(st, &diag);
+  busca_observables o;
+  busca_cosim_result(c, &o);
+  busca_cosim_totals t;
+  busca_cosim_totals_get(c, &t);
+  printf("rho 0.5, 2 lanes: %d vehicles (%lld buses), %lld SUMO steps, flow %.4f (lanes %.4f "
+         "%.4f), lane changes %lld, boarded %lld, route refreshes %lld\n",
+         n, (long long)o.buses, (long long)t.sumo_steps, o.flow, o.flow_lane[0], o.flow_lane[1],
+         (long long)o.lane_changes, (long long)o.boarded, (long long)t.route_refreshes);
+  CHECK(n == 500 && o.vehicles == 500 && o.buses == 100);
+  CHECK(busca_cosim_time(c) == 2000 && t.sumo_steps == 2001);
+  CHECK(bus_off_lane == 0);
+  CHECK(o.lane_changes > 0 && o.boarded > 0 && o.flow > 0);
+  CHECK(fabs(o.flow - 0.5 * (o.flow_lane[0] + o.flow_lane[1])) < 1e-12);
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+}
+
+/* Loop routes last 8 laps and are refreshed: 25 laps of a 550 m ring by
+ * free-flowing vehicles, none arrives (the controller would report it). */
+static void test_routes(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(100, 1, 1.65);
+  d.params.road.density = 0.05;
+  d.params.steps = 500;
+  resolve(&d);
+  busca_observables o;
+  busca_cosim *c = busca_cosim_create(&d, 0, NULL, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    return;
+  }
+  for (int k = 0; k < 500; ++k) CHECK_OK(busca_cosim_step(c, &diag), &diag);
+  busca_cosim_result(c, &o);
+  busca_cosim_totals t;
+  busca_cosim_totals_get(c, &t);
+  printf("5 buses, %lld route refreshes, speed %.3f cells/step\n", (long long)t.route_refreshes,
+         o.speed);
+  CHECK(o.vehicles == 5 && t.route_refreshes >= 15);
+  CHECK(o.speed * 500 > 3 * 6 * 100); /* each vehicle used more than three routes */
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+}
+
+/* SUMO's own FCD of a run, analysed, gives the controller's flow and speeds
+ * (FCD speeds are rounded to 0.01 m/s). */
+static void test_fcd(void) {
+  busca_diag diag;
+  char fcd[4096];
+  busca_cosim_def d = small_def(200, 2, 0.55);
+  d.params.road.density = 0.3;
+  d.params.road.bus_fraction = 0.3;
+  d.params.road.alpha = 0.05;
+  d.params.transient = 40;
+  d.params.steps = 100;
+  d.sigma = 0.5;
+  snprintf(fcd, sizeof fcd, "%s/run.fcd.xml", case_dir);
+  d.fcd_output = fcd;
+  resolve(&d);
+  busca_observables o;
+  CHECK_OK(busca_cosim_run(&d, 0, NULL, NULL, NULL, &o, &diag), &diag);
+  busca_net_def net = busca_net_def_default();
+  net.cells = 200;
+  net.lanes = 2;
+  busca_fcd_opts opts = busca_fcd_opts_default();
+  opts.from = 1.65 * 40;
+  busca_fcd_result r;
+  CHECK_OK(busca_fcd_analyse(fcd, &net, &opts, &r, &diag), &diag);
+  printf("controller flow %.6f (lanes %.6f %.6f), FCD flow %.6f (lanes %.6f %.6f); %lld "
+         "timesteps of %.3f s, vehicles %lld..%lld\n",
+         o.flow, o.flow_lane[0], o.flow_lane[1], r.flow, r.flow_lane[0], r.flow_lane[1],
+         (long long)r.timesteps, r.dt, (long long)r.vehicles_min, (long long)r.vehicles);
+  CHECK(r.timesteps == 300 && fabs(r.dt - 0.55) < 1e-9);
+  CHECK(r.vehicles_constant && r.vehicles == o.vehicles);
+  /* 0.005 m/s rounding per record is 0.0015 cells/step; flows average it away */
+  CHECK(fabs(r.flow - o.flow) < 2e-4);
+  CHECK(fabs(r.flow_lane[0] - o.flow_lane[0]) < 2e-4);
+  CHECK(fabs(r.flow_lane[1] - o.flow_lane[1]) < 2e-4);
+  CHECK(fabs(r.speed_bus - o.speed_bus) < 2e-3);
+}
+
+/* Same seed and trial: the same numbers (SUMO seeded from them too). */
+static void test_reproducible(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 1.65);
+  d.params.road.alpha = 0.05;
+  d.params.transient = 50;
+  d.params.steps = 150;
+  d.sigma = 0.5;
+  resolve(&d);
+  busca_observables a, b, other;
+  CHECK_OK(busca_cosim_run(&d, 0, NULL, NULL, NULL, &a, &diag), &diag);
+  CHECK_OK(busca_cosim_run(&d, 0, NULL, NULL, NULL, &b, &diag), &diag);
+  CHECK_OK(busca_cosim_run(&d, 1, NULL, NULL, NULL, &other, &diag), &diag);
+  printf("trial 0 twice: flow %.6f %.6f, boarded %lld %lld; trial 1: flow %.6f\n", a.flow,
+         b.flow, (long long)a.boarded, (long long)b.boarded, other.flow);
+  CHECK(a.flow == b.flow && a.boarded == b.boarded && a.spawned == b.spawned);
+  CHECK(a.wait_mean == b.wait_mean || (isnan(a.wait_mean) && isnan(b.wait_mean)));
+  CHECK(other.flow != a.flow);
+  CHECK(a.vehicles == 40 && a.spawned > 0 && a.boarded > 0);
+}
+
+#define CHECK_FAILS(expr, word)                                                                    \
+  do {                                                                                             \
+    busca_diag_clear(&diag);                                                                       \
+    busca_status st_ = (expr);                                                                     \
+    if (st_ == BUSCA_OK || !strstr(diag.message, (word))) {                                        \
+      fprintf(stderr, "%s:%d: %s: got %s '%s', wanted an error with '%s'\n", __FILE__, __LINE__,   \
+              #expr, busca_status_str(st_), diag.message, (word));                                 \
+      failures++;                                                                                  \
+    }                                                                                              \
+  } while (0)
+
+static busca_status create_status(const busca_cosim_def *d, const busca_state *s,
+                                  busca_diag *diag) {
+  busca_cosim *c = busca_cosim_create(d, 0, s, diag);
+  if (!c) return diag->status == BUSCA_OK ? BUSCA_ERR_STATE : diag->status;
+  busca_cosim_destroy(c, NULL);
+  return BUSCA_OK;
+}
+
+/* Bad definitions and states give a status and a message, no abort. */
+static void test_errors(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 1.65);
+  resolve(&d);
+  busca_cosim_def bad = d;
+  bad.car_following = "Foo";
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "unknown car-following model 'Foo'");
+  CHECK(strstr(diag.message, "IDM") != NULL);
+  bad = d;
+  bad.step_length = 1.0;
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad step length 1");
+  bad.step_length = 0;
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad step length 0");
+  CHECK(busca_cosim_check_step_length(0.165, &diag) == BUSCA_OK);
+  CHECK(busca_cosim_check_step_length(0.001, &diag) == BUSCA_OK);
+  CHECK(busca_cosim_check_step_length(0.1, &diag) != BUSCA_OK);
+  bad = d;
+  bad.sigma = 2;
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad sigma 2");
+  bad = d;
+  bad.edges = 1; /* a ring needs at least three edges */
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "edges");
+  bad = d;
+  char missing[4096];
+  snprintf(missing, sizeof missing, "%s/no/such/dir", case_dir);
+  bad.work_dir = missing;
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "no/such/dir");
+  busca_state s = parse_state("kind,lane,cell,speed\nbus,1,0,5\ncar,1,0,5\n");
+  CHECK_FAILS(create_status(&d, &s, &diag), "test-state");
+  busca_state_free(&s);
+  bad = d;
+  bad.params.road.alpha = NAN;
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "resolve");
+  /* after the failures a run still works */
+  busca_observables o;
+  d.params.steps = 20;
+  CHECK_OK(busca_cosim_run(&d, 0, NULL, NULL, NULL, &o, &diag), &diag);
+  CHECK(o.vehicles == 40);
+}
+
+/* Controller off (benchmark baseline): same set-up, nothing measured. */
+static void test_no_control(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 1.65);
+  d.control = 0;
+  d.params.steps = 50;
+  resolve(&d);
+  busca_observables o;
+  CHECK_OK(busca_cosim_run(&d, 0, NULL, NULL, NULL, &o, &diag), &diag);
+  busca_cosim_def on = d;
+  on.control = 1;
+  busca_observables o2;
+  CHECK_OK(busca_cosim_run(&on, 0, NULL, NULL, NULL, &o2, &diag), &diag);
+  CHECK(o.vehicles == 40 && isnan(o.flow) && o2.flow > 0);
+}
+
+int main(int argc, char **argv) {
+  static const struct {
+    const char *name;
+    void (*fn)(void);
+  } cases[] = {{"board", test_board},       {"board_coarse", test_board_coarse},
+               {"too_close", test_too_close}, {"full", test_full},
+               {"spacing", test_spacing},   {"long_run", test_long_run},
+               {"fcd", test_fcd},           {"reproducible", test_reproducible},
+               {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control}};
+  if (argc != 2) {
+    fprintf(stderr, "usage: test_cosim CASE\n");
+    return 2;
+  }
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+    if (strcmp(argv[1], cases[k].name) != 0) continue;
+    snprintf(case_dir, sizeof case_dir, "%s/cosim_%s", BUSCA_TEST_TMP, cases[k].name);
+    if (mkdir(case_dir, 0777) != 0 && errno != EEXIST) {
+      fprintf(stderr, "cannot create %s: %s\n", case_dir, strerror(errno));
+      return 1;
+    }
+    cases[k].fn();
+    if (failures) fprintf(stderr, "%s: %d check(s) failed\n", cases[k].name, failures);
+    return failures ? 1 : 0;
+  }
+  fprintf(stderr, "test_cosim: unknown case '%s'\n", argv[1]);
+  return 2;
+}
