@@ -26,9 +26,9 @@ enum { MAX_BY = 8, MAX_WHERE = 64, MAX_DASHED = 64, MAX_INPUTS = 64 };
 
 /* Relative tolerances: grouping x values (the same grid value written by
  * the same program), and matching --where / --dashed values typed by a
- * user (six significant digits). */
+ * user (a value rounded to six significant digits is off by up to 5e-6). */
 #define GROUP_TOL 1e-9
-#define MATCH_TOL 1e-6
+#define MATCH_TOL 1e-5
 
 typedef struct filter {
   const char *column; /* --where COLUMN=VALUE, or --dashed [COLUMN=]VALUE */
@@ -96,10 +96,11 @@ static void usage(void) {
       "  -y COLUMN          y values (numeric column)\n"
       "  --by COLUMN        one series per distinct value, legend \"COLUMN=value\";\n"
       "                     repeat for one series per combination (up to %d)\n"
-      "  --where COL=VALUE  keep only rows with COL equal to VALUE; numbers compare\n"
-      "                     to six significant digits and may be written 10^E\n"
-      "                     (--where alpha=10^-1.9); repeat: the same column again\n"
-      "                     means either value, different columns must all match\n"
+      "  --where COL=VALUE  keep only rows with COL equal to VALUE; numbers match\n"
+      "                     when within 1e-5 relative (six significant digits are\n"
+      "                     enough) and may be written 10^E (--where alpha=10^-1.9);\n"
+      "                     repeat: the same column again means either value,\n"
+      "                     different columns must all match\n"
       "  --mean             average over trials, error bars = standard error\n"
       "                     (the default)\n"
       "  --raw              one point per row instead (no averaging, no bars)\n"

@@ -125,10 +125,18 @@ filters)
   "$B" plot "$MEANS" -x density_requested -y flow --where density_requested=0.1 \
     --where alpha=0.100000001 --table >w.csv || fail "where and"
   [ "$(sed -n 2p w.csv)" = "0.1,0.1,,1" ] || fail "both columns: $(cat w.csv)"
+  # within 1e-5 relative matches (0.01000004), a difference in the fourth digit does not
+  "$B" plot "$MEANS" -x density_requested -y flow --where alpha=0.01000004 --table >w.csv ||
+    fail "where rounded"
+  printf 'density_requested,flow,flow_se,n\n0.1,0.3,0.05773502691896258,3\n0.2,0.6,0.1,2\n' \
+    >want.csv
+  same_table w.csv want.csv
+  expect_error "no rows left after --where alpha=0.01001" \
+    "$B" plot "$MEANS" -x density_requested -y flow --where alpha=0.01001 --table
   "$B" plot "$MEANS" -x density_requested -y flow --by note --where note="a, quoted" --table \
     >w.csv || fail "where text"
   [ "$(sed -n 2p w.csv)" = '"a, quoted",0.2,0.5,,1' ] || fail "text value: $(cat w.csv)"
-  echo "ok: --where filters numerically (10^E, six digits), as text, OR within a column"
+  echo "ok: --where filters numerically (10^E, 1e-5 relative), as text, OR within a column"
   ;;
 sweep_svg)
   "$B" sweep "$SRC/tests/data/cli/small_sweep.xml" --threads 1 --quiet -o s.csv || fail "sweep"
