@@ -154,6 +154,12 @@ static double ahead(const busca_cosim *c, double a, double b) {
   return g < 0 ? g + c->ring : g;
 }
 
+/* Ring distance between two positions, m, in [0, ring / 2]. */
+static double ring_gap(const busca_cosim *c, double a, double b) {
+  double g = ahead(c, a, b);
+  return g > c->ring / 2 ? c->ring - g : g;
+}
+
 /* Edge and position for a front at ring position s; a front at an edge's
  * very start is put at the end of the previous edge (the whole body on it). */
 static int place_on_edge(const busca_cosim *c, double s, double *pos) {
@@ -550,14 +556,14 @@ static busca_status lost_vehicle(busca_cosim *c, const char *what, busca_diag *d
 
 static busca_status check_counters(busca_cosim *c, busca_diag *diag) {
   busca_sumo_counters k;
-  busca_status st = busca_sumo_counters_read(&k, diag);
+  busca_status st = busca_sumo_counters_read_events(&k, diag);
   if (st != BUSCA_OK) return st;
   if (k.colliding > 0)
     return busca_diag_set(diag, BUSCA_ERR_SUMO,
                           "SUMO reports a collision of %d vehicles at t=%.2f s", k.colliding,
                           c->time);
   if (k.teleports_starting > 0) return lost_vehicle(c, "teleported", diag);
-  if (k.in_network != c->n || k.arrived > 0) return lost_vehicle(c, "left the network", diag);
+  if (k.arrived > 0) return lost_vehicle(c, "left the network", diag);
   return BUSCA_OK;
 }
 
@@ -628,7 +634,9 @@ static int bus_full(const busca_cosim *c, int32_t i) {
 
 /* Gives bus i a SUMO stop at passenger cell x; 0 if SUMO refused it. */
 static int give_stop(busca_cosim *c, int32_t i, int x) {
-  double duration = c->p.road.dwell * BUSCA_STEP_SECONDS;
+  /* SUMO counts the stop from the step that reaches it: one step more makes
+   * T_wait CA steps without motion after the arrival, as in the CA */
+  double duration = c->p.road.dwell * BUSCA_STEP_SECONDS + c->dt;
   busca_status st;
   if (c->p.road.stop_spacing > 1) {
     char id[32];
@@ -681,49 +689,65 @@ static void bus_look(busca_cosim *c, int32_t i) {
   }
 }
 
+/* Whether bus i stands at its stop. The odometer tells first: a bus that
+ * moved, or is not at its target, is not stopped there; only then SUMO's
+ * stop state is asked (one getter, not one per busy bus and step). */
+static busca_status at_stop(busca_cosim *c, int32_t i, int *stopped, busca_diag *diag) {
+  *stopped = 0;
+  if (c->speed[i] >= STANDING) return BUSCA_OK;
+  if (c->phase[i] == BUSCA_COSIM_APPROACH &&
+      ring_gap(c, c->s[i], cell_pos(c->target[i])) > BUSCA_CELL_METRES)
+    return BUSCA_OK;
+  return busca_sumo_vehicle_is_stopped(c->handles[i], stopped, diag);
+}
+
+static void board(busca_cosim *c, int32_t i, int64_t t) {
+  int x = c->target[i];
+  int64_t wait = t - c->appeared[x];
+  if (in_window(c, t)) {
+    c->boarded_win++;
+    c->wait_hist[wait < c->hist_len ? wait : c->hist_len - 1]++;
+  }
+  c->appeared[x] = -1;
+  c->claimed[x] = -1;
+  c->load[i]++;
+  c->boarded[i]++;
+  c->totals.boarded++;
+  c->phase[i] = BUSCA_COSIM_DWELL;
+  c->target[i] = -1;
+  c->stop_pos[i] = c->s[i];
+  c->stop_time[i] = c->time;
+  c->leave_time[i] = NAN;
+}
+
 static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag *diag) {
   if (c->phase[i] == BUSCA_COSIM_FREE) {
     if (!bus_full(c, i)) bus_look(c, i);
     return BUSCA_OK;
   }
-  int stopped = 0;
-  busca_status st = busca_sumo_vehicle_is_stopped(c->handles[i], &stopped, diag);
-  if (st != BUSCA_OK) return st;
-  if (c->phase[i] == BUSCA_COSIM_APPROACH) {
-    int x = c->target[i];
-    if (stopped) { /* MODEL.md bus loading: board, stand T_wait steps */
-      int64_t wait = t - c->appeared[x];
-      if (in_window(c, t)) {
-        c->boarded_win++;
-        c->wait_hist[wait < c->hist_len ? wait : c->hist_len - 1]++;
-      }
-      c->appeared[x] = -1;
-      c->claimed[x] = -1;
-      c->load[i]++;
-      c->boarded[i]++;
-      c->totals.boarded++;
-      c->phase[i] = BUSCA_COSIM_DWELL;
-      c->target[i] = -1;
-      c->stop_pos[i] = c->s[i];
-      c->stop_time[i] = c->time;
-      c->leave_time[i] = NAN;
-    } else if (ahead(c, cell_pos(x), c->s[i]) < c->ring / 2 &&
-               ahead(c, cell_pos(x), c->s[i]) > BUSCA_CELL_METRES) {
-      /* drove past its stop without stopping: give the passenger back */
-      st = busca_sumo_vehicle_cancel_stop(c->handles[i], diag);
-      c->claimed[x] = -1;
+  if (c->phase[i] == BUSCA_COSIM_DWELL) {
+    if (c->speed[i] >= STANDING) { /* SUMO ended the stop after T_wait x 1.65 s */
       c->phase[i] = BUSCA_COSIM_FREE;
-      c->target[i] = -1;
-      note_passed(c, i, x);
+      c->leave_time[i] = c->time - c->dt;
+      if (!bus_full(c, i)) bus_look(c, i);
     }
-    return st;
+    return BUSCA_OK;
   }
-  if (!stopped) { /* SUMO ended the stop after T_wait x 1.65 s */
+  int stopped = 0, x = c->target[i];
+  busca_status st = at_stop(c, i, &stopped, diag);
+  if (st != BUSCA_OK) return st;
+  if (stopped) { /* MODEL.md bus loading: board, stand T_wait steps */
+    board(c, i, t);
+  } else if (ahead(c, cell_pos(x), c->s[i]) < c->ring / 2 &&
+             ahead(c, cell_pos(x), c->s[i]) > BUSCA_CELL_METRES) {
+    /* drove past its stop without stopping: give the passenger back */
+    st = busca_sumo_vehicle_cancel_stop(c->handles[i], diag);
+    c->claimed[x] = -1;
     c->phase[i] = BUSCA_COSIM_FREE;
-    c->leave_time[i] = c->time;
-    if (!bus_full(c, i)) bus_look(c, i);
+    c->target[i] = -1;
+    note_passed(c, i, x);
   }
-  return BUSCA_OK;
+  return st;
 }
 
 /* Loops last LOOP_LAPS laps: give a vehicle a fresh one from its current

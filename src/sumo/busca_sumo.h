@@ -201,6 +201,12 @@ busca_status busca_sumo_set_read_mode(int mode, busca_diag *diag) BUSCA_SUMO_NOE
 busca_status busca_sumo_counters_read(busca_sumo_counters *out,
                                       busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
+/* The same without in_network (set to -1): in libsumo the vehicle count
+ * copies every vehicle id, so per-step checks should count missing vehicles
+ * in their reads instead. */
+busca_status busca_sumo_counters_read_events(busca_sumo_counters *out,
+                                             busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
 /* ---- one vehicle ------------------------------------------------------ */
 
 /* Adds a stop with the front at pos (m) on registered edge `edge`, lane

@@ -913,6 +913,18 @@ busca_status busca_sumo_counters_read(busca_sumo_counters *out, busca_diag *diag
   });
 }
 
+busca_status busca_sumo_counters_read_events(busca_sumo_counters *out,
+                                             busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_counters_read_events", [&] {
+    require_out(out, "counters");
+    require_running();
+    out->teleports_starting = sumo::Simulation::getStartingTeleportNumber();
+    out->colliding = sumo::Simulation::getCollidingVehiclesNumber();
+    out->in_network = -1;
+    out->arrived = sumo::Simulation::getArrivedNumber();
+  });
+}
+
 busca_status busca_sumo_vehicle_set_stop(int handle, int edge_index_, double pos, int lane,
                                          double duration, int flags, busca_diag *diag) noexcept {
   return run(diag, "busca_sumo_vehicle_set_stop", [&] {

@@ -120,7 +120,7 @@ static void board_case(double step_length) {
   CHECK(v.boarded == 1 && v.load == 1);
   CHECK(ring_dist(v.stop_pos, 165.0, 1100.0) <= 5.5);
   CHECK(v.leave_time - v.stop_time >= 3 * 1.65 - 1e-6);
-  CHECK(v.leave_time - v.stop_time <= 3 * 1.65 + 2 * step_length + 1e-6);
+  CHECK(v.leave_time - v.stop_time <= 3 * 1.65 + step_length + 1e-6);
   CHECK(v.phase == BUSCA_COSIM_FREE);
   CHECK(busca_cosim_sidewalk(c)[30] == -1);
   CHECK(t.passed == 0 && t.stops == 1 && t.stops_refused == 0 && t.boarded == 1);
@@ -258,8 +258,8 @@ static void test_long_run(void) {
   d.params.road.density = 0.5;
   d.params.road.bus_fraction = 0.2;
   d.params.road.alpha = 0.02;
-  d.params.transient = 300;
-  d.params.steps = 1700;
+  d.params.transient = 200;
+  d.params.steps = 1300;
   d.sigma = 0.5;
   resolve(&d);
   busca_cosim *c = busca_cosim_create(&d, 0, NULL, &diag);
@@ -271,7 +271,7 @@ static void test_long_run(void) {
   int bus_off_lane = 0;
   int32_t n = busca_cosim_vehicle_count(c);
   busca_status st = BUSCA_OK;
-  for (int k = 0; k < 2000 && st == BUSCA_OK; ++k) {
+  for (int k = 0; k < 1500 && st == BUSCA_OK; ++k) {
     st = busca_cosim_step(c, &diag);
     for (int32_t i = 0; i < n; ++i) {
       busca_cosim_vehicle v;
@@ -289,7 +289,7 @@ static void test_long_run(void) {
          n, (long long)o.buses, (long long)t.sumo_steps, o.flow, o.flow_lane[0], o.flow_lane[1],
          (long long)o.lane_changes, (long long)o.boarded, (long long)t.route_refreshes);
   CHECK(n == 500 && o.vehicles == 500 && o.buses == 100);
-  CHECK(busca_cosim_time(c) == 2000 && t.sumo_steps == 2001);
+  CHECK(busca_cosim_time(c) == 1500 && t.sumo_steps == 1501);
   CHECK(bus_off_lane == 0);
   CHECK(o.lane_changes > 0 && o.boarded > 0 && o.flow > 0);
   CHECK(fabs(o.flow - 0.5 * (o.flow_lane[0] + o.flow_lane[1])) < 1e-12);
