@@ -43,19 +43,6 @@ uint64_t busca_rng_bernoulli_mask(busca_rng *rng, uint64_t threshold) {
   return success; /* lanes still undecided have U == threshold: not below */
 }
 
-uint32_t busca_rng_below(busca_rng *rng, uint32_t n) {
-  uint64_t m = (uint64_t)(uint32_t)(busca_rng_next(rng) >> 32) * n;
-  uint32_t low = (uint32_t)m;
-  if (low < n) {
-    uint32_t threshold = (uint32_t)(-n) % n;
-    while (low < threshold) {
-      m = (uint64_t)(uint32_t)(busca_rng_next(rng) >> 32) * n;
-      low = (uint32_t)m;
-    }
-  }
-  return (uint32_t)(m >> 32);
-}
-
 void busca_geometric_init(busca_geometric *g, double p) {
   double q = 1.0 - p, power = 1.0;
   for (int k = 0; k < BUSCA_GEOMETRIC_BLOCK; ++k) {

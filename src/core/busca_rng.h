@@ -83,7 +83,19 @@ static inline int busca_bits_next(busca_bits *b, busca_rng *rng) {
 }
 
 /* Uniform integer in [0, n), n >= 1 (Lemire's nearly-divisionless method). */
-uint32_t busca_rng_below(busca_rng *rng, uint32_t n);
+static inline uint32_t busca_rng_below(busca_rng *rng, uint32_t n) {
+  uint64_t m = (uint64_t)(uint32_t)(busca_rng_next(rng) >> 32) * n;
+  uint32_t low = (uint32_t)m;
+  if (low < n) {
+    uint32_t threshold = (uint32_t)(-n) % n;
+    while (low < threshold) {
+      m = (uint64_t)(uint32_t)(busca_rng_next(rng) >> 32) * n;
+      low = (uint32_t)m;
+    }
+  }
+  return (uint32_t)(m >> 32);
+}
+
 
 /* Geometric draws for one success probability p in (0, 1): the number of
  * failures before the first success of Bernoulli(p) trials, with the same
