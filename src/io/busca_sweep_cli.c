@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "busca_csv.h"
+#include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_sweep.h"
 
@@ -259,196 +260,44 @@ static int dry_run(const busca_scenario *sc) {
 
 /* Resume -------------------------------------------------------------------- */
 
-static int is_identity_column(const char *name) {
-  static const char *const fixed[] = {"model", "car_following", "step_length", "point",
-                                      "trial"};
-  for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++)
-    if (!strcmp(name, fixed[k])) return 1;
-  size_t n;
-  const busca_param_info *t = busca_params_table(&n);
-  for (size_t k = 0; k < n; k++)
-    if (!strcmp(name, t[k].column)) return 1;
-  return 0;
-}
-
-/* The row this scenario writes at realisation r, with empty observables,
- * parsed into fields by a memory reader (caller closes it). */
-static busca_csv_reader *expected_row(const busca_scenario *sc, int64_t r, char *buf,
-                                      size_t size, busca_diag *d) {
+/* The identity of realisation r in this scenario (busca_resume_row_fn). */
+static busca_status expected_row(void *user, int64_t r, busca_csv_row *row,
+                                 busca_params *p, busca_diag *d) {
+  const busca_scenario *sc = user;
   int32_t trials = sc->base.trials;
-  busca_params p;
-  busca_observables obs;
-  memset(&obs, 0, sizeof obs);
-  if (busca_scenario_point_params(sc, (size_t)(r / trials), &p, d) != BUSCA_OK ||
-      busca_params_resolve(&p, d) != BUSCA_OK)
-    return NULL;
-  busca_csv_row row = {"ca", "nasch", BUSCA_STEP_SECONDS, r / trials,
-                       (int32_t)(r % trials), &p, &obs};
-  size_t len = busca_csv_row_format(&row, buf, size);
-  if (len >= size) return NULL;
-  busca_csv_reader *e = busca_csv_reader_open_memory(buf, len, "expected", d);
-  int eof = 1;
-  if (e && (busca_csv_reader_next(e, &eof, d) != BUSCA_OK || eof)) {
-    busca_csv_reader_close(e);
-    return NULL;
-  }
-  return e;
+  busca_status st = busca_scenario_point_params(sc, (size_t)(r / trials), p, d);
+  if (st == BUSCA_OK) st = busca_params_resolve(p, d);
+  busca_csv_row id = {"ca", "nasch", BUSCA_STEP_SECONDS, r / trials, (int32_t)(r % trials), p,
+                      row->obs};
+  *row = id;
+  return st;
 }
 
-/* Compares the identity columns of the current row of `r` with `e`. */
-static int row_matches(const busca_csv_reader *r, const busca_csv_reader *e,
-                       const unsigned char *identity, size_t columns, char *why,
-                       size_t size, const char *const *names) {
-  if (busca_csv_reader_field_count(e) != columns) {
-    snprintf(why, size, "the table has %zu columns, this busca writes %zu", columns,
-             busca_csv_reader_field_count(e));
-    return 0;
-  }
-  for (size_t c = 0; c < columns; c++) {
-    if (!identity[c]) continue;
-    const char *have = busca_csv_reader_field(r, c), *want = busca_csv_reader_field(e, c);
-    if (strcmp(have, want)) {
-      snprintf(why, size, "column %s is '%.40s', this scenario has '%.40s'", names[c], have,
-               want);
-      return 0;
-    }
-  }
-  return 1;
-}
-
-/* Checks rows 0..rows-1 of the partial file against the scenario; on a
- * mismatch fills `why` ("line 7: column density_requested is ..."). */
-static int verify_rows(const busca_scenario *sc, const char *path, int64_t rows, char *why,
-                       size_t size) {
-  busca_diag d;
-  busca_csv_reader *r = busca_csv_reader_open(path, &d);
-  if (!r) {
-    snprintf(why, size, "%s", d.message);
-    return 0;
-  }
-  int eof = 1, ok = 1;
-  size_t columns = 0;
-  unsigned char *identity = NULL;
-  char **names = NULL;
-  char *buf = malloc(1 << 16);
-  if (!buf || busca_csv_reader_next(r, &eof, &d) != BUSCA_OK || eof) {
-    snprintf(why, size, "cannot read its header");
-    ok = 0;
-  } else {
-    columns = busca_csv_reader_field_count(r);
-    identity = calloc(columns, 1);
-    names = calloc(columns, sizeof *names);
-    for (size_t c = 0; identity && names && c < columns; c++) {
-      identity[c] = (unsigned char)is_identity_column(busca_csv_reader_field(r, c));
-      names[c] = strdup(busca_csv_reader_field(r, c));
-      if (!names[c]) ok = 0;
-    }
-    if (!identity || !names) ok = 0;
-    if (!ok) snprintf(why, size, "out of memory");
-  }
-  for (int64_t k = 0; ok && k < rows; k++) {
-    if (busca_csv_reader_next(r, &eof, &d) != BUSCA_OK || eof) {
-      snprintf(why, size, "row %lld cannot be read", (long long)k + 1);
-      ok = 0;
-      break;
-    }
-    busca_csv_reader *e = expected_row(sc, k, buf, 1 << 16, &d);
-    if (!e) {
-      snprintf(why, size, "row %lld: %s", (long long)k + 1, d.message);
-      ok = 0;
-      break;
-    }
-    char detail[256];
-    if (!row_matches(r, e, identity, columns, detail, sizeof detail,
-                     (const char *const *)names)) {
-      snprintf(why, size, "line %d: %s", busca_csv_reader_line(r), detail);
-      ok = 0;
-    }
-    busca_csv_reader_close(e);
-  }
-  for (size_t c = 0; names && c < columns; c++) free(names[c]);
-  free(names);
-  free(identity);
-  free(buf);
-  busca_csv_reader_close(r);
-  return ok;
-}
-
-/* Decides where to start from FILE.partial: sets *start and *offset (-1 =
- * write afresh). Returns 0 after reporting an error. */
+/* Decides where to start from FILE.partial (busca_resume_plan_file); a
+ * file of another scenario is started afresh with a warning, or is an
+ * error with --resume. Returns 0 after reporting an error. */
 static int plan_resume(const options *o, const busca_scenario *sc, const char *partial,
-                       const char *header, int64_t total, int64_t *start, int64_t *offset) {
-  *start = 0;
-  *offset = -1;
+                       int64_t total, busca_resume_plan *plan) {
+  plan->start = 0;
+  plan->offset = -1;
   if (access(partial, F_OK) != 0) {
     if (o->resume && !o->quiet)
       report("nothing to resume: no %s; starting afresh", partial);
     return 1;
   }
-  int64_t rows = 0, off = 0;
   busca_diag d;
   busca_diag_clear(&d);
-  char why[640];
-  busca_status st = busca_csv_scan_complete_rows(partial, header, &rows, &off, &d);
-  if (st == BUSCA_OK && off == 0) return 1; /* empty, or a cut-off header */
-  int ok = st == BUSCA_OK;
-  if (!ok) snprintf(why, sizeof why, "%s", d.message);
-  if (ok && rows > total) {
-    snprintf(why, sizeof why, "it has %lld rows, the scenario %lld realisations",
-             (long long)rows, (long long)total);
-    ok = 0;
-  }
-  if (ok && !verify_rows(sc, partial, rows, why, sizeof why)) ok = 0;
-  if (!ok) {
-    if (o->resume) {
-      report("cannot resume %s: %s (remove it to start afresh)", partial, why);
-      return 0;
-    }
-    if (!o->quiet)
-      report("warning: %s is not a partial run of this scenario (%s); starting afresh",
-             partial, why);
+  if (busca_resume_plan_file(partial, total, expected_row, (void *)sc, plan, &d) == BUSCA_OK)
     return 1;
-  }
-  *start = rows;
-  *offset = off;
-  return 1;
-}
-
-/* Output ------------------------------------------------------------------ */
-
-/* Opens FILE.partial: truncated after the kept rows (offset > 0), or new. */
-static FILE *open_partial(const char *partial, int64_t offset, int *need_header) {
-  *need_header = offset <= 0;
-  if (offset > 0) {
-    if (truncate(partial, (off_t)offset) != 0) {
-      report("cannot truncate %s: %s", partial, strerror(errno));
-      return NULL;
-    }
-    FILE *fp = fopen(partial, "a");
-    if (!fp) report("cannot open %s: %s", partial, strerror(errno));
-    return fp;
-  }
-  FILE *fp = fopen(partial, "w");
-  if (!fp) report("cannot create %s: %s", partial, strerror(errno));
-  return fp;
-}
-
-static int finish_file(FILE *fp, const char *partial, const char *final_path) {
-  int bad = fflush(fp) != 0 || ferror(fp);
-  if (!bad && fsync(fileno(fp)) != 0 && errno != EINVAL) bad = 1;
-  int err = errno;
-  if (fclose(fp) != 0 && !bad) {
-    bad = 1;
-    err = errno;
-  }
-  if (bad) {
-    report("cannot write %s: %s", partial, strerror(err));
+  plan->start = 0;
+  plan->offset = -1;
+  if (o->resume) {
+    report("cannot resume %s: %s (remove it to start afresh)", partial, d.message);
     return 0;
   }
-  if (rename(partial, final_path) != 0) {
-    report("cannot rename %s to %s: %s", partial, final_path, strerror(errno));
-    return 0;
-  }
+  if (!o->quiet)
+    report("warning: %s is not a partial run of this scenario (%s); starting afresh", partial,
+           d.message);
   return 1;
 }
 
@@ -564,7 +413,10 @@ static int sweep_to(cli *c, const options *o, const char *partial, int64_t start
     return BUSCA_SWEEP_EXIT_FAILURE;
   }
   if (o->output) {
-    if (!finish_file(c->out, partial, o->output)) return BUSCA_SWEEP_EXIT_FAILURE;
+    if (busca_resume_finish(c->out, partial, o->output, &d) != BUSCA_OK) {
+      report("%s", d.message);
+      return BUSCA_SWEEP_EXIT_FAILURE;
+    }
   } else if (fflush(stdout) != 0 || ferror(stdout)) {
     report("cannot write to stdout: %s", strerror(errno));
     return BUSCA_SWEEP_EXIT_FAILURE;
@@ -580,16 +432,10 @@ static int sweep_to(cli *c, const options *o, const char *partial, int64_t start
 static int sweep_scenario(const options *o, const busca_scenario *sc) {
   if (!check_points(sc)) return BUSCA_SWEEP_EXIT_FAILURE;
   if (o->dry_run) return dry_run(sc);
-  char header[8192];
-  if (busca_csv_header_format(header, sizeof header) >= sizeof header) {
-    report("internal error: CSV header too long");
-    return BUSCA_SWEEP_EXIT_FAILURE;
-  }
   int64_t total = (int64_t)busca_scenario_points(sc) * sc->base.trials;
   cli c = {sc, stdout, "stdout", 0, 0, 0};
   char *partial = NULL;
-  int64_t start = 0, offset = -1;
-  int need_header = 1;
+  busca_resume_plan plan = {0, -1};
   if (o->output) {
     size_t n = strlen(o->output) + sizeof ".partial";
     partial = malloc(n);
@@ -598,22 +444,26 @@ static int sweep_scenario(const options *o, const busca_scenario *sc) {
       return BUSCA_SWEEP_EXIT_FAILURE;
     }
     snprintf(partial, n, "%s.partial", o->output);
-    if (!plan_resume(o, sc, partial, header, total, &start, &offset) ||
-        !(c.out = open_partial(partial, offset, &need_header))) {
+    busca_diag d;
+    busca_diag_clear(&d);
+    if (!plan_resume(o, sc, partial, total, &plan)) {
+      free(partial);
+      return BUSCA_SWEEP_EXIT_FAILURE;
+    }
+    if (!(c.out = busca_resume_open(partial, &plan, &d))) {
+      report("%s", d.message);
       free(partial);
       return BUSCA_SWEEP_EXIT_FAILURE;
     }
     c.out_name = partial;
-    if (start > 0 && !o->quiet)
-      report("resuming %s after %lld of %lld realisations", partial, (long long)start,
+    if (plan.start > 0 && !o->quiet)
+      report("resuming %s after %lld of %lld realisations", partial, (long long)plan.start,
              (long long)total);
-  }
-  if (need_header && (busca_csv_write_header(c.out) != BUSCA_OK || fflush(c.out) != 0)) {
+  } else if (busca_csv_write_header(c.out) != BUSCA_OK || fflush(c.out) != 0) {
     report("cannot write %s: %s", c.out_name, strerror(errno));
-    if (o->output) fclose(c.out);
-    free(partial);
     return BUSCA_SWEEP_EXIT_FAILURE;
   }
+  int64_t start = plan.start;
   int rc = sweep_to(&c, o, partial, start);
   free(partial);
   return rc;
