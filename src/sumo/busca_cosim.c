@@ -558,10 +558,15 @@ static busca_status check_counters(busca_cosim *c, busca_diag *diag) {
   busca_sumo_counters k;
   busca_status st = busca_sumo_counters_read_events(&k, diag);
   if (st != BUSCA_OK) return st;
-  if (k.colliding > 0)
+  if (k.colliding > 0) {
+    char ids[256];
+    if (busca_sumo_colliding_ids(ids, sizeof ids, NULL, NULL) == BUSCA_OK && ids[0])
+      return busca_diag_set(diag, BUSCA_ERR_SUMO, "vehicles %s collided at t=%.2f s", ids,
+                            c->time);
     return busca_diag_set(diag, BUSCA_ERR_SUMO,
                           "SUMO reports a collision of %d vehicles at t=%.2f s", k.colliding,
                           c->time);
+  }
   if (k.teleports_starting > 0) return lost_vehicle(c, "teleported", diag);
   if (k.arrived > 0) return lost_vehicle(c, "left the network", diag);
   return BUSCA_OK;

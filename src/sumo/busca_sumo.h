@@ -16,6 +16,8 @@
 #ifndef BUSCA_SUMO_H
 #define BUSCA_SUMO_H
 
+#include <stddef.h>
+
 #include "busca_status.h"
 
 #ifdef __cplusplus
@@ -112,6 +114,14 @@ int busca_sumo_running(void) BUSCA_SUMO_NOEXCEPT;
 /* Current simulation time in seconds. */
 busca_status busca_sumo_time(double *time, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
+/* Options appended to the command line of every later busca_sumo_start
+ * (replacing any earlier list; argc 0 clears it), e.g. {"--quit-on-end",
+ * "true"} for sumo-gui. With libtraci, a sumo-gui started without
+ * --quit-on-end stays open after the run: busca_sumo_close then waits until
+ * the user closes its window. */
+busca_status busca_sumo_set_extra_options(int argc, const char *const *argv,
+                                          busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
 /* Message of the most recent failed call ("" if none failed yet). */
 const char *busca_sumo_last_error(void) BUSCA_SUMO_NOEXCEPT;
 
@@ -184,12 +194,14 @@ busca_status busca_sumo_pending_count(int *pending, busca_diag *diag) BUSCA_SUMO
 busca_status busca_sumo_read(const busca_sumo_state *out, int *missing,
                              busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
-/* Reads only the vehicles handles[0..n-1], always with getters (whatever
- * the read mode): distance[h] (odometer, m) and lane[h] (lane index) for each
- * listed handle h, into arrays indexed by handle (either may be NULL). A
- * vehicle not in the simulation gets NaN and -1; *missing (may be NULL)
- * counts them. Cheaper than busca_sumo_read when positions can be kept from
- * the odometer: one getter per value, no edge lookup. */
+/* Reads only the vehicles handles[0..n-1]: distance[h] (odometer, m) and
+ * lane[h] (lane index) for each listed handle h, into arrays indexed by
+ * handle (either may be NULL). A vehicle not in the simulation gets NaN and
+ * -1; *missing (may be NULL) counts them. Cheaper than busca_sumo_read when
+ * positions can be kept from the odometer: no edge lookup. In getter mode
+ * one getter per value; in subscription mode (libtraci's default) the
+ * values come from subscriptions, delivered with each step's answer (a
+ * vehicle is read with getters in the call that subscribes it). */
 busca_status busca_sumo_read_subset(int n, const int *handles, double *distance, int *lane,
                                     int *missing, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
@@ -206,6 +218,13 @@ busca_status busca_sumo_counters_read(busca_sumo_counters *out,
  * in their reads instead. */
 busca_status busca_sumo_counters_read_events(busca_sumo_counters *out,
                                              busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Ids of the vehicles involved in collisions in the last step
+ * (Simulation::getCollidingVehiclesIDList), as "car3, bus7" in buf (cut
+ * with "..." when it does not fit), and their number in *count (may be
+ * NULL). */
+busca_status busca_sumo_colliding_ids(char *buf, size_t size, int *count,
+                                      busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
 /* ---- one vehicle ------------------------------------------------------ */
 

@@ -62,10 +62,12 @@ struct Session {
   std::unordered_map<std::string, int> edge_of;
   busca_sumo_read_mode read_mode = BUSCA_SUMO_READ_GETTERS;
   pid_t child = -1; /* libtraci: the sumo process we started */
+  bool wait_child = false; /* libtraci: a sumo-gui that stays open: wait for it */
 };
 
 Session g;
 char g_last_error[1024] = "";
+std::vector<std::string> g_extra; /* busca_sumo_set_extra_options, kept across sessions */
 
 const double NaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -426,6 +428,12 @@ void reap_child() noexcept {
   if (g.child <= 0) return;
   pid_t pid = g.child;
   g.child = -1;
+  if (g.wait_child) { /* the user closes the window */
+    g.wait_child = false;
+    while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    return;
+  }
   for (int i = 0; i < 100; i++) {
     if (waitpid(pid, nullptr, WNOHANG) != 0) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -598,6 +606,66 @@ int read_subscriptions(const busca_sumo_state *out) {
   return missing;
 }
 
+/* busca_sumo_read_subset with one getter per value. */
+int subset_getters(int n, const int *handles, double *distance, int *lane) {
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    size_t h = static_cast<size_t>(handles[k]);
+    const std::string &id = g.vehicles[h];
+    try {
+      if (distance) distance[h] = sumo::Vehicle::getDistance(id);
+      if (lane) lane[h] = sumo::Vehicle::getLaneIndex(id);
+    } catch (const libsumo::TraCIException &) { /* not in the simulation */
+      if (distance) distance[h] = NaN;
+      if (lane) lane[h] = -1;
+      m++;
+    }
+  }
+  return m;
+}
+
+/* The same from subscription results (over libtraci they come with the step's
+ * answer: no round trip per vehicle). A vehicle subscribed in this call is
+ * read with getters once. */
+int subset_subscriptions(int n, const int *handles, double *distance, int *lane) {
+  unsigned mask = (distance ? V_DIST : 0u) | (lane ? V_LANE : 0u);
+  if (mask == 0) return 0;
+  int m = 0;
+  std::vector<int> fresh;
+  for (int k = 0; k < n; k++) {
+    size_t h = static_cast<size_t>(handles[k]);
+    if ((g.subscribed[h] & mask) == mask) continue;
+    unsigned want = g.subscribed[h] | mask;
+    try {
+      sumo::Vehicle::subscribe(g.vehicles[h], mask_vars(want));
+      g.subscribed[h] = want;
+    } catch (const libsumo::TraCIException &) { /* not in the simulation */
+    }
+    fresh.push_back(handles[k]);
+  }
+  if (!fresh.empty()) m += subset_getters(static_cast<int>(fresh.size()), fresh.data(), distance, lane);
+  if (fresh.size() == static_cast<size_t>(n)) return m;
+  const libsumo::SubscriptionResults all = sumo::Vehicle::getAllSubscriptionResults();
+  size_t f = 0;
+  for (int k = 0; k < n; k++) {
+    if (f < fresh.size() && fresh[f] == handles[k]) {
+      f++;
+      continue;
+    }
+    size_t h = static_cast<size_t>(handles[k]);
+    auto it = all.find(g.vehicles[h]);
+    if (it == all.end() || it->second.empty()) {
+      if (distance) distance[h] = NaN;
+      if (lane) lane[h] = -1;
+      m++;
+      continue;
+    }
+    if (distance) distance[h] = as_double(it->second, libsumo::VAR_DISTANCE);
+    if (lane) lane[h] = as_int(it->second, libsumo::VAR_LANE_INDEX);
+  }
+  return m;
+}
+
 void unsubscribe_all() {
   for (size_t h = 0; h < g.vehicles.size(); h++) {
     if (g.subscribed[h] == 0) continue;
@@ -699,7 +767,13 @@ busca_status busca_sumo_start(const char *program, int argc, const char *const *
 #endif
     std::vector<std::string> opts = id_list(argc, argv, "SUMO option");
     cmd.insert(cmd.end(), opts.begin(), opts.end());
+    cmd.insert(cmd.end(), g_extra.begin(), g_extra.end());
     forget_session();
+#ifdef BUSCA_SUMO_TRACI
+    bool quits = false;
+    for (const std::string &a : cmd) quits = quits || a == "--quit-on-end";
+    g.wait_child = cmd[0].find("gui") != std::string::npos && !quits;
+#endif
     start_session(cmd);
     g.phase = Phase::running;
     g.read_mode = default_read_mode();
@@ -875,19 +949,10 @@ busca_status busca_sumo_read_subset(int n, const int *handles, double *distance,
     require_running();
     if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
     if (n > 0) require_out(handles, "handles");
-    int m = 0;
-    for (int k = 0; k < n; k++) {
-      const std::string &id = vehicle(handles[k]);
-      size_t h = static_cast<size_t>(handles[k]);
-      try {
-        if (distance) distance[h] = sumo::Vehicle::getDistance(id);
-        if (lane) lane[h] = sumo::Vehicle::getLaneIndex(id);
-      } catch (const libsumo::TraCIException &) { /* not in the simulation */
-        if (distance) distance[h] = std::nan("");
-        if (lane) lane[h] = -1;
-        m++;
-      }
-    }
+    for (int k = 0; k < n; k++) vehicle(handles[k]); /* checks every handle first */
+    int m = g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS
+                ? subset_subscriptions(n, handles, distance, lane)
+                : subset_getters(n, handles, distance, lane);
     if (missing) *missing = m;
   });
 }
@@ -923,6 +988,28 @@ busca_status busca_sumo_counters_read_events(busca_sumo_counters *out,
     out->in_network = -1;
     out->arrived = sumo::Simulation::getArrivedNumber();
   });
+}
+
+busca_status busca_sumo_colliding_ids(char *buf, size_t size, int *count,
+                                      busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_colliding_ids", [&] {
+    require_out(buf, "buffer");
+    if (size == 0) throw Error{BUSCA_ERR_RANGE, "buffer size 0"};
+    buf[0] = '\0';
+    require_running();
+    std::vector<std::string> ids = sumo::Simulation::getCollidingVehiclesIDList();
+    if (count) *count = static_cast<int>(ids.size());
+    std::string text;
+    for (size_t k = 0; k < ids.size(); k++) text += (k ? ", " : "") + ids[k];
+    if (text.size() >= size && size > 4) text = text.substr(0, size - 4) + "...";
+    std::snprintf(buf, size, "%s", text.c_str());
+  });
+}
+
+busca_status busca_sumo_set_extra_options(int argc, const char *const *argv,
+                                          busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_set_extra_options",
+             [&] { g_extra = id_list(argc, argv, "SUMO option"); });
 }
 
 busca_status busca_sumo_vehicle_set_stop(int handle, int edge_index_, double pos, int lane,

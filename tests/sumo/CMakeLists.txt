@@ -14,7 +14,8 @@ set(BUSCA_SUMO_TEST_DEFS
 
 set(BUSCA_BRIDGE_CASES
   lifecycle bad_network bad_option second_start before_start pending restart
-  stops vtype vtype_additional read_modes handles counters routes gui child_killed)
+  stops vtype vtype_additional read_modes handles counters routes gui child_killed
+  collisions subset_modes)
 
 add_executable(test_bridge ${CMAKE_CURRENT_SOURCE_DIR}/test_bridge.c)
 target_link_libraries(test_bridge PRIVATE busca_sumo_bridge busca_io)

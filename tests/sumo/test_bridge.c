@@ -518,6 +518,75 @@ static void test_vtype_additional(void) {
   CHECK_OK(busca_sumo_close(&diag), &diag);
 }
 
+/* Colliding vehicles are named: car1 (speed checks off) drives into car0. */
+static void test_collisions(void) {
+  busca_diag diag;
+  char ids[64] = "x";
+  int k, n = -1, found = 0;
+  if (!make_ring(1) || !start_ring(&diag)) return;
+  CHECK(add_at("car", 0, "car", 100.0, 0, &diag) == 0);
+  CHECK(add_at("car", 1, "car", 40.0, 0, &diag) == 1);
+  CHECK(add_at("car", 2, "car", 300.0, 0, &diag) == 2);
+  CHECK_OK(busca_sumo_step(&diag), &diag);
+  CHECK_OK(busca_sumo_colliding_ids(ids, sizeof ids, &n, &diag), &diag);
+  CHECK(n == 0 && ids[0] == '\0');
+  CHECK_OK(busca_sumo_vehicle_set_speed(0, 0.0, &diag), &diag);
+  CHECK_OK(busca_sumo_vehicle_set_speed_mode(1, 0, &diag), &diag);
+  CHECK_OK(busca_sumo_vehicle_set_speed(1, 16.0, &diag), &diag);
+  for (k = 0; k < 30 && !found; k++) {
+    busca_sumo_counters c;
+    CHECK_OK(busca_sumo_step(&diag), &diag);
+    CHECK_OK(busca_sumo_counters_read_events(&c, &diag), &diag);
+    if (c.colliding == 0) continue;
+    found = 1;
+    CHECK_OK(busca_sumo_colliding_ids(ids, sizeof ids, &n, &diag), &diag);
+    CHECK(n == c.colliding && n == 2);
+    CHECK(strstr(ids, "car0") && strstr(ids, "car1") && !strstr(ids, "car2"));
+    CHECK(strstr(ids, ", ") != NULL);
+    printf("collision: %s (%d vehicles)\n", ids, n);
+    CHECK_OK(busca_sumo_colliding_ids(ids, 8, &n, &diag), &diag); /* cut with "..." */
+    CHECK(strlen(ids) == 7 && strstr(ids, "...") != NULL);
+  }
+  CHECK(found);
+  CHECK_FAILS(busca_sumo_colliding_ids(ids, 0, &n, &diag), BUSCA_ERR_RANGE, "size 0", &diag);
+  CHECK_OK(busca_sumo_close(&diag), &diag);
+  CHECK_FAILS(busca_sumo_colliding_ids(ids, sizeof ids, &n, &diag), BUSCA_ERR_STATE, "session",
+              &diag);
+}
+
+/* busca_sumo_read_subset gives the same numbers with getters and with
+ * subscriptions, over several steps, lanes changing or not. */
+static void test_subset_modes(void) {
+  busca_diag diag;
+  int handles[] = {1, 3, 4, 8}, lane_g[10], lane_s[10], mg = -1, ms = -1, i, step;
+  double dist_g[10], dist_s[10];
+  if (!make_ring(2) || !start_ring(&diag)) return;
+  for (i = 0; i < 10; i++) CHECK(add_at("car", i, "car", 100.0 * i, i % 2, &diag) == i);
+  CHECK_OK(busca_sumo_step(&diag), &diag);
+  for (step = 0; step < 4; step++) {
+    for (i = 0; i < 10; i++) dist_g[i] = dist_s[i] = -7.0, lane_g[i] = lane_s[i] = -7;
+    CHECK_OK(busca_sumo_set_read_mode(BUSCA_SUMO_READ_SUBSCRIPTIONS, &diag), &diag);
+    CHECK_OK(busca_sumo_read_subset(4, handles, dist_s, lane_s, &ms, &diag), &diag);
+    CHECK_OK(busca_sumo_set_read_mode(BUSCA_SUMO_READ_GETTERS, &diag), &diag);
+    CHECK_OK(busca_sumo_read_subset(4, handles, dist_g, lane_g, &mg, &diag), &diag);
+    CHECK(mg == 0 && ms == 0);
+    for (i = 0; i < 10; i++) CHECK(dist_g[i] == dist_s[i] && lane_g[i] == lane_s[i]);
+    CHECK(dist_g[0] == -7.0 && dist_g[1] >= 0.0 && lane_g[3] == 1 && lane_g[4] == 0);
+    CHECK_OK(busca_sumo_step(&diag), &diag);
+    CHECK_OK(busca_sumo_step(&diag), &diag);
+  }
+  CHECK(dist_g[8] > 10.0);
+  /* subscribed once, read from the subscriptions after each step */
+  CHECK_OK(busca_sumo_set_read_mode(BUSCA_SUMO_READ_SUBSCRIPTIONS, &diag), &diag);
+  CHECK_OK(busca_sumo_read_subset(4, handles, dist_s, NULL, &ms, &diag), &diag);
+  CHECK_OK(busca_sumo_step(&diag), &diag);
+  CHECK_OK(busca_sumo_read_subset(4, handles, dist_s, NULL, &ms, &diag), &diag);
+  CHECK_OK(busca_sumo_set_read_mode(BUSCA_SUMO_READ_GETTERS, &diag), &diag);
+  CHECK_OK(busca_sumo_read_subset(4, handles, dist_g, NULL, &mg, &diag), &diag);
+  for (i = 0; i < 4; i++) CHECK(dist_g[handles[i]] == dist_s[handles[i]]);
+  CHECK_OK(busca_sumo_close(&diag), &diag);
+}
+
 /* sumo-gui: libsumo refuses it (its GUI would abort without a display);
  * libtraci runs it, and without a display it fails with a status. */
 static void test_gui(void) {
@@ -599,6 +668,8 @@ static const test_case cases[] = {
     {"routes", test_routes},
     {"vtype_additional", test_vtype_additional},
     {"gui", test_gui},
+    {"collisions", test_collisions},
+    {"subset_modes", test_subset_modes},
     {"child_killed", test_child_killed},
 };
 
