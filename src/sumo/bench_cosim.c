@@ -1,17 +1,25 @@
 /* bench_cosim.c - cost of the coupling: the same SUMO run (network,
- * vehicles, steps) stepped plainly and with the controller.
+ * vehicles, steps) with and without the controller.
  *
  * Two scenarios: L = 5120, one lane, rho = 0.2, f_B = 1, alpha = 0.01; and
- * L = 5120, two lanes, rho = 0.3, f_B = 0.5, alpha = 0.1. For each: plain
- * SUMO stepping (controller off), the controller with alpha = 0 (reads,
- * checks and measurement, no stops: the bookkeeping alone), and the full
- * controller. Wall time of the stepping only (set-up excluded), median of
- * the repeats; SUMO steps/s and vehicle-updates/s. Usage:
+ * L = 5120, two lanes, rho = 0.3, f_B = 0.5, alpha = 0.1. For each:
+ * - plain SUMO: stepping only, no controller (its buses never stop: other
+ *   traffic than the coupled run, so not the reference);
+ * - replay: plain SUMO stepping that issues, at the same SUMO steps, the
+ *   commands (stops, cancels, route refreshes) the controller issued in the
+ *   coupled run: the same SUMO run, with no controller. The reference.
+ *   The odometers of every vehicle at the end are compared with the coupled
+ *   run's (same seed, same commands: the same trajectories);
+ * - the controller with alpha = 0 (reads, checks, measurement, no stops);
+ * - the controller (the coupled run, recording its commands).
+ * Wall time of the stepping only (set-up excluded), median of the repeats;
+ * overhead against the replay; SUMO steps/s and vehicle-updates/s. Usage:
  * bench_cosim [CA steps, default 1000] [repeats, default 3]. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "busca_cosim.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,9 +28,9 @@
 
 #define MAX_REPEATS 9
 
-static double now(void) {
+static double clock_s(clockid_t id) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(id, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -31,31 +39,37 @@ static int cmp_double(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* Median wall time (s) of `steps` CA steps after set-up; -1 on error. */
-static double time_run(const busca_cosim_def *def, int64_t steps, int repeats, int *n) {
-  double t[MAX_REPEATS];
-  for (int r = 0; r < repeats; ++r) {
-    busca_diag diag;
-    busca_cosim *c = busca_cosim_create(def, 0, NULL, &diag);
-    if (!c) {
-      fprintf(stderr, "bench_cosim: %s\n", diag.message);
-      return -1;
-    }
-    *n = busca_cosim_vehicle_count(c);
-    double t0 = now();
-    for (int64_t k = 0; k < steps; ++k)
-      if (busca_cosim_step(c, &diag) != BUSCA_OK) {
-        fprintf(stderr, "bench_cosim: %s\n", diag.message);
-        busca_cosim_destroy(c, NULL);
-        return -1;
-      }
-    t[r] = now() - t0;
-    busca_cosim_destroy(c, NULL);
+/* Wall and CPU time (s) of `steps` CA steps after set-up, -1 on error;
+ * odo (n entries, or NULL) receives the odometers at the end. */
+static double time_run(const busca_cosim_def *def, int64_t steps, int *n, double *odo,
+                       double *cpu) {
+  busca_diag diag;
+  busca_cosim *c = busca_cosim_create(def, 0, NULL, &diag);
+  if (!c) {
+    fprintf(stderr, "bench_cosim: %s\n", diag.message);
+    return -1;
   }
-  qsort(t, (size_t)repeats, sizeof t[0], cmp_double);
-  return t[repeats / 2];
+  *n = busca_cosim_vehicle_count(c);
+  double t0 = clock_s(CLOCK_MONOTONIC), u0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+  busca_status st = BUSCA_OK;
+  for (int64_t k = 0; k < steps && st == BUSCA_OK; ++k) st = busca_cosim_step(c, &diag);
+  double wall = clock_s(CLOCK_MONOTONIC) - t0;
+  *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - u0;
+  if (st == BUSCA_OK && odo) st = busca_cosim_odometers(c, odo, &diag);
+  if (st != BUSCA_OK) fprintf(stderr, "bench_cosim: %s\n", diag.message);
+  busca_cosim_destroy(c, NULL);
+  return st == BUSCA_OK ? wall : -1;
 }
 
+static double median(double *v, int count) {
+  qsort(v, (size_t)count, sizeof v[0], cmp_double);
+  return v[count / 2];
+}
+
+enum { PLAIN, REPLAY, ALPHA0, CONTROL, MODES };
+
+/* Each repeat runs the four modes in turn, so that a change of machine load
+ * during the benchmark affects them alike; medians over the repeats. */
 static int bench(const char *name, int lanes, double rho, double f_b, double alpha,
                  int64_t steps, int repeats, const char *dir) {
   busca_cosim_def def = busca_cosim_def_default();
@@ -67,27 +81,60 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
   def.params.transient = 0;
   def.params.steps = steps;
   def.work_dir = dir;
-  const char *labels[] = {"plain SUMO", "controller, alpha 0", "controller"};
-  double wall[3];
-  int n = 0;
-  for (int mode = 0; mode < 3; ++mode) {
-    busca_cosim_def d = def;
-    d.params.road.alpha = mode == 1 ? 0.0 : alpha;
-    d.control = mode > 0;
-    if (busca_params_resolve(&d.params, &diag) != BUSCA_OK) {
-      fprintf(stderr, "bench_cosim: %s\n", diag.message);
-      return 1;
-    }
-    wall[mode] = time_run(&d, steps, repeats, &n);
-    if (wall[mode] < 0) return 1;
+  const char *labels[MODES] = {"plain SUMO", "replay (reference)", "controller, alpha 0",
+                               "controller"};
+  const int order[MODES] = {CONTROL, REPLAY, PLAIN, ALPHA0}; /* the replay needs the log */
+  double walls[MODES][MAX_REPEATS], cpus[MODES][MAX_REPEATS], wall[MODES], cpu[MODES];
+  int n = 0, rc = 1;
+  busca_cosim_log log = {0};
+  double *odo[2] = {calloc(5120 * 4, sizeof(double)), calloc(5120 * 4, sizeof(double))};
+  double worst = 0;
+  if (!odo[0] || !odo[1]) {
+    fprintf(stderr, "bench_cosim: out of memory\n");
+    goto done;
   }
-  printf("%s: L=5120, N=%d, rho=%g, f_B=%g, alpha=%g: %d vehicles, %lld steps of 1.65 s\n", name,
-         lanes, rho, f_b, alpha, n, (long long)steps);
-  for (int mode = 0; mode < 3; ++mode)
-    printf("  %-20s %7.3f s  %6.0f SUMO steps/s  %5.2f M vehicle-updates/s  overhead %+5.1f %%\n",
-           labels[mode], wall[mode], (double)steps / wall[mode],
-           (double)steps * n / wall[mode] / 1e6, 100.0 * (wall[mode] / wall[0] - 1.0));
-  return 0;
+  for (int r = 0; r < repeats; ++r) {
+    for (int j = 0; j < MODES; ++j) {
+      int mode = order[j];
+      busca_cosim_def d = def;
+      d.params.road.alpha = mode == ALPHA0 ? 0.0 : alpha;
+      d.control = mode == ALPHA0 || mode == CONTROL;
+      d.record = mode == CONTROL && r == 0 ? &log : NULL;
+      d.replay = mode == REPLAY ? &log : NULL;
+      if (busca_params_resolve(&d.params, &diag) != BUSCA_OK) {
+        fprintf(stderr, "bench_cosim: %s\n", diag.message);
+        goto done;
+      }
+      double *o = r == 0 && mode == CONTROL ? odo[0] : r == 0 && mode == REPLAY ? odo[1] : NULL;
+      walls[mode][r] = time_run(&d, steps, &n, o, &cpus[mode][r]);
+      if (walls[mode][r] < 0) goto done;
+    }
+  }
+  for (int mode = 0; mode < MODES; ++mode) {
+    wall[mode] = median(walls[mode], repeats);
+    cpu[mode] = median(cpus[mode], repeats);
+  }
+  for (int i = 0; i < n; ++i) {
+    double diff = fabs(odo[0][i] - odo[1][i]);
+    if (!(diff <= worst)) worst = diff; /* NaN counts as a difference */
+  }
+  printf("%s: L=5120, N=%d, rho=%g, f_B=%g, alpha=%g: %d vehicles, %lld steps of 1.65 s, "
+         "median of %d\n",
+         name, lanes, rho, f_b, alpha, n, (long long)steps, repeats);
+  printf("  replayed %zu commands; largest odometer difference, coupled vs replay: %.3g m%s\n",
+         log.count, worst, worst < 1e-6 ? " (the same run)" : " (NOT the same run)");
+  printf("  %-20s %8s %8s %11s %17s %12s %12s\n", "", "wall s", "CPU s", "SUMO st/s",
+         "M veh-updates/s", "wall extra", "CPU extra");
+  for (int mode = 0; mode < MODES; ++mode)
+    printf("  %-20s %8.3f %8.3f %11.0f %17.2f %+11.1f%% %+11.1f%%\n", labels[mode], wall[mode],
+           cpu[mode], (double)steps / wall[mode], (double)steps * n / wall[mode] / 1e6,
+           100.0 * (wall[mode] / wall[REPLAY] - 1.0), 100.0 * (cpu[mode] / cpu[REPLAY] - 1.0));
+  rc = 0;
+done:
+  busca_cosim_log_free(&log);
+  free(odo[0]);
+  free(odo[1]);
+  return rc;
 }
 
 int main(int argc, char **argv) {

@@ -71,6 +71,8 @@ struct busca_cosim {
   int64_t headways;
   double last_crossing, headway_sum, headway_sumsq;
   busca_cosim_totals totals;
+  size_t replay_next; /* next command of def.replay */
+  int log_failed;     /* def.record could not grow */
 };
 
 /* ---- definitions ---------------------------------------------------------- */
@@ -633,6 +635,64 @@ static void measure_substep(busca_cosim *c, int64_t t) {
   c->window_substeps++;
 }
 
+void busca_cosim_log_free(busca_cosim_log *log) {
+  if (!log) return;
+  free(log->items);
+  memset(log, 0, sizeof *log);
+}
+
+/* Appends a command to def.record (a no-op without one). */
+static void log_command(busca_cosim *c, int kind, int32_t i, int index, double pos,
+                        double duration) {
+  busca_cosim_log *log = c->def.record;
+  if (!log) return;
+  if (log->count == log->cap) {
+    size_t cap = log->cap ? 2 * log->cap : 1024;
+    busca_cosim_command *grown = realloc(log->items, cap * sizeof *grown);
+    if (!grown) {
+      c->log_failed = 1;
+      return;
+    }
+    log->items = grown;
+    log->cap = cap;
+  }
+  log->items[log->count++] =
+      (busca_cosim_command){c->substeps, kind, c->handles[i], index, pos, duration};
+}
+
+/* Plain SUMO with a replay log: the commands the controller issued after
+ * this SUMO step, in the same order. */
+static busca_status replay_commands(busca_cosim *c, busca_diag *diag) {
+  const busca_cosim_log *log = c->def.replay;
+  busca_status st = BUSCA_OK;
+  while (st == BUSCA_OK && c->replay_next < log->count &&
+         log->items[c->replay_next].substep == c->substeps) {
+    const busca_cosim_command *k = &log->items[c->replay_next++];
+    char id[32];
+    switch (k->kind) {
+    case BUSCA_COSIM_CMD_STOP:
+      st = busca_sumo_vehicle_set_stop(k->handle, k->index, k->pos, 0, k->duration,
+                                       BUSCA_SUMO_STOP_DEFAULT, NULL);
+      break;
+    case BUSCA_COSIM_CMD_BUS_STOP:
+      snprintf(id, sizeof id, "stop%d", k->index);
+      st = busca_sumo_vehicle_set_bus_stop(k->handle, id, k->duration, NULL);
+      break;
+    case BUSCA_COSIM_CMD_CANCEL:
+      st = busca_sumo_vehicle_cancel_stop(k->handle, diag);
+      break;
+    default:
+      snprintf(id, sizeof id, "loop%d", k->index);
+      st = busca_sumo_vehicle_set_route_id(k->handle, id, diag);
+      break;
+    }
+    /* a stop SUMO refused was refused in the recorded run too */
+    if (st != BUSCA_OK && (k->kind == BUSCA_COSIM_CMD_STOP || k->kind == BUSCA_COSIM_CMD_BUS_STOP))
+      st = BUSCA_OK;
+  }
+  return st;
+}
+
 static int bus_full(const busca_cosim *c, int32_t i) {
   return c->p.road.capacity > 0 && c->load[i] >= c->p.road.capacity;
 }
@@ -647,11 +707,13 @@ static int give_stop(busca_cosim *c, int32_t i, int x) {
     char id[32];
     snprintf(id, sizeof id, "stop%d", x / c->p.road.stop_spacing);
     st = busca_sumo_vehicle_set_bus_stop(c->handles[i], id, duration, NULL);
+    log_command(c, BUSCA_COSIM_CMD_BUS_STOP, i, x / c->p.road.stop_spacing, 0, duration);
   } else {
     double pos;
     int e = place_on_edge(c, cell_pos(x), &pos);
     st = busca_sumo_vehicle_set_stop(c->handles[i], e, pos, 0, duration,
                                      BUSCA_SUMO_STOP_DEFAULT, NULL);
+    log_command(c, BUSCA_COSIM_CMD_STOP, i, e, pos, duration);
   }
   if (st != BUSCA_OK) {
     c->totals.stops_refused++;
@@ -747,6 +809,7 @@ static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag
              ahead(c, cell_pos(x), c->s[i]) > BUSCA_CELL_METRES) {
     /* drove past its stop without stopping: give the passenger back */
     st = busca_sumo_vehicle_cancel_stop(c->handles[i], diag);
+    log_command(c, BUSCA_COSIM_CMD_CANCEL, i, 0, 0, 0);
     c->claimed[x] = -1;
     c->phase[i] = BUSCA_COSIM_FREE;
     c->target[i] = -1;
@@ -770,6 +833,7 @@ static busca_status refresh_routes(busca_cosim *c, busca_diag *diag) {
     snprintf(route, sizeof route, "loop%d", e);
     st = busca_sumo_vehicle_set_route_id(c->handles[i], route, diag);
     if (st != BUSCA_OK) return st;
+    log_command(c, BUSCA_COSIM_CMD_ROUTE, i, e, 0, 0);
     c->refresh_at[i] = c->dist[i] + (LOOP_LAPS - 2) * c->ring;
     c->totals.route_refreshes++;
   }
@@ -781,7 +845,8 @@ static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
   c->substeps++;
   c->totals.sumo_steps = c->substeps;
   c->time = (double)(c->substeps - 1) * c->dt;
-  if (st != BUSCA_OK || !c->def.control) return st;
+  if (st != BUSCA_OK) return st;
+  if (!c->def.control) return c->def.replay ? replay_commands(c, diag) : BUSCA_OK;
   st = check_counters(c, diag);
   if (st == BUSCA_OK) st = read_vehicles(c, t, diag);
   if (st != BUSCA_OK) return st;
@@ -789,6 +854,8 @@ static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
   for (int32_t i = 0; i < c->n && st == BUSCA_OK; ++i)
     if (c->kind[i] == BUSCA_BUS) st = bus_substep(c, i, t, diag);
   if (st == BUSCA_OK) st = refresh_routes(c, diag);
+  if (st == BUSCA_OK && c->log_failed)
+    st = busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory recording SUMO commands");
   return st;
 }
 
@@ -810,6 +877,11 @@ busca_status busca_cosim_step(busca_cosim *c, busca_diag *diag) {
 /* ---- views ------------------------------------------------------------------------ */
 
 int64_t busca_cosim_time(const busca_cosim *c) { return c->step; }
+
+busca_status busca_cosim_odometers(const busca_cosim *c, double *out, busca_diag *diag) {
+  int missing = 0;
+  return busca_sumo_read_subset(c->n, c->handles, out, NULL, &missing, diag);
+}
 double busca_cosim_sim_time(const busca_cosim *c) { return c->time; }
 int32_t busca_cosim_vehicle_count(const busca_cosim *c) { return c->n; }
 const int64_t *busca_cosim_sidewalk(const busca_cosim *c) { return c->appeared; }

@@ -42,6 +42,32 @@ extern "C" {
 /* Most substeps per CA step (1.65 s / 1 ms). */
 #define BUSCA_COSIM_MAX_SUBSTEPS 1650
 
+/* The controller's commands to SUMO, as a log (for the overhead benchmark:
+ * a plain SUMO run that replays the log drives the same vehicles the same
+ * way, without the controller's reads and rules). */
+typedef enum busca_cosim_command_kind {
+  BUSCA_COSIM_CMD_STOP = 0,     /* set_stop: edge, pos, duration */
+  BUSCA_COSIM_CMD_BUS_STOP = 1, /* set_bus_stop "stop<index>", duration */
+  BUSCA_COSIM_CMD_CANCEL = 2,   /* cancel_stop */
+  BUSCA_COSIM_CMD_ROUTE = 3     /* set_route_id "loop<index>" */
+} busca_cosim_command_kind;
+
+typedef struct busca_cosim_command {
+  int64_t substep; /* issued after this many SUMO steps (the t = 0 one included) */
+  int kind;        /* busca_cosim_command_kind */
+  int handle;      /* vehicle */
+  int index;       /* edge (STOP), stop number (BUS_STOP), loop edge (ROUTE) */
+  double pos, duration;
+} busca_cosim_command;
+
+typedef struct busca_cosim_log {
+  busca_cosim_command *items;
+  size_t count, cap;
+} busca_cosim_log;
+
+/* Frees the log's items and empties it. */
+void busca_cosim_log_free(busca_cosim_log *log);
+
 typedef struct busca_cosim_def {
   busca_params params;       /* resolved CA parameters (busca_params_resolve) */
   const char *car_following; /* SUMO carFollowModel, "Krauss" by default */
@@ -53,6 +79,8 @@ typedef struct busca_cosim_def {
   int control;               /* 1: the controller (default); 0: plain SUMO
                                 stepping with the same set-up (benchmarks) */
   int edges;                 /* ring edges; 0 = busca_net's automatic count */
+  busca_cosim_log *record;   /* controller: append every command issued (or NULL) */
+  const busca_cosim_log *replay; /* control = 0: issue these commands (or NULL) */
 } busca_cosim_def;
 
 /* Defaults above, params = busca_params_default() (resolve before use),
@@ -139,6 +167,10 @@ typedef struct busca_cosim_totals {
   int64_t sumo_steps;     /* SUMO steps done, the first (t = 0) included */
 } busca_cosim_totals;
 void busca_cosim_totals_get(const busca_cosim *c, busca_cosim_totals *out);
+
+/* SUMO's odometer of every vehicle now (out[i], m; NaN if not on the ring),
+ * read afresh: lets a benchmark check that two runs drove the same. */
+busca_status busca_cosim_odometers(const busca_cosim *c, double *out, busca_diag *diag);
 
 /* Simulated time, s (CA step t ends at 1.65 t). */
 double busca_cosim_sim_time(const busca_cosim *c);
