@@ -6,33 +6,7 @@ case_name=$1
 B=$2
 SRC=$3
 DATA=$SRC/tests/data/cli
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/busca-cli.XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK" || exit 2
-
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
-
-# expect_error NEEDLE CMD...: non-zero exit, exactly one line on stderr
-# containing NEEDLE, nothing on stdout.
-expect_error() {
-  needle=$1
-  shift
-  if "$@" >out.txt 2>err.txt; then fail "'$*' succeeded"; fi
-  lines=$(wc -l <err.txt)
-  [ "$lines" -eq 1 ] || fail "'$*' wrote $lines stderr lines: $(cat err.txt)"
-  grep -qF -- "$needle" err.txt || fail "'$*': '$(cat err.txt)' lacks '$needle'"
-  [ ! -s out.txt ] || fail "'$*' wrote to stdout: $(head -c 200 out.txt)"
-  echo "ok: $* -> $(cat err.txt)"
-}
-
-# column FILE NAME ROW: value of column NAME in data row ROW (1-based).
-column() {
-  awk -F, -v name="$2" -v row="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
-    NR == row + 1 { print $c }' "$1"
-}
+. "$SRC/tests/cli/lib.sh"
 
 case $case_name in
 help)
@@ -146,18 +120,7 @@ sweep_threads)
   ;;
 regression)
   "$B" run "$DATA/regression.xml" -o now.csv || fail "run"
-  awk -F, -v tol=1e-9 'NR == FNR { want[FNR] = $0; next }
-    { n = split(want[FNR], w, ","); m = split($0, g, ",")
-      if (n != m) { print "line " FNR ": " m " fields, stored " n; bad = 1; next }
-      for (i = 1; i <= n; i++) {
-        if (w[i] == g[i]) continue
-        if (w[i] ~ /^-?[0-9.eE+-]+$/ && g[i] ~ /^-?[0-9.eE+-]+$/) {
-          d = w[i] - g[i]; if (d < 0) d = -d; s = w[i] < 0 ? -w[i] : w[i]
-          if (d <= tol * (s > 1 ? s : 1)) continue
-        }
-        print "line " FNR " field " i ": " g[i] ", stored " w[i]; bad = 1
-      } }
-    END { exit bad }' "$DATA/regression.csv" now.csv || fail "differs from the stored answers"
+  same_table now.csv "$DATA/regression.csv" 1e-9
   echo "ok: matches tests/data/cli/regression.csv"
   ;;
 *)

@@ -7,40 +7,7 @@ case_name=$1
 B=$2
 SRC=$3
 DATA=$SRC/tests/data/fcd
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/busca-fcd.XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK" || exit 2
-
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
-
-# expect_error NEEDLE CMD...: non-zero exit, exactly one line on stderr
-# containing NEEDLE, nothing on stdout.
-expect_error() {
-  needle=$1
-  shift
-  if "$@" >out.txt 2>err.txt; then fail "'$*' succeeded"; fi
-  lines=$(wc -l <err.txt)
-  [ "$lines" -eq 1 ] || fail "'$*' wrote $lines stderr lines: $(cat err.txt)"
-  grep -qF -- "$needle" err.txt || fail "'$*': '$(cat err.txt)' lacks '$needle'"
-  [ ! -s out.txt ] || fail "'$*' wrote to stdout: $(head -c 200 out.txt)"
-  echo "ok: $* -> $(cat err.txt)"
-}
-
-# column FILE NAME ROW: value of column NAME in data row ROW (1-based).
-column() {
-  awk -F, -v name="$2" -v row="$3" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
-    NR == row + 1 { print $c }' "$1"
-}
-
-# near NAME A B TOL: |A - B| <= TOL, or fail.
-near() {
-  awk -v a="$2" -v b="$3" -v t="$4" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && b != "" && d <= t) }' ||
-    fail "$1: $2 vs $3 (tolerance $4)"
-  echo "ok: $1 $2 ~ $3 (tolerance $4)"
-}
+. "$SRC/tests/cli/lib.sh"
 
 # The CA run of the round trips: 2 lanes, half buses, 200 cells, 120
 # measured steps after 40 (FCD of the whole run, timestep 0 = initial state).

@@ -8,49 +8,8 @@ B=$2
 SRC=$3
 DATA=$SRC/tests/data/plot
 MEANS=$DATA/means.csv
-WORK=$(mktemp -d "${TMPDIR:-/tmp}/busca-plot.XXXXXX")
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK" || exit 2
-
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
-
-# expect_error NEEDLE CMD...: exit status 2, exactly one line on stderr
-# containing NEEDLE, nothing on stdout.
-expect_error() {
-  needle=$1
-  shift
-  "$@" >out.txt 2>err.txt
-  rc=$?
-  [ "$rc" -eq 2 ] || fail "'$*' exited $rc, expected 2"
-  lines=$(wc -l <err.txt)
-  [ "$lines" -eq 1 ] || fail "'$*' wrote $lines stderr lines: $(cat err.txt)"
-  grep -qF -- "$needle" err.txt || fail "'$*': '$(cat err.txt)' lacks '$needle'"
-  [ ! -s out.txt ] || fail "'$*' wrote to stdout: $(head -c 200 out.txt)"
-  echo "ok: $* -> $(cat err.txt)"
-}
-
-# same_table GOT WANT: same header, same text fields, numbers equal to 1e-12
-# (relative), empty fields empty in both.
-same_table() {
-  awk -F, -v tol=1e-12 'NR == FNR { want[FNR] = $0; nw = FNR; next }
-    { ng = FNR
-      if (FNR == 1) { if ($0 != want[1]) { print "header " $0 " / " want[1]; bad = 1 }; next }
-      n = split(want[FNR], w, ","); m = split($0, g, ",")
-      if (n != m) { print "line " FNR ": " m " fields, want " n; bad = 1; next }
-      for (i = 1; i <= n; i++) {
-        if (w[i] == g[i]) continue
-        if (w[i] != "" && g[i] != "" && w[i] ~ /^-?[0-9.eE+-]+$/ && g[i] ~ /^-?[0-9.eE+-]+$/) {
-          d = w[i] - g[i]; if (d < 0) d = -d; s = w[i] < 0 ? -w[i] : w[i]
-          if (d <= tol * (s > 1 ? s : 1)) continue
-        }
-        print "line " FNR " field " i ": got " g[i] ", want " w[i]; bad = 1
-      } }
-    END { if (ng != nw) { print ng " lines, want " nw; bad = 1 }; exit bad }' "$2" "$1" ||
-    fail "$1 differs from the expected table"
-}
+EXPECT_RC=2 # usage errors
+. "$SRC/tests/cli/lib.sh"
 
 case $case_name in
 help)
