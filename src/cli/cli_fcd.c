@@ -169,26 +169,13 @@ static void put_double(FILE *fp, double x) {
 
 static void put_int(FILE *fp, int64_t x) { fprintf(fp, ",%lld", (long long)x); }
 
-/* A CSV field, quoted when it holds a comma, quote or line end. */
-static void put_text(FILE *fp, const char *s) {
-  if (!strpbrk(s, ",\"\r\n")) {
-    fputs(s, fp);
-    return;
-  }
-  fputc('"', fp);
-  for (; *s; ++s) {
-    if (*s == '"') fputc('"', fp);
-    fputc(*s, fp);
-  }
-  fputc('"', fp);
-}
 
 static void write_result(FILE *fp, const fcd_opts *o, const busca_fcd_result *r) {
   fputs("file,cells,lanes,edges,from,to,timesteps,first_time,last_time,dt,records,vehicles,"
         "buses,cars,density,flow,flow_lane1,flow_lane2,flow_lane3,flow_lane4,"
         "flow_veh_h_lane,speed,speed_bus,speed_car,speed_ms,speed_bus_ms,speed_car_ms\n",
         fp);
-  put_text(fp, o->file);
+  busca_csv_put_text(fp, o->file);
   put_int(fp, o->net.cells);
   put_int(fp, o->net.lanes);
   put_int(fp, busca_net_edge_count(&o->net));

@@ -739,18 +739,6 @@ static int check_dashed_used(const plot_opts *o, const dataset *d) {
 
 /* Output ------------------------------------------------------------------- */
 
-static void put_csv_field(FILE *fp, const char *s) {
-  if (!strpbrk(s, ",\"\n\r")) {
-    fputs(s, fp);
-    return;
-  }
-  fputc('"', fp);
-  for (; *s; ++s) {
-    if (*s == '"') fputc('"', fp);
-    fputc(*s, fp);
-  }
-  fputc('"', fp);
-}
 
 static void put_double(FILE *fp, double v) {
   char buf[BUSCA_CSV_DOUBLE_MAX];
@@ -762,19 +750,19 @@ static void put_double(FILE *fp, double v) {
 static void print_table(FILE *fp, const plot_opts *o, const dataset *d, const agg_series *a,
                         const size_t *order) {
   for (int k = 0; k < o->n_by; ++k) {
-    put_csv_field(fp, o->by[k]);
+    busca_csv_put_text(fp, o->by[k]);
     fputc(',', fp);
   }
-  put_csv_field(fp, o->x);
+  busca_csv_put_text(fp, o->x);
   fputc(',', fp);
-  put_csv_field(fp, o->y);
+  busca_csv_put_text(fp, o->y);
   fputc(',', fp);
-  put_csv_field(fp, o->y);
+  busca_csv_put_text(fp, o->y);
   fputs("_se,n\n", fp);
   for (size_t s = 0; s < d->n_series; ++s) {
     for (size_t i = 0; i < a[s].n; ++i) {
       for (int k = 0; k < o->n_by; ++k) {
-        put_csv_field(fp, d->keys[order[s]].values[k]);
+        busca_csv_put_text(fp, d->keys[order[s]].values[k]);
         fputc(',', fp);
       }
       put_double(fp, a[s].x[i]);

@@ -76,6 +76,19 @@ static void field_str(out *o, const char *s) {
   put(o, "\"", 1);
 }
 
+void busca_csv_put_text(FILE *fp, const char *s) {
+  if (!strpbrk(s, ",\"\r\n")) {
+    fputs(s, fp);
+    return;
+  }
+  fputc('"', fp);
+  for (; *s; ++s) {
+    if (*s == '"') fputc('"', fp);
+    fputc(*s, fp);
+  }
+  fputc('"', fp);
+}
+
 static void field_double(out *o, double x) {
   sep(o);
   if (isnan(x)) return;

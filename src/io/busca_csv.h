@@ -35,6 +35,10 @@ enum { BUSCA_CSV_DOUBLE_MAX = 32 };
  * "inf", "nan"); returns the length. buf needs BUSCA_CSV_DOUBLE_MAX bytes. */
 size_t busca_csv_format_double(double x, char buf[BUSCA_CSV_DOUBLE_MAX]);
 
+/* Writes s as one CSV text field (RFC 4180: quoted, with quotes doubled,
+ * when it holds a comma, quote or line end); no separator. */
+void busca_csv_put_text(FILE *fp, const char *s);
+
 /* One result row. params must be resolved; obs as busca_measure_result
  * fills it (SUMO rows fill the same struct). */
 typedef struct busca_csv_row {

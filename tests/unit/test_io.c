@@ -383,6 +383,33 @@ static void test_csv_scan(void) {
 
 /* Atomic files -------------------------------------------------------------- */
 
+/* Text fields: quoted only when needed, quotes doubled; the reader gets
+ * the text back. */
+static void test_csv_text(void) {
+  const char *texts[] = {"plain", "a,b", "say \"hi\"", "two\nlines", "cr\rhere", ""};
+  char buf[256];
+  FILE *fp = fmemopen(buf, sizeof buf, "w");
+  CHECK(fp != NULL);
+  if (!fp) return;
+  for (size_t k = 0; k < sizeof texts / sizeof texts[0]; ++k) {
+    if (k) fputc(',', fp);
+    busca_csv_put_text(fp, texts[k]);
+  }
+  fputc('\n', fp);
+  fclose(fp);
+  CHECK_STR(buf, "plain,\"a,b\",\"say \"\"hi\"\"\",\"two\nlines\",\"cr\rhere\",\n");
+  busca_diag diag;
+  busca_csv_reader *r = busca_csv_reader_open_memory(buf, strlen(buf), "text.csv", &diag);
+  int eof = 1;
+  CHECK(r && busca_csv_reader_next(r, &eof, &diag) == BUSCA_OK && !eof);
+  if (r && !eof) {
+    CHECK_EQ(busca_csv_reader_field_count(r), 6);
+    for (size_t k = 0; k < 6 && k < busca_csv_reader_field_count(r); ++k)
+      CHECK_STR(busca_csv_reader_field(r, k), texts[k]);
+  }
+  busca_csv_reader_close(r);
+}
+
 static void test_atomic_commit(void) {
   remove("atomic_commit.txt");
   busca_diag d;
@@ -1223,6 +1250,7 @@ static const test_case cases[] = {
     {"csv_double", test_csv_double},
     {"csv_reader", test_csv_reader},
     {"csv_scan", test_csv_scan},
+    {"csv_text", test_csv_text},
     {"atomic_commit", test_atomic_commit},
     {"atomic_abort", test_atomic_abort},
     {"state_valid", test_state_valid},
