@@ -6,3 +6,13 @@ if(BUSCA_WITH_SUMO AND TARGET busca_sumo)
   target_link_libraries(busca PRIVATE busca_sumo)
   target_compile_definitions(busca PRIVATE BUSCA_HAVE_SUMO=1)
 endif()
+
+# busca-gui: the same command over libtraci (busca_sumo_traci), so that
+# `busca sumo --gui` can watch the run in a sumo-gui child; `busca sumo --gui`
+# re-executes it from its own directory, so it is built with busca.
+if(BUSCA_WITH_SUMO AND TARGET busca_sumo_traci)
+  add_executable(busca-gui ${BUSCA_CLI_SOURCES})
+  target_link_libraries(busca-gui PRIVATE busca_io busca_sumo_traci)
+  target_compile_definitions(busca-gui PRIVATE BUSCA_HAVE_SUMO=1 BUSCA_SUMO_GUI=1)
+  add_dependencies(busca busca-gui)
+endif()

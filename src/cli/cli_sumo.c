@@ -1,7 +1,18 @@
 /* cli_sumo.c - `busca sumo`: the CA's bus rules on SUMO vehicles, one CSV
- * row per realisation in the same columns as `busca run` (model "sumo"),
- * with optional SUMO FCD and a space-time PNG of the first realisation.
- * Built without SUMO (BUSCA_HAVE_SUMO unset) the command only says so. */
+ * row per realisation in the same columns as `busca run` (model "sumo").
+ *
+ * A scenario's grid (its <sweep> axes) runs point by point, trials within a
+ * point (realisation r = point * trials + trial, trial k on the CA's stream
+ * (seed, k)), one fresh SUMO session each, sequentially. With -o FILE the
+ * rows stream into FILE.partial (busca_resume.h): a rerun resumes after its
+ * last complete row, SIGINT/SIGTERM stop after the current realisation, and
+ * FILE appears when the grid is complete. SUMO FCD and the space-time PNG
+ * are of realisation 0.
+ *
+ * The same source builds two executables: `busca` (libsumo, in process) and,
+ * with BUSCA_SUMO_GUI, `busca-gui` (libtraci, a sumo-gui child). `busca sumo
+ * --gui` re-executes `busca-gui sumo ...` from its own directory. Built
+ * without SUMO (BUSCA_HAVE_SUMO unset) the command only says so. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <stdio.h>
@@ -26,29 +37,43 @@ int cli_sumo_main(int argc, char **argv) {
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "busca_atomic.h"
 #include "busca_cosim.h"
 #include "busca_csv.h"
 #include "busca_png.h"
+#include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
 #include "busca_sumo.h"
 
 static const char *const CMD = "sumo";
 
+enum { MAX_OVERRIDES = 64, EXIT_USAGE = 2, EXIT_FAILURE_RUN = 1 };
+
+/* Cost model of --dry-run, measured on the 2-core VM (Release, libsumo):
+ * a session's set-up (network, files, SUMO start) and vehicle-substeps per
+ * second, single lane and multi-lane (lane changes cost SUMO ~4x). */
+#define SETUP_SECONDS 0.15
+#define RATE_ONE_LANE 0.6e6
+#define RATE_LANES 0.15e6
+
 static void usage(void) {
   printf(
       "usage: busca sumo [SCENARIO.xml] [OPTIONS]\n"
       "\n"
-      "Runs --trials realisations of one scenario in SUMO: the same ring, vehicles\n"
-      "(placement from the CA's stream (seed, k)) and passenger/pickup rules as the\n"
-      "CA, with SUMO's car-following model moving the vehicles. Writes one CSV row per\n"
+      "Runs realisations of a scenario in SUMO: the same ring, vehicles (placement\n"
+      "from the CA's stream (seed, k)) and passenger/pickup rules as the CA, with\n"
+      "SUMO's car-following model moving the vehicles. Writes one CSV row per\n"
       "realisation in the columns of `busca run` (model \"sumo\"). Parameters come from\n"
       "MODEL.md's defaults, then SCENARIO (its <sumo car_following= sigma= step_length=/>\n"
       "element too), then the flags. Steps, transient and waits are CA steps (1.65 s).\n"
+      "A scenario with <sweep> axes runs its whole grid as `busca sweep` does (same\n"
+      "point and trial columns), one SUMO session per realisation, one at a time;\n"
+      "a flag may not set a swept key. One car-following model per run: stack the\n"
+      "CSVs of several runs (busca plot a.csv b.csv --by car_following).\n"
       "\n"
       "model parameters:\n");
   cli_print_param_flags();
@@ -62,26 +87,51 @@ static void usage(void) {
       "                         ms (1.65, 0.825, 0.55, 0.33, 0.165, 0.15, 0.11, 0.05, ...;\n"
       "                         default 1.65)\n"
       "  --sigma X              SUMO driver imperfection in [0, 1] (default 0.5)\n"
-      "  --gui                  watch the run in sumo-gui (needs a display)\n"
+      "  --gui                  watch the run in sumo-gui (runs busca-gui, the libtraci\n"
+      "                         build, from this program's directory; needs a display,\n"
+      "                         e.g. xvfb-run -a on a headless machine). Each realisation\n"
+      "                         opens a window; close it to go on\n"
+      "  --quit-on-end          with --gui: close each window when its run ends\n"
       "  --keep-files DIR       write the generated network and additional file into DIR\n"
       "                         and keep them (default: a temporary directory, removed)\n"
       "\n"
       "outputs:\n"
-      "  -o FILE                result CSV (default stdout)\n"
+      "  -o FILE                result CSV (default stdout): rows go to FILE.partial,\n"
+      "                         flushed row by row, renamed to FILE when complete\n"
+      "  --resume               continue FILE.partial after its last complete row (done\n"
+      "                         anyway when it belongs to this run; --resume makes a\n"
+      "                         mismatch an error instead of starting afresh)\n"
+      "  -n, --dry-run          check everything, print points, realisations and an\n"
+      "                         estimate of the run time, run nothing\n"
       "  --state FILE           start from an explicit state: CSV kind,lane,cell,speed\n"
-      "                         (cell k has its front at 5.5 k m; lanes from 1)\n"
-      "  --fcd FILE             SUMO's own --fcd-output of the first realisation\n"
-      "  --spacetime FILE.png   space-time diagram of the first realisation (a vehicle\n"
-      "                         in its nearest cell, once per CA step)\n"
-      "  -h, --help             this help\n");
+      "                         (cell k has its front at 5.5 k m; lanes from 1; one point)\n"
+      "  --fcd FILE             SUMO's own --fcd-output of realisation 0\n"
+      "  --spacetime FILE.png   space-time diagram of realisation 0 (a vehicle in its\n"
+      "                         nearest cell, once per CA step)\n"
+      "  -h, --help             this help\n"
+      "\n"
+      "Progress (realisations done, ETA) is shown on stderr when it is a terminal.\n"
+      "Ctrl-C (SIGINT) or SIGTERM stops after the current realisation, keeps\n"
+      "FILE.partial and exits with 130 (143); run the same command to continue.\n"
+      "The resume check compares the CSV's parameter columns: --sigma is not one.\n");
 }
 
+typedef struct override {
+  const char *key, *value;
+} override;
+
 typedef struct sumo_opts {
-  busca_params params;
+  busca_scenario sc; /* empty (one point of defaults) without a scenario file */
+  int has_sc;
+  override ov[MAX_OVERRIDES]; /* parameter flags, applied to every point */
+  int n_ov;
+  busca_params first; /* point 0, resolved */
+  size_t points;
+  int32_t trials;
   const char *scenario, *state, *out, *fcd, *spacetime, *keep;
   const char *car_following;
   double step_length, sigma;
-  int gui;
+  int gui, quit_on_end, resume, dry_run;
 } sumo_opts;
 
 static int parse_double(const char *name, const char *text, double *out) {
@@ -97,13 +147,11 @@ static int parse_double(const char *name, const char *text, double *out) {
 }
 
 /* SUMO settings of the scenario's <sumo> element. */
-static int sumo_settings(sumo_opts *o, const busca_scenario *sc) {
-  for (size_t k = 0; k < sc->n_sumo; ++k) {
-    const char *name = sc->sumo[k].name, *value = sc->sumo[k].value;
+static int sumo_settings(sumo_opts *o) {
+  for (size_t k = 0; k < o->sc.n_sumo; ++k) {
+    const char *name = o->sc.sumo[k].name, *value = o->sc.sumo[k].value;
     if (!strcmp(name, "car_following")) {
-      static char model[64];
-      snprintf(model, sizeof model, "%s", value);
-      o->car_following = model;
+      o->car_following = value;
     } else if (!strcmp(name, "sigma")) {
       if (!parse_double("sigma", value, &o->sigma)) return 0;
     } else if (!strcmp(name, "step_length")) {
@@ -118,28 +166,26 @@ static int sumo_settings(sumo_opts *o, const busca_scenario *sc) {
 }
 
 static int load_scenario(sumo_opts *o) {
-  busca_scenario sc;
   busca_diag diag;
-  if (busca_scenario_read(o->scenario, &sc, &diag) != BUSCA_OK) {
+  if (busca_scenario_read(o->scenario, &o->sc, &diag) != BUSCA_OK) {
     cli_error(CMD, "%s", diag.message);
     return 0;
   }
-  int ok = 1;
-  if (sc.n_axes > 0) {
-    cli_error(CMD, "%s sweeps %zu parameter(s): `busca sumo` runs one point", o->scenario,
-              sc.n_axes);
-    ok = 0;
-  } else {
-    o->params = sc.base;
-    ok = sumo_settings(o, &sc);
-  }
-  busca_scenario_free(&sc);
-  return ok;
+  o->has_sc = 1;
+  for (size_t a = 0; a < o->sc.n_axes; a++)
+    if (!strcmp(o->sc.axes[a].key, "trials")) {
+      cli_error(CMD, "%s:%d: trials cannot be swept (set it once; points x trials is the grid)",
+                o->scenario, o->sc.axes[a].line);
+      return 0;
+    }
+  return sumo_settings(o);
 }
 
 static const char *const value_options[] = {"-o",     "--state",         "--fcd",
                                             "--spacetime", "--keep-files", "--car-following",
                                             "--step-length", "--sigma"};
+static const char *const flag_options[] = {"--gui", "--quit-on-end", "--resume", "--dry-run",
+                                           "-n"};
 
 static int takes_value(const char *arg) {
   if (strchr(arg, '=')) return 0;
@@ -147,6 +193,12 @@ static int takes_value(const char *arg) {
     if (!strcmp(arg, value_options[k])) return 1;
   const busca_param_info *info = busca_params_find(arg);
   return info && !strcmp(arg, info->flag);
+}
+
+static int is_flag_option(const char *arg) {
+  for (size_t k = 0; k < sizeof flag_options / sizeof flag_options[0]; ++k)
+    if (!strcmp(arg, flag_options[k])) return 1;
+  return 0;
 }
 
 /* 1 if argv[*i] was one of our options (*bad set on a bad value). */
@@ -167,11 +219,93 @@ static int parse_option(int argc, char **argv, int *i, sumo_opts *o, int *bad) {
   v = cli_option(CMD, argc, argv, i, "--sigma", bad);
   if (*bad) return 1;
   if (v) return parse_double("--sigma", v, &o->sigma) ? 1 : (*bad = 1);
-  if (!strcmp(argv[*i], "--gui")) {
-    o->gui = 1;
-    return 1;
-  }
+  int *flags[] = {&o->gui, &o->quit_on_end, &o->resume, &o->dry_run, &o->dry_run};
+  for (size_t k = 0; k < sizeof flags / sizeof flags[0]; ++k)
+    if (!strcmp(argv[*i], flag_options[k])) {
+      *flags[k] = 1;
+      return 1;
+    }
   return 0;
+}
+
+/* Parameter flag at argv[*i]: checked, and kept as an override of every
+ * point. 1 taken, 0 not a parameter flag, -1 error (reported). */
+static int parse_param_flag(int argc, char **argv, int *i, sumo_opts *o) {
+  int i0 = *i;
+  busca_params scratch = busca_params_default();
+  int r = cli_param_flag(CMD, argc, argv, i, &scratch);
+  if (r <= 0) return r;
+  char name[64];
+  const char *arg = argv[i0], *eq = strchr(arg, '=');
+  size_t len = eq ? (size_t)(eq - arg) : strlen(arg);
+  snprintf(name, sizeof name, "%.*s", (int)len, arg);
+  const busca_param_info *info = busca_params_find(name);
+  for (size_t a = 0; o->has_sc && a < o->sc.n_axes; a++)
+    if (!strcmp(o->sc.axes[a].key, info->key)) {
+      cli_error(CMD, "%s sets %s, which %s:%d sweeps: drop the flag or the <sweep>", info->flag,
+                info->key, o->scenario, o->sc.axes[a].line);
+      return -1;
+    }
+  if (o->n_ov == MAX_OVERRIDES) {
+    cli_error(CMD, "more than %d parameter flags", MAX_OVERRIDES);
+    return -1;
+  }
+  o->ov[o->n_ov].key = info->key;
+  o->ov[o->n_ov].value = eq ? eq + 1 : argv[i0 + 1];
+  o->n_ov++;
+  return 1;
+}
+
+/* Resolved parameters of grid point k: scenario (or defaults), then flags. */
+static busca_status point_params(const sumo_opts *o, size_t k, busca_params *p,
+                                 busca_diag *diag) {
+  busca_status st = BUSCA_OK;
+  if (o->has_sc) st = busca_scenario_point_params(&o->sc, k, p, diag);
+  else *p = busca_params_default();
+  for (int j = 0; j < o->n_ov && st == BUSCA_OK; ++j)
+    st = busca_params_set(p, o->ov[j].key, o->ov[j].value, diag);
+  return st == BUSCA_OK ? busca_params_resolve(p, diag) : st;
+}
+
+/* "(density=0.25, alpha=0.01)": the swept values of point k. */
+static void describe_point(const sumo_opts *o, size_t k, char *buf, size_t size) {
+  size_t idx[64], len = 0;
+  buf[0] = '\0';
+  if (!o->has_sc || o->sc.n_axes == 0 || o->sc.n_axes > 64) return;
+  busca_scenario_point_indices(&o->sc, k, idx);
+  for (size_t a = 0; a < o->sc.n_axes && len + 2 < size; a++) {
+    int w = snprintf(buf + len, size - len - 1, "%s%s=%s", a ? ", " : " (", o->sc.axes[a].key,
+                     o->sc.axes[a].values[idx[a]]);
+    if (w < 0) return;
+    len += (size_t)w < size - len - 1 ? (size_t)w : size - len - 2;
+  }
+  snprintf(buf + len, size - len, ")");
+}
+
+/* Resolves every grid point up front, so that a bad one fails before any
+ * SUMO run; fills first, points and trials. */
+static int check_points(sumo_opts *o) {
+  o->points = o->has_sc ? busca_scenario_points(&o->sc) : 1;
+  for (size_t k = 0; k < o->points; k++) {
+    busca_params p;
+    busca_diag diag;
+    busca_diag_clear(&diag);
+    if (point_params(o, k, &p, &diag) != BUSCA_OK) {
+      char where[512];
+      describe_point(o, k, where, sizeof where);
+      if (o->points > 1) cli_error(CMD, "%s: point %zu%s: %s", o->scenario, k, where, diag.message);
+      else cli_error(CMD, "%s", diag.message);
+      return 0;
+    }
+    if (k == 0) o->first = p;
+  }
+  o->trials = o->first.trials;
+  if (o->state && o->points > 1) {
+    cli_error(CMD, "--state gives one initial state, but %s has %zu points: use a scenario "
+                   "without <sweep>", o->scenario, o->points);
+    return 0;
+  }
+  return 1;
 }
 
 static int check_sumo_values(const sumo_opts *o) {
@@ -185,53 +319,118 @@ static int check_sumo_values(const sumo_opts *o) {
     cli_error(CMD, "bad value '%g' for --sigma: allowed is a number in [0, 1]", o->sigma);
     return 0;
   }
+  if (o->resume && !o->out) {
+    cli_error(CMD, "--resume needs -o FILE (stdout cannot be resumed)");
+    return 0;
+  }
+  if (o->quit_on_end && !o->gui) {
+    cli_error(CMD, "--quit-on-end only applies with --gui");
+    return 0;
+  }
   return 1;
+}
+
+/* First pass: help, unknown options, the scenario file. 0, 2 or -1 (help). */
+static int scan_args(int argc, char **argv, sumo_opts *o) {
+  for (int i = 1; i < argc; ++i) {
+    if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) return -1;
+    if (argv[i][0] == '-') {
+      if (takes_value(argv[i])) i++;
+      else if (!is_flag_option(argv[i]) && !strchr(argv[i], '=')) {
+        cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
+        return EXIT_USAGE;
+      }
+    } else if (o->scenario) {
+      cli_error(CMD, "more than one scenario file ('%s' and '%s')", o->scenario, argv[i]);
+      return EXIT_USAGE;
+    } else {
+      o->scenario = argv[i];
+    }
+  }
+  return 0;
 }
 
 /* 0 = ok, 2 = usage error, -1 = help printed. */
 static int parse(int argc, char **argv, sumo_opts *o) {
   busca_cosim_def def = busca_cosim_def_default();
   memset(o, 0, sizeof *o);
-  o->params = busca_params_default();
   o->car_following = def.car_following;
   o->step_length = def.step_length;
   o->sigma = def.sigma;
-  for (int i = 1; i < argc; ++i) {
-    if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) return -1;
-    if (argv[i][0] == '-') {
-      if (takes_value(argv[i])) i++;
-      else if (strcmp(argv[i], "--gui") && !strchr(argv[i], '=')) {
-        cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
-        return 2;
-      }
-    } else if (o->scenario) {
-      cli_error(CMD, "more than one scenario file ('%s' and '%s')", o->scenario, argv[i]);
-      return 2;
-    } else {
-      o->scenario = argv[i];
-    }
-  }
-  if (o->scenario && !load_scenario(o)) return 2;
+#ifdef BUSCA_SUMO_GUI
+  o->gui = 1; /* busca-gui always drives sumo-gui */
+#endif
+  int r = scan_args(argc, argv, o);
+  if (r) return r;
+  if (o->scenario && !load_scenario(o)) return EXIT_USAGE;
   for (int i = 1; i < argc; ++i) {
     if (argv[i][0] != '-') continue;
     int bad = 0;
-    int r = cli_param_flag(CMD, argc, argv, &i, &o->params);
-    if (r < 0) return 2;
+    r = parse_param_flag(argc, argv, &i, o);
+    if (r < 0) return EXIT_USAGE;
     if (r > 0) continue;
     if (parse_option(argc, argv, &i, o, &bad)) {
-      if (bad) return 2;
+      if (bad) return EXIT_USAGE;
       continue;
     }
     cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
-    return 2;
+    return EXIT_USAGE;
   }
-  busca_diag diag;
-  if (busca_params_resolve(&o->params, &diag) != BUSCA_OK) {
-    cli_error(CMD, "%s", diag.message);
-    return 2;
-  }
-  return check_sumo_values(o) ? 0 : 2;
+  if (o->out && !strcmp(o->out, "-")) o->out = NULL;
+  return check_sumo_values(o) && check_points(o) ? 0 : EXIT_USAGE;
 }
+
+/* ---- --gui: the libtraci build ------------------------------------------------- */
+
+#ifndef BUSCA_SUMO_GUI
+/* Replaces this process by busca-gui from the same directory. */
+static int exec_gui(int argc, char **argv) {
+  char self[PATH_MAX], path[PATH_MAX + 16];
+  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) {
+    cli_error(CMD, "--gui: cannot find this program's directory (/proc/self/exe: %s)",
+              strerror(errno));
+    return EXIT_FAILURE_RUN;
+  }
+  self[n] = '\0';
+  char *slash = strrchr(self, '/');
+  if (slash) *slash = '\0';
+  snprintf(path, sizeof path, "%s/busca-gui", self);
+  char **args = calloc((size_t)argc + 2, sizeof *args);
+  if (!args) {
+    cli_error(CMD, "out of memory");
+    return EXIT_FAILURE_RUN;
+  }
+  args[0] = path;
+  for (int i = 0; i < argc; ++i) args[i + 1] = argv[i];
+  execv(path, args);
+  cli_error(CMD, "--gui runs %s (the libtraci build, which drives sumo-gui): %s", path,
+            strerror(errno));
+  free(args);
+  return EXIT_FAILURE_RUN;
+}
+#endif
+
+#ifdef BUSCA_SUMO_GUI
+/* Fails fast when sumo-gui could not open a window. */
+static int gui_ready(const sumo_opts *o) {
+  const char *display = getenv("DISPLAY");
+  if (!display || !display[0]) {
+    cli_error(CMD, "--gui needs a display, and $DISPLAY is not set (on a headless machine: "
+                   "xvfb-run -a busca sumo --gui ...)");
+    return 0;
+  }
+  if (o->quit_on_end) {
+    static const char *const quit[] = {"--quit-on-end", "true"};
+    busca_diag diag;
+    if (busca_sumo_set_extra_options(2, quit, &diag) != BUSCA_OK) {
+      cli_error(CMD, "%s", diag.message);
+      return 0;
+    }
+  }
+  return 1;
+}
+#endif
 
 /* ---- work directory ------------------------------------------------------------- */
 
@@ -267,18 +466,65 @@ static int make_work_dir(const sumo_opts *o, char *dir, size_t size) {
   return 1;
 }
 
+/* ---- --dry-run ------------------------------------------------------------------- */
+
+static int dry_run(const sumo_opts *o) {
+  double updates = 0, seconds = 0, sumo_steps = 0;
+  for (size_t k = 0; k < o->points; k++) {
+    busca_params p;
+    if (point_params(o, k, &p, NULL) != BUSCA_OK) return EXIT_FAILURE_RUN; /* checked */
+    double substeps = (double)(p.transient + p.steps) * BUSCA_STEP_SECONDS / o->step_length;
+    double u = (double)busca_road_def_vehicles(&p.road) * substeps * p.trials;
+    updates += u;
+    sumo_steps += substeps * p.trials;
+    seconds += SETUP_SECONDS * p.trials + u / (p.road.lanes > 1 ? RATE_LANES : RATE_ONE_LANE);
+  }
+  printf("%s: %zu points x %d trials = %lld realisations, %.3g SUMO steps, %.3g "
+         "vehicle-updates, about %.*f s on one core (%s)\n",
+         o->scenario ? o->scenario : "busca sumo", o->points, (int)o->trials,
+         (long long)o->points * o->trials, sumo_steps, updates, seconds < 10 ? 1 : 0, seconds,
+         o->gui ? "sumo-gui over TraCI is slower" : "libsumo");
+  return fflush(stdout) == 0 ? 0 : EXIT_FAILURE_RUN;
+}
+
 /* ---- runs -------------------------------------------------------------------------- */
+
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_signal(int sig) { stop_signal = sig; }
+
+typedef struct signals {
+  struct sigaction old_int, old_term;
+} signals;
+
+static void catch_signals(signals *s) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = (int)SA_RESETHAND; /* a second Ctrl-C stops at once */
+  stop_signal = 0;
+  sigaction(SIGINT, &sa, &s->old_int);
+  sigaction(SIGTERM, &sa, &s->old_term);
+}
+
+static void restore_signals(const signals *s) {
+  sigaction(SIGINT, &s->old_int, NULL);
+  sigaction(SIGTERM, &s->old_term, NULL);
+}
 
 typedef struct progress_ctx {
   cli_progress progress;
-  double base, total;
+  const char *what;
+  double done, total, steps; /* realisations (this session), CA steps of one */
 } progress_ctx;
 
 static busca_status progress_hook(void *user, const busca_cosim *c, busca_diag *diag) {
   (void)diag;
   progress_ctx *p = user;
-  cli_progress_update(&p->progress, "busca sumo: CA steps",
-                      p->base + (double)busca_cosim_time(c), p->total);
+  cli_progress_update(&p->progress, p->what,
+                      p->done + (double)busca_cosim_time(c) / (p->steps > 0 ? p->steps : 1),
+                      p->total);
   return BUSCA_OK;
 }
 
@@ -299,47 +545,125 @@ static busca_status finish_first(const sumo_opts *o, first_outputs *f, busca_dia
   return BUSCA_OK;
 }
 
-static busca_status run_trials(const sumo_opts *o, const busca_state *state, const char *dir,
-                               busca_atomic *csv, busca_diag *diag) {
-  const busca_params *p = &o->params;
+typedef struct run_ctx {
+  const sumo_opts *o;
+  const busca_state *state;
+  const char *dir;
+  FILE *out;
+  const char *out_name;
+  int64_t start, next, total;
+} run_ctx;
+
+/* Realisation r: one fresh SUMO session, one flushed CSV row. */
+static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_ctx *prog,
+                            busca_diag *diag) {
+  const sumo_opts *o = rc->o;
+  int64_t point = r / o->trials;
+  int32_t trial = (int32_t)(r % o->trials);
   busca_cosim_def def = busca_cosim_def_default();
-  def.params = *p;
+  busca_status st = point_params(o, (size_t)point, &def.params, diag);
+  if (st != BUSCA_OK) return st;
   def.car_following = o->car_following;
   def.step_length = o->step_length;
   def.sigma = o->sigma;
-  def.work_dir = dir;
+  def.work_dir = rc->dir;
   def.program = o->gui ? "sumo-gui" : NULL;
+  def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;
+  prog->steps = (double)(def.params.transient + def.params.steps);
+  busca_cosim_hooks hooks = {prog, progress_hook};
+  busca_observables obs;
+  st = busca_cosim_run(&def, trial, rc->state, r == 0 ? f->st : NULL,
+                       prog->progress.enabled ? &hooks : NULL, &obs, diag);
+  if (st == BUSCA_OK && r == 0) st = finish_first(o, f, diag);
+  if (st != BUSCA_OK) return st;
+  busca_csv_row row = {"sumo", o->car_following, o->step_length, point, trial, &def.params,
+                       &obs};
+  if (busca_csv_write_row(rc->out, &row) != BUSCA_OK || fflush(rc->out) != 0)
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write %s: %s", rc->out_name,
+                          strerror(errno));
+  return BUSCA_OK;
+}
+
+/* Realisations start..total-1; stops between two when a signal came. */
+static busca_status run_all(run_ctx *rc, busca_diag *diag) {
+  const sumo_opts *o = rc->o;
   first_outputs f;
   memset(&f, 0, sizeof f);
-  int64_t total = p->transient + p->steps;
   busca_status st = BUSCA_OK;
-  if (o->fcd) snprintf(f.fcd_tmp, sizeof f.fcd_tmp, "%s.tmp.%ld", o->fcd, (long)getpid());
-  if (o->spacetime) {
-    f.st = busca_spacetime_create(p->road.cells, p->road.lanes, 0, total + 1, diag);
+  if (rc->start == 0 && o->fcd)
+    snprintf(f.fcd_tmp, sizeof f.fcd_tmp, "%s.tmp.%ld", o->fcd, (long)getpid());
+  if (rc->start == 0 && o->spacetime) {
+    f.st = busca_spacetime_create(o->first.road.cells, o->first.road.lanes, 0,
+                                  o->first.transient + o->first.steps + 1, diag);
     if (!f.st) st = diag->status;
   }
   progress_ctx prog;
   cli_progress_init(&prog.progress);
-  prog.total = (double)total * p->trials;
-  busca_cosim_hooks hooks = {&prog, progress_hook};
-  FILE *fp = busca_atomic_file(csv);
-  if (st == BUSCA_OK) st = busca_csv_write_header(fp);
-  for (int32_t trial = 0; trial < p->trials && st == BUSCA_OK; ++trial) {
-    busca_observables obs;
-    def.fcd_output = trial == 0 && o->fcd ? f.fcd_tmp : NULL;
-    prog.base = (double)total * trial;
-    st = busca_cosim_run(&def, trial, state, trial == 0 ? f.st : NULL,
-                         prog.progress.enabled ? &hooks : NULL, &obs, diag);
-    if (st == BUSCA_OK && trial == 0) st = finish_first(o, &f, diag);
-    if (st != BUSCA_OK) break;
-    busca_csv_row row = {"sumo", o->car_following, o->step_length, 0, trial, p, &obs};
-    st = busca_csv_write_row(fp, &row);
-    if (st != BUSCA_OK) busca_diag_set(diag, st, "cannot write the result CSV");
+  prog.what = rc->start ? "busca sumo: realisations (resumed)" : "busca sumo: realisations";
+  prog.total = (double)(rc->total - rc->start);
+  signals sig;
+  catch_signals(&sig);
+  for (rc->next = rc->start; rc->next < rc->total && st == BUSCA_OK; ++rc->next) {
+    if (stop_signal) break;
+    prog.done = (double)(rc->next - rc->start);
+    st = run_one(rc, rc->next, &f, &prog, diag);
   }
+  if (st == BUSCA_OK && stop_signal && rc->next < rc->total) st = BUSCA_ERR_INTERRUPTED;
+  if (st != BUSCA_OK && st != BUSCA_ERR_INTERRUPTED && stop_signal) {
+    /* e.g. Ctrl-C also reached a sumo-gui child: the realisation is lost */
+    st = BUSCA_ERR_INTERRUPTED;
+  }
+  restore_signals(&sig);
   cli_progress_done(&prog.progress);
   if (f.fcd_tmp[0]) unlink(f.fcd_tmp);
   busca_spacetime_destroy(f.st);
   return st;
+}
+
+/* Plans FILE.partial: the identity of realisation r (busca_resume_row_fn). */
+static busca_status expected_row(void *user, int64_t r, busca_csv_row *row, busca_params *p,
+                                 busca_diag *diag) {
+  const sumo_opts *o = user;
+  busca_csv_row id = {"sumo", o->car_following, o->step_length, r / o->trials,
+                      (int32_t)(r % o->trials), p, row->obs};
+  *row = id;
+  return point_params(o, (size_t)(r / o->trials), p, diag);
+}
+
+/* Opens the output: stdout, or FILE.partial resumed or afresh. */
+static FILE *open_output(const sumo_opts *o, const char *partial, int64_t total,
+                         int64_t *start) {
+  *start = 0;
+  busca_diag diag;
+  busca_diag_clear(&diag);
+  if (!o->out) {
+    if (busca_csv_write_header(stdout) == BUSCA_OK && fflush(stdout) == 0) return stdout;
+    cli_error(CMD, "cannot write to stdout: %s", strerror(errno));
+    return NULL;
+  }
+  busca_resume_plan plan = {0, -1};
+  if (busca_resume_plan_file(partial, total, expected_row, (void *)o, &plan, &diag) != BUSCA_OK) {
+    if (o->resume) {
+      cli_error(CMD, "cannot resume %s: %s (remove it to start afresh)", partial, diag.message);
+      return NULL;
+    }
+    cli_error(CMD, "warning: %s is not a partial run of this one (%s); starting afresh",
+              partial, diag.message);
+    plan.start = 0;
+    plan.offset = -1;
+  }
+  FILE *fp = busca_resume_open(partial, &plan, &diag);
+  if (!fp) {
+    cli_error(CMD, "%s", diag.message);
+    return NULL;
+  }
+  if (plan.start > 0)
+    cli_error(CMD, "resuming %s after %lld of %lld realisations%s", partial,
+              (long long)plan.start, (long long)total,
+              o->fcd || o->spacetime ? " (--fcd and --spacetime are of realisation 0: not "
+                                       "written again)" : "");
+  *start = plan.start;
+  return fp;
 }
 
 static int state_fits(const busca_params *p, const busca_state *state, busca_diag *diag) {
@@ -350,45 +674,84 @@ static int state_fits(const busca_params *p, const busca_state *state, busca_dia
   return st == BUSCA_OK;
 }
 
-int cli_sumo_main(int argc, char **argv) {
-  sumo_opts o;
-  int r = parse(argc, argv, &o);
-  if (r < 0) {
-    usage();
-    return 0;
+/* The run proper, into `partial` (or stdout); returns the exit code. */
+static int run_grid(const sumo_opts *o, const busca_state *state, const char *dir,
+                    const char *partial) {
+  run_ctx rc = {o, state, dir, NULL, partial ? partial : "stdout", 0, 0, 0};
+  rc.total = (int64_t)o->points * o->trials;
+  rc.out = open_output(o, partial, rc.total, &rc.start);
+  if (!rc.out) return EXIT_FAILURE_RUN;
+  busca_diag diag;
+  busca_diag_clear(&diag);
+  busca_status st = run_all(&rc, &diag);
+  if (st == BUSCA_ERR_INTERRUPTED) {
+    if (partial) fclose(rc.out);
+    int sig = stop_signal ? (int)stop_signal : SIGINT;
+    if (partial)
+      cli_error(CMD, "interrupted after %lld of %lld realisations; %s keeps the rows done: run "
+                     "the same command again to resume",
+                (long long)rc.next, (long long)rc.total, partial);
+    else
+      cli_error(CMD, "interrupted after %lld of %lld realisations; the output is incomplete "
+                     "(with -o FILE a run can be resumed)",
+                (long long)rc.next, (long long)rc.total);
+    return 128 + sig;
   }
-  if (r) return r;
-  if (o.gui && strcmp(busca_sumo_backend(), "libtraci") != 0) {
-    cli_error(CMD, "--gui needs the libtraci build (busca-sumo-gui): this busca runs SUMO "
-                   "in-process with libsumo, whose GUI is not built on Debian");
-    return 2;
+  if (st == BUSCA_OK && partial) st = busca_resume_finish(rc.out, partial, o->out, &diag);
+  else if (partial) fclose(rc.out);
+  else if (st == BUSCA_OK && (fflush(stdout) != 0 || ferror(stdout)))
+    st = busca_diag_set(&diag, BUSCA_ERR_IO, "cannot write to stdout: %s", strerror(errno));
+  if (st != BUSCA_OK) {
+    cli_error(CMD, "%s", diag.message[0] ? diag.message : busca_status_str(st));
+    return EXIT_FAILURE_RUN;
   }
+  return 0;
+}
+
+static int run_command(const sumo_opts *o) {
   busca_diag diag;
   busca_diag_clear(&diag);
   busca_state state;
   memset(&state, 0, sizeof state);
-  if (o.state && (busca_statefile_read(o.state, &state, &diag) != BUSCA_OK ||
-                  !state_fits(&o.params, &state, &diag))) {
+  if (o->state && (busca_statefile_read(o->state, &state, &diag) != BUSCA_OK ||
+                   !state_fits(&o->first, &state, &diag))) {
     cli_error(CMD, "%s", diag.message);
     busca_state_free(&state);
-    return 1;
+    return EXIT_FAILURE_RUN;
   }
-  char dir[PATH_MAX];
-  if (!make_work_dir(&o, dir, sizeof dir)) {
+  char dir[PATH_MAX], partial[PATH_MAX];
+  if (o->out && snprintf(partial, sizeof partial, "%s.partial", o->out) >= (int)sizeof partial) {
+    cli_error(CMD, "output path too long: '%s'", o->out);
     busca_state_free(&state);
-    return 1;
+    return EXIT_USAGE;
   }
-  busca_atomic *csv = busca_atomic_open(o.out ? o.out : "-", &diag);
-  busca_status st = csv ? run_trials(&o, o.state ? &state : NULL, dir, csv, &diag) : diag.status;
-  if (csv && st == BUSCA_OK) st = busca_atomic_commit(csv, &diag);
-  else busca_atomic_abort(csv);
+  if (!make_work_dir(o, dir, sizeof dir)) {
+    busca_state_free(&state);
+    return EXIT_FAILURE_RUN;
+  }
+  int rc = run_grid(o, o->state ? &state : NULL, dir, o->out ? partial : NULL);
   busca_state_free(&state);
-  if (!o.keep) remove_work_dir(dir);
-  if (st != BUSCA_OK) {
-    cli_error(CMD, "%s", diag.message[0] ? diag.message : busca_status_str(st));
-    return 1;
+  if (!o->keep) remove_work_dir(dir);
+  return rc;
+}
+
+int cli_sumo_main(int argc, char **argv) {
+  sumo_opts o;
+  int r = parse(argc, argv, &o);
+  if (r < 0) usage();
+  if (r == 0 && o.gui) {
+#ifdef BUSCA_SUMO_GUI
+    if (!gui_ready(&o)) r = EXIT_USAGE;
+#else
+    if (!o.dry_run) {
+      busca_scenario_free(&o.sc);
+      return exec_gui(argc, argv);
+    }
+#endif
   }
-  return 0;
+  if (r == 0) r = o.dry_run ? dry_run(&o) : run_command(&o);
+  busca_scenario_free(&o.sc);
+  return r < 0 ? 0 : r;
 }
 
 #endif

@@ -1,7 +1,7 @@
 # The co-simulation controller (C) over the bridge, and its benchmark.
 #   busca_sumo        controller + libsumo bridge (linked into `busca`)
-#   busca_sumo_traci  the same over libtraci (a sumo / sumo-gui child), for
-#                     `busca sumo --gui` through the busca-sumo-gui helper
+#   busca_sumo_traci  the same over libtraci (a sumo / sumo-gui child), linked
+#                     into `busca-gui` (src/cli), which `busca sumo --gui` runs
 #   bench_cosim       coupling overhead: coupled run vs plain SUMO stepping
 add_library(busca_sumo STATIC ${CMAKE_CURRENT_SOURCE_DIR}/busca_cosim.c)
 target_include_directories(busca_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

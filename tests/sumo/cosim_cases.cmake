@@ -13,7 +13,7 @@ foreach(case IN LISTS BUSCA_COSIM_CASES)
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300)
 endforeach()
 
-set(BUSCA_COSIM_CLI_CASES help bad_values run_outputs scenario gui)
+set(BUSCA_COSIM_CLI_CASES help bad_values run_outputs scenario grid grid_resume grid_errors gui)
 foreach(case IN LISTS BUSCA_COSIM_CLI_CASES)
   add_test(NAME sumo_cli_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cosim_cli.sh $<TARGET_FILE:busca> ${case}
@@ -21,3 +21,10 @@ foreach(case IN LISTS BUSCA_COSIM_CLI_CASES)
   set_tests_properties(sumo_cli_${case} PROPERTIES
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300)
 endforeach()
+
+# sumo-gui under xvfb-run (label gui): skipped (77) when xvfb-run is missing.
+add_test(NAME sumo_cli_gui_xvfb
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cosim_cli.sh $<TARGET_FILE:busca> gui_xvfb
+          ${CMAKE_CURRENT_BINARY_DIR}/cosim_cli_gui_xvfb ${CMAKE_CURRENT_SOURCE_DIR}/../data/sumo)
+set_tests_properties(sumo_cli_gui_xvfb PROPERTIES
+  LABELS "sumo;gui" ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300 SKIP_RETURN_CODE 77)

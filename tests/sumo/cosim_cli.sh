@@ -72,9 +72,112 @@ scenario)
     fail "override run: $(cat "$W/err")"
   sed -n 2p "$W/sc2.csv" | grep -q '^sumo,EIDM,0.55,' || fail "override row"
   ;;
+grid)
+  # a 2x2 grid x 2 trials: 8 rows, point-major, trials within a point
+  "$B" sumo "$D/grid.xml" -o "$W/g.csv" 2>"$W/err" || fail "grid run: $(cat "$W/err")"
+  [ ! -e "$W/g.csv.partial" ] || fail "grid left its .partial"
+  python3 - "$W/g.csv" <<'PY' || fail "grid rows"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 8, len(rows)
+points = [("0.1", "0"), ("0.1", "1"), ("0.3", "0"), ("0.3", "1")]
+want = [(p, t) + points[p] for p in range(4) for t in range(2)]
+got = [(int(r["point"]), int(r["trial"]), r["density_requested"], r["bus_fraction"]) for r in rows]
+assert got == want, got
+for r in rows:
+    assert r["model"] == "sumo" and r["car_following"] == "Krauss" and r["cells"] == "150", r
+    assert r["seed"] == "5" and r["trials"] == "2" and r["steps"] == "80", r
+    assert r["buses"] == ("0" if r["bus_fraction"] == "0" else r["vehicles"]), r
+    assert float(r["flow"]) > 0, r
+PY
+  # point 2's trials are the rows of a single-point run of that point (same bytes after `point`)
+  "$B" sumo --cells 150 --alpha 0.05 --transient 20 --steps 80 --density 0.3 --bus-fraction 0 \
+    --seed 5 --trials 2 -o "$W/one.csv" 2>"$W/err" || fail "single run: $(cat "$W/err")"
+  sed -n '6,7p' "$W/g.csv" | cut -d, -f5- >"$W/a" && sed -n '2,3p' "$W/one.csv" | cut -d, -f5- >"$W/b"
+  cmp -s "$W/a" "$W/b" || fail "grid point 2 differs from the single run: $(diff "$W/a" "$W/b")"
+  sed -n 2p "$W/one.csv" | grep -q '^sumo,Krauss,1.65,0,0,' || fail "single run's point column"
+  # --dry-run: counts, an estimate, no output
+  "$B" sumo "$D/grid.xml" --dry-run -o "$W/dry.csv" >"$W/dry" 2>"$W/err" || fail "dry run"
+  grep -q '4 points x 2 trials = 8 realisations, 800 SUMO steps' "$W/dry" || fail "dry: $(cat "$W/dry")"
+  grep -q 'about [0-9.]* s on one core' "$W/dry" || fail "dry estimate: $(cat "$W/dry")"
+  [ ! -e "$W/dry.csv" ] && [ ! -e "$W/dry.csv.partial" ] || fail "--dry-run wrote output"
+  # stdout: the same table
+  "$B" sumo "$D/grid.xml" >"$W/stdout.csv" 2>"$W/err" || fail "grid to stdout"
+  cmp -s "$W/stdout.csv" "$W/g.csv" || fail "stdout table differs from -o"
+  ;;
+grid_resume)
+  "$B" sumo "$D/grid.xml" -o "$W/ref.csv" 2>"$W/err" || fail "reference run: $(cat "$W/err")"
+  # SIGINT once three rows are in: stops after the realisation in progress, exit 130
+  "$B" sumo "$D/grid.xml" -o "$W/i.csv" 2>"$W/err" &
+  pid=$!
+  n=0
+  while [ "$(cat "$W/i.csv.partial" 2>/dev/null | wc -l)" -lt 4 ] && [ $n -lt 1200 ]; do
+    sleep 0.05
+    n=$((n + 1))
+  done
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ "$rc" = 130 ] || fail "interrupted run: exit $rc, wanted 130"
+  grep -q 'interrupted after [3-7] of 8 realisations' "$W/err" || fail "message: $(cat "$W/err")"
+  [ ! -e "$W/i.csv" ] && [ -e "$W/i.csv.partial" ] || fail "interrupted run: want only i.csv.partial"
+  rows=$(($(wc -l <"$W/i.csv.partial") - 1))
+  [ "$rows" -ge 3 ] && [ "$rows" -lt 8 ] || fail "interrupted run kept $rows rows"
+  # a cut-off last line, as a hard kill mid-write leaves, is dropped on resume
+  printf 'sumo,Krauss,1.65,3,1,15' >>"$W/i.csv.partial"
+  "$B" sumo "$D/grid.xml" -o "$W/i.csv" 2>"$W/err" || fail "resume: $(cat "$W/err")"
+  grep -q "resuming .*i.csv.partial after $rows of 8" "$W/err" || fail "resume message: $(cat "$W/err")"
+  cmp -s "$W/i.csv" "$W/ref.csv" || fail "resumed table differs from an uninterrupted run"
+  [ ! -e "$W/i.csv.partial" ] || fail "resume left its .partial"
+  # a .partial of another run: --resume refuses it, without --resume it starts afresh
+  head -3 "$W/ref.csv" | sed 's/^sumo,Krauss,/sumo,IDM,/' >"$W/o.csv.partial"
+  expect_error 1 "cannot resume .*column car_following is 'IDM', this scenario has 'Krauss'" \
+    "$D/grid.xml" --resume -o "$W/o.csv"
+  [ -e "$W/o.csv.partial" ] && [ ! -e "$W/o.csv" ] || fail "refused resume touched files"
+  "$B" sumo "$D/grid.xml" --trials 1 --steps 5 --transient 0 -o "$W/o.csv" 2>"$W/err" ||
+    fail "fresh start over a foreign partial: $(cat "$W/err")"
+  grep -q 'not a partial run of this one' "$W/err" || fail "no warning: $(cat "$W/err")"
+  [ "$(wc -l <"$W/o.csv")" -eq 5 ] || fail "fresh start: want 4 rows"
+  ;;
+grid_errors)
+  printf '%s\n' '<busca-scenario trials="2"><param key="cells" value="100"/>' \
+    '<sweep key="trials" values="1 2"/></busca-scenario>' >"$W/trials.xml"
+  expect_error 2 "trials.xml:2: trials cannot be swept" "$W/trials.xml"
+  printf '%s\n' '<busca-scenario><param key="cells" value="100"/>' \
+    '<param key="bus_fraction" value="0.8"/><sweep key="lanes" values="1 2"/></busca-scenario>' \
+    >"$W/lanes.xml"
+  expect_error 2 "lanes.xml: point 1 (lanes=2): .*bus_fraction" "$W/lanes.xml" -o "$W/l.csv"
+  [ ! -e "$W/l.csv" ] && [ ! -e "$W/l.csv.partial" ] || fail "a bad grid wrote output"
+  expect_error 2 "--density sets density, which .*grid.xml:7 sweeps" "$D/grid.xml" --density 0.2
+  expect_error 2 "--state gives one initial state, but .*4 points" "$D/grid.xml" \
+    --state "$D/one_bus.csv"
+  expect_error 2 "--resume needs -o FILE" "$D/grid.xml" --resume
+  expect_error 2 "--quit-on-end only applies with --gui" --quit-on-end
+  expect_error 2 "no_such.xml" "$W/no_such.xml"
+  ;;
 gui)
-  # libsumo cannot run sumo-gui: a clear error, not an abort
-  expect_error 2 "libtraci" --gui --cells 100 --steps 2
+  # `busca sumo --gui` runs busca-gui (libtraci) from busca's directory; without
+  # a display it fails at once with one line
+  [ -x "$(dirname "$B")/busca-gui" ] || fail "no busca-gui beside $B"
+  DISPLAY= expect_error 2 "needs a display, and \$DISPLAY is not set" --gui --cells 100 --steps 2
+  (unset DISPLAY && expect_error 2 "xvfb-run" --gui --cells 100 --steps 2) || fails=$((fails + 1))
+  # a busca without busca-gui beside it says what it looked for
+  cp "$B" "$W/busca"
+  "$W/busca" sumo --gui --cells 100 --steps 2 >"$W/out" 2>"$W/err"
+  [ $? = 1 ] && grep -q "$W/busca-gui" "$W/err" && [ "$(wc -l <"$W/err")" -eq 1 ] ||
+    fail "missing busca-gui: $(cat "$W/err")"
+  "$(dirname "$B")/busca-gui" sumo --help | grep -q -- --quit-on-end || fail "busca-gui --help"
+  expect_error 2 "unknown option '--nope'" --gui --nope
+  ;;
+gui_xvfb)
+  # the run in sumo-gui (under a virtual display) gives the row of the libsumo run
+  command -v xvfb-run >/dev/null 2>&1 || { echo "SKIP: no xvfb-run (apt-get install xvfb xauth)"; exit 77; }
+  xvfb-run -a "$B" sumo --gui --quit-on-end --cells 100 --steps 50 --transient 0 --alpha 0.05 \
+    -o "$W/gui.csv" 2>"$W/err" || fail "gui run: $(cat "$W/err")"
+  "$B" sumo --cells 100 --steps 50 --transient 0 --alpha 0.05 -o "$W/lib.csv" 2>"$W/err" ||
+    fail "libsumo run: $(cat "$W/err")"
+  [ "$(wc -l <"$W/gui.csv")" -eq 2 ] || fail "gui.csv: want a header and one row"
+  cmp -s "$W/gui.csv" "$W/lib.csv" || fail "sumo-gui row differs: $(diff "$W/gui.csv" "$W/lib.csv")"
   ;;
 *)
   echo "unknown case $CASE" >&2
