@@ -733,27 +733,42 @@ static void note_passed(busca_cosim *c, int32_t i, int x) {
   c->totals.passed++;
 }
 
-/* A free bus below capacity looks for the nearest unclaimed passenger ahead
- * (within the look-ahead window) that it can stop for braking at most a_dec;
- * nearer ones are passed by. */
-static void bus_look(busca_cosim *c, int32_t i) {
+/* Bus j gives up its stop (another bus took its passenger over). */
+static busca_status release_claim(busca_cosim *c, int32_t j, busca_diag *diag) {
+  busca_status st = busca_sumo_vehicle_cancel_stop(c->handles[j], diag);
+  log_command(c, BUSCA_COSIM_CMD_CANCEL, j, 0, 0, 0);
+  c->phase[j] = BUSCA_COSIM_FREE;
+  c->target[j] = -1;
+  c->totals.takeovers++;
+  return st;
+}
+
+/* A free bus below capacity looks for the nearest passenger ahead (within
+ * the look-ahead window) that it can stop for braking at most a_dec;
+ * nearer ones are passed by. A passenger claimed by a bus ahead of this one
+ * is that bus's; one claimed by a bus behind it is taken over: in one lane
+ * the first bus to come is the one that boards it, as in the CA. */
+static busca_status bus_look(busca_cosim *c, int32_t i, busca_diag *diag) {
   double v = c->speed[i], brake = v * v / (2 * c->a_ms);
   int x = (int)ceil(c->s[i] / BUSCA_CELL_METRES - 1e-9) % c->cells;
   int d = c->p.road.stop_spacing;
   int r = x % d;
   if (r) x = (x + d - r) % c->cells;
   for (int k = 0; k <= c->window; k += d, x = (x + d) % c->cells) {
-    if (c->appeared[x] < 0 || c->claimed[x] >= 0) continue;
+    if (c->appeared[x] < 0) continue;
     double g = ahead(c, c->s[i], cell_pos(x));
     if (g > c->ring / 2) g -= c->ring; /* just behind the front: passed */
-    if (g > c->window * BUSCA_CELL_METRES) return;
+    if (g > c->window * BUSCA_CELL_METRES) return BUSCA_OK;
+    int32_t j = c->claimed[x];
+    if (j >= 0 && ahead(c, c->s[j], cell_pos(x)) <= g) continue; /* j is nearer */
     if (g < brake || (g < 0.5 && v >= STANDING) || g < -0.5) {
       if (g >= -0.5) note_passed(c, i, x);
       continue;
     }
-    if (give_stop(c, i, x)) return;
+    if (give_stop(c, i, x)) return j >= 0 ? release_claim(c, j, diag) : BUSCA_OK;
     note_passed(c, i, x);
   }
+  return BUSCA_OK;
 }
 
 /* Whether bus i stands at its stop. The odometer tells first: a bus that
@@ -788,15 +803,12 @@ static void board(busca_cosim *c, int32_t i, int64_t t) {
 }
 
 static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag *diag) {
-  if (c->phase[i] == BUSCA_COSIM_FREE) {
-    if (!bus_full(c, i)) bus_look(c, i);
-    return BUSCA_OK;
-  }
+  if (c->phase[i] == BUSCA_COSIM_FREE) return bus_full(c, i) ? BUSCA_OK : bus_look(c, i, diag);
   if (c->phase[i] == BUSCA_COSIM_DWELL) {
     if (c->speed[i] >= STANDING) { /* SUMO ended the stop after T_wait x 1.65 s */
       c->phase[i] = BUSCA_COSIM_FREE;
       c->leave_time[i] = c->time - c->dt;
-      if (!bus_full(c, i)) bus_look(c, i);
+      if (!bus_full(c, i)) return bus_look(c, i, diag);
     }
     return BUSCA_OK;
   }

@@ -14,30 +14,13 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "../check.h"
+
 #ifndef BUSCA_TEST_TMP
 #define BUSCA_TEST_TMP "."
 #endif
 
-static int failures;
 static char case_dir[2048];
-
-#define CHECK(cond)                                                                                \
-  do {                                                                                             \
-    if (!(cond)) {                                                                                 \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                     \
-      failures++;                                                                                  \
-    }                                                                                              \
-  } while (0)
-
-#define CHECK_OK(expr, diag)                                                                       \
-  do {                                                                                             \
-    busca_status st_ = (expr);                                                                     \
-    if (st_ != BUSCA_OK) {                                                                         \
-      fprintf(stderr, "%s:%d: %s: %s (%s)\n", __FILE__, __LINE__, #expr, busca_status_str(st_),    \
-              (diag)->message);                                                                    \
-      failures++;                                                                                  \
-    }                                                                                              \
-  } while (0)
 
 /* A def on a small ring, no spawning unless asked. */
 static busca_cosim_def small_def(int cells, int lanes, double step_length) {
@@ -456,6 +439,78 @@ static void test_no_control(void) {
   CHECK(o.vehicles == 40 && isnan(o.flow) && o2.flow > 0);
 }
 
+
+/* Two buses and a passenger ahead of both: the rear bus (cell 21, at
+ * speed, 49.5 m from the passenger: within its 10-cell look-ahead) comes
+ * first in the controller's order and is given the stop; the front bus
+ * (cell 26, standing) then takes it over, since in one lane the first bus
+ * to come boards, as in the CA. The rear bus never stops for it. */
+static void test_takeover(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 0.165);
+  busca_state s =
+      parse_state("kind,lane,cell,speed\nbus,1,21,5\nbus,1,26,0\npassenger,,30,\n");
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    busca_state_free(&s);
+    return;
+  }
+  for (int k = 0; k < 30; ++k) CHECK_OK(busca_cosim_step(c, &diag), &diag);
+  busca_cosim_totals t;
+  busca_cosim_totals_get(c, &t);
+  int64_t boarded[2] = {-1, -1};
+  for (int32_t i = 0; i < busca_cosim_vehicle_count(c); ++i) {
+    busca_cosim_vehicle v;
+    busca_cosim_vehicle_get(c, i, &v);
+    if (v.id >= 0 && v.id < 2) boarded[v.id] = v.boarded;
+  }
+  printf("rear bus boarded %lld, front bus %lld; stops %lld, takeovers %lld\n",
+         (long long)boarded[0], (long long)boarded[1], (long long)t.stops,
+         (long long)t.takeovers);
+  CHECK(boarded[0] == 0 && boarded[1] == 1);
+  CHECK(t.takeovers == 1 && t.stops == 2 && t.boarded == 1);
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+  busca_state_free(&s);
+}
+
+/* The benchmark's reference: plain SUMO replaying the coupled run's
+ * commands drives every vehicle exactly as the coupled run did. */
+static void test_replay(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 0.55);
+  d.params.road.density = 0.2;
+  d.params.road.alpha = 0.05;
+  d.sigma = 0.5;
+  resolve(&d);
+  busca_cosim_log log = {0};
+  double odo[2][200];
+  for (int run = 0; run < 2; ++run) {
+    busca_cosim_def r = d;
+    r.control = run == 0;
+    r.record = run == 0 ? &log : NULL;
+    r.replay = run == 1 ? &log : NULL;
+    busca_cosim *c = busca_cosim_create(&r, 0, NULL, &diag);
+    CHECK(c != NULL);
+    if (!c) {
+      fprintf(stderr, "create: %s\n", diag.message);
+      break;
+    }
+    for (int k = 0; k < 60; ++k) CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    CHECK_EQ(busca_cosim_vehicle_count(c), 40);
+    CHECK_OK(busca_cosim_odometers(c, odo[run], &diag), &diag);
+    CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+  }
+  printf("replayed %zu commands\n", log.count);
+  CHECK(log.count > 10);
+  double worst = 0;
+  for (int i = 0; i < 40; ++i) worst = fmax(worst, fabs(odo[0][i] - odo[1][i]));
+  CHECK_NEAR(worst, 0.0, 0.0);
+  busca_cosim_log_free(&log);
+}
+
 int main(int argc, char **argv) {
   static const struct {
     const char *name;
@@ -464,7 +519,8 @@ int main(int argc, char **argv) {
                {"too_close", test_too_close}, {"full", test_full},
                {"spacing", test_spacing},   {"long_run", test_long_run},
                {"fcd", test_fcd},           {"reproducible", test_reproducible},
-               {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control}};
+               {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control},
+               {"takeover", test_takeover}, {"replay", test_replay}};
   if (argc != 2) {
     fprintf(stderr, "usage: test_cosim CASE\n");
     return 2;
