@@ -51,6 +51,8 @@ struct busca_cosim {
   double *s0, *dist, *dist_prev, *s, *speed, *refresh_at;
   /* buses (indexed by vehicle; unused for cars) */
   int *load, *target;
+  int32_t *bus_order; /* buses by initial ring position: they never overtake */
+  int32_t *bus_rank;  /* bus_order[bus_rank[i]] = i */
   uint8_t *phase;
   int64_t *boarded, *passed, *last_passed;
   double *stop_pos, *stop_time, *leave_time;
@@ -202,6 +204,8 @@ static busca_status alloc_arrays(busca_cosim *c, busca_diag *diag) {
   c->refresh_at = xcalloc(n, sizeof(double), &ok);
   c->load = xcalloc(n, sizeof(int), &ok);
   c->target = xcalloc(n, sizeof(int), &ok);
+  c->bus_order = xcalloc(n ? n : 1, sizeof(int32_t), &ok);
+  c->bus_rank = xcalloc(n ? n : 1, sizeof(int32_t), &ok);
   c->phase = xcalloc(n, 1, &ok);
   c->boarded = xcalloc(n, sizeof(int64_t), &ok);
   c->passed = xcalloc(n, sizeof(int64_t), &ok);
@@ -281,6 +285,17 @@ static void depart_speeds(busca_cosim *c, double tau) {
     }
   }
   free(order);
+}
+
+/* Buses in ring order of their start (lane 0 only, no overtaking: the order
+ * holds for the whole run), so that the rules can visit them front to back. */
+static void order_buses(busca_cosim *c) {
+  int32_t m = 0;
+  for (int32_t i = 0; i < c->n; ++i)
+    if (c->kind[i] == BUSCA_BUS) c->bus_order[m++] = i;
+  sort_pos = c->s0;
+  qsort(c->bus_order, (size_t)m, sizeof *c->bus_order, cmp_pos);
+  for (int32_t k = 0; k < m; ++k) c->bus_rank[c->bus_order[k]] = k;
 }
 
 static void write_vtype(FILE *fp, const busca_cosim *c, const char *id, const char *vclass,
@@ -488,6 +503,7 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
   double tau = c->dt > 1.0 ? c->dt : 1.0;
   st = initial_state(c, initial, diag);
   if (st == BUSCA_OK) {
+    order_buses(c);
     depart_speeds(c, tau);
     st = busca_net_write(&c->net, c->net_path, diag);
   }
@@ -509,7 +525,7 @@ busca_status busca_cosim_destroy(busca_cosim *c, busca_diag *diag) {
   busca_status st = c->running ? busca_sumo_close(diag) : BUSCA_OK;
   void *arrays[] = {c->id,         c->kind,      c->handles,   c->lane,      c->lane_prev,
                     c->s0,         c->dist,      c->dist_prev, c->s,         c->speed,
-                    c->refresh_at, c->load,      c->target,    c->phase,     c->boarded,
+                    c->refresh_at, c->load,      c->target,    c->bus_order, c->bus_rank,    c->phase,     c->boarded,
                     c->passed,     c->last_passed, c->stop_pos, c->stop_time, c->leave_time,
                     c->appeared,   c->claimed,   c->occupied,  c->wait_hist};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) free(arrays[i]);
@@ -733,23 +749,18 @@ static void note_passed(busca_cosim *c, int32_t i, int x) {
   c->totals.passed++;
 }
 
-/* Bus j gives up its stop (another bus took its passenger over). */
-static busca_status release_claim(busca_cosim *c, int32_t j, busca_diag *diag) {
-  busca_status st = busca_sumo_vehicle_cancel_stop(c->handles[j], diag);
-  log_command(c, BUSCA_COSIM_CMD_CANCEL, j, 0, 0, 0);
-  c->phase[j] = BUSCA_COSIM_FREE;
-  c->target[j] = -1;
-  c->totals.takeovers++;
-  return st;
-}
-
-/* A free bus below capacity looks for the nearest passenger ahead (within
- * the look-ahead window) that it can stop for braking at most a_dec;
- * nearer ones are passed by. A passenger claimed by a bus ahead of this one
- * is that bus's; one claimed by a bus behind it is taken over: in one lane
- * the first bus to come is the one that boards it, as in the CA. */
-static busca_status bus_look(busca_cosim *c, int32_t i, busca_diag *diag) {
+/* A free bus below capacity looks for the nearest unclaimed passenger ahead
+ * (within the look-ahead window, and before the next bus: in one lane the
+ * first bus to come is the one that boards, as in the CA, and buses never
+ * overtake) that it can stop for braking at most a_dec; nearer ones are
+ * passed by. */
+static void bus_look(busca_cosim *c, int32_t i) {
   double v = c->speed[i], brake = v * v / (2 * c->a_ms);
+  double before = c->ring; /* the next bus's front */
+  if (c->n_bus > 1) {
+    int32_t next = c->bus_order[(c->bus_rank[i] + 1) % c->n_bus];
+    before = ahead(c, c->s[i], c->s[next]);
+  }
   int x = (int)ceil(c->s[i] / BUSCA_CELL_METRES - 1e-9) % c->cells;
   int d = c->p.road.stop_spacing;
   int r = x % d;
@@ -758,17 +769,15 @@ static busca_status bus_look(busca_cosim *c, int32_t i, busca_diag *diag) {
     if (c->appeared[x] < 0) continue;
     double g = ahead(c, c->s[i], cell_pos(x));
     if (g > c->ring / 2) g -= c->ring; /* just behind the front: passed */
-    if (g > c->window * BUSCA_CELL_METRES) return BUSCA_OK;
-    int32_t j = c->claimed[x];
-    if (j >= 0 && ahead(c, c->s[j], cell_pos(x)) <= g) continue; /* j is nearer */
+    if (g > c->window * BUSCA_CELL_METRES || g >= before) return;
+    if (c->claimed[x] >= 0) continue;
     if (g < brake || (g < 0.5 && v >= STANDING) || g < -0.5) {
       if (g >= -0.5) note_passed(c, i, x);
       continue;
     }
-    if (give_stop(c, i, x)) return j >= 0 ? release_claim(c, j, diag) : BUSCA_OK;
+    if (give_stop(c, i, x)) return;
     note_passed(c, i, x);
   }
-  return BUSCA_OK;
 }
 
 /* Whether bus i stands at its stop. The odometer tells first: a bus that
@@ -803,12 +812,15 @@ static void board(busca_cosim *c, int32_t i, int64_t t) {
 }
 
 static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag *diag) {
-  if (c->phase[i] == BUSCA_COSIM_FREE) return bus_full(c, i) ? BUSCA_OK : bus_look(c, i, diag);
+  if (c->phase[i] == BUSCA_COSIM_FREE) {
+    if (!bus_full(c, i)) bus_look(c, i);
+    return BUSCA_OK;
+  }
   if (c->phase[i] == BUSCA_COSIM_DWELL) {
     if (c->speed[i] >= STANDING) { /* SUMO ended the stop after T_wait x 1.65 s */
       c->phase[i] = BUSCA_COSIM_FREE;
       c->leave_time[i] = c->time - c->dt;
-      if (!bus_full(c, i)) return bus_look(c, i, diag);
+      if (!bus_full(c, i)) bus_look(c, i);
     }
     return BUSCA_OK;
   }

@@ -163,7 +163,6 @@ typedef struct busca_cosim_totals {
   int64_t spawned, boarded, passed;
   int64_t stops;          /* SUMO stops given to buses */
   int64_t stops_refused;  /* stops SUMO refused (counted as passed) */
-  int64_t takeovers;      /* passengers taken over from a bus behind */
   int64_t route_refreshes;
   int64_t sumo_steps;     /* SUMO steps done, the first (t = 0) included */
 } busca_cosim_totals;

@@ -441,11 +441,11 @@ static void test_no_control(void) {
 
 
 /* Two buses and a passenger ahead of both: the rear bus (cell 21, at
- * speed, 49.5 m from the passenger: within its 10-cell look-ahead) comes
- * first in the controller's order and is given the stop; the front bus
- * (cell 26, standing) then takes it over, since in one lane the first bus
- * to come boards, as in the CA. The rear bus never stops for it. */
-static void test_takeover(void) {
+ * speed, 49.5 m from the passenger: within its 10-cell look-ahead, and
+ * first in the controller's order) leaves it to the front bus (cell 26,
+ * standing), which reaches it first: in one lane the first bus to come
+ * boards, as in the CA. The rear bus never gets a stop for it. */
+static void test_first_bus_boards(void) {
   busca_diag diag;
   busca_cosim_def d = small_def(200, 1, 0.165);
   busca_state s =
@@ -467,11 +467,10 @@ static void test_takeover(void) {
     busca_cosim_vehicle_get(c, i, &v);
     if (v.id >= 0 && v.id < 2) boarded[v.id] = v.boarded;
   }
-  printf("rear bus boarded %lld, front bus %lld; stops %lld, takeovers %lld\n",
-         (long long)boarded[0], (long long)boarded[1], (long long)t.stops,
-         (long long)t.takeovers);
+  printf("rear bus boarded %lld, front bus %lld; stops %lld\n", (long long)boarded[0],
+         (long long)boarded[1], (long long)t.stops);
   CHECK(boarded[0] == 0 && boarded[1] == 1);
-  CHECK(t.takeovers == 1 && t.stops == 2 && t.boarded == 1);
+  CHECK(t.stops == 1 && t.boarded == 1);
   CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
   busca_state_free(&s);
 }
@@ -520,7 +519,7 @@ int main(int argc, char **argv) {
                {"spacing", test_spacing},   {"long_run", test_long_run},
                {"fcd", test_fcd},           {"reproducible", test_reproducible},
                {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control},
-               {"takeover", test_takeover}, {"replay", test_replay}};
+               {"first_bus_boards", test_first_bus_boards}, {"replay", test_replay}};
   if (argc != 2) {
     fprintf(stderr, "usage: test_cosim CASE\n");
     return 2;
