@@ -2,7 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "busca_sweep_cli.h"
+#include "cli_sweep.h"
 #include "cli.h"
 
 static const char usage[] =
@@ -33,7 +33,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "run")) return cli_run_main(argc - 1, argv + 1);
-  if (!strcmp(cmd, "sweep")) return busca_sweep_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "sweep")) return cli_sweep_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "bench")) return cli_bench_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "plot")) return cli_plot_main(argc - 1, argv + 1);

@@ -1,10 +1,13 @@
-# Sweeps (busca_sweep), the `busca sweep` command (busca_sweep_main) and the
+# Sweeps (busca_sweep), the `busca sweep` command (cli_sweep_main) and the
 # SVG plot writer (busca_plot). Included from tests/CMakeLists.txt; one ctest
 # entry per case.
 set(BUSCA_SWEEP_CASES
     threads direct resume cancel error result_error progress limits
     cli_output cli_resume cli_interrupt cli_bad_path cli_bad_args cli_help)
-add_executable(test_sweep ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_sweep.c)
+# the command's source is compiled in: the cases run `busca sweep` in process
+add_executable(test_sweep ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_sweep.c
+                          ${PROJECT_SOURCE_DIR}/src/cli/cli_sweep.c)
+target_include_directories(test_sweep PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(test_sweep busca_io)
 foreach(case IN LISTS BUSCA_SWEEP_CASES)
   add_test(NAME sweep_${case} COMMAND test_sweep ${case})

@@ -1,5 +1,5 @@
 /* test_sweep.c - busca_sweep (order, resume, cancel, errors) and the
- * `busca sweep` command (busca_sweep_main). One ctest entry per case:
+ * `busca sweep` command (cli_sweep_main). One ctest entry per case:
  * test_sweep <case>. */
 #define _POSIX_C_SOURCE 200809L
 
@@ -18,7 +18,7 @@
 
 #include "busca_run.h"
 #include "busca_sweep.h"
-#include "busca_sweep_cli.h"
+#include "cli_sweep.h"
 
 #define CHECK(cond)                                                     \
   do {                                                                  \
@@ -506,7 +506,7 @@ static const char *const small_xml =
     "  <sweep key=\"density\" values=\"0.1 0.35\"/>\n"
     "</busca-scenario>\n";
 
-/* Runs busca_sweep_main with fd 1 and 2 sent to files in tmpdir. */
+/* Runs cli_sweep_main with fd 1 and 2 sent to files in tmpdir. */
 static int run_cli(int argc, char **argv) {
   char out[256], err[256];
   tmp_path(out, sizeof out, "stdout.txt");
@@ -520,7 +520,7 @@ static int run_cli(int argc, char **argv) {
   dup2(fe, 2);
   close(fo);
   close(fe);
-  int rc = busca_sweep_main(argc, argv);
+  int rc = cli_sweep_main(argc, argv);
   fflush(stdout);
   fflush(stderr);
   dup2(saved_out, 1);

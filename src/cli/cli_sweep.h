@@ -1,4 +1,4 @@
-/* busca_sweep_cli.h - the `busca sweep` command.
+/* cli_sweep.h - the `busca sweep` command (its own header: tests call it in process).
  *
  *   busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet] [--dry-run]
  *
@@ -10,14 +10,14 @@
  * when complete; an existing FILE.partial of the same scenario is resumed
  * after its last complete row. SIGINT/SIGTERM stop cleanly and keep the
  * .partial. Progress goes to stderr when it is a terminal. */
-#ifndef BUSCA_SWEEP_CLI_H
-#define BUSCA_SWEEP_CLI_H
+#ifndef BUSCA_CLI_SWEEP_H
+#define BUSCA_CLI_SWEEP_H
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/* Exit codes of busca_sweep_main. */
+/* Exit codes of cli_sweep_main. */
 enum {
   BUSCA_SWEEP_EXIT_OK = 0,
   BUSCA_SWEEP_EXIT_FAILURE = 1,   /* bad scenario, I/O or run error */
@@ -29,7 +29,7 @@ enum {
  * scenario path follow in any order. Errors are one line
  * "busca sweep: <message>" on stderr; --help prints usage to stdout.
  * Returns the exit code. */
-int busca_sweep_main(int argc, char **argv);
+int cli_sweep_main(int argc, char **argv);
 
 #ifdef __cplusplus
 }

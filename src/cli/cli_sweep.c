@@ -1,4 +1,4 @@
-/* busca_sweep_cli.c - `busca sweep`: scenario file -> busca_sweep -> CSV.
+/* cli_sweep.c - `busca sweep`: scenario file -> busca_sweep -> CSV.
  *
  * Output invariants: the file (FILE.partial while running) always holds the
  * header and then complete rows 0..k-1 in realisation order, each flushed
@@ -10,7 +10,7 @@
  * after fsync). Everything printed goes through report() or usage(). */
 #define _POSIX_C_SOURCE 200809L
 
-#include "busca_sweep_cli.h"
+#include "cli_sweep.h"
 
 #include <errno.h>
 #include <signal.h>
@@ -469,7 +469,7 @@ static int sweep_scenario(const options *o, const busca_scenario *sc) {
   return rc;
 }
 
-int busca_sweep_main(int argc, char **argv) {
+int cli_sweep_main(int argc, char **argv) {
   options o;
   if (!parse_args(argc, argv, &o)) return BUSCA_SWEEP_EXIT_USAGE;
   if (o.help) {
