@@ -4,9 +4,11 @@
 #ifndef BUSCA_CLI_H
 #define BUSCA_CLI_H
 
+#include <signal.h>
 #include <stdint.h>
 
 #include "busca_params.h"
+#include "busca_run.h"
 #include "busca_status.h"
 
 /* Prints "busca <command>: <message>" on stderr (one line). */
@@ -44,6 +46,18 @@ void cli_progress_update(cli_progress *p, const char *what, double done, double 
 void cli_progress_done(cli_progress *p);
 
 double cli_now(void);
+
+/* SIGINT / SIGTERM during a long run: cli_signals_catch installs a handler
+ * that stores the signal in cli_stop_signal (0 until then) and restores the
+ * default action, so that a second Ctrl-C stops at once; the command stops
+ * cleanly at its next check. cli_signals_restore puts the old handlers back. */
+extern volatile sig_atomic_t cli_stop_signal;
+void cli_signals_catch(void);
+void cli_signals_restore(void);
+
+/* 1 if an explicit state loads onto a road of parameters p (checked before
+ * any output is written); 0 with diag otherwise. */
+int cli_state_fits(const busca_params *p, const busca_state *state, busca_diag *diag);
 
 /* The commands. */
 int cli_run_main(int argc, char **argv);

@@ -1,5 +1,6 @@
-/* cli_common.c - flags from the parameter table, errors, progress. */
+/* cli_common.c - flags from the parameter table, errors, progress, signals. */
 #define _POSIX_C_SOURCE 200809L
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -112,4 +113,33 @@ void cli_progress_update(cli_progress *p, const char *what, double done, double 
 
 void cli_progress_done(cli_progress *p) {
   if (p->enabled && p->last > 0.0) fputs("\r\033[K", stderr);
+}
+
+volatile sig_atomic_t cli_stop_signal = 0;
+static struct sigaction old_int, old_term;
+
+static void on_signal(int sig) { cli_stop_signal = sig; }
+
+void cli_signals_catch(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = (int)SA_RESETHAND; /* a second Ctrl-C stops at once */
+  cli_stop_signal = 0;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+}
+
+void cli_signals_restore(void) {
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
+}
+
+int cli_state_fits(const busca_params *p, const busca_state *state, busca_diag *diag) {
+  busca_road *road = busca_road_create(&p->road, diag);
+  if (!road) return 0;
+  busca_status st = busca_state_apply(state, road, diag);
+  busca_road_destroy(road);
+  return st == BUSCA_OK;
 }

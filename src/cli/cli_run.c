@@ -271,14 +271,6 @@ static busca_status run_trials(const run_opts *o, const busca_state *state, busc
   return st;
 }
 
-/* Checks the state against the road before any output is written. */
-static int state_fits(const busca_params *p, const busca_state *state, busca_diag *diag) {
-  busca_road *road = busca_road_create(&p->road, diag);
-  if (!road) return 0;
-  busca_status st = busca_state_apply(state, road, diag);
-  busca_road_destroy(road);
-  return st == BUSCA_OK;
-}
 
 int cli_run_main(int argc, char **argv) {
   run_opts o;
@@ -293,7 +285,7 @@ int cli_run_main(int argc, char **argv) {
   busca_state state;
   memset(&state, 0, sizeof state);
   if (o.state && (busca_statefile_read(o.state, &state, &diag) != BUSCA_OK ||
-                  !state_fits(&o.params, &state, &diag))) {
+                  !cli_state_fits(&o.params, &state, &diag))) {
     cli_error(CMD, "%s", diag.message);
     busca_state_free(&state);
     return 1;

@@ -489,29 +489,6 @@ static int dry_run(const sumo_opts *o) {
 
 /* ---- runs -------------------------------------------------------------------------- */
 
-static volatile sig_atomic_t stop_signal = 0;
-
-static void on_signal(int sig) { stop_signal = sig; }
-
-typedef struct signals {
-  struct sigaction old_int, old_term;
-} signals;
-
-static void catch_signals(signals *s) {
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = (int)SA_RESETHAND; /* a second Ctrl-C stops at once */
-  stop_signal = 0;
-  sigaction(SIGINT, &sa, &s->old_int);
-  sigaction(SIGTERM, &sa, &s->old_term);
-}
-
-static void restore_signals(const signals *s) {
-  sigaction(SIGINT, &s->old_int, NULL);
-  sigaction(SIGTERM, &s->old_term, NULL);
-}
 
 typedef struct progress_ctx {
   cli_progress progress;
@@ -601,19 +578,18 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
   cli_progress_init(&prog.progress);
   prog.what = rc->start ? "busca sumo: realisations (resumed)" : "busca sumo: realisations";
   prog.total = (double)(rc->total - rc->start);
-  signals sig;
-  catch_signals(&sig);
+  cli_signals_catch();
   for (rc->next = rc->start; rc->next < rc->total && st == BUSCA_OK; ++rc->next) {
-    if (stop_signal) break;
+    if (cli_stop_signal) break;
     prog.done = (double)(rc->next - rc->start);
     st = run_one(rc, rc->next, &f, &prog, diag);
   }
-  if (st == BUSCA_OK && stop_signal && rc->next < rc->total) st = BUSCA_ERR_INTERRUPTED;
-  if (st != BUSCA_OK && st != BUSCA_ERR_INTERRUPTED && stop_signal) {
+  if (st == BUSCA_OK && cli_stop_signal && rc->next < rc->total) st = BUSCA_ERR_INTERRUPTED;
+  if (st != BUSCA_OK && st != BUSCA_ERR_INTERRUPTED && cli_stop_signal) {
     /* e.g. Ctrl-C also reached a sumo-gui child: the realisation is lost */
     st = BUSCA_ERR_INTERRUPTED;
   }
-  restore_signals(&sig);
+  cli_signals_restore();
   cli_progress_done(&prog.progress);
   if (f.fcd_tmp[0]) unlink(f.fcd_tmp);
   busca_spacetime_destroy(f.st);
@@ -666,13 +642,6 @@ static FILE *open_output(const sumo_opts *o, const char *partial, int64_t total,
   return fp;
 }
 
-static int state_fits(const busca_params *p, const busca_state *state, busca_diag *diag) {
-  busca_road *road = busca_road_create(&p->road, diag);
-  if (!road) return 0;
-  busca_status st = busca_state_apply(state, road, diag);
-  busca_road_destroy(road);
-  return st == BUSCA_OK;
-}
 
 /* The run proper, into `partial` (or stdout); returns the exit code. */
 static int run_grid(const sumo_opts *o, const busca_state *state, const char *dir,
@@ -686,7 +655,7 @@ static int run_grid(const sumo_opts *o, const busca_state *state, const char *di
   busca_status st = run_all(&rc, &diag);
   if (st == BUSCA_ERR_INTERRUPTED) {
     if (partial) fclose(rc.out);
-    int sig = stop_signal ? (int)stop_signal : SIGINT;
+    int sig = cli_stop_signal ? (int)cli_stop_signal : SIGINT;
     if (partial)
       cli_error(CMD, "interrupted after %lld of %lld realisations; %s keeps the rows done: run "
                      "the same command again to resume",
@@ -714,7 +683,7 @@ static int run_command(const sumo_opts *o) {
   busca_state state;
   memset(&state, 0, sizeof state);
   if (o->state && (busca_statefile_read(o->state, &state, &diag) != BUSCA_OK ||
-                   !state_fits(&o->first, &state, &diag))) {
+                   !cli_state_fits(&o->first, &state, &diag))) {
     cli_error(CMD, "%s", diag.message);
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;

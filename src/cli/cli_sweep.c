@@ -12,6 +12,8 @@
 
 #include "cli_sweep.h"
 
+#include "cli.h"
+
 #include <errno.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -42,10 +44,6 @@ typedef struct cli {
   int show_progress;
   int progress_shown;
 } cli;
-
-static volatile sig_atomic_t stop_signal = 0;
-
-static void on_signal(int sig) { stop_signal = sig; }
 
 static void report(const char *fmt, ...)
 #if defined(__GNUC__)
@@ -342,25 +340,6 @@ static void on_progress(void *user, int64_t done, int64_t total, double elapsed)
 
 /* The run ----------------------------------------------------------------- */
 
-typedef struct signals {
-  struct sigaction old_int, old_term;
-} signals;
-
-static void catch_signals(signals *s) {
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = (int)SA_RESETHAND; /* a second Ctrl-C stops at once */
-  stop_signal = 0;
-  sigaction(SIGINT, &sa, &s->old_int);
-  sigaction(SIGTERM, &sa, &s->old_term);
-}
-
-static void restore_signals(const signals *s) {
-  sigaction(SIGINT, &s->old_int, NULL);
-  sigaction(SIGTERM, &s->old_term, NULL);
-}
 
 /* Runs the sweep from `start` into c->out; returns the sweep status. */
 static busca_status run(cli *c, const options *o, int64_t start, busca_sweep_summary *sum,
@@ -374,17 +353,16 @@ static busca_status run(cli *c, const options *o, int64_t start, busca_sweep_sum
   def.fill_params = fill;
   def.on_result = on_result;
   def.on_progress = on_progress;
-  def.cancel = &stop_signal;
-  signals sig;
-  catch_signals(&sig);
+  def.cancel = &cli_stop_signal;
+  cli_signals_catch();
   busca_status st = busca_sweep_run(&def, sum, d);
-  restore_signals(&sig);
+  cli_signals_restore();
   if (c->progress_shown) fputc('\n', stderr);
   return st;
 }
 
 static int interrupted(const options *o, const char *partial, const busca_sweep_summary *s) {
-  int sig = stop_signal ? (int)stop_signal : SIGINT;
+  int sig = cli_stop_signal ? (int)cli_stop_signal : SIGINT;
   if (o->output)
     report("interrupted after %lld of %lld realisations; %s keeps the rows done: run the "
            "same command again to resume",

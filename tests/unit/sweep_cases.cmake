@@ -6,7 +6,8 @@ set(BUSCA_SWEEP_CASES
     cli_output cli_resume cli_interrupt cli_bad_path cli_bad_args cli_help)
 # the command's source is compiled in: the cases run `busca sweep` in process
 add_executable(test_sweep ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_sweep.c
-                          ${PROJECT_SOURCE_DIR}/src/cli/cli_sweep.c)
+                          ${PROJECT_SOURCE_DIR}/src/cli/cli_sweep.c
+                          ${PROJECT_SOURCE_DIR}/src/cli/cli_common.c)
 target_include_directories(test_sweep PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 target_link_libraries(test_sweep busca_io)
 foreach(case IN LISTS BUSCA_SWEEP_CASES)
