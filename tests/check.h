@@ -73,4 +73,38 @@ static int failures;
     }                                                                            \
   } while (0)
 
+/* One case of a test program, and the program's main: `prog CASE` runs
+ * one case, `prog all` every case with a line each, `prog --list` names
+ * them. Exit 0 when no check failed, 1 when one did, 2 for an unknown
+ * case or bad usage. */
+typedef struct check_case {
+  const char *name;
+  void (*run)(void);
+} check_case;
+
+static int check_main(int argc, char **argv, const check_case *cases, size_t n) {
+  if (argc != 2) {
+    fprintf(stderr, "usage: %s CASE | all | --list\n", argv[0]);
+    return 2;
+  }
+  int all = strcmp(argv[1], "all") == 0, found = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!strcmp(argv[1], "--list")) {
+      printf("%s\n", cases[i].name);
+      found = 1;
+      continue;
+    }
+    if (!all && strcmp(argv[1], cases[i].name) != 0) continue;
+    found = 1;
+    int before = failures;
+    cases[i].run();
+    if (all) printf("%-28s %s\n", cases[i].name, failures == before ? "ok" : "FAILED");
+  }
+  if (!found) {
+    fprintf(stderr, "unknown case '%s'\n", argv[1]);
+    return 2;
+  }
+  return failures ? 1 : 0;
+}
+
 #endif

@@ -712,12 +712,7 @@ static void test_geometric_draws(void) {
   }
 }
 
-typedef struct test_case {
-  const char *name;
-  void (*fn)(void);
-} test_case;
-
-static const test_case cases[] = {
+static const check_case cases[] = {
     {"acceleration", test_acceleration},
     {"car_deceleration", test_car_deceleration},
     {"bus_loading", test_bus_loading},
@@ -748,20 +743,5 @@ static const test_case cases[] = {
 };
 
 int main(int argc, char **argv) {
-  size_t n = sizeof cases / sizeof cases[0];
-  if (argc == 2 && !strcmp(argv[1], "--list")) {
-    for (size_t k = 0; k < n; ++k) printf("%s\n", cases[k].name);
-    return 0;
-  }
-  int ran = 0;
-  for (size_t k = 0; k < n; ++k) {
-    if (argc > 1 && strcmp(argv[1], cases[k].name)) continue;
-    cases[k].fn();
-    ran++;
-  }
-  if (!ran) {
-    fprintf(stderr, "no such case: %s\n", argc > 1 ? argv[1] : "");
-    return 2;
-  }
-  return failures ? 1 : 0;
+  return check_main(argc, argv, cases, sizeof cases / sizeof cases[0]);
 }

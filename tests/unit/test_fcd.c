@@ -689,12 +689,7 @@ static void test_constant_memory(void) {
 
 /* Driver ---------------------------------------------------------------------------- */
 
-typedef struct test_case {
-  const char *name;
-  void (*run)(void);
-} test_case;
-
-static const test_case cases[] = {
+static const check_case cases[] = {
     {"parse_memory", test_parse_memory},
     {"parse_file", test_parse_file},
     {"errors", test_errors},
@@ -709,22 +704,5 @@ static const test_case cases[] = {
 };
 
 int main(int argc, char **argv) {
-  if (argc != 2) {
-    fprintf(stderr, "usage: test_fcd CASE | all\n");
-    return 2;
-  }
-  int found = 0;
-  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-    if (strcmp(argv[1], "all") != 0 && strcmp(argv[1], cases[i].name) != 0) continue;
-    found = 1;
-    int before = failures;
-    cases[i].run();
-    if (strcmp(argv[1], "all") == 0)
-      printf("%-20s %s\n", cases[i].name, failures == before ? "ok" : "FAILED");
-  }
-  if (!found) {
-    fprintf(stderr, "unknown case '%s'\n", argv[1]);
-    return 2;
-  }
-  return failures ? 1 : 0;
+  return check_main(argc, argv, cases, sizeof cases / sizeof cases[0]);
 }

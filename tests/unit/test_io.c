@@ -1239,12 +1239,7 @@ static void bench(void) {
 
 /* Driver ---------------------------------------------------------------------------- */
 
-typedef struct test_case {
-  const char *name;
-  void (*run)(void);
-} test_case;
-
-static const test_case cases[] = {
+static const check_case cases[] = {
     {"csv_header", test_csv_header},
     {"csv_roundtrip", test_csv_roundtrip},
     {"csv_double", test_csv_double},
@@ -1270,26 +1265,9 @@ static const test_case cases[] = {
 };
 
 int main(int argc, char **argv) {
-  if (argc != 2) {
-    fprintf(stderr, "usage: test_io CASE | all | bench\n");
-    return 2;
-  }
-  if (strcmp(argv[1], "bench") == 0) {
+  if (argc == 2 && strcmp(argv[1], "bench") == 0) {
     bench();
     return 0;
   }
-  int found = 0;
-  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-    if (strcmp(argv[1], "all") != 0 && strcmp(argv[1], cases[i].name) != 0) continue;
-    found = 1;
-    int before = failures;
-    cases[i].run();
-    if (strcmp(argv[1], "all") == 0)
-      printf("%-20s %s\n", cases[i].name, failures == before ? "ok" : "FAILED");
-  }
-  if (!found) {
-    fprintf(stderr, "unknown case '%s'\n", argv[1]);
-    return 2;
-  }
-  return failures ? 1 : 0;
+  return check_main(argc, argv, cases, sizeof cases / sizeof cases[0]);
 }
