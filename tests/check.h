@@ -82,7 +82,7 @@ typedef struct check_case {
   void (*run)(void);
 } check_case;
 
-static int check_main(int argc, char **argv, const check_case *cases, size_t n) {
+static inline int check_main(int argc, char **argv, const check_case *cases, size_t n) {
   if (argc != 2) {
     fprintf(stderr, "usage: %s CASE | all | --list\n", argv[0]);
     return 2;
