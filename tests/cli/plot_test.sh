@@ -1,6 +1,7 @@
 #!/bin/sh
 # plot_test.sh CASE BUSCA SOURCE_DIR - `busca plot` as a user runs it: the
-# averaged series (exact, through --table), the SVG's series and legend,
+# averaged series (exact, through --table), figures in SVG, PDF and PNG,
+# legend entries and placement,
 # filters, one-line errors and no output left behind by a failure.
 set -u
 case_name=$1
@@ -17,7 +18,8 @@ help)
   grep -q "^usage: busca plot" h.txt || fail "no usage line"
   grep -q "standard error" h.txt || fail "--help does not say the bars are standard errors"
   for opt in -x -y --by --where --mean --raw --no-errors --dashed --logx --logy --xlabel \
-    --ylabel --title --xmin --xmax --ymin --ymax --width --height --table -o; do
+    --ylabel --title --xmin --xmax --ymin --ymax --width --height --table -o --format \
+    --legend --legend-title --name --label --font-size --no-markers --no-grid "exit status"; do
     grep -q -- "$opt" h.txt || fail "--help does not mention $opt"
   done
   "$B" --help | grep -q "plot" || fail "busca --help does not list plot"
@@ -97,34 +99,64 @@ filters)
   [ "$(sed -n 2p w.csv)" = '"a, quoted",0.2,0.5,,1' ] || fail "text value: $(cat w.csv)"
   echo "ok: --where filters numerically (10^E, 1e-5 relative), as text, OR within a column"
   ;;
-sweep_svg)
+figures)
+  # one code path, three formats: told by the extension, or by --format
   "$B" sweep "$SRC/tests/data/cli/small_sweep.xml" --threads 1 --quiet -o s.csv || fail "sweep"
-  "$B" plot s.csv -x density_requested -y flow --by alpha --title "small sweep" \
-    -o fd.svg || fail "plot"
-  head -c 200 fd.svg | grep -q "<svg" || fail "not an SVG"
-  [ "$(grep -c 'class="series"' fd.svg)" -eq 2 ] || fail "expected 2 series"
-  [ "$(grep -c '<polyline' fd.svg)" -eq 2 ] || fail "expected one polyline per series"
-  # three densities: three points on each line
-  awk '/<polyline/ { sub(/.*points="/, ""); sub(/".*/, ""); if (split($0, p, " ") != 3) bad = 1 }
-    END { exit bad }' fd.svg || fail "a polyline without 3 points"
-  grep -q '>alpha=0.01<' fd.svg || fail "legend alpha=0.01"
-  grep -q '>alpha=0.1<' fd.svg || fail "legend alpha=0.1"
-  grep -q '>small sweep<' fd.svg || fail "title"
-  grep -q '>density_requested<' fd.svg || fail "x label defaults to the column"
-  # error bars (2 trials per point) unless --no-errors
-  grep -q 'V[0-9.-]*M' fd.svg || fail "no error bars"
-  "$B" plot s.csv -x density_requested -y flow --by alpha --no-errors -o ne.svg || fail "plot"
-  if grep -q 'V[0-9.-]*M' ne.svg; then fail "--no-errors still draws error bars"; fi
-  # --dashed picks a series by its --by value; --logx gives decade labels
-  "$B" plot s.csv -x alpha -y speed --by density_requested --dashed 0.6 --logx \
-    --xlabel "arrival rate" --width 800 --height 400 -o sa.svg || fail "plot log"
-  [ "$(grep -c 'class="series"' sa.svg)" -eq 3 ] || fail "expected 3 series by density"
-  [ "$(grep -c '<g fill="none" stroke-width="1.5" stroke-dasharray' sa.svg)" -eq 1 ] ||
-    fail "expected one dashed series"
-  grep -q '<tspan[^>]*>-1<' sa.svg || fail "no 10^-1 tick on the log axis"
-  grep -q 'width="800" height="400"' sa.svg || fail "size"
-  grep -q '>arrival rate<' sa.svg || fail "x label"
-  echo "ok: one polyline per series, legend labels, error bars, dashed, log axis"
+  P="s.csv -x density_requested -y flow --by alpha"
+  "$B" plot $P --title "small sweep" -o fd.svg || fail "plot svg"
+  "$B" plot $P -o fd.pdf || fail "plot pdf"
+  "$B" plot $P --width 640 --height 400 -o fd.png || fail "plot png"
+  "$B" plot $P --format png -o fd.img || fail "plot --format png"
+  "$B" plot $P --format pdf -o - >stdout.pdf || fail "plot pdf to stdout"
+  "$B" plot $P -o - >stdout.svg || fail "plot svg to stdout"
+  head -c 300 fd.svg | grep -q "<svg" || fail "fd.svg is not an SVG"
+  head -c 300 stdout.svg | grep -q "<svg" || fail "stdout is not an SVG by default"
+  [ "$(head -c 5 fd.pdf)" = "%PDF-" ] || fail "fd.pdf is not a PDF"
+  [ "$(head -c 5 stdout.pdf)" = "%PDF-" ] || fail "--format pdf to stdout"
+  for f in fd.png fd.img; do
+    [ "$(head -c 8 $f | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "$f: no PNG signature"
+  done
+  # IHDR: width and height, big-endian, at bytes 16..23
+  [ "$(od -An -tu1 -j16 -N8 fd.png | tr -s ' ' | sed 's/^ //')" = "0 0 2 128 0 0 1 144" ] ||
+    fail "fd.png is not 640 x 400: $(od -An -tu1 -j16 -N8 fd.png)"
+  # the SVG's words in plain text: title, axis labels, the legend's entries
+  grep -q '<title>small sweep</title>' fd.svg || fail "title"
+  grep -q '^x: density ρ (vehicles/cell)$' fd.svg || fail "x label from the column: $(grep '^x:' fd.svg)"
+  grep -q '^series: α = 10^−2$' fd.svg || fail "legend α = 10^−2: $(grep series: fd.svg)"
+  grep -q '^series: α = 10^−1$' fd.svg || fail "legend α = 10^−1"
+  [ "$(grep -c '^series:' fd.svg)" -eq 2 ] || fail "expected 2 legend entries"
+  echo "ok: SVG, PDF and PNG from the extension or --format; PNG size; legend words"
+  ;;
+legend)
+  "$B" sweep "$SRC/tests/data/cli/small_sweep.xml" --threads 1 --quiet -o s.csv || fail "sweep"
+  # three --by columns: one compact entry per series; known columns get symbols,
+  # model and car_following show their values
+  "$B" plot s.csv -x density_requested -y flow --by model --by car_following --by alpha \
+    -o three.svg || fail "three --by"
+  grep -q '^series: CA, NaSch, α = 10^−2$' three.svg || fail "three --by: $(grep series: three.svg)"
+  # --name renames a column, --label one value's part, --legend-title heads it
+  "$B" plot s.csv -x density_requested -y flow --by alpha --by model --name alpha="arrival rate" \
+    --label model=ca="cellular automaton" --legend-title "f_{B} = 1" --legend below \
+    -o named.svg || fail "--name/--label"
+  grep -q '^series: arrival rate = 10^−2, cellular automaton$' named.svg ||
+    fail "--name/--label: $(grep series: named.svg)"
+  grep -q '^legend: f_B = 1$' named.svg || fail "--legend-title: $(grep legend: named.svg)"
+  "$B" plot s.csv -x density_requested -y flow --by alpha --label "alpha=10^-1=α = 0.1 (high)" \
+    --name alpha= -o l.svg || fail "--label with 10^E"
+  grep -q '^series: α = 0.1 (high)$' l.svg || fail "--label 10^-1: $(grep series: l.svg)"
+  grep -q '^series: 10^−2$' l.svg || fail "--name alpha= leaves the value: $(grep series: l.svg)"
+  # an empty --label drops the part; a series whose parts are all dropped has no entry
+  "$B" plot s.csv -x density_requested -y flow --by alpha --label alpha=0.01= -o d.svg ||
+    fail "--label empty"
+  [ "$(grep -c '^series:' d.svg)" -eq 1 ] || fail "empty label: $(grep series: d.svg)"
+  for where in best top-right top-left bottom-right bottom-left outside below none; do
+    "$B" plot s.csv -x density_requested -y flow --by alpha --legend $where -o p.png ||
+      fail "--legend $where"
+  done
+  # --dashed, --logx, --no-errors, --no-markers, --no-grid, --font-size draw
+  "$B" plot s.csv -x alpha -y speed --by density_requested --dashed 0.6 --logx --no-errors \
+    --no-markers --no-grid --font-size 16 --xlabel "arrival rate" -o sa.pdf || fail "options"
+  echo "ok: legend entries from symbols, --name, --label, --legend-title, every placement"
   ;;
 errors)
   S="$MEANS -x density_requested -y flow"
@@ -142,6 +174,20 @@ errors)
   expect_error "missing.csv" "$B" plot missing.csv -x a -y b -o o.svg
   expect_error "missing -y" "$B" plot "$MEANS" -x density_requested -o o.svg
   expect_error "no output file" "$B" plot $S
+  expect_error "cannot tell the figure format of 'o.jpg': allowed extensions are .svg, .pdf, .png" \
+    "$B" plot $S -o o.jpg
+  expect_error "cannot tell the figure format of 'o'" "$B" plot $S -o o
+  expect_error "bad value 'eps' for --format: allowed are svg, pdf, png" "$B" plot $S --format eps -o o.svg
+  expect_error "bad value 'middle' for --legend: allowed are best, top-right" "$B" plot $S \
+    --legend middle -o o.svg
+  expect_error "bad value 'alpha' for --name: allowed is COLUMN=TEXT" "$B" plot $S --by alpha \
+    --name alpha -o o.svg
+  expect_error "bad value 'alpha=0.1' for --label: allowed is COLUMN=VALUE=TEXT" "$B" plot $S \
+    --by alpha --label alpha=0.1 -o o.svg
+  expect_error "bad value 'model' for --label: model is not a --by column" "$B" plot $S \
+    --by alpha --label model=ca=CA -o o.svg
+  expect_error "no series has alpha=0.5" "$B" plot $S --by alpha --label alpha=0.5=x -o o.svg
+  expect_error "'2' for --font-size" "$B" plot $S --font-size 2 -o o.svg
   expect_error "no input" "$B" plot -x a -y b -o o.svg
   expect_error "unknown option '--bogus'" "$B" plot $S --bogus -o o.svg
   expect_error "needs a value" "$B" plot $S -o

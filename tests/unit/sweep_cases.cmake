@@ -1,6 +1,5 @@
-# Sweeps (busca_sweep), the `busca sweep` command (cli_sweep_main) and the
-# SVG plot writer (busca_plot). Included from tests/CMakeLists.txt; one ctest
-# entry per case.
+# Sweeps (busca_sweep) and the `busca sweep` command (cli_sweep_main).
+# Included from tests/CMakeLists.txt; one ctest entry per case.
 set(BUSCA_SWEEP_CASES
     threads direct resume cancel error result_error progress limits
     cli_output cli_resume cli_interrupt cli_bad_path cli_bad_args cli_help)
@@ -15,11 +14,3 @@ foreach(case IN LISTS BUSCA_SWEEP_CASES)
 endforeach()
 # every scenarios/*.xml parses and passes the point checks
 add_test(NAME sweep_scenarios COMMAND test_sweep scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-
-find_package(LibXml2 REQUIRED)
-set(BUSCA_PLOT_CASES fundamental log_axis edges file)
-add_executable(test_plot ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_plot.c)
-target_link_libraries(test_plot busca_io LibXml2::LibXml2)
-foreach(case IN LISTS BUSCA_PLOT_CASES)
-  add_test(NAME plot_${case} COMMAND test_plot ${case})
-endforeach()

@@ -1,273 +1,413 @@
-/* test_plot.c - the SVG plot writer (busca_plot): output parsed back with
- * libxml2. One ctest entry per case: test_plot <case>. */
+/* test_plot.c - the figure module (src/plot): line plots in the three
+ * formats, the PNG read back with cairo, an SVG's plain-text words, ticks,
+ * legend placement, markup and errors. One ctest entry per case:
+ * test_plot <case>. */
 #define _POSIX_C_SOURCE 200809L
 
+#include <cairo.h>
 #include <dirent.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-#include <libxml/parser.h>
-#include <libxml/tree.h>
-#include <libxml/xpath.h>
-#include <libxml/xpathInternals.h>
-
+#include "../check.h"
+#include "busca_figure_internal.h"
 #include "busca_plot.h"
 
-#define CHECK(cond)                                                     \
-  do {                                                                  \
-    if (!(cond)) {                                                      \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      return 1;                                                         \
-    }                                                                   \
-  } while (0)
+static char dir[64];
 
-/* Renders to memory. */
-static char *render(const busca_plot_def *def, const busca_plot_series *s,
-                    size_t count, size_t *len, busca_status *st) {
-  char *buf = NULL;
-  size_t size = 0;
-  FILE *fp = open_memstream(&buf, &size);
-  if (!fp) return NULL;
-  busca_diag d;
-  *st = busca_plot_svg_print(fp, def, s, count, &d);
-  fclose(fp);
-  *len = size;
-  return buf;
+static const char *in_dir(const char *name) {
+  static char path[256];
+  snprintf(path, sizeof path, "%.60s/%.180s", dir, name);
+  return path;
 }
 
-static xmlDocPtr parse(const char *buf, size_t len) {
-  return xmlReadMemory(buf, (int)len, "plot.svg", NULL, XML_PARSE_NONET);
+static void make_dir(void) {
+  snprintf(dir, sizeof dir, "/tmp/busca-plot-XXXXXX");
+  if (!mkdtemp(dir)) {
+    fprintf(stderr, "mkdtemp failed\n");
+    exit(2);
+  }
 }
 
-/* Number of nodes an XPath expression (svg: namespace) selects. */
-static int count_nodes(xmlDocPtr doc, const char *expr) {
-  xmlXPathContextPtr ctx = xmlXPathNewContext(doc);
-  xmlXPathRegisterNs(ctx, BAD_CAST "svg", BAD_CAST "http://www.w3.org/2000/svg");
-  xmlXPathObjectPtr r = xmlXPathEvalExpression(BAD_CAST expr, ctx);
-  int n = r && r->nodesetval ? r->nodesetval->nodeNr : -1;
-  xmlXPathFreeObject(r);
-  xmlXPathFreeContext(ctx);
+/* Removes the directory and what is in it; returns the entries found. */
+static int clean_dir(void) {
+  DIR *dp = opendir(dir);
+  int n = 0;
+  struct dirent *e;
+  while (dp && (e = readdir(dp)) != NULL) {
+    if (e->d_name[0] == '.') continue;
+    n++;
+    unlink(in_dir(e->d_name));
+  }
+  if (dp) closedir(dp);
+  rmdir(dir);
   return n;
 }
 
-/* Text of the first node an expression selects ("" if none). */
-static void first_text(xmlDocPtr doc, const char *expr, char *out, size_t size) {
-  xmlXPathContextPtr ctx = xmlXPathNewContext(doc);
-  xmlXPathRegisterNs(ctx, BAD_CAST "svg", BAD_CAST "http://www.w3.org/2000/svg");
-  xmlXPathObjectPtr r = xmlXPathEvalExpression(BAD_CAST expr, ctx);
-  out[0] = 0;
-  if (r && r->nodesetval && r->nodesetval->nodeNr > 0) {
-    xmlChar *t = xmlNodeGetContent(r->nodesetval->nodeTab[0]);
-    snprintf(out, size, "%s", (const char *)t);
-    xmlFree(t);
+static char *slurp(const char *path, size_t *len) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return NULL;
+  char *buf = NULL;
+  size_t cap = 0, n = 0;
+  for (;;) {
+    if (n + 4096 + 1 > cap) {
+      cap = cap ? 2 * cap : 65536;
+      char *b = realloc(buf, cap);
+      if (!b) break;
+      buf = b;
+    }
+    size_t got = fread(buf + n, 1, 4096, fp);
+    n += got;
+    if (got == 0) break;
   }
-  xmlXPathFreeObject(r);
-  xmlXPathFreeContext(ctx);
+  fclose(fp);
+  if (buf) buf[n] = '\0';
+  *len = n;
+  return buf;
 }
 
 /* A fundamental diagram: q vs rho for three alphas, one value missing. */
-static int case_fundamental(void) {
-  enum { N = 49 };
-  double rho[N], q[3][N];
+enum { N = 49 };
+static double rho[N], q[3][N], err[N];
+
+static void fill_data(void) {
   for (int i = 0; i < N; i++) {
     rho[i] = 0.02 * (i + 1);
+    err[i] = i % 4 == 0 ? 0.01 : NAN;
     for (int k = 0; k < 3; k++) q[k][i] = fmin(5 * rho[i], 1 - rho[i]) / (k + 1);
   }
   q[1][10] = NAN;
-  busca_plot_series s[3] = {
-      {"alpha = 10^-3", N, rho, q[0], NULL, 0},
-      {"alpha = 10^-2", N, rho, q[1], NULL, 0},
-      {"alpha = 10^-1 <&> \"x\"", N, rho, q[2], NULL, 1},
-  };
-  busca_plot_def def = busca_plot_def_default();
-  def.title = "Fundamental diagram, f_B = 1";
-  def.x_label = "density rho";
-  def.y_label = "flow q";
-  size_t len;
-  busca_status st;
-  char *buf = render(&def, s, 3, &len, &st);
-  CHECK(buf && st == BUSCA_OK);
-  xmlDocPtr doc = parse(buf, len);
-  CHECK(doc != NULL);
-  xmlNodePtr root = xmlDocGetRootElement(doc);
-  CHECK(root && strcmp((const char *)root->name, "svg") == 0);
-  CHECK(count_nodes(doc, "//svg:g[@class='series']") == 3);
-  CHECK(count_nodes(doc, "//svg:g[@class='legend-entry']") == 3);
-  CHECK(count_nodes(doc, "//svg:g[@class='legend']/svg:text") == 3);
-  /* the NaN splits series 1 in two polylines; the others have one */
-  CHECK(count_nodes(doc, "//svg:g[@id='series-0']//svg:polyline") == 1);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-1']//svg:polyline") == 2);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-2']//svg:polyline") == 1);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-0']//svg:circle") == N);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-1']//svg:rect") == N - 1);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-2']//*[@stroke-dasharray]") == 1);
-  char text[256];
-  first_text(doc, "//svg:g[@class='legend']/svg:text[3]", text, sizeof text);
-  CHECK(strcmp(text, "alpha = 10^-1 <&> \"x\"") == 0);
-  first_text(doc, "/svg:svg/svg:title", text, sizeof text);
-  CHECK(strcmp(text, "Fundamental diagram, f_B = 1") == 0);
-  /* x ticks 0, 0.2, ..., 1 on a linear axis */
-  CHECK(count_nodes(doc, "//svg:g[@class='tick-labels']/svg:text[@text-anchor='middle'][.='0.2']") == 1);
-  CHECK(count_nodes(doc, "//svg:g[@class='tick-labels']/svg:text[@text-anchor='middle'][.='1.0']") == 1);
-  xmlFreeDoc(doc);
-  free(buf);
-  return 0;
 }
 
-/* Speed vs alpha on a log axis with error bars: decade labels 10^-3..10^-1,
- * one error bar per point with a positive error. */
-static int case_log_axis(void) {
-  enum { N = 21 };
-  double alpha[N], v[2][N], err[N];
-  for (int i = 0; i < N; i++) {
-    alpha[i] = pow(10.0, -3.0 + 0.1 * i);
-    v[0][i] = 4.5 - 4 / (1 + exp(-(i - 10.0)));
-    v[1][i] = 4.0 - 3 / (1 + exp(-(i - 6.0)));
-    err[i] = i % 5 == 0 ? 0 : 0.05;
+static void plot_three(busca_plot_def *def, busca_plot_series s[3]) {
+  fill_data();
+  memset(s, 0, 3 * sizeof *s);
+  const char *labels[3] = {"\xce\xb1 = 10^{\xe2\x88\x92" "3}", "f_{B} = 1, \xcf\x81 = 0.3",
+                           "NaSch <&> \"x\""};
+  for (int k = 0; k < 3; k++) {
+    s[k].label = labels[k];
+    s[k].n = N;
+    s[k].x = rho;
+    s[k].y = q[k];
   }
-  busca_plot_series s[2] = {
-      {"rho = 0.1", N, alpha, v[0], err, 0},
-      {"rho = 0.4", N, alpha, v[1], NULL, 0},
-  };
-  busca_plot_def def = busca_plot_def_default();
-  def.log_x = 1;
-  def.x_label = "alpha";
-  def.y_label = "mean speed";
-  size_t len;
-  busca_status st;
-  char *buf = render(&def, s, 2, &len, &st);
-  CHECK(buf && st == BUSCA_OK);
-  xmlDocPtr doc = parse(buf, len);
-  CHECK(doc != NULL);
-  CHECK(count_nodes(doc, "//svg:g[@class='series']") == 2);
-  CHECK(count_nodes(doc, "//svg:g[@class='tick-labels']/svg:text[svg:tspan='-3']") == 1);
-  CHECK(count_nodes(doc, "//svg:g[@class='tick-labels']/svg:text[svg:tspan='-2']") == 1);
-  CHECK(count_nodes(doc, "//svg:g[@class='tick-labels']/svg:text[svg:tspan='-1']") == 1);
-  CHECK(count_nodes(doc, "//svg:g[@class='tick-labels']/svg:text[svg:tspan='-4']") == 0);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-0']/svg:g[@stroke-width='1']/svg:path") == N - 5);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-1']/svg:g[@stroke-width='1']") == 0);
-  xmlFreeDoc(doc);
-  free(buf);
+  s[0].err = err;
+  s[2].dashed = 1;
+  *def = busca_plot_def_default();
+  def->title = "Fundamental diagram, f_{B} = 1";
+  def->x_label = "density \xcf\x81";
+  def->y_label = "flow q";
+}
 
-  /* values <= 0 cannot be drawn on a log axis: skipped, line broken */
-  alpha[3] = 0;
-  buf = render(&def, s, 1, &len, &st);
-  CHECK(buf && st == BUSCA_OK);
-  doc = parse(buf, len);
-  CHECK(doc != NULL);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-0']//svg:polyline") == 2);
-  CHECK(count_nodes(doc, "//svg:g[@id='series-0']//svg:circle") == N - 1);
-  xmlFreeDoc(doc);
-  free(buf);
+/* The three formats from one call, told apart by their first bytes. */
+static void case_formats(void) {
+  make_dir();
+  busca_plot_def def;
+  busca_plot_series s[3];
+  plot_three(&def, s);
+  busca_diag d;
+  static const struct {
+    busca_plot_format format;
+    const char *name, *magic;
+    size_t magic_len;
+  } f[3] = {{BUSCA_PLOT_SVG, "fd.svg", "<?xml", 5},
+            {BUSCA_PLOT_PDF, "fd.pdf", "%PDF-", 5},
+            {BUSCA_PLOT_PNG, "fd.png", "\x89PNG\r\n\x1a\n", 8}};
+  for (int k = 0; k < 3; ++k) {
+    def.format = f[k].format;
+    CHECK_OK(busca_plot_write(in_dir(f[k].name), &def, s, 3, &d), &d);
+    size_t len = 0;
+    char *buf = slurp(in_dir(f[k].name), &len);
+    CHECK(buf && len > 1000);
+    if (buf) CHECK(memcmp(buf, f[k].magic, f[k].magic_len) == 0);
+    if (buf && k == 0) CHECK_HAS(buf, "<svg");
+    free(buf);
+  }
+  CHECK_EQ(clean_dir(), 3); /* and no temporary file */
+}
+
+/* An SVG's text is glyph outlines: its words are repeated as plain text in
+ * <title> and <desc>, escaped, markup made plain. */
+static void case_svg_words(void) {
+  make_dir();
+  busca_plot_def def;
+  busca_plot_series s[3];
+  plot_three(&def, s);
+  busca_diag d;
+  CHECK_OK(busca_plot_write(in_dir("fd.svg"), &def, s, 3, &d), &d);
+  size_t len = 0;
+  char *svg = slurp(in_dir("fd.svg"), &len);
+  CHECK_HAS(svg, "<title>Fundamental diagram, f_B = 1</title>");
+  CHECK_HAS(svg, "x: density \xcf\x81\n");
+  CHECK_HAS(svg, "series: \xce\xb1 = 10^\xe2\x88\x92" "3\n");
+  CHECK_HAS(svg, "series: f_B = 1, \xcf\x81 = 0.3\n");
+  CHECK_HAS(svg, "series: NaSch &lt;&amp;&gt; \"x\"\n");
+  CHECK_HAS(svg, "width=\"720px\" height=\"480px\"");
+  /* the title and desc sit inside the root element */
+  const char *root = svg ? strstr(svg, "<svg") : NULL;
+  const char *title = svg ? strstr(svg, "<title>") : NULL;
+  CHECK(root && title && title > root);
+  free(svg);
+  clean_dir();
+}
+
+static cairo_surface_t *read_png(const char *path) {
+  cairo_surface_t *img = cairo_image_surface_create_from_png(path);
+  if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(img);
+    return NULL;
+  }
+  return img;
+}
+
+/* Pixels of colour rgb (0xRRGGBB) in [x0, x1) x [y0, y1). */
+static long count_rgb(cairo_surface_t *img, uint32_t rgb, int x0, int y0, int x1, int y1) {
+  cairo_surface_flush(img);
+  const unsigned char *data = cairo_image_surface_get_data(img);
+  int stride = cairo_image_surface_get_stride(img);
+  long n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      uint32_t px = *(const uint32_t *)(const void *)(data + y * stride + 4 * x);
+      n += (px & 0xffffff) == rgb;
+    }
+  return n;
+}
+
+/* Longest horizontal run of colour rgb in the region: the legend's border
+ * (text antialiasing makes greys too, but never in long runs). */
+static int longest_run(cairo_surface_t *img, uint32_t rgb, int x0, int y0, int x1, int y1) {
+  cairo_surface_flush(img);
+  const unsigned char *data = cairo_image_surface_get_data(img);
+  int stride = cairo_image_surface_get_stride(img), best = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0, run = 0; x < x1; ++x) {
+      uint32_t px = *(const uint32_t *)(const void *)(data + y * stride + 4 * x);
+      run = (px & 0xffffff) == rgb ? run + 1 : 0;
+      if (run > best) best = run;
+    }
+  return best;
+}
+
+/* A PNG has the requested size in pixels, and the series in their colours. */
+static void case_png_size(void) {
+  make_dir();
+  busca_plot_def def;
+  busca_plot_series s[3];
+  plot_three(&def, s);
+  def.format = BUSCA_PLOT_PNG;
+  def.width = 640;
+  def.height = 400;
+  s[1].color = BUSCA_PLOT_RGB(0x12, 0x34, 0x56);
+  busca_diag d;
+  CHECK_OK(busca_plot_write(in_dir("fd.png"), &def, s, 3, &d), &d);
+  cairo_surface_t *img = read_png(in_dir("fd.png"));
+  CHECK(img != NULL);
+  if (img) {
+    CHECK_EQ(cairo_image_surface_get_width(img), 640);
+    CHECK_EQ(cairo_image_surface_get_height(img), 400);
+    CHECK(count_rgb(img, 0x1f77b4, 0, 0, 640, 400) > 100); /* series 0: palette 0 */
+    CHECK(count_rgb(img, 0x123456, 0, 0, 640, 400) > 100); /* series 1: its own colour */
+    CHECK(count_rgb(img, 0xff7f0e, 0, 0, 640, 400) == 0);  /* palette 1 unused */
+    cairo_surface_destroy(img);
+  }
+  clean_dir();
+}
+
+/* "best" keeps the legend off the data: data only in the top right put it
+ * top left; data in every corner put it outside, right of the plot. */
+static void case_legend_best(void) {
+  make_dir();
+  double x[3] = {8, 9, 10}, y[3] = {8, 9, 10}, x0[1] = {0}, y0[1] = {0};
+  busca_plot_series s[2] = {{"data", 3, x, y, NULL, 0, 0, 0}, {"origin", 1, x0, y0, NULL, 0, 0, 0}};
+  busca_plot_def def = busca_plot_def_default();
+  def.format = BUSCA_PLOT_PNG;
+  def.lines = 0;
+  busca_diag d;
+  CHECK_OK(busca_plot_write(in_dir("a.png"), &def, s, 2, &d), &d);
+  cairo_surface_t *img = read_png(in_dir("a.png"));
+  const uint32_t frame = 0xbfbfbf; /* the legend's border */
+  CHECK(img != NULL);
+  if (img) {
+    CHECK(longest_run(img, frame, 0, 0, 360, 240) > 50);
+    CHECK(longest_run(img, frame, 360, 0, 720, 480) < 10);
+    CHECK(longest_run(img, frame, 0, 240, 720, 480) < 10);
+    cairo_surface_destroy(img);
+  }
+  /* a diagonal line from corner to corner and its mirror: no free corner */
+  double xs[2] = {0, 10}, up[2] = {0, 10}, down[2] = {10, 0};
+  busca_plot_series cross[2] = {{"up", 2, xs, up, NULL, 0, 0, 0},
+                                {"down", 2, xs, down, NULL, 0, 0, 0}};
+  def.lines = 1;
+  CHECK_OK(busca_plot_write(in_dir("b.png"), &def, cross, 2, &d), &d);
+  img = read_png(in_dir("b.png"));
+  CHECK(img != NULL);
+  if (img) {
+    /* the legend right of the plot: its border beyond the last series pixel */
+    CHECK(longest_run(img, frame, 600, 0, 720, 480) > 50);
+    CHECK(longest_run(img, frame, 0, 0, 600, 480) < 10);
+    cairo_surface_destroy(img);
+  }
+  /* none: no legend at all */
+  def.legend = BUSCA_LEGEND_NONE;
+  CHECK_OK(busca_plot_write(in_dir("c.png"), &def, cross, 2, &d), &d);
+  img = read_png(in_dir("c.png"));
+  if (img) {
+    CHECK(longest_run(img, frame, 0, 0, 720, 480) < 10);
+    cairo_surface_destroy(img);
+  }
+  clean_dir();
+}
+
+static int has_tick(const figure_tick *t, int n, const char *label) {
+  for (int k = 0; k < n; ++k)
+    if (t[k].major && !strcmp(t[k].label, label)) return 1;
   return 0;
 }
 
-/* Degenerate input still gives a valid document; bad definitions fail. */
-static int case_edges(void) {
+/* Linear ticks on 1-2-5 steps; log axes in decades with a Unicode minus,
+ * minor ticks at 2..9; plain numbers when fewer than two decades show. */
+static void case_ticks(void) {
+  figure_tick t[FIGURE_MAX_TICKS];
+  int n = busca_figure_ticks(0, 1, 0, 6, t);
+  CHECK_EQ(n, 6);
+  CHECK(has_tick(t, n, "0.0") && has_tick(t, n, "0.2") && has_tick(t, n, "1.0"));
+  n = busca_figure_ticks(-30, 30, 0, 6, t);
+  CHECK(has_tick(t, n, "\xe2\x88\x92" "20") && has_tick(t, n, "0") && has_tick(t, n, "20"));
+  n = busca_figure_ticks(-3, -1, 1, 6, t);
+  int majors = 0, minors = 0;
+  for (int k = 0; k < n; ++k) t[k].major ? majors++ : minors++;
+  CHECK_EQ(majors, 3);
+  CHECK_EQ(minors, 16);
+  CHECK(has_tick(t, n, "10^{\xe2\x88\x92" "3}") && has_tick(t, n, "10^{\xe2\x88\x92" "1}"));
+  n = busca_figure_ticks(log10(0.01), log10(0.05), 1, 6, t);
+  CHECK(has_tick(t, n, "0.01") && has_tick(t, n, "0.02") && has_tick(t, n, "0.05"));
+  n = busca_figure_ticks(-20, 20, 1, 6, t); /* 41 decades: labels every 6th */
+  majors = 0;
+  for (int k = 0; k < n; ++k) majors += t[k].major;
+  CHECK(majors >= 5 && majors <= 9);
+  CHECK(n <= FIGURE_MAX_TICKS);
+  char buf[32];
+  busca_figure_number(-0.25, 0.05, buf, sizeof buf);
+  CHECK_STR(buf, "\xe2\x88\x92" "0.25");
+  busca_figure_number(1e-17, 0.1, buf, sizeof buf);
+  CHECK_STR(buf, "0.0");
+  CHECK_NEAR(busca_figure_nice_step(1, 6), 0.2, 1e-12);
+  CHECK_NEAR(busca_figure_nice_step(3000, 6), 500, 1e-9);
+}
+
+/* Markup: _{} and ^{} only with braces; plain text keeps the marks. */
+static void case_markup(void) {
+  char buf[64];
+  busca_figure_plain("f_{B} = 10^{-2}", buf, sizeof buf);
+  CHECK_STR(buf, "f_B = 10^-2");
+  busca_figure_plain("density_requested", buf, sizeof buf);
+  CHECK_STR(buf, "density_requested");
+  busca_figure_plain("x^{unclosed", buf, sizeof buf);
+  CHECK_STR(buf, "x^unclosed");
+  cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 10, 10);
+  cairo_t *cr = cairo_create(s);
+  double plain = busca_figure_text_width(cr, "T_cap", 12, FONT_REGULAR);
+  double sub = busca_figure_text_width(cr, "T_{cap}", 12, FONT_REGULAR);
+  CHECK(plain > 0 && sub > 0 && sub < plain); /* the subscript is smaller, no '_' */
+  CHECK(busca_figure_text_width(cr, "", 12, FONT_REGULAR) == 0);
+  cairo_destroy(cr);
+  cairo_surface_destroy(s);
+}
+
+static void case_names(void) {
+  busca_plot_format f = BUSCA_PLOT_SVG;
+  CHECK(busca_plot_format_of_path("a/b/fig.PDF", &f) && f == BUSCA_PLOT_PDF);
+  CHECK(busca_plot_format_of_path("fig.png", &f) && f == BUSCA_PLOT_PNG);
+  CHECK(busca_plot_format_of_path("fig.svg", &f) && f == BUSCA_PLOT_SVG);
+  CHECK(!busca_plot_format_of_path("fig.jpg", &f));
+  CHECK(!busca_plot_format_of_path("fig", &f));
+  CHECK(!busca_plot_format_of_path("dir.png/fig", &f));
+  CHECK(busca_plot_format_parse("Png", &f) && f == BUSCA_PLOT_PNG);
+  CHECK(!busca_plot_format_parse("eps", &f));
+  CHECK_STR(busca_plot_format_name(BUSCA_PLOT_PDF), "pdf");
+  busca_plot_legend l;
+  CHECK(busca_plot_legend_parse("top-left", &l) && l == BUSCA_LEGEND_TOP_LEFT);
+  CHECK(busca_plot_legend_parse("below", &l) && l == BUSCA_LEGEND_BELOW);
+  CHECK(busca_plot_legend_parse("none", &l) && l == BUSCA_LEGEND_NONE);
+  CHECK(!busca_plot_legend_parse("middle", &l));
+}
+
+/* Degenerate input still gives a figure; bad definitions fail and write
+ * nothing; a missing directory names the path. */
+static void case_edges(void) {
+  make_dir();
   busca_plot_def def = busca_plot_def_default();
-  size_t len;
-  busca_status st;
-  char *buf = render(&def, NULL, 0, &len, &st);
-  CHECK(buf && st == BUSCA_OK);
-  xmlDocPtr doc = parse(buf, len);
-  CHECK(doc && count_nodes(doc, "//svg:g[@class='series']") == 0);
-  xmlFreeDoc(doc);
-  free(buf);
-
-  double x[1] = {0.5}, y[1] = {0.25}, nan1[1] = {NAN};
-  busca_plot_series one = {"one point", 1, x, y, NULL, 0};
-  buf = render(&def, &one, 1, &len, &st);
-  CHECK(buf && st == BUSCA_OK);
-  doc = parse(buf, len);
-  CHECK(doc && count_nodes(doc, "//svg:g[@id='series-0']//svg:circle") == 1);
-  xmlFreeDoc(doc);
-  free(buf);
-
-  busca_plot_series none = {"all NaN", 1, x, nan1, NULL, 0};
-  buf = render(&def, &none, 1, &len, &st);
-  CHECK(buf && st == BUSCA_OK);
-  doc = parse(buf, len);
-  CHECK(doc && count_nodes(doc, "//svg:g[@id='series-0']//svg:polyline") == 0);
-  xmlFreeDoc(doc);
-  free(buf);
-
   busca_diag d;
-  FILE *null = fopen("/dev/null", "w");
-  CHECK(null != NULL);
-  busca_plot_series broken = {"broken", 3, NULL, y, NULL, 0};
-  CHECK(busca_plot_svg_print(null, &def, &broken, 1, &d) == BUSCA_ERR_INVALID);
+  CHECK_OK(busca_plot_write(in_dir("empty.svg"), &def, NULL, 0, &d), &d);
+  double x[1] = {0.5}, y[1] = {0.25}, nan1[1] = {NAN}, zero[1] = {0};
+  busca_plot_series one = {"one point", 1, x, y, NULL, 0, 0, 0};
+  CHECK_OK(busca_plot_write(in_dir("one.svg"), &def, &one, 1, &d), &d);
+  busca_plot_series none = {"all NaN", 1, x, nan1, NULL, 0, 0, 0};
+  CHECK_OK(busca_plot_write(in_dir("nan.svg"), &def, &none, 1, &d), &d);
+  def.log_x = def.log_y = 1;
+  busca_plot_series nonpos = {"zero", 1, zero, zero, NULL, 0, 0, 0};
+  CHECK_OK(busca_plot_write(in_dir("log.svg"), &def, &nonpos, 1, &d), &d);
+  CHECK_EQ(clean_dir(), 4);
+
+  make_dir();
+  def = busca_plot_def_default();
+  busca_plot_series broken = {"broken", 3, NULL, y, NULL, 0, 0, 0};
+  CHECK(busca_plot_write(in_dir("x.svg"), &def, &broken, 1, &d) == BUSCA_ERR_INVALID);
   def.width = 10;
-  CHECK(busca_plot_svg_print(null, &def, &one, 1, &d) == BUSCA_ERR_INVALID);
-  CHECK(strstr(d.message, "plot size") != NULL);
+  CHECK(busca_plot_write(in_dir("x.svg"), &def, &one, 1, &d) == BUSCA_ERR_INVALID);
+  CHECK_HAS(d.message, "plot size");
   def = busca_plot_def_default();
   def.x_min = 1;
   def.x_max = 0;
-  CHECK(busca_plot_svg_print(null, &def, &one, 1, &d) == BUSCA_ERR_INVALID);
+  CHECK(busca_plot_write(in_dir("x.svg"), &def, &one, 1, &d) == BUSCA_ERR_INVALID);
   def = busca_plot_def_default();
   def.log_y = 1;
   def.y_min = 0;
-  CHECK(busca_plot_svg_print(null, &def, &one, 1, &d) == BUSCA_ERR_INVALID);
-  fclose(null);
-  return 0;
+  CHECK(busca_plot_write(in_dir("x.svg"), &def, &one, 1, &d) == BUSCA_ERR_INVALID);
+  def = busca_plot_def_default();
+  def.legend = (busca_plot_legend)99;
+  CHECK(busca_plot_write(in_dir("x.svg"), &def, &one, 1, &d) == BUSCA_ERR_INVALID);
+  def = busca_plot_def_default();
+  CHECK(busca_plot_write(in_dir("no-such-dir/x.png"), &def, &one, 1, &d) != BUSCA_OK);
+  CHECK_HAS(d.message, "no-such-dir");
+  CHECK_EQ(clean_dir(), 0);
 }
 
-/* Files appear whole: the path holds a parsable SVG afterwards, no
- * temporary file is left, and a missing directory is an error. */
-static int case_file(void) {
-  char dir[] = "/tmp/busca-plot-XXXXXX";
-  CHECK(mkdtemp(dir) != NULL);
-  char path[256];
-  snprintf(path, sizeof path, "%s/fd.svg", dir);
-  double x[3] = {0.1, 0.2, 0.3}, y[3] = {0.5, 0.8, 0.7};
-  busca_plot_series s = {"q", 3, x, y, NULL, 0};
-  busca_plot_def def = busca_plot_def_default();
+/* Every legend placement and the markers draw without error, in each format. */
+static void case_placements(void) {
+  make_dir();
+  busca_plot_def def;
+  busca_plot_series s[3];
+  plot_three(&def, s);
+  s[1].marker = BUSCA_MARKER_NONE;
+  s[2].marker = BUSCA_MARKER_TRIANGLE_DOWN;
+  def.legend_title = "model";
   busca_diag d;
-  CHECK(busca_plot_svg_write(path, &def, &s, 1, &d) == BUSCA_OK);
-  xmlDocPtr doc = xmlReadFile(path, NULL, XML_PARSE_NONET);
-  CHECK(doc && count_nodes(doc, "//svg:g[@class='series']") == 1);
-  xmlFreeDoc(doc);
-  DIR *dp = opendir(dir);
-  CHECK(dp != NULL);
-  int entries = 0;
-  struct dirent *e;
-  while ((e = readdir(dp)) != NULL)
-    if (e->d_name[0] != '.') entries++;
-  closedir(dp);
-  CHECK(entries == 1);
-  char bad[300];
-  snprintf(bad, sizeof bad, "%s/no-such-dir/fd.svg", dir);
-  CHECK(busca_plot_svg_write(bad, &def, &s, 1, &d) != BUSCA_OK);
-  CHECK(d.message[0] != 0);
-  unlink(path);
-  rmdir(dir);
-  return 0;
+  for (int l = BUSCA_LEGEND_BEST; l <= BUSCA_LEGEND_NONE; ++l)
+    for (int f = BUSCA_PLOT_SVG; f <= BUSCA_PLOT_PNG; ++f) {
+      char name[32];
+      def.legend = (busca_plot_legend)l;
+      def.format = (busca_plot_format)f;
+      snprintf(name, sizeof name, "l%d.%s", l, busca_plot_format_name(def.format));
+      CHECK_OK(busca_plot_write(in_dir(name), &def, s, 3, &d), &d);
+    }
+  CHECK_EQ(clean_dir(), 3 * (BUSCA_LEGEND_NONE + 1));
 }
 
-typedef struct test_case {
-  const char *name;
-  int (*fn)(void);
-} test_case;
-
-static const test_case cases[] = {
-    {"fundamental", case_fundamental},
-    {"log_axis", case_log_axis},
-    {"edges", case_edges},
-    {"file", case_file},
+static const check_case cases[] = {
+    {"formats", case_formats},       {"svg_words", case_svg_words},
+    {"png_size", case_png_size},     {"legend_best", case_legend_best},
+    {"ticks", case_ticks},           {"markup", case_markup},
+    {"names", case_names},           {"edges", case_edges},
+    {"placements", case_placements},
 };
 
 int main(int argc, char **argv) {
-  size_t n = sizeof cases / sizeof cases[0];
-  if (argc != 2) {
-    fprintf(stderr, "usage: test_plot CASE\n");
-    return 2;
-  }
-  int rc = 2;
-  for (size_t i = 0; i < n; i++)
-    if (strcmp(argv[1], cases[i].name) == 0) rc = cases[i].fn();
-  if (rc == 2) fprintf(stderr, "test_plot: no case '%s'\n", argv[1]);
-  xmlCleanupParser();
+  int rc = check_main(argc, argv, cases, sizeof cases / sizeof cases[0]);
+  cairo_debug_reset_static_data();
   return rc;
 }
