@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "busca_plot.h"
 #include "cli_sweep.h"
 #include "cli.h"
 
@@ -15,13 +16,13 @@ static const char usage[] =
     "  sweep    a parameter grid from a scenario file, on all cores\n"
     "  bench    speed and memory figures of the CA core\n"
     "  net      generate a SUMO ring network\n"
-    "  plot     line plots (SVG) from result CSVs, averaged over trials\n"
+    "  plot     line plots (SVG, PDF, PNG) from result CSVs, averaged over trials\n"
     "  sumo     the CA's bus rules on SUMO vehicles (coupled run)\n"
     "  fcd      flow, speeds and a space-time diagram from an FCD file\n"
     "\n"
     "With no arguments, `busca run` runs the built-in default scenario.\n";
 
-int main(int argc, char **argv) {
+static int dispatch(int argc, char **argv) {
   if (argc < 2) return cli_run_main(1, (char *[]){"run", NULL});
   const char *cmd = argv[1];
   if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
@@ -45,4 +46,10 @@ int main(int argc, char **argv) {
           "busca: unknown command '%s': allowed are run, sweep, bench, net, plot, sumo, fcd\n",
           cmd);
   return 2;
+}
+
+int main(int argc, char **argv) {
+  int rc = dispatch(argc, argv);
+  busca_plot_release(); /* cairo's and fontconfig's caches, for leak checkers */
+  return rc;
 }

@@ -13,6 +13,7 @@
 
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
+#include <fontconfig/fontconfig.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,6 +47,11 @@ int busca_plot_format_of_path(const char *path, busca_plot_format *out) {
 
 const char *busca_plot_format_name(busca_plot_format format) {
   return (unsigned)format < 3 ? format_names[format] : "?";
+}
+
+void busca_plot_release(void) {
+  cairo_debug_reset_static_data();
+  FcFini();
 }
 
 /* Memory buffer ------------------------------------------------------------ */

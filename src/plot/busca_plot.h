@@ -115,6 +115,11 @@ busca_status busca_plot_write(const char *path, const busca_plot_def *def,
                               const busca_plot_series *series, size_t count,
                               busca_diag *diag);
 
+/* Frees the caches that cairo and fontconfig keep for the whole process
+ * (fonts, patterns), so that a leak checker sees none. Call once before
+ * exit, when no figure is being drawn; harmless when none was. */
+void busca_plot_release(void);
+
 #ifdef __cplusplus
 }
 #endif

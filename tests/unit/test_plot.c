@@ -408,6 +408,6 @@ static const check_case cases[] = {
 
 int main(int argc, char **argv) {
   int rc = check_main(argc, argv, cases, sizeof cases / sizeof cases[0]);
-  cairo_debug_reset_static_data();
+  busca_plot_release();
   return rc;
 }
