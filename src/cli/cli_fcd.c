@@ -11,8 +11,8 @@
 #include "busca_atomic.h"
 #include "busca_csv.h"
 #include "busca_fcd_read.h"
-#include "busca_png.h"
 #include "cli.h"
+#include "cli_spacetime.h"
 
 static const char *const CMD = "fcd";
 
@@ -45,12 +45,13 @@ static void usage(void) {
       "  -o FILE                result CSV (default stdout)\n"
       "  --timeseries FILE      per timestep: time,vehicles,buses,cars,density,flow,\n"
       "                         flow_lane1..4,speed,speed_bus,speed_car,speed_ms\n"
-      "  --spacetime FILE.png   space-time diagram of the window (cars black, buses\n"
-      "                         red); at most 1 GiB of lanes x cells x timesteps\n"
       "  --no-geometry-check    accept x,y that are not on the ring's geometry (by\n"
       "                         default a record more than 0.5 m off is an error:\n"
       "                         it means a wrong --cells, --lanes or --edges)\n"
-      "  -h, --help             this help\n"
+      "  -h, --help             this help\n");
+  cli_spacetime_usage("the window (no passengers: FCD has none; at most 1 GiB of\n"
+                      "                         lanes x cells x timesteps)");
+  printf(
       "\n"
       "columns: file,cells,lanes,edges,from,to,timesteps,first_time,last_time,dt,\n"
       "records,vehicles,buses,cars,density,flow,flow_lane1..4,flow_veh_h_lane,\n"
@@ -58,7 +59,8 @@ static void usage(void) {
 }
 
 typedef struct fcd_opts {
-  const char *file, *out, *timeseries, *spacetime;
+  const char *file, *out, *timeseries;
+  cli_spacetime spacetime;
   busca_net_def net;
   int have_cells, have_lanes, no_geometry;
   double from, to;
@@ -79,7 +81,7 @@ static int parse_seconds(const char *name, const char *text, double *out) {
 
 /* One option at argv[*i]: 1 consumed, 0 unknown, -1 error reported. */
 static int parse_option(int argc, char **argv, int *i, fcd_opts *o) {
-  int bad = 0;
+  int bad = 0, r;
   const char *v;
   int64_t n;
   if ((v = cli_option(CMD, argc, argv, i, "--cells", &bad))) {
@@ -101,8 +103,8 @@ static int parse_option(int argc, char **argv, int *i, fcd_opts *o) {
     o->out = v;
   } else if ((v = cli_option(CMD, argc, argv, i, "--timeseries", &bad))) {
     o->timeseries = v;
-  } else if ((v = cli_option(CMD, argc, argv, i, "--spacetime", &bad))) {
-    o->spacetime = v;
+  } else if ((r = cli_spacetime_option(CMD, argc, argv, i, &o->spacetime)) != 0) {
+    return r;
   } else if (!strcmp(argv[*i], "--no-geometry-check")) {
     o->no_geometry = 1;
   } else {
@@ -114,6 +116,7 @@ static int parse_option(int argc, char **argv, int *i, fcd_opts *o) {
 /* 0 = ok, 2 = usage error, -1 = help printed. */
 static int parse(int argc, char **argv, fcd_opts *o) {
   memset(o, 0, sizeof *o);
+  cli_spacetime_init(&o->spacetime);
   o->net = busca_net_def_default();
   o->net.cell_length = 5.5;
   o->from = -INFINITY;
@@ -154,7 +157,7 @@ static int parse(int argc, char **argv, fcd_opts *o) {
     cli_error(CMD, "bad window: --to %g is not after --from %g", o->to, o->from);
     return 2;
   }
-  return 0;
+  return cli_spacetime_check(CMD, &o->spacetime) ? 0 : 2;
 }
 
 /* CSV fields ---------------------------------------------------------------- */
@@ -260,7 +263,7 @@ static busca_status run(const fcd_opts *o, busca_diag *diag) {
     fo.on_timestep = timeseries_row;
     fo.timestep_user = ts;
   }
-  if (o->spacetime) {
+  if (o->spacetime.path) {
     fo.spacetime_out = &st;
     fo.spacetime_max_bytes = SPACETIME_MAX_BYTES;
   }
@@ -271,8 +274,13 @@ static busca_status run(const fcd_opts *o, busca_diag *diag) {
    * removed again if a commit after it fails */
   int png = 0;
   if (s == BUSCA_OK && st) {
-    s = busca_png_write_spacetime(o->spacetime, st, NULL, diag);
-    png = s == BUSCA_OK && strcmp(o->spacetime, "-") != 0;
+    cli_spacetime sp = o->spacetime;
+    if (res.dt > 0) sp.def.row_seconds = res.dt;
+    char title[256];
+    snprintf(title, sizeof title, "FCD %s: L = %d, N = %d",
+             strcmp(o->file, "-") ? o->file : "(stdin)", o->net.cells, o->net.lanes);
+    s = cli_spacetime_write(&sp, st, title, 0, diag);
+    png = s == BUSCA_OK && strcmp(o->spacetime.path, "-") != 0;
   }
   busca_spacetime_destroy(st);
   if (s == BUSCA_OK) write_result(busca_atomic_file(out), o, &res);
@@ -280,7 +288,7 @@ static busca_status run(const fcd_opts *o, busca_diag *diag) {
   else busca_atomic_abort(ts);
   if (s == BUSCA_OK) s = busca_atomic_commit(out, diag);
   else busca_atomic_abort(out);
-  if (s != BUSCA_OK && png) remove(o->spacetime);
+  if (s != BUSCA_OK && png) remove(o->spacetime.path);
   return s;
 }
 
@@ -303,7 +311,7 @@ int cli_fcd_main(int argc, char **argv) {
   if (r) return r;
   int to_stdout = !o.out || !strcmp(o.out, "-");
   to_stdout += o.timeseries && !strcmp(o.timeseries, "-");
-  to_stdout += o.spacetime && !strcmp(o.spacetime, "-");
+  to_stdout += o.spacetime.path && !strcmp(o.spacetime.path, "-");
   if (to_stdout > 1) {
     cli_error(CMD, "more than one output on standard output: give -o FILE, or the "
               "--timeseries/--spacetime files");
@@ -311,7 +319,7 @@ int cli_fcd_main(int argc, char **argv) {
   }
   busca_diag diag;
   busca_diag_clear(&diag);
-  if (!output_writable(o.spacetime, &diag)) {
+  if (!output_writable(o.spacetime.path, &diag)) {
     cli_error(CMD, "%s", diag.message);
     return 1;
   }

@@ -9,11 +9,11 @@
 #include "busca_csv.h"
 #include "busca_fcd.h"
 #include "busca_outputs.h"
-#include "busca_png.h"
 #include "busca_run.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
 #include "cli.h"
+#include "cli_spacetime.h"
 
 static const char *const CMD = "run";
 
@@ -37,8 +37,9 @@ static void usage(void) {
       "                         (kind car|bus|passenger; lanes from 1)\n"
       "  --trajectory FILE      every vehicle at every step: step,id,kind,lane,cell,speed\n"
       "  --timeseries FILE      per step: step,flow,speed,waiting,full_buses,boarded,spawned\n"
-      "  --spacetime FILE.png   space-time diagram (cars black, buses red, passengers blue)\n"
-      "  --fcd FILE             trajectories in SUMO's FCD schema (metres, seconds)\n"
+      "  --fcd FILE             trajectories in SUMO's FCD schema (metres, seconds)\n");
+  cli_spacetime_usage("the first realisation");
+  printf(
       "  --from S --to S        step window of the per-step outputs (default: whole run)\n"
       "                         (per-step outputs describe the first realisation)\n"
       "  --check                verify the invariants after every step (slow)\n"
@@ -47,7 +48,8 @@ static void usage(void) {
 
 typedef struct run_opts {
   busca_params params;
-  const char *scenario, *state, *out, *trajectory, *timeseries, *spacetime, *fcd;
+  const char *scenario, *state, *out, *trajectory, *timeseries, *fcd;
+  cli_spacetime spacetime;
   int64_t from, to;
   int check;
 } run_opts;
@@ -81,7 +83,6 @@ static int parse_output_option(int argc, char **argv, int *i, run_opts *o, int *
       {"--state", offsetof(run_opts, state)},
       {"--trajectory", offsetof(run_opts, trajectory)},
       {"--timeseries", offsetof(run_opts, timeseries)},
-      {"--spacetime", offsetof(run_opts, spacetime)},
       {"--fcd", offsetof(run_opts, fcd)},
   };
   for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k) {
@@ -92,6 +93,8 @@ static int parse_output_option(int argc, char **argv, int *i, run_opts *o, int *
       return 1;
     }
   }
+  int r = cli_spacetime_option(CMD, argc, argv, i, &o->spacetime);
+  if (r) return r < 0 ? (*bad = 1) : 1;
   const char *v = cli_option(CMD, argc, argv, i, "--from", bad);
   if (v) return cli_integer(CMD, "--from", v, 0, INT64_MAX, &o->from) ? 1 : (*bad = 1);
   if (*bad) return 1;
@@ -107,9 +110,10 @@ static int parse_output_option(int argc, char **argv, int *i, run_opts *o, int *
 
 /* Options other than parameter flags that take a value. */
 static int takes_value(const char *arg) {
-  static const char *const names[] = {"-o",          "--state", "--trajectory", "--timeseries",
-                                      "--spacetime", "--fcd",   "--from",       "--to"};
+  static const char *const names[] = {"-o",    "--state", "--trajectory", "--timeseries",
+                                      "--fcd", "--from",  "--to"};
   if (strchr(arg, '=')) return 0;
+  if (cli_spacetime_takes_value(arg)) return 1;
   for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k)
     if (!strcmp(arg, names[k])) return 1;
   const busca_param_info *info = busca_params_find(arg);
@@ -119,6 +123,7 @@ static int takes_value(const char *arg) {
 /* 0 = ok, 2 = usage error, -1 = help printed. */
 static int parse(int argc, char **argv, run_opts *o) {
   memset(o, 0, sizeof *o);
+  cli_spacetime_init(&o->spacetime);
   o->params = busca_params_default();
   o->to = -1;
   for (int i = 1; i < argc; ++i) {
@@ -156,6 +161,7 @@ static int parse(int argc, char **argv, run_opts *o) {
     cli_error(CMD, "%s", diag.message);
     return 2;
   }
+  if (!cli_spacetime_check(CMD, &o->spacetime)) return 2;
   if (o->to >= 0 && o->to < o->from) {
     cli_error(CMD, "bad step window: --to %lld is before --from %lld", (long long)o->to,
               (long long)o->from);
@@ -211,7 +217,7 @@ static busca_status outputs_open(const run_opts *o, run_outputs *out, busca_diag
     if (!out->fcd) return diag->status;
     busca_hook_list_add(&out->list, busca_fcd_writer_hooks(out->fcd), diag);
   }
-  if (o->spacetime) {
+  if (o->spacetime.path) {
     out->spacetime = busca_spacetime_create(p->road.cells, p->road.lanes, o->from,
                                             to - o->from + 1, diag);
     if (!out->spacetime) return diag->status;
@@ -235,8 +241,9 @@ static busca_status outputs_finish(const run_opts *o, run_outputs *out, busca_di
     out->fcd = NULL;
   }
   if (st == BUSCA_OK && out->spacetime) {
-    busca_png_opts opts = busca_png_opts_default();
-    st = busca_png_write_spacetime(o->spacetime, out->spacetime, &opts, diag);
+    char title[256];
+    cli_spacetime_title("CA", &o->params.road, title, sizeof title);
+    st = cli_spacetime_write(&o->spacetime, out->spacetime, title, 1, diag);
   }
   outputs_abort(out);
   return st;

@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_spacetime.h"
 
 #ifndef BUSCA_HAVE_SUMO
 
@@ -43,7 +44,6 @@ int cli_sumo_main(int argc, char **argv) {
 
 #include "busca_cosim.h"
 #include "busca_csv.h"
-#include "busca_png.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
@@ -106,9 +106,9 @@ static void usage(void) {
       "  --state FILE           start from an explicit state: CSV kind,lane,cell,speed\n"
       "                         (cell k has its front at 5.5 k m; lanes from 1; one point)\n"
       "  --fcd FILE             SUMO's own --fcd-output of realisation 0\n"
-      "  --spacetime FILE.png   space-time diagram of realisation 0 (a vehicle in its\n"
-      "                         nearest cell, once per CA step)\n"
-      "  -h, --help             this help\n"
+      "  -h, --help             this help\n");
+  cli_spacetime_usage("realisation 0 (a vehicle in its nearest cell, once per CA step)");
+  printf(
       "\n"
       "Progress (realisations done, ETA) is shown on stderr when it is a terminal.\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the current realisation, keeps\n"
@@ -128,7 +128,8 @@ typedef struct sumo_opts {
   busca_params first; /* point 0, resolved */
   size_t points;
   int32_t trials;
-  const char *scenario, *state, *out, *fcd, *spacetime, *keep;
+  const char *scenario, *state, *out, *fcd, *keep;
+  cli_spacetime spacetime;
   const char *car_following;
   double step_length, sigma;
   int gui, quit_on_end, resume, dry_run;
@@ -181,14 +182,15 @@ static int load_scenario(sumo_opts *o) {
   return sumo_settings(o);
 }
 
-static const char *const value_options[] = {"-o",     "--state",         "--fcd",
-                                            "--spacetime", "--keep-files", "--car-following",
-                                            "--step-length", "--sigma"};
+static const char *const value_options[] = {"-o",         "--state",         "--fcd",
+                                            "--keep-files", "--car-following", "--step-length",
+                                            "--sigma"};
 static const char *const flag_options[] = {"--gui", "--quit-on-end", "--resume", "--dry-run",
                                            "-n"};
 
 static int takes_value(const char *arg) {
   if (strchr(arg, '=')) return 0;
+  if (cli_spacetime_takes_value(arg)) return 1;
   for (size_t k = 0; k < sizeof value_options / sizeof value_options[0]; ++k)
     if (!strcmp(arg, value_options[k])) return 1;
   const busca_param_info *info = busca_params_find(arg);
@@ -203,8 +205,9 @@ static int is_flag_option(const char *arg) {
 
 /* 1 if argv[*i] was one of our options (*bad set on a bad value). */
 static int parse_option(int argc, char **argv, int *i, sumo_opts *o, int *bad) {
-  const char **files[] = {&o->out, &o->state, &o->fcd, &o->spacetime, &o->keep,
-                          &o->car_following};
+  int r = cli_spacetime_option(CMD, argc, argv, i, &o->spacetime);
+  if (r) return r < 0 ? (*bad = 1) : 1;
+  const char **files[] = {&o->out, &o->state, &o->fcd, &o->keep, &o->car_following};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k) {
     const char *v = cli_option(CMD, argc, argv, i, value_options[k], bad);
     if (*bad) return 1;
@@ -354,6 +357,7 @@ static int scan_args(int argc, char **argv, sumo_opts *o) {
 static int parse(int argc, char **argv, sumo_opts *o) {
   busca_cosim_def def = busca_cosim_def_default();
   memset(o, 0, sizeof *o);
+  cli_spacetime_init(&o->spacetime);
   o->car_following = def.car_following;
   o->step_length = def.step_length;
   o->sigma = def.sigma;
@@ -377,6 +381,7 @@ static int parse(int argc, char **argv, sumo_opts *o) {
     return EXIT_USAGE;
   }
   if (o->out && !strcmp(o->out, "-")) o->out = NULL;
+  if (!cli_spacetime_check(CMD, &o->spacetime)) return EXIT_USAGE;
   return check_sumo_values(o) && check_points(o) ? 0 : EXIT_USAGE;
 }
 
@@ -515,9 +520,11 @@ static busca_status finish_first(const sumo_opts *o, first_outputs *f, busca_dia
     return busca_diag_set(diag, BUSCA_ERR_IO, "cannot rename '%s' to '%s': %s", f->fcd_tmp,
                           o->fcd, strerror(errno));
   f->fcd_tmp[0] = '\0';
-  if (o->spacetime) {
-    busca_png_opts opts = busca_png_opts_default();
-    return busca_png_write_spacetime(o->spacetime, f->st, &opts, diag);
+  if (o->spacetime.path) {
+    char title[256], prefix[96];
+    snprintf(prefix, sizeof prefix, "SUMO %s, %g s steps", o->car_following, o->step_length);
+    cli_spacetime_title(prefix, &o->first.road, title, sizeof title);
+    return cli_spacetime_write(&o->spacetime, f->st, title, 1, diag);
   }
   return BUSCA_OK;
 }
@@ -569,7 +576,7 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
   busca_status st = BUSCA_OK;
   if (rc->start == 0 && o->fcd)
     snprintf(f.fcd_tmp, sizeof f.fcd_tmp, "%s.tmp.%ld", o->fcd, (long)getpid());
-  if (rc->start == 0 && o->spacetime) {
+  if (rc->start == 0 && o->spacetime.path) {
     f.st = busca_spacetime_create(o->first.road.cells, o->first.road.lanes, 0,
                                   o->first.transient + o->first.steps + 1, diag);
     if (!f.st) st = diag->status;
@@ -636,7 +643,7 @@ static FILE *open_output(const sumo_opts *o, const char *partial, int64_t total,
   if (plan.start > 0)
     cli_error(CMD, "resuming %s after %lld of %lld realisations%s", partial,
               (long long)plan.start, (long long)total,
-              o->fcd || o->spacetime ? " (--fcd and --spacetime are of realisation 0: not "
+              o->fcd || o->spacetime.path ? " (--fcd and --spacetime are of realisation 0: not "
                                        "written again)" : "");
   *start = plan.start;
   return fp;

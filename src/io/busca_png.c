@@ -1,8 +1,8 @@
 /* busca_png.c - space-time PNG writer (see header).
  *
- * Invariant: pixel values are palette indices equal to pooling ranks
- * (0 empty < 1 passenger < 2 car < 3 bus), plus 4 for the gap, so pooling is
- * a plain max. libpng errors longjmp back into write_image only. */
+ * Invariant: pixel values are palette indices (0 empty, 1 passenger, 2 car,
+ * 3 bus, 4 full bus, 5 the gap). libpng errors longjmp back into
+ * write_image only. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "busca_png.h"
@@ -16,18 +16,27 @@
 
 #include "busca_atomic.h"
 
-enum { RANK_EMPTY = 0, RANK_PASSENGER = 1, RANK_CAR = 2, RANK_BUS = 3, PIXEL_GAP = 4 };
+enum {
+  PIXEL_EMPTY = 0,
+  PIXEL_PASSENGER = 1,
+  PIXEL_CAR = 2,
+  PIXEL_BUS = 3,
+  PIXEL_FULL_BUS = 4,
+  PIXEL_GAP = 5,
+  PALETTE = 6
+};
 
-static const png_color palette[5] = {
+static const png_color palette[PALETTE] = {
     {255, 255, 255}, /* empty */
     {0, 0, 255},     /* passenger */
     {0, 0, 0},       /* car */
     {255, 0, 0},     /* bus */
+    {197, 27, 138},  /* full bus */
     {200, 200, 200}  /* gap */
 };
 
 busca_png_opts busca_png_opts_default(void) {
-  busca_png_opts o = {4000, 4, 1};
+  busca_png_opts o = {4, 1};
   return o;
 }
 
@@ -35,60 +44,31 @@ static int64_t rows_of(const busca_spacetime *st) {
   return st->recorded < st->steps ? st->recorded : st->steps;
 }
 
-static int64_t ceil_div(int64_t a, int64_t b) { return (a + b - 1) / b; }
-
-void busca_png_layout(const busca_spacetime *st, const busca_png_opts *opts,
-                      int *cells_per_px, int *steps_per_px, int *width, int *height) {
-  busca_png_opts o = opts ? *opts : busca_png_opts_default();
-  if (o.max_size < 1) o.max_size = 1;
-  if (o.gap < 0) o.gap = 0;
-  int64_t lanes = st->lanes, cells = st->cells, rows = rows_of(st);
-  int64_t room = o.max_size - (lanes - 1) * o.gap; /* pixels left for panels */
-  int64_t sx = room >= lanes ? ceil_div(lanes * cells, room) : cells;
-  if (sx < 1) sx = 1;
-  while (sx < cells && lanes * ceil_div(cells, sx) + (lanes - 1) * o.gap > o.max_size) ++sx;
-  int64_t sy = rows > o.max_size ? ceil_div(rows, o.max_size) : 1;
-  *cells_per_px = (int)sx;
-  *steps_per_px = (int)sy;
-  *width = (int)(lanes * ceil_div(cells, sx) + (lanes - 1) * o.gap);
-  *height = (int)ceil_div(rows, sy);
-}
-
 typedef struct image {
   const busca_spacetime *st;
-  int sx, sy, width, height, gap, passengers;
-  int panel; /* panel width in pixels */
-  uint8_t *acc; /* lanes * panel pooled ranks */
+  int width, height, gap, passengers;
   uint8_t *row; /* width pixels */
 } image;
 
-static const uint8_t rank_of_code[4] = {RANK_EMPTY, RANK_CAR, RANK_BUS, RANK_EMPTY};
+static const uint8_t pixel_of_code[8] = {PIXEL_EMPTY, PIXEL_CAR,   PIXEL_BUS,   PIXEL_EMPTY,
+                                         PIXEL_FULL_BUS, PIXEL_EMPTY, PIXEL_EMPTY, PIXEL_EMPTY};
 
-/* Pools the input rows of output row py into img->acc. */
-static void pool_row(image *img, int py) {
+/* Row r of the image: the lanes' cells side by side. */
+static void make_row(image *img, int64_t r) {
   const busca_spacetime *st = img->st;
   int64_t cells = st->cells, lanes = st->lanes;
-  int64_t r0 = (int64_t)py * img->sy, r1 = r0 + img->sy, rows = rows_of(st);
-  if (r1 > rows) r1 = rows;
-  memset(img->acc, RANK_EMPTY, (size_t)(lanes * img->panel));
-  for (int64_t r = r0; r < r1; ++r) {
-    const uint8_t *side = st->sidewalk + r * cells;
-    for (int64_t l = 0; l < lanes; ++l) {
-      const uint8_t *cellv = st->road + (r * lanes + l) * cells;
-      uint8_t *acc = img->acc + l * img->panel;
-      int overlay = l == 0 && img->passengers;
-      for (int64_t c = 0; c < cells; ++c) {
-        uint8_t v = rank_of_code[cellv[c] & 3];
-        if (overlay && v == RANK_EMPTY && side[c] == BUSCA_ST_PASSENGER) v = RANK_PASSENGER;
-        uint8_t *a = acc + c / img->sx;
-        if (v > *a) *a = v;
-      }
+  const uint8_t *side = st->sidewalk + r * cells;
+  memset(img->row, PIXEL_GAP, (size_t)img->width);
+  for (int64_t l = 0; l < lanes; ++l) {
+    const uint8_t *cellv = st->road + (r * lanes + l) * cells;
+    uint8_t *out = img->row + l * (cells + img->gap);
+    int overlay = l == 0 && img->passengers;
+    for (int64_t c = 0; c < cells; ++c) {
+      uint8_t v = pixel_of_code[cellv[c] & 7];
+      if (overlay && v == PIXEL_EMPTY && side[c] == BUSCA_ST_PASSENGER) v = PIXEL_PASSENGER;
+      out[c] = v;
     }
   }
-  memset(img->row, PIXEL_GAP, (size_t)img->width);
-  for (int64_t l = 0; l < lanes; ++l)
-    memcpy(img->row + l * (img->panel + img->gap), img->acc + l * img->panel,
-           (size_t)img->panel);
 }
 
 typedef struct png_failure {
@@ -110,10 +90,10 @@ static void write_rows(png_structp png, png_infop info, image *img) {
   png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8,
                PNG_COLOR_TYPE_PALETTE, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
-  png_set_PLTE(png, info, palette, 5);
+  png_set_PLTE(png, info, palette, PALETTE);
   png_write_info(png, info);
   for (int py = 0; py < img->height; ++py) {
-    pool_row(img, py);
+    make_row(img, py);
     png_write_row(png, img->row);
   }
   png_write_end(png, info);
@@ -156,13 +136,18 @@ busca_status busca_png_write_spacetime(const char *path, const busca_spacetime *
   img.st = st;
   img.gap = o.gap < 0 ? 0 : o.gap;
   img.passengers = o.passengers;
-  busca_png_layout(st, &o, &img.sx, &img.sy, &img.width, &img.height);
-  img.panel = (int)ceil_div(st->cells, img.sx);
-  img.acc = malloc((size_t)st->lanes * (size_t)img.panel);
+  int64_t width = (int64_t)st->lanes * st->cells + (int64_t)(st->lanes - 1) * img.gap;
+  if (width > 0x7fffffff || rows_of(st) > 0x7fffffff)
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "space-time image '%s' would be %lld x %lld pixels: allowed is at "
+                          "most 2^31 - 1 a side",
+                          path, (long long)width, (long long)rows_of(st));
+  img.width = (int)width;
+  img.height = (int)rows_of(st);
   img.row = malloc((size_t)img.width);
   busca_status status = BUSCA_OK;
   busca_atomic *a = NULL;
-  if (!img.acc || !img.row) {
+  if (!img.row) {
     status = busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory writing '%s'", path);
   } else if ((a = busca_atomic_open(path, diag)) == NULL) {
     status = diag ? diag->status : BUSCA_ERR_IO;
@@ -176,7 +161,6 @@ busca_status busca_png_write_spacetime(const char *path, const busca_spacetime *
       status = busca_atomic_commit(a, diag);
     }
   }
-  free(img.acc);
   free(img.row);
   return status;
 }

@@ -200,9 +200,13 @@ void busca_spacetime_record(busca_spacetime *st, const busca_road *road) {
   uint8_t *cells = st->road + row * (size_t)st->lanes * L;
   memset(cells, BUSCA_ST_EMPTY, (size_t)st->lanes * L);
   busca_vehicles v = busca_road_vehicles(road);
-  for (int32_t i = 0; i < v.n; ++i)
-    cells[(size_t)v.lane[i] * L + (size_t)v.cell[i]] =
-        v.kind[i] == BUSCA_BUS ? BUSCA_ST_BUS : BUSCA_ST_CAR;
+  int capacity = busca_road_def_of(road)->capacity; /* 0 = unlimited */
+  for (int32_t i = 0; i < v.n; ++i) {
+    uint8_t code = BUSCA_ST_CAR;
+    if (v.kind[i] == BUSCA_BUS)
+      code = capacity > 0 && v.load[i] >= capacity ? BUSCA_ST_FULL_BUS : BUSCA_ST_BUS;
+    cells[(size_t)v.lane[i] * L + (size_t)v.cell[i]] = code;
+  }
   const int64_t *side = busca_road_sidewalk(road);
   uint8_t *walk = st->sidewalk + row * L;
   for (size_t x = 0; x < L; ++x) walk[x] = side[x] >= 0 ? BUSCA_ST_PASSENGER : BUSCA_ST_EMPTY;

@@ -64,7 +64,8 @@ enum {
   BUSCA_ST_EMPTY = 0,
   BUSCA_ST_CAR = 1,
   BUSCA_ST_BUS = 2,
-  BUSCA_ST_PASSENGER = 3 /* only in the sidewalk row */
+  BUSCA_ST_PASSENGER = 3, /* only in the sidewalk row */
+  BUSCA_ST_FULL_BUS = 4   /* a bus at capacity (where loads are known) */
 };
 typedef struct busca_spacetime {
   int32_t cells, lanes;

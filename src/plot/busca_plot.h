@@ -115,6 +115,70 @@ busca_status busca_plot_write(const char *path, const busca_plot_def *def,
                               const busca_plot_series *series, size_t count,
                               busca_diag *diag);
 
+/* Space-time diagrams ----------------------------------------------------------
+ *
+ * A busca_spacetime buffer (busca_measure.h) as a figure: one panel per
+ * lane, left to right from lane 1 (beside the sidewalk); position along the
+ * ring across (cells below, km above), time down (steps left, minutes
+ * right); a colour key under the panels. Cars black, buses red, full buses
+ * (BUSCA_ST_FULL_BUS, where the data know loads) magenta, waiting
+ * passengers (on lane 1's panel, where its cell is empty) blue, empty
+ * white.
+ *
+ * Binning: one image pixel covers a block of cells_per_px cells x
+ * steps_per_px steps of one lane. PRIORITY colours it by the most important
+ * thing in the block (full bus > bus > car > passenger > empty), so that no
+ * bus is lost; MEAN by the mean colour of the block's cells, an occupancy
+ * shading (a block a fifth full of cars is light grey), which keeps jams
+ * and platoons readable when a pixel holds many cells (PRIORITY turns a
+ * dense lane black there). AUTO is PRIORITY up to 8 cell-steps per pixel
+ * and MEAN above. Bin size auto (both 0): the smallest whole factors that
+ * fit all panels into max_width x max_height pixels; a side smaller than
+ * that is magnified by the whole factor (at most 8) that keeps it inside
+ * (the same factor for both when both are small).
+ * The key names the rule and factors used, and the kinds that occur. Only
+ * the recorded rows are drawn. */
+
+typedef enum busca_plot_bin {
+  BUSCA_BIN_AUTO = 0,
+  BUSCA_BIN_PRIORITY = 1,
+  BUSCA_BIN_MEAN = 2
+} busca_plot_bin;
+#define BUSCA_PLOT_BIN_NAMES "auto, priority, mean"
+/* "auto" | "priority" | "mean"; 0 if none. */
+int busca_plot_bin_parse(const char *name, busca_plot_bin *out);
+
+typedef struct busca_spacetime busca_spacetime;
+
+typedef struct busca_plot_spacetime_def {
+  busca_plot_format format;
+  const char *title;                /* may be NULL; markup allowed */
+  int cells_per_px, steps_per_px;   /* bin size; both 0 = auto */
+  int max_width, max_height;        /* the panels' pixels in auto mode */
+  busca_plot_bin bin;
+  int passengers;                   /* overlay waiting passengers on lane 1 */
+  double font_size;
+  double step_seconds, cell_metres; /* a CA step and cell, for the min and km axes */
+  double row_seconds;               /* time between the buffer's rows (a step) */
+} busca_plot_spacetime_def;
+
+/* SVG, auto binning into 1200 x 900, AUTO rule, passengers on, font size
+ * 13, 1.65 s per step and per row, 5.5 m per cell. */
+busca_plot_spacetime_def busca_plot_spacetime_def_default(void);
+
+/* The bin factors, the magnification (pixels per bin across and down) and
+ * the rule (AUTO resolved) the figure of st will use. */
+void busca_plot_spacetime_layout(const busca_spacetime *st, const busca_plot_spacetime_def *def,
+                                 int *cells_per_px, int *steps_per_px, int *zoom_x,
+                                 int *zoom_y, busca_plot_bin *bin);
+
+/* Draws st and writes the figure to path ("-" = stdout) atomically.
+ * BUSCA_ERR_INVALID for an empty buffer (no recorded row) or a figure over
+ * 32767 pixels a side (bin more coarsely), BUSCA_ERR_IO when it cannot be
+ * written. */
+busca_status busca_plot_spacetime_write(const char *path, const busca_spacetime *st,
+                                        const busca_plot_spacetime_def *def, busca_diag *diag);
+
 /* Frees the caches that cairo and fontconfig keep for the whole process
  * (fonts, patterns), so that a leak checker sees none. Call once before
  * exit, when no figure is being drawn; harmless when none was. */

@@ -938,7 +938,9 @@ void busca_cosim_spacetime_record(const busca_cosim *c, busca_spacetime *st) {
   memset(road, BUSCA_ST_EMPTY, L * (size_t)c->lanes);
   for (int32_t i = 0; i < c->n; ++i)
     road[(size_t)c->lane[i] * L + (size_t)nearest_cell(c, c->s[i])] =
-        c->kind[i] == BUSCA_BUS ? BUSCA_ST_BUS : BUSCA_ST_CAR;
+        c->kind[i] != BUSCA_BUS ? BUSCA_ST_CAR
+        : bus_full(c, i)        ? BUSCA_ST_FULL_BUS
+                                : BUSCA_ST_BUS;
   for (size_t x = 0; x < L; ++x) side[x] = c->appeared[x] >= 0 ? BUSCA_ST_PASSENGER : 0;
   if (row + 1 > st->recorded) st->recorded = row + 1;
 }

@@ -103,6 +103,40 @@ outputs)
   [ "$(grep -c "<timestep" f.xml)" -eq 51 ] || fail "FCD timesteps"
   echo "ok: trajectories, time series, PNG and FCD written whole"
   ;;
+spacetime)
+  # the figure in three formats from the extension; the exact raw image; the
+  # bin size; bad values are one-line usage errors that write nothing
+  R="--lanes 2 --bus-fraction 0.5 --density 0.3 --alpha 0.1 --capacity 5 --transient 0 --steps 60"
+  "$B" run $R --spacetime st.svg --spacetime-bin mean -o /dev/null || fail "svg"
+  "$B" run $R --spacetime st.pdf --spacetime-scale 2x3 -o /dev/null || fail "pdf"
+  "$B" run $R --spacetime st.png -o /dev/null || fail "png"
+  "$B" run $R --spacetime raw.png --spacetime-scale raw -o /dev/null || fail "raw"
+  head -c 300 st.svg | grep -q "<svg" || fail "st.svg is not an SVG"
+  [ "$(head -c 5 st.pdf)" = "%PDF-" ] || fail "st.pdf is not a PDF"
+  for f in st.png raw.png; do
+    [ "$(od -An -tx1 -N8 $f | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "$f: no PNG signature"
+  done
+  # raw: 2 x 500 cells + a 4-pixel gap wide, steps 0..60 tall
+  [ "$(od -An -tu1 -j16 -N8 raw.png | tr -s ' ' | sed 's/^ //')" = "0 0 3 236 0 0 0 61" ] ||
+    fail "raw.png is not 1004 x 61: $(od -An -tu1 -j16 -N8 raw.png)"
+  grep -q '^<title>CA: L = 500, N = 2, ρ = 0.3, f_B = 0.5, α = 0.1, c = 5</title>$' st.svg ||
+    fail "title: $(grep '<title>' st.svg)"
+  grep -q '^key: full bus$' st.svg || fail "no full bus in the key (capacity 5)"
+  grep -q '^bins: 1 pixel = 1 cell × 1 step' st.svg || grep -q '^bins: 1 cell × 1 step = ' st.svg ||
+    fail "bins: $(grep bins: st.svg)"
+  EXPECT_RC=2
+  expect_error "bad value '0x2' for --spacetime-scale: allowed are auto, raw, C or CxS" \
+    "$B" run $R --spacetime e.png --spacetime-scale 0x2
+  expect_error "bad value 'max' for --spacetime-bin: allowed are auto, priority, mean" \
+    "$B" run $R --spacetime e.png --spacetime-bin max
+  expect_error "cannot tell the format of --spacetime 'e.jpg': allowed extensions are .png, .svg, .pdf" \
+    "$B" run $R --spacetime e.jpg
+  expect_error "--spacetime-scale raw writes a PNG: 'e.svg' is not a .png" \
+    "$B" run $R --spacetime e.svg --spacetime-scale raw
+  [ ! -e e.png ] && [ ! -e e.svg ] || fail "a failed run left a diagram"
+  "$B" run --help | grep -q -- "--spacetime-scale" || fail "--help lacks --spacetime-scale"
+  echo "ok: space-time figures (SVG, PDF, PNG), raw exact PNG, bins, errors"
+  ;;
 sweep_threads)
   "$B" sweep "$DATA/small_sweep.xml" --threads 1 -o s1.csv || fail "sweep 1 thread"
   "$B" sweep "$DATA/small_sweep.xml" --threads 2 -o s2.csv || fail "sweep 2 threads"

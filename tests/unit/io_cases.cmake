@@ -10,7 +10,7 @@ set(BUSCA_IO_CASES
   state_valid state_malformed state_apply
   scenario_values scenario_range scenario_bad_key scenario_bad_value
   scenario_malformed scenario_point
-  png_write png_downsample
+  png_write png_exact
   trajectory_writer timeseries_writer hook_list)
 foreach(case IN LISTS BUSCA_IO_CASES)
   add_test(NAME io_${case} COMMAND test_io ${case}

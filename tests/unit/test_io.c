@@ -952,36 +952,32 @@ static void test_png_write(void) {
   busca_spacetime_destroy(st);
 }
 
-static void test_png_downsample(void) {
+/* Exact at any size: no pooling, one pixel per cell and step (5000 cells x
+ * 2 lanes is wider than the old 4000-pixel cap); a full bus is magenta. */
+static void test_png_exact(void) {
   busca_diag d;
   busca_diag_clear(&d);
-  busca_spacetime *st = busca_spacetime_create(5000, 2, 0, 9000, &d);
+  busca_spacetime *st = busca_spacetime_create(5000, 2, 0, 30, &d);
   CHECK(st);
   if (!st) return;
-  st->recorded = 9000;
-  int sx, sy, w, h;
-  busca_png_layout(st, NULL, &sx, &sy, &w, &h);
-  CHECK(w <= 4000 && h <= 4000);
-  CHECK(sx == 3 && sy == 3);
-  CHECK(w == 2 * 1667 + 4 && h == 3000);
-  /* Priority pooling: a bus and a car in one 3x3 block give a red pixel; a
-   * car with a passenger black; a lone passenger blue. */
+  st->recorded = 30;
   size_t row = 2 * 5000;
   st->road[1 * row + 0] = BUSCA_ST_CAR;
-  st->road[2 * row + 2] = BUSCA_ST_BUS;
-  st->road[0 * row + 4] = BUSCA_ST_CAR;
-  st->sidewalk[0 * 5000 + 5] = BUSCA_ST_PASSENGER;
-  st->sidewalk[0 * 5000 + 8] = BUSCA_ST_PASSENGER;
-  st->road[8997 * row + 5000 + 4999] = BUSCA_ST_CAR; /* last block, lane 2 */
-  CHECK(busca_png_write_spacetime("png_downsample.png", st, NULL, &d) == BUSCA_OK);
+  st->road[1 * row + 1] = BUSCA_ST_BUS;
+  st->road[1 * row + 2] = BUSCA_ST_FULL_BUS;
+  st->sidewalk[1 * 5000 + 3] = BUSCA_ST_PASSENGER;
+  st->road[29 * row + 5000 + 4999] = BUSCA_ST_CAR; /* last pixel, lane 2 */
+  CHECK(busca_png_write_spacetime("png_exact.png", st, NULL, &d) == BUSCA_OK);
   unsigned uw = 0, uh = 0;
-  unsigned char *rgb = read_rgb("png_downsample.png", &uw, &uh);
-  CHECK(rgb && (int)uw == w && (int)uh == h);
-  if (rgb && (int)uw == w) {
-    CHECK(pixel_is(rgb, uw, 0, 0, 255, 0, 0));
-    CHECK(pixel_is(rgb, uw, 1, 0, 0, 0, 0));
-    CHECK(pixel_is(rgb, uw, 2, 0, 0, 0, 255));
-    CHECK(pixel_is(rgb, uw, 3, 0, 255, 255, 255));
+  unsigned char *rgb = read_rgb("png_exact.png", &uw, &uh);
+  CHECK(rgb && uw == 2 * 5000 + 4 && uh == 30);
+  if (rgb && uw == 2 * 5000 + 4 && uh == 30) {
+    CHECK(pixel_is(rgb, uw, 0, 1, 0, 0, 0));
+    CHECK(pixel_is(rgb, uw, 1, 1, 255, 0, 0));
+    CHECK(pixel_is(rgb, uw, 2, 1, 197, 27, 138));
+    CHECK(pixel_is(rgb, uw, 3, 1, 0, 0, 255));
+    CHECK(pixel_is(rgb, uw, 4, 1, 255, 255, 255));
+    CHECK(pixel_is(rgb, uw, 0, 0, 255, 255, 255));
     CHECK(pixel_is(rgb, uw, uw - 1, uh - 1, 0, 0, 0));
   }
   free(rgb);
@@ -1258,7 +1254,7 @@ static const check_case cases[] = {
     {"scenario_malformed", test_scenario_malformed},
     {"scenario_point", test_scenario_point},
     {"png_write", test_png_write},
-    {"png_downsample", test_png_downsample},
+    {"png_exact", test_png_exact},
     {"trajectory_writer", test_trajectory_writer},
     {"timeseries_writer", test_timeseries_writer},
     {"hook_list", test_hook_list},

@@ -15,6 +15,7 @@
 
 #include "../check.h"
 #include "busca_figure_internal.h"
+#include "busca_measure.h"
 #include "busca_plot.h"
 
 static char dir[64];
@@ -398,12 +399,135 @@ static void case_placements(void) {
   CHECK_EQ(clean_dir(), 3 * (BUSCA_LEGEND_NONE + 1));
 }
 
+/* Space-time diagrams ---------------------------------------------------------- */
+
+static busca_spacetime *buffer(int cells, int lanes, int64_t rows) {
+  busca_diag d;
+  busca_spacetime *st = busca_spacetime_create(cells, lanes, 0, rows, &d);
+  if (st) st->recorded = rows;
+  return st;
+}
+
+/* Auto binning fits a 5120-cell, 2-lane, 3000-step run into 1200 x 900
+ * (9 cells x 4 steps per pixel, mean colours); small runs are magnified;
+ * explicit factors and rules are kept. */
+static void case_spacetime_layout(void) {
+  busca_plot_spacetime_def def = busca_plot_spacetime_def_default();
+  busca_spacetime st = {5120, 2, 0, 3000, 3000, NULL, NULL};
+  int sx, sy, z, zy;
+  busca_plot_bin bin;
+  busca_plot_spacetime_layout(&st, &def, &sx, &sy, &z, &zy, &bin);
+  CHECK_EQ(sx, 9);
+  CHECK_EQ(sy, 4);
+  CHECK_EQ(z, 1);
+  CHECK_EQ(zy, 1);
+  CHECK(bin == BUSCA_BIN_MEAN);
+  st = (busca_spacetime){500, 1, 0, 3000, 3000, NULL, NULL}; /* the paper's ring: 2 px a cell */
+  busca_plot_spacetime_layout(&st, &def, &sx, &sy, &z, &zy, &bin);
+  CHECK(sx == 1 && sy == 4 && z == 2 && zy == 1 && bin == BUSCA_BIN_PRIORITY);
+  st = (busca_spacetime){500, 2, 0, 61, 61, NULL, NULL}; /* flat: time magnified only */
+  busca_plot_spacetime_layout(&st, &def, &sx, &sy, &z, &zy, &bin);
+  CHECK(sx == 1 && sy == 1 && z == 1 && zy == 8);
+  st = (busca_spacetime){100, 2, 0, 60, 40, NULL, NULL}; /* 40 rows recorded */
+  busca_plot_spacetime_layout(&st, &def, &sx, &sy, &z, &zy, &bin);
+  CHECK(sx == 1 && sy == 1 && z == 6 && zy == 6 && bin == BUSCA_BIN_PRIORITY);
+  def.cells_per_px = 4;
+  def.steps_per_px = 2;
+  def.bin = BUSCA_BIN_PRIORITY;
+  st = (busca_spacetime){5120, 2, 0, 3000, 3000, NULL, NULL};
+  busca_plot_spacetime_layout(&st, &def, &sx, &sy, &z, &zy, &bin);
+  CHECK(sx == 4 && sy == 2 && z == 1 && zy == 1 && bin == BUSCA_BIN_PRIORITY);
+  busca_plot_bin b;
+  CHECK(busca_plot_bin_parse("mean", &b) && b == BUSCA_BIN_MEAN);
+  CHECK(busca_plot_bin_parse("AUTO", &b) && b == BUSCA_BIN_AUTO);
+  CHECK(!busca_plot_bin_parse("max", &b));
+}
+
+/* The figure in three formats; priority binning keeps a lone bus among
+ * cars, mean binning mixes colours; the key names the kinds that occur. */
+static void case_spacetime_figure(void) {
+  make_dir();
+  busca_spacetime *st = buffer(40, 2, 20);
+  CHECK(st != NULL);
+  if (!st) return;
+  size_t row = 2 * 40;
+  for (size_t r = 0; r < 20; ++r)
+    for (size_t c = 0; c < 4; ++c) st->road[r * row + c] = BUSCA_ST_CAR; /* lane 1, cells 0..3 */
+  st->road[5 * row + 2] = BUSCA_ST_BUS;
+  st->road[7 * row + 40 + 10] = BUSCA_ST_FULL_BUS; /* lane 2 */
+  st->sidewalk[3 * 40 + 20] = BUSCA_ST_PASSENGER;
+  busca_plot_spacetime_def def = busca_plot_spacetime_def_default();
+  busca_diag d;
+  static const char *const names[3] = {"st.svg", "st.pdf", "st.png"};
+  for (int f = 0; f < 3; ++f) {
+    def.format = (busca_plot_format)f;
+    def.title = "test f_{B} = 1";
+    CHECK_OK(busca_plot_spacetime_write(in_dir(names[f]), st, &def, &d), &d);
+  }
+  size_t len = 0;
+  char *svg = slurp(in_dir("st.svg"), &len);
+  CHECK_HAS(svg, "<title>test f_B = 1</title>");
+  CHECK_HAS(svg, "key: waiting passenger\n");
+  CHECK_HAS(svg, "key: full bus\n");
+  CHECK_HAS(svg, "bins: 1 cell \xc3\x97 1 step = 8 \xc3\x97 8 pixels\n");
+  free(svg);
+  cairo_surface_t *img = read_png(in_dir("st.png"));
+  CHECK(img != NULL);
+  if (img) {
+    int w = cairo_image_surface_get_width(img), h = cairo_image_surface_get_height(img);
+    CHECK(count_rgb(img, 0xe01e1e, 0, 0, w, h) >= 64); /* the bus: 8 x 8 pixels */
+    cairo_surface_destroy(img);
+  }
+  /* 4 cells x 20 steps per pixel: the bus wins its block; in mean mode the
+   * block of cars and one bus is a dark red-black mix, and no pure red */
+  def.format = BUSCA_PLOT_PNG;
+  def.cells_per_px = 4;
+  def.steps_per_px = 20;
+  def.bin = BUSCA_BIN_PRIORITY;
+  CHECK_OK(busca_plot_spacetime_write(in_dir("p.png"), st, &def, &d), &d);
+  def.bin = BUSCA_BIN_MEAN;
+  CHECK_OK(busca_plot_spacetime_write(in_dir("m.png"), st, &def, &d), &d);
+  cairo_surface_t *p = read_png(in_dir("p.png")), *m = read_png(in_dir("m.png"));
+  CHECK(p && m);
+  if (p && m) {
+    int w = cairo_image_surface_get_width(p), h = cairo_image_surface_get_height(p);
+    long red_p = count_rgb(p, 0xe01e1e, 0, 0, w, h), red_m = count_rgb(m, 0xe01e1e, 0, 0, w, h);
+    CHECK(red_p >= 1);
+    CHECK(red_m <= red_p - 1); /* only the key's swatch stays pure red */
+    /* 79 cars and one bus in the block: mean (0.0125 x red) = (3, 0, 0) */
+    CHECK(count_rgb(m, 0x030000, 0, 0, w, h) == 1);
+  }
+  if (p) cairo_surface_destroy(p);
+  if (m) cairo_surface_destroy(m);
+  busca_spacetime_destroy(st);
+  CHECK_EQ(clean_dir(), 5);
+}
+
+/* An empty buffer or a figure too large is an error, and writes nothing. */
+static void case_spacetime_errors(void) {
+  make_dir();
+  busca_plot_spacetime_def def = busca_plot_spacetime_def_default();
+  busca_diag d;
+  busca_spacetime *st = buffer(10, 1, 3);
+  st->recorded = 0;
+  CHECK(busca_plot_spacetime_write(in_dir("e.png"), st, &def, &d) == BUSCA_ERR_INVALID);
+  CHECK_HAS(d.message, "empty");
+  busca_spacetime_destroy(st);
+  st = buffer(40000, 1, 2);
+  def.cells_per_px = def.steps_per_px = 1;
+  CHECK(busca_plot_spacetime_write(in_dir("big.png"), st, &def, &d) == BUSCA_ERR_INVALID);
+  CHECK_HAS(d.message, "bin more cells or steps per pixel");
+  busca_spacetime_destroy(st);
+  CHECK_EQ(clean_dir(), 0);
+}
+
 static const check_case cases[] = {
     {"formats", case_formats},       {"svg_words", case_svg_words},
     {"png_size", case_png_size},     {"legend_best", case_legend_best},
     {"ticks", case_ticks},           {"markup", case_markup},
     {"names", case_names},           {"edges", case_edges},
-    {"placements", case_placements},
+    {"placements", case_placements}, {"spacetime_layout", case_spacetime_layout},
+    {"spacetime_figure", case_spacetime_figure}, {"spacetime_errors", case_spacetime_errors},
 };
 
 int main(int argc, char **argv) {
