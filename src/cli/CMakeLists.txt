@@ -2,9 +2,16 @@
 file(GLOB BUSCA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_executable(busca ${BUSCA_CLI_SOURCES})
 target_link_libraries(busca PRIVATE busca_io busca_plot)
+# SUMO_HOME for a run whose environment has none: the SUMO this busca is
+# built with (the directory above its CMake package, e.g. /usr/share/sumo).
+if(SUMO_DIR)
+  get_filename_component(BUSCA_SUMO_HOME "${SUMO_DIR}" DIRECTORY)
+else()
+  set(BUSCA_SUMO_HOME /usr/share/sumo)
+endif()
 if(BUSCA_WITH_SUMO AND TARGET busca_sumo)
   target_link_libraries(busca PRIVATE busca_sumo)
-  target_compile_definitions(busca PRIVATE BUSCA_HAVE_SUMO=1)
+  target_compile_definitions(busca PRIVATE BUSCA_HAVE_SUMO=1 BUSCA_SUMO_HOME="${BUSCA_SUMO_HOME}")
 endif()
 
 # busca-gui: the same command over libtraci (busca_sumo_traci), so that
@@ -13,6 +20,7 @@ endif()
 if(BUSCA_WITH_SUMO AND TARGET busca_sumo_traci)
   add_executable(busca-gui ${BUSCA_CLI_SOURCES})
   target_link_libraries(busca-gui PRIVATE busca_io busca_plot busca_sumo_traci)
-  target_compile_definitions(busca-gui PRIVATE BUSCA_HAVE_SUMO=1 BUSCA_SUMO_GUI=1)
+  target_compile_definitions(busca-gui PRIVATE BUSCA_HAVE_SUMO=1 BUSCA_SUMO_GUI=1
+                             BUSCA_SUMO_HOME="${BUSCA_SUMO_HOME}")
   add_dependencies(busca busca-gui)
 endif()

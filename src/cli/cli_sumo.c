@@ -471,6 +471,36 @@ static int make_work_dir(const sumo_opts *o, char *dir, size_t size) {
   return 1;
 }
 
+/* ---- SUMO_HOME ---------------------------------------------------------------------- */
+
+#ifndef BUSCA_SUMO_HOME
+#define BUSCA_SUMO_HOME "/usr/share/sumo"
+#endif
+
+/* Where SUMO_HOME came from, for --dry-run: "" = the environment. */
+static const char *sumo_home_origin = "";
+
+/* SUMO reads $SUMO_HOME/data/xsd to validate an XML file that names its
+ * schema (without it: "unable to resolve host/address 'sumo.dlr.de'"), and
+ * sumo-gui and SUMO's Python tools need it too; Debian's package does not
+ * set it. When it is unset or empty, busca sets it, for SUMO in this process
+ * and its sumo-gui child, to the SUMO it was built with (BUSCA_SUMO_HOME,
+ * from CMake's SUMO package) or /usr/share/sumo, whichever has data/xsd. */
+static void find_sumo_home(void) {
+  const char *home = getenv("SUMO_HOME");
+  if (home && *home) return;
+  static const char *const candidates[] = {BUSCA_SUMO_HOME, "/usr/share/sumo"};
+  for (size_t k = 0; k < sizeof candidates / sizeof candidates[0]; ++k) {
+    char xsd[PATH_MAX];
+    snprintf(xsd, sizeof xsd, "%s/data/xsd", candidates[k]);
+    if (access(xsd, R_OK) == 0 && setenv("SUMO_HOME", candidates[k], 1) == 0) {
+      sumo_home_origin = " (set by busca: the environment had none)";
+      return;
+    }
+  }
+  sumo_home_origin = " (unset, and no SUMO data found: SUMO cannot validate XML files)";
+}
+
 /* ---- --dry-run ------------------------------------------------------------------- */
 
 static int dry_run(const sumo_opts *o) {
@@ -489,6 +519,8 @@ static int dry_run(const sumo_opts *o) {
          o->scenario ? o->scenario : "busca sumo", o->points, (int)o->trials,
          (long long)o->points * o->trials, sumo_steps, updates, seconds < 10 ? 1 : 0, seconds,
          o->gui ? "sumo-gui over TraCI is slower" : "libsumo");
+  const char *home = getenv("SUMO_HOME");
+  printf("SUMO_HOME=%s%s\n", home ? home : "", sumo_home_origin);
   return fflush(stdout) == 0 ? 0 : EXIT_FAILURE_RUN;
 }
 
@@ -713,6 +745,7 @@ static int run_command(const sumo_opts *o) {
 
 int cli_sumo_main(int argc, char **argv) {
   sumo_opts o;
+  find_sumo_home();
   int r = parse(argc, argv, &o);
   if (r < 0) usage();
   if (r == 0 && o.gui) {

@@ -101,6 +101,11 @@ PY
   grep -q '4 points x 2 trials = 8 realisations, 800 SUMO steps' "$W/dry" || fail "dry: $(cat "$W/dry")"
   grep -q 'about [0-9.]* s on one core' "$W/dry" || fail "dry estimate: $(cat "$W/dry")"
   [ ! -e "$W/dry.csv" ] && [ ! -e "$W/dry.csv.partial" ] || fail "--dry-run wrote output"
+  grep -q "^SUMO_HOME=$SUMO_HOME\$" "$W/dry" || fail "dry: SUMO_HOME of the environment: $(cat "$W/dry")"
+  # Debian's package sets no SUMO_HOME: busca finds it (SUMO validates schemas with it)
+  env -u SUMO_HOME "$B" sumo "$D/grid.xml" --dry-run >"$W/dry" 2>"$W/err" || fail "dry run"
+  grep -q '^SUMO_HOME=/usr/share/sumo (set by busca: the environment had none)$' "$W/dry" ||
+    fail "dry: SUMO_HOME found: $(cat "$W/dry")"
   # stdout: the same table
   "$B" sumo "$D/grid.xml" >"$W/stdout.csv" 2>"$W/err" || fail "grid to stdout"
   cmp -s "$W/stdout.csv" "$W/g.csv" || fail "stdout table differs from -o"
