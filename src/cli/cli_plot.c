@@ -1,15 +1,13 @@
 /* cli_plot.c - `busca plot`: line plots (SVG, PDF, PNG) from busca's tidy
- * result CSV.
+ * result CSV; how they are drawn is cli_figure's.
  *
  * Pipeline: read every input CSV whole (columns looked up by name in each
  * file's header), keep the rows that pass the --where filters, split them
  * into series by the --by columns, then per series either average the rows
  * that share an x value (the default: mean and standard error over trials)
  * or keep every row (--raw), sorted by x. Only then is anything written, so
- * a bad column or value never leaves an output behind; the figure and the
+ * a bad column or value never leaves an output behind; the SVG and the
  * --table CSV are both written through a temporary file and a rename.
- * Legend entries read "ρ = 0.3, α = 10^{−2}" (cli_labels), or as --name and
- * --label say.
  * Invariants: a stored row has finite-or-infinite numeric x and y (empty
  * fields are missing values and skip the row); series are sorted by their
  * key values, numbers numerically before strings. */
@@ -22,11 +20,11 @@
 #include "busca_csv.h"
 #include "busca_plot.h"
 #include "cli.h"
-#include "cli_labels.h"
+#include "cli_figure.h"
 
 static const char *const CMD = "plot";
 
-enum { MAX_BY = 8, MAX_WHERE = 64, MAX_DASHED = 64, MAX_INPUTS = 64, MAX_LABELS = 64 };
+enum { MAX_BY = 8, MAX_WHERE = 64, MAX_DASHED = 64, MAX_INPUTS = 64 };
 
 /* Relative tolerances: grouping x values (the same grid value written by
  * the same program), and matching --where / --dashed values typed by a
@@ -36,19 +34,11 @@ enum { MAX_BY = 8, MAX_WHERE = 64, MAX_DASHED = 64, MAX_INPUTS = 64, MAX_LABELS 
 
 typedef struct filter {
   const char *column; /* --where COLUMN=VALUE, or --dashed [COLUMN=]VALUE */
-  char name[256];     /* storage of a column given before '=' (and a value) */
+  char name[128];     /* storage of a column given before '=' */
   const char *value;
   int numeric;        /* value parsed as a number */
   double num;
 } filter;
-
-/* --label COLUMN=VALUE=TEXT (which.column / which.value) and
- * --name COLUMN=TEXT (which.column only). */
-typedef struct label_rule {
-  filter which;
-  const char *text;
-  int used;
-} label_rule;
 
 typedef struct plot_opts {
   const char *inputs[MAX_INPUTS];
@@ -61,10 +51,8 @@ typedef struct plot_opts {
   filter dashed[MAX_DASHED];
   int n_dashed;
   int raw, no_errors, table;
-  label_rule labels[MAX_LABELS], names[MAX_BY];
-  int n_labels, n_names;
-  const char *format; /* --format, else from -o */
   busca_plot_def def;
+  cli_figure_opts fig;
 } plot_opts;
 
 typedef struct series_key {
@@ -107,11 +95,10 @@ static void usage(void) {
       "the sample standard deviation (no bar when n = 1). Empty fields are\n"
       "missing values: a row with an empty x or y is skipped.\n"
       "\n"
-      "data:\n"
       "  -x COLUMN          x values (numeric column)\n"
       "  -y COLUMN          y values (numeric column)\n"
-      "  --by COLUMN        one series per distinct value; repeat for one series\n"
-      "                     per combination (up to %d)\n"
+      "  --by COLUMN        one series per distinct value (legend: see below);\n"
+      "                     repeat for one series per combination (up to %d)\n"
       "  --where COL=VALUE  keep only rows with COL equal to VALUE; numbers match\n"
       "                     when within 1e-5 relative (six significant digits are\n"
       "                     enough) and may be written 10^E (--where alpha=10^-1.9);\n"
@@ -120,62 +107,28 @@ static void usage(void) {
       "  --mean             average over trials, error bars = standard error\n"
       "                     (the default)\n"
       "  --raw              one point per row instead (no averaging, no bars)\n"
-      "  --table            print the plotted points as CSV instead of drawing:\n"
-      "                     the --by columns, X, Y (the mean), Y_se (its standard\n"
-      "                     error, empty when n = 1 or --raw) and n (rows averaged)\n"
-      "\n",
-      MAX_BY);
-  fputs(
-      "figure:\n"
-      "  -o FILE            output, written whole or not at all (\"-\" is stdout);\n"
-      "                     the format follows the extension: .svg, .pdf or .png\n"
-      "                     (the CSV with --table, default stdout)\n"
-      "  --format F         svg, pdf or png, whatever the extension (default for\n"
-      "                     \"-\": svg)\n"
-      "  --width W, --height H\n"
-      "                     size (default 720 x 480, at least 200 x 150): pixels\n"
-      "                     of a PNG, CSS pixels (1/96 in) of an SVG, points of a PDF\n"
-      "  --font-size S      base font size in the same units (default 13)\n"
-      "  --title TEXT, --xlabel TEXT, --ylabel TEXT\n"
-      "                     title and axis labels (default: a description of a\n"
-      "                     known busca column, e.g. \"flow q (vehicles/cell/step)\",\n"
-      "                     else the column name). Text may use _{sub} and ^{sup}:\n"
-      "                     --ylabel \"T_{cap} (steps)\", --title \"f_{B} = 1\"\n"
-      "  --logx, --logy     log10 axes with decades (points <= 0 are not drawn)\n"
-      "  --xmin X, --xmax X, --ymin Y, --ymax Y\n"
-      "                     axis limits (default: from the data)\n"
       "  --no-errors        hide the error bars\n"
-      "  --no-markers       lines only; --no-grid: no grid lines\n"
       "  --dashed [COL=]VALUE  draw the series whose --by column COL (default: the\n"
       "                     first --by) equals VALUE dashed, e.g. a baseline;\n"
       "                     repeatable\n"
-      "\n",
-      stdout);
-  fputs(
-      "legend (one entry per series, its --by values joined by commas):\n"
-      "  --legend WHERE     best (default: inside, in a corner where it covers no\n"
-      "                     data, else outside), top-right, top-left, bottom-right,\n"
-      "                     bottom-left, outside (right of the plot), below (under\n"
-      "                     it, in rows), none\n"
-      "  --legend-title TEXT  a heading over the entries\n"
-      "  --name COLUMN=TEXT   how a --by column is named in the entries: known\n"
-      "                     columns have a symbol (density_requested -> \xcf\x81, alpha\n"
-      "                     -> \xce\xb1, bus_fraction -> f_{B}; model and car_following show\n"
-      "                     the value alone), others their name; an empty TEXT\n"
-      "                     shows the value alone\n"
-      "  --label COLUMN=VALUE=TEXT  the text of one value's part of the entries,\n"
-      "                     e.g. --label density_requested=0.3=\"\xcf\x81 = 0.3 (dense)\" or\n"
-      "                     --label car_following=IDM=\"SUMO IDM\"; empty TEXT drops\n"
-      "                     the part; repeatable\n"
-      "\n"
-      "exit status: 0 success, 1 the figure or table could not be written, 2 a\n"
-      "bad command line or input (a missing file, an unknown column, a value\n"
-      "that is not a number, no rows left).\n"
+      "  --logx, --logy     log10 axes (points <= 0 are not drawn)\n"
+      "  --xlabel TEXT, --ylabel TEXT, --title TEXT\n"
+      "                     axis labels and title\n"
+      "  --xmin X, --xmax X, --ymin Y, --ymax Y\n"
+      "                     axis limits (default: from the data)\n"
+      "  --width W, --height H\n"
+      "                     size (default 720 x 480; at least 200 x 150)\n"
+      "  --table            print the plotted points as CSV instead of drawing:\n"
+      "                     the --by columns, X, Y (the mean), Y_se (its standard\n"
+      "                     error, empty when n = 1 or --raw) and n (rows averaged)\n"
+      "  -o FILE            output (a figure; the CSV with --table, default stdout);\n"
+      "                     written whole or not at all, \"-\" is stdout\n"
       "\n"
       "examples:\n"
       "  busca plot fd.csv -x density -y flow --by alpha --where bus_fraction=1 -o fd.pdf\n"
       "  busca plot sva.csv -x alpha -y speed --by density_requested --logx -o sva.png\n",
-      stdout);
+      MAX_BY);
+  cli_figure_usage();
 }
 
 /* Small helpers ------------------------------------------------------------ */
@@ -286,65 +239,14 @@ static int parse_size(const char *opt, const char *text, int64_t min, int *out) 
   return 1;
 }
 
-static int parse_font_size(const char *text, double *out) {
-  double v;
-  if (!parse_number(text, &v) || !(v >= 4 && v <= 200)) {
-    cli_error(CMD, "bad value '%s' for --font-size: allowed is a number in [4, 200]", text);
-    return 0;
-  }
-  *out = v;
-  return 1;
-}
-
-static int parse_legend(const char *text, busca_plot_def *def) {
-  if (busca_plot_legend_parse(text, &def->legend)) return 1;
-  cli_error(CMD, "bad value '%s' for --legend: allowed are %s", text, BUSCA_PLOT_LEGEND_NAMES);
-  return 0;
-}
-
-/* --name COLUMN=TEXT or --label COLUMN=VALUE=TEXT (with_value). */
-static int parse_label(const char *opt, const char *text, int with_value, label_rule *r) {
-  const char *eq = strchr(text, '=');
-  const char *eq2 = eq && with_value ? strchr(eq + 1, '=') : eq;
-  if (!eq || !eq2 || eq == text) {
-    cli_error(CMD, "bad value '%s' for %s: allowed is %s", text, opt,
-              with_value ? "COLUMN=VALUE=TEXT" : "COLUMN=TEXT");
-    return 0;
-  }
-  size_t len = (size_t)(eq2 - text);
-  char spec[256];
-  if (len >= sizeof spec) {
-    cli_error(CMD, "bad value '%s' for %s: longer than %zu characters before the text", text,
-              opt, sizeof spec - 1);
-    return 0;
-  }
-  memcpy(spec, text, len);
-  spec[len] = '\0';
-  if (!with_value) {
-    memcpy(r->which.name, spec, len + 1);
-    r->which.column = r->which.name;
-    r->which.value = "";
-  } else if (!parse_filter(opt, spec, NULL, &r->which)) {
-    return 0;
-  } else {
-    /* the value points into spec: keep it in the filter's own storage */
-    size_t col = strlen(r->which.name);
-    memcpy(r->which.name + col + 1, eq + 1, (size_t)(eq2 - eq - 1));
-    r->which.name[col + 1 + (size_t)(eq2 - eq - 1)] = '\0';
-    r->which.value = r->which.name + col + 1;
-  }
-  r->text = eq2 + 1;
-  return 1;
-}
-
 /* Options that take a value; returns 1 handled, 0 not one of them, -1 error. */
 static int parse_valued(int argc, char **argv, int *i, plot_opts *o) {
+  int fig = cli_figure_option(CMD, argc, argv, i, &o->fig, &o->def);
+  if (fig) return fig;
   static const char *const names[] = {"-x",       "-y",       "--by",     "--where",
                                       "--dashed", "--xlabel", "--ylabel", "--title",
                                       "--xmin",   "--xmax",   "--ymin",   "--ymax",
-                                      "--width",  "--height", "-o",       "--output",
-                                      "--format", "--legend", "--legend-title",
-                                      "--label",  "--name",   "--font-size"};
+                                      "--width",  "--height", "-o",       "--output"};
   for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k) {
     int bad = 0;
     const char *v = cli_option(CMD, argc, argv, i, names[k], &bad);
@@ -357,22 +259,6 @@ static int parse_valued(int argc, char **argv, int *i, plot_opts *o) {
     else if (!strcmp(n, "--xlabel")) o->def.x_label = v;
     else if (!strcmp(n, "--ylabel")) o->def.y_label = v;
     else if (!strcmp(n, "--title")) o->def.title = v;
-    else if (!strcmp(n, "--legend-title")) o->def.legend_title = v;
-    else if (!strcmp(n, "--format")) o->format = v;
-    else if (!strcmp(n, "--legend")) return parse_legend(v, &o->def) ? 1 : -1;
-    else if (!strcmp(n, "--font-size")) return parse_font_size(v, &o->def.font_size) ? 1 : -1;
-    else if (!strcmp(n, "--label") || !strcmp(n, "--name")) {
-      int named = !strcmp(n, "--name");
-      int *count = named ? &o->n_names : &o->n_labels;
-      int cap = named ? MAX_BY : MAX_LABELS;
-      if (*count == cap) {
-        cli_error(CMD, "too many %s options: allowed are at most %d", n, cap);
-        return -1;
-      }
-      label_rule *r = named ? &o->names[*count] : &o->labels[*count];
-      if (!parse_label(n, v, !named, r)) return -1;
-      ++*count;
-    }
     else if (!strcmp(n, "--xmin")) return parse_limit(n, v, &o->def.x_min) ? 1 : -1;
     else if (!strcmp(n, "--xmax")) return parse_limit(n, v, &o->def.x_max) ? 1 : -1;
     else if (!strcmp(n, "--ymin")) return parse_limit(n, v, &o->def.y_min) ? 1 : -1;
@@ -411,8 +297,6 @@ static int parse_flag(const char *arg, plot_opts *o) {
   else if (!strcmp(arg, "--logx")) o->def.log_x = 1;
   else if (!strcmp(arg, "--logy")) o->def.log_y = 1;
   else if (!strcmp(arg, "--table")) o->table = 1;
-  else if (!strcmp(arg, "--no-markers")) o->def.markers = 0;
-  else if (!strcmp(arg, "--no-grid")) o->def.grid = 0;
   else return 0;
   return 1;
 }
@@ -438,43 +322,6 @@ static int check_limits(const plot_opts *o) {
   return 1;
 }
 
-/* The figure's format: --format, else the extension of -o ("-": SVG). */
-static int check_format(plot_opts *o) {
-  if (o->format) {
-    if (busca_plot_format_parse(o->format, &o->def.format)) return 1;
-    cli_error(CMD, "bad value '%s' for --format: allowed are %s", o->format,
-              BUSCA_PLOT_FORMAT_NAMES);
-    return 0;
-  }
-  if (!strcmp(o->out, "-")) {
-    o->def.format = BUSCA_PLOT_SVG;
-    return 1;
-  }
-  if (busca_plot_format_of_path(o->out, &o->def.format)) return 1;
-  cli_error(CMD, "cannot tell the figure format of '%s': allowed extensions are .svg, .pdf, "
-            ".png (or give --format svg|pdf|png)", o->out);
-  return 0;
-}
-
-static int is_by_column(const plot_opts *o, const char *column) {
-  for (int b = 0; b < o->n_by; ++b)
-    if (!strcmp(column, o->by[b])) return 1;
-  return 0;
-}
-
-/* --label and --name name --by columns. */
-static int check_label_columns(const plot_opts *o) {
-  for (int k = 0; k < o->n_labels + o->n_names; ++k) {
-    const label_rule *r = k < o->n_labels ? &o->labels[k] : &o->names[k - o->n_labels];
-    if (is_by_column(o, r->which.column)) continue;
-    cli_error(CMD, "bad value '%s' for %s: %s is not a --by column%s", r->which.column,
-              k < o->n_labels ? "--label" : "--name", r->which.column,
-              o->n_by ? "" : " (there is no --by)");
-    return 0;
-  }
-  return 1;
-}
-
 static int check_opts(plot_opts *o) {
   if (o->n_inputs == 0) {
     cli_error(CMD, "no input: give a result CSV (see busca plot --help)");
@@ -488,8 +335,8 @@ static int check_opts(plot_opts *o) {
     cli_error(CMD, "no output file: give -o FILE.svg, FILE.pdf or FILE.png (or --table for CSV)");
     return 0;
   }
-  if (!o->table && !check_format(o)) return 0;
-  if (!check_label_columns(o)) return 0;
+  if (!cli_figure_check(CMD, &o->fig, &o->def, o->table ? NULL : o->out, o->by, o->n_by))
+    return 0;
   if (o->n_dashed > 0 && o->n_by == 0) {
     cli_error(CMD, "--dashed '%s' needs --by: it picks series by their --by value",
               o->dashed[0].value);
@@ -776,21 +623,17 @@ static int compare_points(const void *pa, const void *pb) {
   return a->order < b->order ? -1 : a->order > b->order;
 }
 
-static char *series_label(const plot_opts *o, const series_key *key) {
-  char buf[1024];
-  size_t used = 0;
-  buf[0] = '\0';
-  for (int k = 0; k < o->n_by && used < sizeof buf; ++k) {
-    double v;
-    const char *s = key->values[k];
-    if (parse_number(s, &v))
-      used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s=%.6g", k ? ", " : "",
-                               o->by[k], v);
-    else
-      used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s=%s", k ? ", " : "",
-                               o->by[k], s);
-  }
-  return copy_string(buf);
+/* --label values match as --where values do. */
+static int label_matches(const char *field, const char *value) {
+  filter f;
+  memset(&f, 0, sizeof f);
+  f.value = value;
+  f.numeric = parse_user_number(value, &f.num);
+  return value_matches(field, &f);
+}
+
+static char *series_label(plot_opts *o, const series_key *key) {
+  return cli_figure_label(&o->fig, o->by, key->values, o->n_by, label_matches);
 }
 
 static int series_dashed(const plot_opts *o, const series_key *key) {
@@ -850,7 +693,7 @@ static void agg_free(agg_series *a, size_t n) {
 }
 
 /* Series in key order; *order[k] is the dataset series of output k. */
-static agg_series *aggregate(const plot_opts *o, dataset *d, size_t **order) {
+static agg_series *aggregate(plot_opts *o, dataset *d, size_t **order) {
   sort_opts = o;
   sort_data = d;
   qsort(d->pts, d->n_pts, sizeof *d->pts, compare_points);
@@ -952,100 +795,32 @@ static int write_table(const plot_opts *o, const dataset *d, const agg_series *a
   return 1;
 }
 
-/* Figure --------------------------------------------------------------------- */
-
-/* One --by column's part of a legend entry: its --label, else "symbol =
- * value" (the --name, the column's symbol or its name; an empty name leaves
- * the value alone); nothing for a missing value. */
-static void label_part(plot_opts *o, int k, const char *value, char *buf, size_t size) {
-  const char *column = o->by[k];
-  buf[0] = '\0';
-  for (int j = 0; j < o->n_labels; ++j) {
-    label_rule *r = &o->labels[j];
-    if (strcmp(r->which.column, column) || !value_matches(value, &r->which)) continue;
-    r->used = 1;
-    snprintf(buf, size, "%s", r->text);
-    return;
-  }
-  if (!*value) return;
-  const char *name = cli_label_symbol(column);
-  for (int j = 0; j < o->n_names; ++j)
-    if (!strcmp(o->names[j].which.column, column)) name = o->names[j].text;
-  if (!name) name = column;
-  char v[256];
-  cli_label_value(column, value, v, sizeof v);
-  if (*name)
-    snprintf(buf, size, "%s = %s", name, v);
-  else
-    snprintf(buf, size, "%s", v);
-}
-
-/* The legend entry of a series: its parts joined by ", ". */
-static char *legend_label(plot_opts *o, const series_key *key) {
-  char buf[1024], part[512];
-  size_t used = 0;
-  buf[0] = '\0';
-  for (int k = 0; k < o->n_by && used < sizeof buf; ++k) {
-    label_part(o, k, key->values[k], part, sizeof part);
-    if (!*part) continue;
-    used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s", used ? ", " : "", part);
-  }
-  return copy_string(buf);
-}
-
-/* --label values must name a series (catches typos). */
-static int check_labels_used(const plot_opts *o) {
-  for (int j = 0; j < o->n_labels; ++j) {
-    const filter *f = &o->labels[j].which;
-    if (o->labels[j].used) continue;
-    cli_error(CMD, "bad value '%s=%s=%s' for --label: no series has %s=%s", f->column, f->value,
-              o->labels[j].text, f->column, f->value);
+static int write_svg(const plot_opts *o, const agg_series *a, size_t n) {
+  if (!cli_figure_labels_used(CMD, &o->fig)) return -1;
+  busca_plot_series *s = calloc(n ? n : 1, sizeof *s);
+  if (!s) {
+    cli_error(CMD, "out of memory");
     return 0;
   }
-  return 1;
-}
-
-/* Draws the series; 0 done, 1 the file could not be written, 2 a --label
- * that matches no series. */
-static int write_figure(plot_opts *o, const dataset *d, const agg_series *a,
-                        const size_t *order) {
-  size_t n = d->n_series;
-  busca_plot_series *s = calloc(n ? n : 1, sizeof *s);
-  char **labels = calloc(n ? n : 1, sizeof *labels);
-  int rc = 1;
-  if (!s || !labels) {
-    cli_error(CMD, "out of memory");
-    goto done;
-  }
   for (size_t k = 0; k < n; ++k) {
-    if (o->n_by && !(labels[k] = legend_label(o, &d->keys[order[k]]))) {
-      cli_error(CMD, "out of memory");
-      goto done;
-    }
-    s[k].label = labels[k];
+    s[k].label = o->n_by ? a[k].label : NULL;
     s[k].n = a[k].n;
     s[k].x = a[k].x;
     s[k].y = a[k].y;
     s[k].err = o->raw || o->no_errors ? NULL : a[k].err;
     s[k].dashed = a[k].dashed;
   }
-  if (!check_labels_used(o)) {
-    rc = 2;
-    goto done;
-  }
   busca_plot_def def = o->def;
-  if (!def.x_label) def.x_label = cli_label_axis(o->x) ? cli_label_axis(o->x) : o->x;
-  if (!def.y_label) def.y_label = cli_label_axis(o->y) ? cli_label_axis(o->y) : o->y;
+  if (!def.x_label) def.x_label = cli_figure_axis_label(o->x);
+  if (!def.y_label) def.y_label = cli_figure_axis_label(o->y);
   busca_diag diag;
-  if (busca_plot_write(o->out, &def, s, n, &diag) != BUSCA_OK)
-    cli_error(CMD, "%s", diag.message);
-  else
-    rc = 0;
-done:
-  for (size_t k = 0; labels && k < n; ++k) free(labels[k]);
-  free(labels);
+  busca_status st = busca_plot_write(o->out, &def, s, n, &diag);
   free(s);
-  return rc;
+  if (st != BUSCA_OK) {
+    cli_error(CMD, "%s", diag.message);
+    return 0;
+  }
+  return 1;
 }
 
 int cli_plot_main(int argc, char **argv) {
@@ -1070,7 +845,11 @@ int cli_plot_main(int argc, char **argv) {
   size_t *order = NULL;
   agg_series *a = ok ? aggregate(&o, &d, &order) : NULL;
   int rc = 2;
-  if (a) rc = o.table ? (write_table(&o, &d, a, order) ? 0 : 1) : write_figure(&o, &d, a, order);
+  if (a && o.table) rc = write_table(&o, &d, a, order) ? 0 : 1;
+  if (a && !o.table) {
+    int w = write_svg(&o, a, d.n_series); /* 1 written, 0 failed, -1 a bad --label */
+    rc = w > 0 ? 0 : w < 0 ? 2 : 1;
+  }
   agg_free(a, d.n_series);
   free(order);
   dataset_free(&d);

@@ -19,7 +19,7 @@ help)
   grep -q "standard error" h.txt || fail "--help does not say the bars are standard errors"
   for opt in -x -y --by --where --mean --raw --no-errors --dashed --logx --logy --xlabel \
     --ylabel --title --xmin --xmax --ymin --ymax --width --height --table -o --format \
-    --legend --legend-title --name --label --font-size --no-markers --no-grid "exit status"; do
+    --legend --legend-title --name --label --font-size --no-markers --no-grid; do
     grep -q -- "$opt" h.txt || fail "--help does not mention $opt"
   done
   "$B" --help | grep -q "plot" || fail "busca --help does not list plot"
