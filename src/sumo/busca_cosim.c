@@ -572,18 +572,44 @@ static busca_status lost_vehicle(busca_cosim *c, const char *what, busca_diag *d
   return busca_diag_set(diag, BUSCA_ERR_SUMO, "a vehicle %s at t=%.2f s", what, c->time);
 }
 
+/* Car-following models that collide at long steps in busca's runs, and the
+ * longest step length of 1.65, 0.825, 0.55, 0.33 s at which three check
+ * cases ran collision-free (L = 300, 300 + 300 steps, alpha = 0.05: one lane
+ * of buses at rho = 0.2 and 0.5, two lanes half buses at 0.3; SUMO 1.15). */
+static const struct {
+  const char *model;
+  double step;
+} short_steps[] = {{"W99", 0.825}, {"BKerner", 0.55}, {"CACC", 0.55}, {"PWagner2009", 0.33}};
+
+/* What to try after a collision: a shorter --step-length. */
+static void collision_hint(const busca_cosim *c, char *buf, size_t size) {
+  for (size_t k = 0; k < sizeof short_steps / sizeof short_steps[0]; ++k)
+    if (!strcmp(c->def.car_following, short_steps[k].model) &&
+        c->dt > short_steps[k].step + 1e-9) {
+      snprintf(buf, size,
+               "%s collides at --step-length %g; a shorter step avoids it (%g or less ran "
+               "without collisions, see the README's model table)",
+               c->def.car_following, c->dt, short_steps[k].step);
+      return;
+    }
+  snprintf(buf, size,
+           "with %s at --step-length %g; a shorter step (e.g. --step-length %g) may avoid it",
+           c->def.car_following, c->dt, c->dt > 0.56 ? 0.55 : 0.165);
+}
+
 static busca_status check_counters(busca_cosim *c, busca_diag *diag) {
   busca_sumo_counters k;
   busca_status st = busca_sumo_counters_read_events(&k, diag);
   if (st != BUSCA_OK) return st;
   if (k.colliding > 0) {
-    char ids[256];
+    char ids[256], hint[256];
+    collision_hint(c, hint, sizeof hint);
     if (busca_sumo_colliding_ids(ids, sizeof ids, NULL, NULL) == BUSCA_OK && ids[0])
-      return busca_diag_set(diag, BUSCA_ERR_SUMO, "vehicles %s collided at t=%.2f s", ids,
-                            c->time);
+      return busca_diag_set(diag, BUSCA_ERR_SUMO, "vehicles %s collided at t=%.2f s: %s", ids,
+                            c->time, hint);
     return busca_diag_set(diag, BUSCA_ERR_SUMO,
-                          "SUMO reports a collision of %d vehicles at t=%.2f s", k.colliding,
-                          c->time);
+                          "SUMO reports a collision of %d vehicles at t=%.2f s: %s", k.colliding,
+                          c->time, hint);
   }
   if (k.teleports_starting > 0) return lost_vehicle(c, "teleported", diag);
   if (k.arrived > 0) return lost_vehicle(c, "left the network", diag);

@@ -36,6 +36,10 @@ bad_values)
   expect_error 2 "density" --density 2
   expect_error 2 "unknown <sumo> attribute 'car_follow'" "$D/bad_sumo_attr.xml"
   expect_error 1 "no_such_state.csv" --state "$W/no_such_state.csv"
+  # W99 collides at SUMO steps of 1.65 s: the error says that a shorter step avoids it
+  W99="--cells 300 --density 0.2 --alpha 0.05 --transient 300 --steps 300 --car-following W99"
+  expect_error 1 "collided at t=6.60 s: W99 collides at --step-length 1.65; a shorter step avoids it (0.825 or less" $W99
+  "$B" sumo $W99 --step-length 0.825 -o "$W/w99.csv" 2>"$W/err" || fail "W99 at 0.825 s: $(cat "$W/err")"
   expect_error 1 "$W/no/dir" --cells 100 --steps 2 --transient 0 -o "$W/no/dir/out.csv"
   [ ! -e "$W/no/dir/out.csv" ] || fail "a failed run left its CSV"
   ;;
