@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static int failures;
@@ -72,6 +73,30 @@ static int failures;
       failures++;                                                                \
     }                                                                            \
   } while (0)
+
+/* A whole file in a NUL-terminated malloc'd buffer, its size in *len (may be
+ * NULL); NULL if it cannot be opened. Aborts when out of memory. */
+static inline char *check_read_file(const char *path, size_t *len) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return NULL;
+  char *buf = NULL;
+  size_t cap = 0, n = 0;
+  for (;;) {
+    if (n + 4096 + 1 > cap) {
+      cap = cap ? 2 * cap : 8192;
+      char *b = (char *)realloc(buf, cap);
+      if (!b) abort();
+      buf = b;
+    }
+    size_t got = fread(buf + n, 1, 4096, fp);
+    n += got;
+    if (got == 0) break;
+  }
+  fclose(fp);
+  buf[n] = 0;
+  if (len) *len = n;
+  return buf;
+}
 
 /* One case of a test program, and the program's main: `prog CASE` runs
  * one case, `prog all` every case with a line each, `prog --list` names

@@ -111,14 +111,12 @@ spacetime)
   "$B" run $R --spacetime st.pdf --spacetime-scale 2x3 -o /dev/null || fail "pdf"
   "$B" run $R --spacetime st.png -o /dev/null || fail "png"
   "$B" run $R --spacetime raw.png --spacetime-scale raw -o /dev/null || fail "raw"
-  head -c 300 st.svg | grep -q "<svg" || fail "st.svg is not an SVG"
-  [ "$(head -c 5 st.pdf)" = "%PDF-" ] || fail "st.pdf is not a PDF"
-  for f in st.png raw.png; do
-    [ "$(od -An -tx1 -N8 $f | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "$f: no PNG signature"
-  done
+  is_figure svg st.svg
+  is_figure pdf st.pdf
+  is_figure png st.png
+  is_figure png raw.png
   # raw: 2 x 500 cells + a 4-pixel gap wide, steps 0..60 tall
-  [ "$(od -An -tu1 -j16 -N8 raw.png | tr -s ' ' | sed 's/^ //')" = "0 0 3 236 0 0 0 61" ] ||
-    fail "raw.png is not 1004 x 61: $(od -An -tu1 -j16 -N8 raw.png)"
+  [ "$(png_size raw.png)" = "1004 61" ] || fail "raw.png is not 1004 x 61: $(png_size raw.png)"
   grep -q '^<title>CA: L = 500, N = 2, ρ = 0.3, f_B = 0.5, α = 0.1, c = 5</title>$' st.svg ||
     fail "title: $(grep '<title>' st.svg)"
   grep -q '^key: full bus$' st.svg || fail "no full bus in the key (capacity 5)"

@@ -60,3 +60,19 @@ same_table() {
     END { if (ng != nw) { print ng " lines, want " nw; bad = 1 }; exit bad }' "$2" "$1" ||
     fail "$1 differs from $2"
 }
+
+# is_figure FORMAT FILE: FILE starts as an svg, pdf or png file does, or fail.
+is_figure() {
+  case $1 in
+  svg) head -c 300 "$2" | grep -q "<svg" ;;
+  pdf) [ "$(head -c 5 "$2")" = "%PDF-" ] ;;
+  png) [ "$(od -An -tx1 -N8 "$2" | tr -d ' \n')" = 89504e470d0a1a0a ] ;;
+  *) false ;;
+  esac || fail "$2 is not a $1 file"
+}
+
+# png_size FILE: "WIDTH HEIGHT" of a PNG, from its IHDR chunk.
+png_size() {
+  od -An -tu1 -j16 -N8 "$1" |
+    awk '{ printf "%d %d\n", (($1 * 256 + $2) * 256 + $3) * 256 + $4, (($5 * 256 + $6) * 256 + $7) * 256 + $8 }'
+}

@@ -109,16 +109,13 @@ figures)
   "$B" plot $P --format png -o fd.img || fail "plot --format png"
   "$B" plot $P --format pdf -o - >stdout.pdf || fail "plot pdf to stdout"
   "$B" plot $P -o - >stdout.svg || fail "plot svg to stdout"
-  head -c 300 fd.svg | grep -q "<svg" || fail "fd.svg is not an SVG"
-  head -c 300 stdout.svg | grep -q "<svg" || fail "stdout is not an SVG by default"
-  [ "$(head -c 5 fd.pdf)" = "%PDF-" ] || fail "fd.pdf is not a PDF"
-  [ "$(head -c 5 stdout.pdf)" = "%PDF-" ] || fail "--format pdf to stdout"
-  for f in fd.png fd.img; do
-    [ "$(head -c 8 $f | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "$f: no PNG signature"
-  done
-  # IHDR: width and height, big-endian, at bytes 16..23
-  [ "$(od -An -tu1 -j16 -N8 fd.png | tr -s ' ' | sed 's/^ //')" = "0 0 2 128 0 0 1 144" ] ||
-    fail "fd.png is not 640 x 400: $(od -An -tu1 -j16 -N8 fd.png)"
+  is_figure svg fd.svg
+  is_figure svg stdout.svg # "-" is SVG by default
+  is_figure pdf fd.pdf
+  is_figure pdf stdout.pdf
+  is_figure png fd.png
+  is_figure png fd.img
+  [ "$(png_size fd.png)" = "640 400" ] || fail "fd.png is not 640 x 400: $(png_size fd.png)"
   # the SVG's words in plain text: title, axis labels, the legend's entries
   grep -q '<title>small sweep</title>' fd.svg || fail "title"
   grep -q '^x: density ρ (vehicles/cell)$' fd.svg || fail "x label from the column: $(grep '^x:' fd.svg)"

@@ -49,28 +49,6 @@ static int clean_dir(void) {
   return n;
 }
 
-static char *slurp(const char *path, size_t *len) {
-  FILE *fp = fopen(path, "rb");
-  if (!fp) return NULL;
-  char *buf = NULL;
-  size_t cap = 0, n = 0;
-  for (;;) {
-    if (n + 4096 + 1 > cap) {
-      cap = cap ? 2 * cap : 65536;
-      char *b = realloc(buf, cap);
-      if (!b) break;
-      buf = b;
-    }
-    size_t got = fread(buf + n, 1, 4096, fp);
-    n += got;
-    if (got == 0) break;
-  }
-  fclose(fp);
-  if (buf) buf[n] = '\0';
-  *len = n;
-  return buf;
-}
-
 /* A fundamental diagram: q vs rho for three alphas, one value missing. */
 enum { N = 49 };
 static double rho[N], q[3][N], err[N];
@@ -121,7 +99,7 @@ static void case_formats(void) {
     def.format = f[k].format;
     CHECK_OK(busca_plot_write(in_dir(f[k].name), &def, s, 3, &d), &d);
     size_t len = 0;
-    char *buf = slurp(in_dir(f[k].name), &len);
+    char *buf = check_read_file(in_dir(f[k].name), &len);
     CHECK(buf && len > 1000);
     if (buf) CHECK(memcmp(buf, f[k].magic, f[k].magic_len) == 0);
     if (buf && k == 0) CHECK_HAS(buf, "<svg");
@@ -140,7 +118,7 @@ static void case_svg_words(void) {
   busca_diag d;
   CHECK_OK(busca_plot_write(in_dir("fd.svg"), &def, s, 3, &d), &d);
   size_t len = 0;
-  char *svg = slurp(in_dir("fd.svg"), &len);
+  char *svg = check_read_file(in_dir("fd.svg"), &len);
   CHECK_HAS(svg, "<title>Fundamental diagram, f_B = 1</title>");
   CHECK_HAS(svg, "x: density \xcf\x81\n");
   CHECK_HAS(svg, "series: \xce\xb1 = 10^\xe2\x88\x92" "3\n");
@@ -465,7 +443,7 @@ static void case_spacetime_figure(void) {
     CHECK_OK(busca_plot_spacetime_write(in_dir(names[f]), st, &def, &d), &d);
   }
   size_t len = 0;
-  char *svg = slurp(in_dir("st.svg"), &len);
+  char *svg = check_read_file(in_dir("st.svg"), &len);
   CHECK_HAS(svg, "<title>test f_B = 1</title>");
   CHECK_HAS(svg, "key: waiting passenger\n");
   CHECK_HAS(svg, "key: full bus\n");
