@@ -135,7 +135,8 @@ busca_status busca_plot_write(const char *path, const busca_plot_def *def,
  * and MEAN above. Bin size auto (both 0): the smallest whole factors that
  * fit all panels into max_width x max_height pixels; a side smaller than
  * that is magnified by the whole factor (at most 8) that keeps it inside
- * (the same factor for both when both are small).
+ * (the same factor for both when both are small). Whatever the bin size, a
+ * panel is magnified by whole factors to at least 200 x 150 pixels.
  * The key names the rule and factors used, and the kinds that occur. Only
  * the recorded rows are drawn. */
 

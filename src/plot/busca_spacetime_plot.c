@@ -80,6 +80,10 @@ void busca_plot_spacetime_layout(const busca_spacetime *st, const busca_plot_spa
   if (sy <= 0) sy = 1;
   *cells_per_px = (int)(sx < INT32_MAX ? sx : INT32_MAX);
   *steps_per_px = (int)(sy < INT32_MAX ? sy : INT32_MAX);
+  /* a panel of at least 200 x 150 pixels, so that its axes can be read */
+  int64_t bins_x = ceil_div(cells, sx), bins_y = ceil_div(rows, sy);
+  if (bins_x * zx < 200) zx = ceil_div(200, bins_x);
+  if (bins_y * zy < 150) zy = ceil_div(150, bins_y);
   *zoom_x = (int)(zx > 1 ? zx : 1);
   *zoom_y = (int)(zy > 1 ? zy : 1);
   *bin = def->bin != BUSCA_BIN_AUTO ? def->bin : sx * sy <= 8 ? BUSCA_BIN_PRIORITY : BUSCA_BIN_MEAN;
@@ -170,10 +174,24 @@ static cairo_surface_t *panel_image(binner *b, int lane) {
 typedef struct st_layout {
   double fs_tick, fs_label, fs_title, fs_key;
   double left, top, panel_w, panel_h, gap, key_y;
+  double minutes_x; /* the baseline of the minutes axis label */
   int width, height;
 } st_layout;
 
 static const double TICK = 5;
+
+static void bin_note(const binner *b, char *buf, size_t size);
+
+/* Widest line under the panels: the key with every kind, or the bin note. */
+static double key_width(cairo_t *cr, const binner *b, double fs) {
+  double w = 0, sw = 0.9 * fs;
+  for (int k = KIND_PASSENGER; k < KINDS; ++k)
+    w += sw + fs + busca_figure_text_width(cr, kind_name[k], fs, FONT_REGULAR) + 1.2 * fs;
+  char note[200];
+  bin_note(b, note, sizeof note);
+  double n = busca_figure_text_width(cr, note, fs, FONT_REGULAR);
+  return n > w ? n : w;
+}
 
 static void make_layout(cairo_t *cr, const busca_plot_spacetime_def *def, const binner *b,
                         int lanes, int64_t first, int64_t last, st_layout *l) {
@@ -200,7 +218,11 @@ static void make_layout(cairo_t *cr, const busca_plot_spacetime_def *def, const 
   double below = TICK + 0.45 * l->fs_tick + 1.1 * l->fs_tick + 1.45 * F;
   l->key_y = l->top + l->panel_h + below + 0.9 * F;
   double bottom = below + 0.9 * F + 2 * 1.6 * l->fs_key + 0.6 * F;
-  l->width = (int)ceil(l->left + lanes * l->panel_w + (lanes - 1) * l->gap + right);
+  double w = l->left + lanes * l->panel_w + (lanes - 1) * l->gap + right;
+  l->minutes_x = w - 0.6 * F;
+  double key = l->left + key_width(cr, b, l->fs_key) + 0.6 * F;
+  double head = busca_figure_text_width(cr, def->title, l->fs_title, FONT_BOLD) + 1.2 * F;
+  l->width = (int)ceil(w > key ? (w > head ? w : head) : (key > head ? key : head));
   l->height = (int)ceil(l->top + l->panel_h + bottom);
   l->left = floor(l->left);
   l->top = floor(l->top);
@@ -289,7 +311,7 @@ static void draw_panel_axes(cairo_t *cr, const busca_plot_spacetime_def *def, co
   }
   if (last_lane) {
     edge_ticks(cr, &minutes, 0, x1 + 0.5, y0, 1, l->fs_tick);
-    busca_figure_text(cr, l->width - 0.6 * def->font_size, y0 + 0.5 * l->panel_h, 0.5, 0, PI / 2,
+    busca_figure_text(cr, l->minutes_x, y0 + 0.5 * l->panel_h, 0.5, 0, PI / 2,
                       "time (min)", l->fs_label, FONT_REGULAR);
   }
 }
@@ -299,16 +321,24 @@ static void draw_panel_axes(cairo_t *cr, const busca_plot_spacetime_def *def, co
 /* "1 pixel = 5 cells x 4 steps; ..." */
 static void bin_note(const binner *b, char *buf, size_t size) {
   const char *times = "\xc3\x97";
-  if (b->zx > 1 || b->zy > 1)
-    snprintf(buf, size, "1 cell %s %d step%s = %d %s %d pixel%s", times, b->sy,
-             b->sy > 1 ? "s" : "", b->zx, times, b->zy, b->zx * b->zy > 1 ? "s" : "");
-  else if (b->sx == 1 && b->sy == 1)
-    snprintf(buf, size, "1 pixel = 1 cell %s 1 step", times);
+  char rows[64];
+  int timesteps = fabs(b->def->row_seconds - b->def->step_seconds) > 1e-9;
+  if (timesteps)
+    snprintf(rows, sizeof rows, "%d timestep%s of %g s", b->sy, b->sy > 1 ? "s" : "",
+             b->def->row_seconds);
   else
-    snprintf(buf, size, "1 pixel = %d cell%s %s %d step%s: %s", b->sx, b->sx > 1 ? "s" : "",
-             times, b->sy, b->sy > 1 ? "s" : "",
-             b->bin == BUSCA_BIN_MEAN ? "the mean colour of its cells"
-                                      : "coloured by the first of bus, car, passenger in it");
+    snprintf(rows, sizeof rows, "%d step%s", b->sy, b->sy > 1 ? "s" : "");
+  char pixels[32];
+  if (b->zx * b->zy > 1)
+    snprintf(pixels, sizeof pixels, "%d %s %d pixels", b->zx, times, b->zy);
+  else
+    snprintf(pixels, sizeof pixels, "1 pixel");
+  const char *rule = b->sx * b->sy == 1               ? ""
+                     : b->bin == BUSCA_BIN_MEAN ? ", the mean colour of its cells"
+                                                : ", coloured by the first of bus, car, "
+                                                  "passenger in it";
+  snprintf(buf, size, "%d cell%s %s %s = %s%s", b->sx, b->sx > 1 ? "s" : "", times, rows, pixels,
+           rule);
 }
 
 static void draw_key(cairo_t *cr, const binner *b, const st_layout *l) {

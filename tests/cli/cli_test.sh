@@ -120,8 +120,7 @@ spacetime)
   grep -q '^<title>CA: L = 500, N = 2, ρ = 0.3, f_B = 0.5, α = 0.1, c = 5</title>$' st.svg ||
     fail "title: $(grep '<title>' st.svg)"
   grep -q '^key: full bus$' st.svg || fail "no full bus in the key (capacity 5)"
-  grep -q '^bins: 1 pixel = 1 cell × 1 step' st.svg || grep -q '^bins: 1 cell × 1 step = ' st.svg ||
-    fail "bins: $(grep bins: st.svg)"
+  grep -q '^bins: 1 cell × 1 step = 1 × 8 pixels$' st.svg || fail "bins: $(grep bins: st.svg)"
   EXPECT_RC=2
   expect_error "bad value '0x2' for --spacetime-scale: allowed are auto, raw, C or CxS" \
     "$B" run $R --spacetime e.png --spacetime-scale 0x2

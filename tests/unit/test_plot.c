@@ -449,6 +449,20 @@ static void case_spacetime_figure(void) {
   CHECK_HAS(svg, "key: full bus\n");
   CHECK_HAS(svg, "bins: 1 cell \xc3\x97 1 step = 8 \xc3\x97 8 pixels\n");
   free(svg);
+  def.cells_per_px = 4; /* a block of cells, FCD rows of 0.55 s */
+  def.steps_per_px = 3;
+  def.row_seconds = 0.55;
+  def.bin = BUSCA_BIN_PRIORITY;
+  def.format = BUSCA_PLOT_SVG;
+  CHECK_OK(busca_plot_spacetime_write(in_dir("st.svg"), st, &def, &d), &d);
+  svg = check_read_file(in_dir("st.svg"), &len);
+  /* 10 x 7 bins: magnified to a panel of at least 200 x 150 pixels */
+  CHECK_HAS(svg, "bins: 4 cells \xc3\x97 3 timesteps of 0.55 s = 20 \xc3\x97 22 pixels, coloured "
+                 "by the first of bus, car, passenger in it\n");
+  def.row_seconds = 1.65;
+  def.bin = BUSCA_BIN_AUTO;
+  def.cells_per_px = def.steps_per_px = 0;
+  free(svg);
   cairo_surface_t *img = read_png(in_dir("st.png"));
   CHECK(img != NULL);
   if (img) {
@@ -468,12 +482,13 @@ static void case_spacetime_figure(void) {
   cairo_surface_t *p = read_png(in_dir("p.png")), *m = read_png(in_dir("m.png"));
   CHECK(p && m);
   if (p && m) {
-    int w = cairo_image_surface_get_width(p), h = cairo_image_surface_get_height(p);
-    long red_p = count_rgb(p, 0xe01e1e, 0, 0, w, h), red_m = count_rgb(m, 0xe01e1e, 0, 0, w, h);
+    int wp = cairo_image_surface_get_width(p), hp = cairo_image_surface_get_height(p);
+    int wm = cairo_image_surface_get_width(m), hm = cairo_image_surface_get_height(m);
+    long red_p = count_rgb(p, 0xe01e1e, 0, 0, wp, hp), red_m = count_rgb(m, 0xe01e1e, 0, 0, wm, hm);
     CHECK(red_p >= 1);
-    CHECK(red_m <= red_p - 1); /* only the key's swatch stays pure red */
+    CHECK(red_m < red_p); /* only the key's swatch stays pure red */
     /* 79 cars and one bus in the block: mean (0.0125 x red) = (3, 0, 0) */
-    CHECK(count_rgb(m, 0x030000, 0, 0, w, h) == 1);
+    CHECK(count_rgb(m, 0x030000, 0, 0, wm, hm) >= 1);
   }
   if (p) cairo_surface_destroy(p);
   if (m) cairo_surface_destroy(m);
