@@ -229,6 +229,8 @@ struct busca_csv_reader {
   int record_line; /* line the current record starts on */
   int terminated;
   int eof_in_quotes; /* the last error was EOF inside a quoted field */
+  int sep;           /* field separator; 0 = detect on the first record */
+  int records;       /* records read so far */
   char *data;
   size_t data_len, data_cap;
   size_t *starts;
@@ -243,6 +245,7 @@ static busca_csv_reader *reader_new(const char *name, busca_diag *diag) {
   }
   snprintf(r->name, sizeof r->name, "%s", name);
   r->line = 1;
+  r->sep = ',';
   return r;
 }
 
@@ -275,6 +278,20 @@ busca_csv_reader *busca_csv_reader_open_memory(const char *data, size_t size,
   r->in_len = size;
   return r;
 }
+
+busca_status busca_csv_reader_set_separator(busca_csv_reader *r, char sep,
+                                            busca_diag *diag) {
+  if (sep == '"' || sep == '\n' || sep == '\r')
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "a quote or a line end cannot separate fields");
+  if (r->records > 0)
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "%s: the separator is set before the first record", r->name);
+  r->sep = (unsigned char)sep;
+  return BUSCA_OK;
+}
+
+char busca_csv_reader_separator(const busca_csv_reader *r) { return (char)r->sep; }
 
 void busca_csv_reader_close(busca_csv_reader *r) {
   if (!r) return;
@@ -340,6 +357,13 @@ static busca_status nomem(busca_csv_reader *r, busca_diag *diag) {
                            "%s:%d: out of memory", r->name, r->line);
 }
 
+/* 1 when c ends a field. In detection mode (sep 0, first record) the first
+ * ',' or ';' outside quotes becomes the separator. */
+static int is_separator(busca_csv_reader *r, int c) {
+  if (r->sep == 0 && (c == ',' || c == ';')) r->sep = c;
+  return c == r->sep && c != EOF;
+}
+
 /* Reads a quoted field's body (opening quote consumed); returns the byte
  * after the closing quote in *next. */
 static busca_status read_quoted(busca_csv_reader *r, int *next, busca_diag *diag) {
@@ -361,11 +385,15 @@ static busca_status read_quoted(busca_csv_reader *r, int *next, busca_diag *diag
     if (!append(r, (char)c)) return nomem(r, diag);
   }
   int c = get(r);
-  if (c != ',' && c != '\n' && c != '\r' && c != EOF)
+  if (!is_separator(r, c) && c != '\n' && c != '\r' && c != EOF) {
+    char sep[8];
+    if (r->sep == '\t') snprintf(sep, sizeof sep, "a tab");
+    else snprintf(sep, sizeof sep, "'%c'", r->sep ? (char)r->sep : ',');
     return busca_diag_set_at(diag, BUSCA_ERR_PARSE, r->name, r->line,
                              "%s:%d: unexpected '%c' after a closing quote: allowed are "
-                             "',' or the end of the line",
-                             r->name, r->line, (char)c);
+                             "%s or the end of the line",
+                             r->name, r->line, (char)c, sep);
+  }
   *next = c;
   return BUSCA_OK;
 }
@@ -393,9 +421,10 @@ static busca_status read_record(busca_csv_reader *r, int *got, int *blank,
       continue;
     }
     if (c == '\r' && peek(r) == '\n') c = get(r);
-    if (c == ',' || c == '\n' || c == EOF) {
+    int sep = is_separator(r, c);
+    if (sep || c == '\n' || c == EOF) {
       if (!append(r, '\0')) return nomem(r, diag);
-      if (c != ',') break;
+      if (!sep) break;
       if (!start_field(r)) return nomem(r, diag);
     } else if (!append(r, (char)c)) {
       return nomem(r, diag);
@@ -407,6 +436,10 @@ static busca_status read_record(busca_csv_reader *r, int *got, int *blank,
     r->terminated = 1;
   }
   *blank = r->nfields == 1 && r->data[0] == '\0' && !quoted_any;
+  if (!*blank) {
+    r->records++;
+    if (r->sep == 0) r->sep = ','; /* a header of one column */
+  }
   return BUSCA_OK;
 }
 

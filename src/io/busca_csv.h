@@ -12,7 +12,10 @@
  *
  * Reader: RFC 4180 with the usual leniencies: LF or CRLF line ends, quoted
  * fields with "" for a quote (and newlines inside), a last line without a
- * newline, blank lines skipped. Records carry the line they start on. */
+ * newline, blank lines skipped. Records carry the line they start on. The
+ * separator is ',' unless set before the first record: any byte but a quote
+ * or a line end (';' for SUMO's xml2csv.py), or 0 to take the first ',' or
+ * ';' outside quotes on the first record (the header line). */
 #ifndef BUSCA_CSV_H
 #define BUSCA_CSV_H
 
@@ -78,6 +81,14 @@ busca_csv_reader *busca_csv_reader_open_memory(const char *data, size_t size,
                                                const char *name, busca_diag *diag);
 
 void busca_csv_reader_close(busca_csv_reader *r);
+
+/* Sets the field separator before the first record (0 = detect it from the
+ * first record: its first ',' or ';' outside quotes, ',' when it has none).
+ * BUSCA_ERR_INVALID for a quote or line end, or after the first record. */
+busca_status busca_csv_reader_set_separator(busca_csv_reader *r, char sep, busca_diag *diag);
+
+/* The separator in use (0 while still undetected). */
+char busca_csv_reader_separator(const busca_csv_reader *r);
 
 /* Reads the next record (the first one is the header). Returns BUSCA_OK and
  * sets *eof = 0 with a record, BUSCA_OK and *eof = 1 at the end, or

@@ -1237,6 +1237,62 @@ static void bench(void) {
   printf("result rows: 100000 in %.3f s\n", now() - t0);
 }
 
+/* Separators: ';' set or detected from the header line (SUMO's xml2csv.py
+ * writes ';'); quoted fields keep either character; a header of one column
+ * falls back to ','. */
+static void test_csv_separator(void) {
+  busca_diag d;
+  busca_diag_clear(&d);
+  int eof = 0;
+  const char *semi = "timestep_time;vehicle_id;note\n0.00;bus0;\"a;b,c\"\n1.65;car1,x;\n";
+  busca_csv_reader *r = busca_csv_reader_open_memory(semi, strlen(semi), "semi.csv", &d);
+  CHECK_OK(busca_csv_reader_set_separator(r, 0, &d), &d);
+  CHECK(busca_csv_reader_separator(r) == 0);
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK(busca_csv_reader_separator(r) == ';');
+  CHECK_EQ(busca_csv_reader_field_count(r), 3);
+  CHECK_STR(busca_csv_reader_field(r, 1), "vehicle_id");
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK_STR(busca_csv_reader_field(r, 2), "a;b,c");
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK_EQ(busca_csv_reader_field_count(r), 3);
+  CHECK_STR(busca_csv_reader_field(r, 1), "car1,x");
+  CHECK(busca_csv_reader_set_separator(r, ',', &d) == BUSCA_ERR_INVALID);
+  busca_csv_reader_close(r);
+
+  /* a quoted header field with ';' inside: the first ',' outside decides */
+  const char *comma = "\"a;b\",c;d\n1,2\n";
+  r = busca_csv_reader_open_memory(comma, strlen(comma), "comma.csv", &d);
+  CHECK_OK(busca_csv_reader_set_separator(r, 0, &d), &d);
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK(busca_csv_reader_separator(r) == ',');
+  CHECK_STR(busca_csv_reader_field(r, 0), "a;b");
+  CHECK_STR(busca_csv_reader_field(r, 1), "c;d");
+  busca_csv_reader_close(r);
+
+  /* one column: ',' from then on, so a later ';' is data */
+  const char *one = "\n\nspeed\n1;2\n";
+  r = busca_csv_reader_open_memory(one, strlen(one), "one.csv", &d);
+  CHECK_OK(busca_csv_reader_set_separator(r, 0, &d), &d);
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK(busca_csv_reader_separator(r) == ',');
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK_EQ(busca_csv_reader_field_count(r), 1);
+  CHECK_STR(busca_csv_reader_field(r, 0), "1;2");
+  busca_csv_reader_close(r);
+
+  /* an explicit tab; a quote is refused; the closing-quote error names it */
+  const char *tab = "a\tb\n\"x\"y\t2\n";
+  r = busca_csv_reader_open_memory(tab, strlen(tab), "tab.csv", &d);
+  CHECK(busca_csv_reader_set_separator(r, '"', &d) == BUSCA_ERR_INVALID);
+  CHECK_OK(busca_csv_reader_set_separator(r, '\t', &d), &d);
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK_STR(busca_csv_reader_field(r, 1), "b");
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_ERR_PARSE);
+  CHECK_HAS(d.message, "tab.csv:2: unexpected 'y' after a closing quote: allowed are a tab");
+  busca_csv_reader_close(r);
+}
+
 /* Driver ---------------------------------------------------------------------------- */
 
 static const check_case cases[] = {
@@ -1244,6 +1300,7 @@ static const check_case cases[] = {
     {"csv_roundtrip", test_csv_roundtrip},
     {"csv_double", test_csv_double},
     {"csv_reader", test_csv_reader},
+    {"csv_separator", test_csv_separator},
     {"csv_scan", test_csv_scan},
     {"csv_text", test_csv_text},
     {"atomic_commit", test_atomic_commit},
