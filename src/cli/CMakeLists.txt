@@ -1,7 +1,7 @@
 # The busca command: uses only the modules' public headers.
 file(GLOB BUSCA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_executable(busca ${BUSCA_CLI_SOURCES})
-target_link_libraries(busca PRIVATE busca_io)
+target_link_libraries(busca PRIVATE busca_io busca_analysis)
 if(BUSCA_WITH_SUMO AND TARGET busca_sumo)
   target_link_libraries(busca PRIVATE busca_sumo)
   target_compile_definitions(busca PRIVATE BUSCA_HAVE_SUMO=1)
@@ -12,7 +12,7 @@ endif()
 # re-executes it from its own directory, so it is built with busca.
 if(BUSCA_WITH_SUMO AND TARGET busca_sumo_traci)
   add_executable(busca-gui ${BUSCA_CLI_SOURCES})
-  target_link_libraries(busca-gui PRIVATE busca_io busca_sumo_traci)
+  target_link_libraries(busca-gui PRIVATE busca_io busca_analysis busca_sumo_traci)
   target_compile_definitions(busca-gui PRIVATE BUSCA_HAVE_SUMO=1 BUSCA_SUMO_GUI=1)
   add_dependencies(busca busca-gui)
 endif()

@@ -1,15 +1,14 @@
 /* cli_plot.c - `busca plot`: line plots (SVG) from busca's tidy result CSV.
  *
- * Pipeline: read every input CSV whole (columns looked up by name in each
- * file's header), keep the rows that pass the --where filters, split them
- * into series by the --by columns, then per series either average the rows
- * that share an x value (the default: mean and standard error over trials)
- * or keep every row (--raw), sorted by x. Only then is anything written, so
- * a bad column or value never leaves an output behind; the SVG and the
- * --table CSV are both written through a temporary file and a rename.
- * Invariants: a stored row has finite-or-infinite numeric x and y (empty
- * fields are missing values and skip the row); series are sorted by their
- * key values, numbers numerically before strings. */
+ * Pipeline: read every input CSV into one table (src/analysis: columns
+ * looked up by name in each file's header, rows filtered by --where, empty
+ * x or y skipped), group it into series by the --by columns, each series
+ * either averaged per x value (the default: mean and standard error over
+ * trials) or one point per row (--raw), sorted by x. Only then is anything
+ * written, so a bad column or value never leaves an output behind; the SVG
+ * and the --table CSV are both written through a temporary file and a
+ * rename. Series are sorted by their key values, numbers numerically before
+ * strings. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,57 +17,22 @@
 #include "busca_atomic.h"
 #include "busca_csv.h"
 #include "busca_plot.h"
+#include "busca_series.h"
 #include "cli.h"
+#include "cli_table.h"
 
 static const char *const CMD = "plot";
 
-enum { MAX_BY = 8, MAX_WHERE = 64, MAX_DASHED = 64, MAX_INPUTS = 64 };
-
-/* Relative tolerances: grouping x values (the same grid value written by
- * the same program), and matching --where / --dashed values typed by a
- * user (a value rounded to six significant digits is off by up to 5e-6). */
-#define GROUP_TOL 1e-9
-#define MATCH_TOL 1e-5
-
-typedef struct filter {
-  const char *column; /* --where COLUMN=VALUE, or --dashed [COLUMN=]VALUE */
-  char name[128];     /* storage of a column given before '=' */
-  const char *value;
-  int numeric;        /* value parsed as a number */
-  double num;
-} filter;
+enum { MAX_BY = CLI_MAX_BY, MAX_DASHED = 64 };
 
 typedef struct plot_opts {
-  const char *inputs[MAX_INPUTS];
-  int n_inputs;
+  cli_table_opts data; /* inputs, --by, --where, --separator */
   const char *x, *y, *out;
-  const char *by[MAX_BY];
-  int n_by;
-  filter where[MAX_WHERE];
-  int n_where;
-  filter dashed[MAX_DASHED];
+  busca_filter dashed[MAX_DASHED]; /* --dashed [COLUMN=]VALUE */
   int n_dashed;
   int raw, no_errors, table;
   busca_plot_def def;
 } plot_opts;
-
-typedef struct series_key {
-  char *values[MAX_BY]; /* raw CSV text of each --by column */
-} series_key;
-
-typedef struct point {
-  size_t series;
-  double x, y;
-  size_t order; /* input order, for a stable sort */
-} point;
-
-typedef struct dataset {
-  series_key *keys;
-  size_t n_series, cap_series;
-  point *pts;
-  size_t n_pts, cap_pts;
-  size_t rows_read, rows_kept;
-} dataset;
 
 /* One aggregated series, ready to plot or print. */
 typedef struct agg_series {
@@ -101,6 +65,9 @@ static void usage(void) {
       "                     enough) and may be written 10^E (--where alpha=10^-1.9);\n"
       "                     repeat: the same column again means either value,\n"
       "                     different columns must all match\n"
+      "  --separator S      field separator of the inputs: auto (default: ',' or ';',\n"
+      "                     whichever comes first on each header line; SUMO's\n"
+      "                     xml2csv.py writes ';'), one character, or tab\n"
       "  --mean             average over trials, error bars = standard error\n"
       "                     (the default)\n"
       "  --raw              one point per row instead (no averaging, no bars)\n"
@@ -123,7 +90,12 @@ static void usage(void) {
       "\n"
       "examples:\n"
       "  busca plot fd.csv -x density -y flow --by alpha --where bus_fraction=1 -o fd.svg\n"
-      "  busca plot sva.csv -x alpha -y speed --by density_requested --logx -o sva.svg\n",
+      "  busca plot sva.csv -x alpha -y speed --by density_requested --logx -o sva.svg\n"
+      "\n"
+      "Exit status: 0 success, 1 an input that cannot be read or does not hold what\n"
+      "is needed (a value that is not a number, no rows left after the filters) or\n"
+      "an output that cannot be written, 2 a bad command line (unknown option, bad\n"
+      "value, a column the inputs do not have), 128 + N when stopped by signal N.\n",
       MAX_BY);
 }
 
@@ -136,91 +108,11 @@ static char *copy_string(const char *s) {
   return c;
 }
 
-/* Whole-string number ("0.1", "1e-3", "inf"); 0 for empty or other text. */
-static int parse_number(const char *s, double *out) {
-  if (!*s) return 0;
-  char *end;
-  double v = strtod(s, &end);
-  if (*end) return 0;
-  *out = v;
-  return 1;
-}
-
-/* A value typed by the user: a number, or 10^E. */
-static int parse_user_number(const char *s, double *out) {
-  if (!strncmp(s, "10^", 3)) {
-    double e;
-    if (!parse_number(s + 3, &e) || !isfinite(e)) return 0;
-    *out = pow(10.0, e);
-    return 1;
-  }
-  return parse_number(s, out);
-}
-
-static int close_to(double a, double b, double tol) {
-  if (a == b) return 1;
-  if (!isfinite(a) || !isfinite(b)) return 0;
-  double scale = fmax(fabs(a), fabs(b));
-  return fabs(a - b) <= tol * scale;
-}
-
-/* CSV text equals a user's value: numerically when both are numbers. */
-static int value_matches(const char *field, const filter *f) {
-  double v;
-  if (f->numeric && parse_number(field, &v)) return close_to(v, f->num, MATCH_TOL);
-  return !strcmp(field, f->value);
-}
-
-/* Two CSV texts name the same series value. */
-static int same_value(const char *a, const char *b) {
-  double u, v;
-  if (parse_number(a, &u) && parse_number(b, &v)) return close_to(u, v, GROUP_TOL);
-  return !strcmp(a, b);
-}
-
-/* Order of series values: numbers numerically, before other text. */
-static int compare_values(const char *a, const char *b) {
-  double u, v;
-  int na = parse_number(a, &u), nb = parse_number(b, &v);
-  if (na && nb) return close_to(u, v, GROUP_TOL) ? 0 : (u < v ? -1 : 1);
-  if (na != nb) return na ? -1 : 1;
-  return strcmp(a, b);
-}
-
 /* Command line ------------------------------------------------------------- */
-
-static int parse_filter(const char *opt, const char *text, const char *default_column,
-                        filter *f) {
-  const char *eq = strchr(text, '=');
-  if (!eq && !default_column) {
-    cli_error(CMD, "bad value '%s' for %s: allowed is COLUMN=VALUE", text, opt);
-    return 0;
-  }
-  f->column = default_column;
-  f->value = text;
-  if (eq) {
-    if (eq == text) {
-      cli_error(CMD, "bad value '%s' for %s: the column name before '=' is empty", text, opt);
-      return 0;
-    }
-    size_t len = (size_t)(eq - text);
-    if (len >= sizeof f->name) {
-      cli_error(CMD, "bad value '%s' for %s: the column name is longer than %zu characters",
-                text, opt, sizeof f->name - 1);
-      return 0;
-    }
-    memcpy(f->name, text, len);
-    f->name[len] = '\0';
-    f->column = f->name;
-    f->value = eq + 1;
-  }
-  f->numeric = parse_user_number(f->value, &f->num);
-  return 1;
-}
 
 static int parse_limit(const char *opt, const char *text, double *out) {
   double v;
-  if (!parse_number(text, &v) || !isfinite(v)) {
+  if (!busca_value_parse(text, &v) || !isfinite(v)) {
     cli_error(CMD, "bad value '%s' for %s: allowed is a finite number", text, opt);
     return 0;
   }
@@ -237,10 +129,12 @@ static int parse_size(const char *opt, const char *text, int64_t min, int *out) 
 
 /* Options that take a value; returns 1 handled, 0 not one of them, -1 error. */
 static int parse_valued(int argc, char **argv, int *i, plot_opts *o) {
-  static const char *const names[] = {"-x",       "-y",       "--by",     "--where",
-                                      "--dashed", "--xlabel", "--ylabel", "--title",
-                                      "--xmin",   "--xmax",   "--ymin",   "--ymax",
-                                      "--width",  "--height", "-o",       "--output"};
+  static const char *const names[] = {"-x",       "-y",       "--dashed", "--xlabel",
+                                      "--ylabel", "--title",  "--xmin",   "--xmax",
+                                      "--ymin",   "--ymax",   "--width",  "--height",
+                                      "-o",       "--output"};
+  int shared = cli_table_option(CMD, argc, argv, i, &o->data);
+  if (shared) return shared;
   for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k) {
     int bad = 0;
     const char *v = cli_option(CMD, argc, argv, i, names[k], &bad);
@@ -259,25 +153,13 @@ static int parse_valued(int argc, char **argv, int *i, plot_opts *o) {
     else if (!strcmp(n, "--ymax")) return parse_limit(n, v, &o->def.y_max) ? 1 : -1;
     else if (!strcmp(n, "--width")) return parse_size(n, v, 200, &o->def.width) ? 1 : -1;
     else if (!strcmp(n, "--height")) return parse_size(n, v, 150, &o->def.height) ? 1 : -1;
-    else if (!strcmp(n, "--by")) {
-      if (o->n_by == MAX_BY) {
-        cli_error(CMD, "too many --by options: allowed are at most %d", MAX_BY);
-        return -1;
-      }
-      o->by[o->n_by++] = v;
-    } else if (!strcmp(n, "--where")) {
-      if (o->n_where == MAX_WHERE) {
-        cli_error(CMD, "too many --where options: allowed are at most %d", MAX_WHERE);
-        return -1;
-      }
-      if (!parse_filter(n, v, NULL, &o->where[o->n_where++])) return -1;
-    } else if (!strcmp(n, "--dashed")) {
+    else if (!strcmp(n, "--dashed")) {
       if (o->n_dashed == MAX_DASHED) {
         cli_error(CMD, "too many --dashed options: allowed are at most %d", MAX_DASHED);
         return -1;
       }
       /* the default column is fixed after parsing (--by may come later) */
-      if (!parse_filter(n, v, "", &o->dashed[o->n_dashed++])) return -1;
+      if (!cli_table_filter(CMD, n, v, "", &o->dashed[o->n_dashed++])) return -1;
     }
     return 1;
   }
@@ -317,7 +199,8 @@ static int check_limits(const plot_opts *o) {
 }
 
 static int check_opts(plot_opts *o) {
-  if (o->n_inputs == 0) {
+  const cli_table_opts *data = &o->data;
+  if (data->n_inputs == 0) {
     cli_error(CMD, "no input: give a result CSV (see busca plot --help)");
     return 0;
   }
@@ -329,16 +212,16 @@ static int check_opts(plot_opts *o) {
     cli_error(CMD, "no output file: give -o FILE.svg (or --table for CSV)");
     return 0;
   }
-  if (o->n_dashed > 0 && o->n_by == 0) {
+  if (o->n_dashed > 0 && data->n_by == 0) {
     cli_error(CMD, "--dashed '%s' needs --by: it picks series by their --by value",
               o->dashed[0].value);
     return 0;
   }
   for (int k = 0; k < o->n_dashed; ++k) {
-    filter *f = &o->dashed[k];
-    if (!*f->column) f->column = o->by[0];
+    busca_filter *f = &o->dashed[k];
+    if (!*f->column) snprintf(f->column, sizeof f->column, "%s", data->by[0]);
     int found = 0;
-    for (int b = 0; b < o->n_by; ++b) found |= !strcmp(f->column, o->by[b]);
+    for (int b = 0; b < data->n_by; ++b) found |= !strcmp(f->column, data->by[b]);
     if (!found) {
       cli_error(CMD, "bad value '%s=%s' for --dashed: the column must be a --by column",
                 f->column, f->value);
@@ -359,321 +242,65 @@ static int parse(int argc, char **argv, plot_opts *o) {
       cli_error(CMD, "unknown option '%s' (see busca plot --help)", arg);
       return 0;
     }
-    if (o->n_inputs == MAX_INPUTS) {
-      cli_error(CMD, "too many input files: allowed are at most %d", MAX_INPUTS);
-      return 0;
-    }
-    o->inputs[o->n_inputs++] = arg;
+    if (!cli_table_input(CMD, arg, &o->data)) return 0;
   }
   return check_opts(o);
 }
 
-/* Reading ------------------------------------------------------------------ */
+/* Reading and aggregation (src/analysis) --------------------------------- */
 
-/* Column indices of one file, -1 where absent. */
-typedef struct columns {
-  int x, y;
-  int by[MAX_BY];
-  int where[MAX_WHERE];
-} columns;
-
-static int find_column(char **names, size_t n, const char *name) {
-  for (size_t i = 0; i < n; ++i)
-    if (!strcmp(names[i], name)) return (int)i;
-  return -1;
+/* The table's columns: x, y, then the --by columns. */
+static busca_table *load(const plot_opts *o, int *rc) {
+  busca_column_spec cols[2 + MAX_BY];
+  unsigned xy = BUSCA_COLUMN_NUMERIC | BUSCA_COLUMN_NEEDED;
+  cols[0] = (busca_column_spec){o->x, "-x", xy};
+  cols[1] = (busca_column_spec){o->y, "-y", xy};
+  for (int k = 0; k < o->data.n_by; ++k) cols[2 + k] = (busca_column_spec){o->data.by[k], "--by", 0};
+  return cli_table_load(CMD, &o->data, cols, 2 + (size_t)o->data.n_by, rc);
 }
 
-/* "unknown column 'foo' for -y in a.csv: allowed are model, ... (n)" */
-static void unknown_column(const char *name, const char *role, const char *file,
-                           char **names, size_t n) {
-  size_t len = 0;
-  for (size_t i = 0; i < n; ++i) len += strlen(names[i]) + 2;
-  char *list = malloc(len + 1);
-  if (!list) {
-    cli_error(CMD, "unknown column '%s' for %s in %s", name, role, file);
-    return;
-  }
-  list[0] = '\0';
-  for (size_t i = 0; i < n; ++i) {
-    if (i) strcat(list, ", ");
-    strcat(list, names[i]);
-  }
-  for (char *c = list; *c; ++c)
-    if (*c == '\n' || *c == '\r') *c = ' ';
-  cli_error(CMD, "unknown column '%s' for %s in %s: allowed are %s", name, role, file, list);
-  free(list);
-}
-
-static int resolve_columns(const plot_opts *o, const char *file, char **names, size_t n,
-                           columns *c) {
-  const char *what[2] = {o->x, o->y};
-  const char *role[2] = {"-x", "-y"};
-  int *slot[2] = {&c->x, &c->y};
-  for (int k = 0; k < 2; ++k) {
-    *slot[k] = find_column(names, n, what[k]);
-    if (*slot[k] < 0) return unknown_column(what[k], role[k], file, names, n), 0;
-  }
-  for (int k = 0; k < o->n_by; ++k) {
-    c->by[k] = find_column(names, n, o->by[k]);
-    if (c->by[k] < 0) return unknown_column(o->by[k], "--by", file, names, n), 0;
-  }
-  for (int k = 0; k < o->n_where; ++k) {
-    c->where[k] = find_column(names, n, o->where[k].column);
-    if (c->where[k] < 0)
-      return unknown_column(o->where[k].column, "--where", file, names, n), 0;
-  }
-  return 1;
-}
-
-/* --where: for each column, any of its values; all columns. */
-static int row_passes(const plot_opts *o, const columns *c, const busca_csv_reader *r) {
-  for (int k = 0; k < o->n_where; ++k) {
-    int any = 0, seen_before = 0;
-    for (int j = 0; j < k; ++j) seen_before |= !strcmp(o->where[j].column, o->where[k].column);
-    if (seen_before) continue; /* this column was checked with its first filter */
-    for (int j = k; j < o->n_where; ++j) {
-      if (strcmp(o->where[j].column, o->where[k].column)) continue;
-      any |= value_matches(busca_csv_reader_field(r, (size_t)c->where[j]), &o->where[j]);
-    }
-    if (!any) return 0;
-  }
-  return 1;
-}
-
-static int series_of(dataset *d, const plot_opts *o, const columns *c,
-                     const busca_csv_reader *r, size_t *out) {
-  for (size_t s = 0; s < d->n_series; ++s) {
-    int same = 1;
-    for (int k = 0; k < o->n_by && same; ++k)
-      same = same_value(d->keys[s].values[k], busca_csv_reader_field(r, (size_t)c->by[k]));
-    if (same) return *out = s, 1;
-  }
-  if (d->n_series == d->cap_series) {
-    size_t cap = d->cap_series ? 2 * d->cap_series : 16;
-    series_key *k = realloc(d->keys, cap * sizeof *k);
-    if (!k) return 0;
-    d->keys = k;
-    d->cap_series = cap;
-  }
-  series_key *key = &d->keys[d->n_series];
-  memset(key, 0, sizeof *key);
-  for (int k = 0; k < o->n_by; ++k) {
-    key->values[k] = copy_string(busca_csv_reader_field(r, (size_t)c->by[k]));
-    if (!key->values[k]) return 0;
-  }
-  *out = d->n_series++;
-  return 1;
-}
-
-static int add_point(dataset *d, size_t series, double x, double y) {
-  if (d->n_pts == d->cap_pts) {
-    size_t cap = d->cap_pts ? 2 * d->cap_pts : 1024;
-    point *p = realloc(d->pts, cap * sizeof *p);
-    if (!p) return 0;
-    d->pts = p;
-    d->cap_pts = cap;
-  }
-  d->pts[d->n_pts] = (point){series, x, y, d->n_pts};
-  d->n_pts++;
-  return 1;
-}
-
-/* x or y of the current row: 1 number, 0 missing (empty), -1 error. */
-static int numeric_field(const busca_csv_reader *r, int col, const char *name,
-                         const char *role, double *out) {
-  const char *s = busca_csv_reader_field(r, (size_t)col);
-  if (!*s) return 0;
-  if (parse_number(s, out)) return 1;
-  cli_error(CMD, "%s:%d: value '%s' of column '%s' (%s) is not a number: %s needs a numeric column",
-            busca_csv_reader_name(r), busca_csv_reader_line(r), s, name, role, role);
-  return -1;
-}
-
-/* One data row: filter, then store (x, y) in its series. 0 on error. */
-static int take_row(dataset *d, const plot_opts *o, const columns *c, busca_csv_reader *r,
-                    size_t n_fields) {
-  if (busca_csv_reader_field_count(r) != n_fields) {
-    cli_error(CMD, "%s:%d: %zu fields, the header has %zu", busca_csv_reader_name(r),
-              busca_csv_reader_line(r), busca_csv_reader_field_count(r), n_fields);
-    return 0;
-  }
-  d->rows_read++;
-  if (!row_passes(o, c, r)) return 1;
-  double x = 0, y = 0;
-  int hx = numeric_field(r, c->x, o->x, "-x", &x);
-  int hy = numeric_field(r, c->y, o->y, "-y", &y);
-  if (hx < 0 || hy < 0) return 0;
-  if (!hx || !hy) return 1; /* a missing value */
-  size_t s;
-  if (!series_of(d, o, c, r, &s) || !add_point(d, s, x, y)) {
-    cli_error(CMD, "out of memory reading %s", busca_csv_reader_name(r));
-    return 0;
-  }
-  d->rows_kept++;
-  return 1;
-}
-
-static void free_names(char **names, size_t n) {
-  for (size_t i = 0; i < n; ++i) free(names[i]);
-  free(names);
-}
-
-/* The header record as owned strings. */
-static char **read_header(busca_csv_reader *r, const char *file, size_t *n) {
-  int eof = 0;
-  busca_diag diag;
-  if (busca_csv_reader_next(r, &eof, &diag) != BUSCA_OK) {
-    cli_error(CMD, "%s", diag.message);
-    return NULL;
-  }
-  if (eof) {
-    cli_error(CMD, "%s: empty file: expected a header line (a busca result CSV)", file);
-    return NULL;
-  }
-  *n = busca_csv_reader_field_count(r);
-  char **names = calloc(*n, sizeof *names);
-  for (size_t i = 0; names && i < *n; ++i) {
-    names[i] = copy_string(busca_csv_reader_field(r, i));
-    if (!names[i]) return free_names(names, i), NULL;
-  }
-  if (!names) cli_error(CMD, "out of memory reading %s", file);
-  return names;
-}
-
-static int read_file(dataset *d, const plot_opts *o, const char *file) {
-  busca_diag diag;
-  busca_csv_reader *r = busca_csv_reader_open(file, &diag);
-  if (!r) {
-    cli_error(CMD, "%s", diag.message);
-    return 0;
-  }
-  size_t n_fields = 0;
-  char **names = read_header(r, file, &n_fields);
-  columns c;
-  int ok = names && resolve_columns(o, file, names, n_fields, &c);
-  while (ok) {
-    int eof = 0;
-    if (busca_csv_reader_next(r, &eof, &diag) != BUSCA_OK) {
-      cli_error(CMD, "%s", diag.message);
-      ok = 0;
-    } else if (eof) {
-      break;
-    } else {
-      ok = take_row(d, o, &c, r, n_fields);
-    }
-  }
-  if (names) free_names(names, n_fields);
-  busca_csv_reader_close(r);
-  return ok;
-}
-
-static void dataset_free(dataset *d) {
-  for (size_t s = 0; s < d->n_series; ++s)
-    for (int k = 0; k < MAX_BY; ++k) free(d->keys[s].values[k]);
-  free(d->keys);
-  free(d->pts);
-}
-
-/* "no rows left after the filters" with what was asked. */
-static void report_empty(const plot_opts *o, const dataset *d) {
-  char filters[512] = "";
-  size_t used = 0;
-  for (int k = 0; k < o->n_where && used < sizeof filters; ++k)
-    used += (size_t)snprintf(filters + used, sizeof filters - used, " --where %s=%s",
-                             o->where[k].column, o->where[k].value);
-  if (d->rows_read == 0)
-    cli_error(CMD, "no data rows in the input: nothing to plot");
-  else if (o->n_where > 0)
-    cli_error(CMD, "no rows left after%s (%zu rows read; missing x/y values skipped)",
-              filters, d->rows_read);
-  else
-    cli_error(CMD, "no rows with both '%s' and '%s' present (%zu rows read)", o->x, o->y,
-              d->rows_read);
-}
-
-/* Aggregation -------------------------------------------------------------- */
-
-static const plot_opts *sort_opts; /* context of the qsort comparators */
-static const dataset *sort_data;
-
-static int compare_keys(size_t a, size_t b) {
-  for (int k = 0; k < sort_opts->n_by; ++k) {
-    int c = compare_values(sort_data->keys[a].values[k], sort_data->keys[b].values[k]);
-    if (c) return c;
-  }
-  return 0;
-}
-
-static int compare_series_index(const void *pa, const void *pb) {
-  return compare_keys(*(const size_t *)pa, *(const size_t *)pb);
-}
-
-static int compare_points(const void *pa, const void *pb) {
-  const point *a = pa, *b = pb;
-  if (a->series != b->series) return a->series < b->series ? -1 : 1;
-  if (a->x != b->x) return a->x < b->x ? -1 : 1;
-  return a->order < b->order ? -1 : a->order > b->order;
-}
-
-static char *series_label(const plot_opts *o, const series_key *key) {
+static char *series_label(const plot_opts *o, const busca_series *se) {
   char buf[1024];
   size_t used = 0;
   buf[0] = '\0';
-  for (int k = 0; k < o->n_by && used < sizeof buf; ++k) {
+  for (int k = 0; k < o->data.n_by && used < sizeof buf; ++k) {
     double v;
-    const char *s = key->values[k];
-    if (parse_number(s, &v))
+    const char *s = se->keys[k];
+    if (busca_value_parse(s, &v))
       used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s=%.6g", k ? ", " : "",
-                               o->by[k], v);
+                               o->data.by[k], v);
     else
       used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s=%s", k ? ", " : "",
-                               o->by[k], s);
+                               o->data.by[k], s);
   }
   return copy_string(buf);
 }
 
-static int series_dashed(const plot_opts *o, const series_key *key) {
+static int series_dashed(const plot_opts *o, const busca_series *se) {
   for (int j = 0; j < o->n_dashed; ++j)
-    for (int k = 0; k < o->n_by; ++k)
-      if (!strcmp(o->dashed[j].column, o->by[k]) && value_matches(key->values[k], &o->dashed[j]))
+    for (int k = 0; k < o->data.n_by; ++k)
+      if (!strcmp(o->dashed[j].column, o->data.by[k]) &&
+          busca_filter_matches(&o->dashed[j], se->keys[k]))
         return 1;
   return 0;
 }
 
-/* Mean and standard error of y over pts[0..n), which share x. */
-static void mean_se(const point *pts, size_t n, double *mean, double *se) {
-  double sum = 0;
-  for (size_t i = 0; i < n; ++i) sum += pts[i].y;
-  double m = sum / (double)n, ss = 0;
-  for (size_t i = 0; i < n; ++i) ss += (pts[i].y - m) * (pts[i].y - m);
-  *mean = m;
-  *se = n > 1 ? sqrt(ss / (double)(n - 1) / (double)n) : NAN;
-}
-
-/* Fills one series from its sorted points pts[0..n). */
-static int aggregate_one(const plot_opts *o, const point *pts, size_t n, agg_series *out) {
-  out->x = malloc(n * sizeof *out->x);
-  out->y = malloc(n * sizeof *out->y);
-  out->err = malloc(n * sizeof *out->err);
-  out->count = malloc(n * sizeof *out->count);
+/* One series' points as arrays. */
+static int aggregate_one(const busca_series *se, agg_series *out) {
+  size_t n = se->n_points;
+  out->x = malloc((n ? n : 1) * sizeof *out->x);
+  out->y = malloc((n ? n : 1) * sizeof *out->y);
+  out->err = malloc((n ? n : 1) * sizeof *out->err);
+  out->count = malloc((n ? n : 1) * sizeof *out->count);
   if (!out->x || !out->y || !out->err || !out->count) return 0;
-  size_t m = 0;
-  for (size_t i = 0; i < n;) {
-    size_t j = i + 1;
-    if (!o->raw)
-      while (j < n && close_to(pts[j].x, pts[i].x, GROUP_TOL)) ++j;
-    out->x[m] = pts[i].x;
-    if (o->raw) {
-      out->y[m] = pts[i].y;
-      out->err[m] = NAN;
-    } else {
-      mean_se(pts + i, j - i, &out->y[m], &out->err[m]);
-    }
-    out->count[m] = j - i;
-    ++m;
-    i = j;
+  for (size_t i = 0; i < n; ++i) {
+    const busca_point *p = &se->points[i];
+    out->x[i] = p->x;
+    out->y[i] = p->mean;
+    out->err[i] = p->se;
+    out->count[i] = p->n;
   }
-  out->n = m;
+  out->n = n;
   return 1;
 }
 
@@ -688,46 +315,33 @@ static void agg_free(agg_series *a, size_t n) {
   free(a);
 }
 
-/* Series in key order; *order[k] is the dataset series of output k. */
-static agg_series *aggregate(const plot_opts *o, dataset *d, size_t **order) {
-  sort_opts = o;
-  sort_data = d;
-  qsort(d->pts, d->n_pts, sizeof *d->pts, compare_points);
-  size_t *idx = malloc(d->n_series * sizeof *idx);
-  size_t *start = calloc(d->n_series + 1, sizeof *start);
-  agg_series *a = calloc(d->n_series, sizeof *a);
-  int ok = idx && start && a;
-  for (size_t s = 0; ok && s < d->n_series; ++s) idx[s] = s;
-  if (ok) qsort(idx, d->n_series, sizeof *idx, compare_series_index);
-  for (size_t i = 0; ok && i < d->n_pts; ++i) start[d->pts[i].series + 1]++;
-  for (size_t s = 0; ok && s < d->n_series; ++s) start[s + 1] += start[s];
-  for (size_t k = 0; ok && k < d->n_series; ++k) {
-    size_t s = idx[k];
-    ok = aggregate_one(o, d->pts + start[s], start[s + 1] - start[s], &a[k]);
-    a[k].label = ok ? series_label(o, &d->keys[s]) : NULL;
-    a[k].dashed = series_dashed(o, &d->keys[s]);
+/* The series of the set, in its (key) order. */
+static agg_series *aggregate(const plot_opts *o, const busca_series_set *set) {
+  agg_series *a = calloc(set->count ? set->count : 1, sizeof *a);
+  int ok = a != NULL;
+  for (size_t k = 0; ok && k < set->count; ++k) {
+    ok = aggregate_one(&set->series[k], &a[k]);
+    a[k].label = ok ? series_label(o, &set->series[k]) : NULL;
+    a[k].dashed = series_dashed(o, &set->series[k]);
     ok = ok && a[k].label;
   }
-  free(start);
   if (!ok) {
     cli_error(CMD, "out of memory");
-    agg_free(a, d->n_series);
-    free(idx);
+    agg_free(a, set->count);
     return NULL;
   }
-  *order = idx;
   return a;
 }
 
 /* --dashed values must name a series (catches typos). */
-static int check_dashed_used(const plot_opts *o, const dataset *d) {
+static int check_dashed_used(const plot_opts *o, const busca_series_set *set) {
   for (int j = 0; j < o->n_dashed; ++j) {
     int used = 0;
     int col = 0;
-    for (int k = 0; k < o->n_by; ++k)
-      if (!strcmp(o->dashed[j].column, o->by[k])) col = k;
-    for (size_t s = 0; s < d->n_series && !used; ++s)
-      used = value_matches(d->keys[s].values[col], &o->dashed[j]);
+    for (int k = 0; k < o->data.n_by; ++k)
+      if (!strcmp(o->dashed[j].column, o->data.by[k])) col = k;
+    for (size_t s = 0; s < set->count && !used; ++s)
+      used = busca_filter_matches(&o->dashed[j], set->series[s].keys[col]);
     if (!used) {
       cli_error(CMD, "bad value '%s' for --dashed: no series has %s=%s", o->dashed[j].value,
                 o->dashed[j].column, o->dashed[j].value);
@@ -747,10 +361,10 @@ static void put_double(FILE *fp, double v) {
   fputs(buf, fp);
 }
 
-static void print_table(FILE *fp, const plot_opts *o, const dataset *d, const agg_series *a,
-                        const size_t *order) {
-  for (int k = 0; k < o->n_by; ++k) {
-    busca_csv_put_text(fp, o->by[k]);
+static void print_table(FILE *fp, const plot_opts *o, const busca_series_set *set,
+                        const agg_series *a) {
+  for (int k = 0; k < o->data.n_by; ++k) {
+    busca_csv_put_text(fp, o->data.by[k]);
     fputc(',', fp);
   }
   busca_csv_put_text(fp, o->x);
@@ -759,10 +373,10 @@ static void print_table(FILE *fp, const plot_opts *o, const dataset *d, const ag
   fputc(',', fp);
   busca_csv_put_text(fp, o->y);
   fputs("_se,n\n", fp);
-  for (size_t s = 0; s < d->n_series; ++s) {
+  for (size_t s = 0; s < set->count; ++s) {
     for (size_t i = 0; i < a[s].n; ++i) {
-      for (int k = 0; k < o->n_by; ++k) {
-        busca_csv_put_text(fp, d->keys[order[s]].values[k]);
+      for (int k = 0; k < o->data.n_by; ++k) {
+        busca_csv_put_text(fp, set->series[s].keys[k]);
         fputc(',', fp);
       }
       put_double(fp, a[s].x[i]);
@@ -775,15 +389,14 @@ static void print_table(FILE *fp, const plot_opts *o, const dataset *d, const ag
   }
 }
 
-static int write_table(const plot_opts *o, const dataset *d, const agg_series *a,
-                       const size_t *order) {
+static int write_table(const plot_opts *o, const busca_series_set *set, const agg_series *a) {
   busca_diag diag;
   busca_atomic *out = busca_atomic_open(o->out ? o->out : "-", &diag);
   if (!out) {
     cli_error(CMD, "%s", diag.message);
     return 0;
   }
-  print_table(busca_atomic_file(out), o, d, a, order);
+  print_table(busca_atomic_file(out), o, set, a);
   if (busca_atomic_commit(out, &diag) != BUSCA_OK) {
     cli_error(CMD, "%s", diag.message);
     return 0;
@@ -798,7 +411,7 @@ static int write_svg(const plot_opts *o, const agg_series *a, size_t n) {
     return 0;
   }
   for (size_t k = 0; k < n; ++k) {
-    s[k].label = o->n_by ? a[k].label : NULL;
+    s[k].label = o->data.n_by ? a[k].label : NULL;
     s[k].n = a[k].n;
     s[k].x = a[k].x;
     s[k].y = a[k].y;
@@ -828,21 +441,28 @@ int cli_plot_main(int argc, char **argv) {
   memset(&o, 0, sizeof o);
   o.def = busca_plot_def_default();
   if (!parse(argc, argv, &o)) return 2;
-  dataset d;
-  memset(&d, 0, sizeof d);
+  int rc = 1;
+  busca_table *t = load(&o, &rc);
+  if (!t) return rc;
+  busca_series_set set;
+  memset(&set, 0, sizeof set);
+  size_t by[MAX_BY];
+  for (int k = 0; k < o.data.n_by; ++k) by[k] = 2 + (size_t)k;
+  busca_series_def sdef = {0, 1, by, (size_t)o.data.n_by, -1, o.raw};
+  busca_diag diag;
   int ok = 1;
-  for (int k = 0; ok && k < o.n_inputs; ++k) ok = read_file(&d, &o, o.inputs[k]);
-  if (ok && d.rows_kept == 0) {
-    report_empty(&o, &d);
+  if (busca_table_rows(t) == 0) {
+    cli_table_report_empty(CMD, &o.data, t, o.x, o.y);
+    ok = 0;
+  } else if (busca_series_build(t, &sdef, &set, &diag) != BUSCA_OK) {
+    cli_error(CMD, "%s", diag.message);
     ok = 0;
   }
-  ok = ok && check_dashed_used(&o, &d);
-  size_t *order = NULL;
-  agg_series *a = ok ? aggregate(&o, &d, &order) : NULL;
-  int rc = 2;
-  if (a) rc = (o.table ? write_table(&o, &d, a, order) : write_svg(&o, a, d.n_series)) ? 0 : 1;
-  agg_free(a, d.n_series);
-  free(order);
-  dataset_free(&d);
+  if (ok && !check_dashed_used(&o, &set)) rc = 2, ok = 0;
+  agg_series *a = ok ? aggregate(&o, &set) : NULL;
+  if (a) rc = (o.table ? write_table(&o, &set, a) : write_svg(&o, a, set.count)) ? 0 : 1;
+  agg_free(a, set.count);
+  busca_series_set_free(&set);
+  busca_table_destroy(t);
   return rc;
 }

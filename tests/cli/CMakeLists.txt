@@ -10,8 +10,9 @@ foreach(case IN LISTS BUSCA_CLI_CASES)
   set_tests_properties(cli_${case} PROPERTIES LABELS cli)
 endforeach()
 
-# busca plot: averaged series, SVG contents, filters, errors.
-foreach(case IN ITEMS help table_means missing_values filters sweep_svg errors no_partial_output)
+# busca plot: averaged series, SVG contents, filters, separators, errors.
+foreach(case IN ITEMS help table_means stored_tables missing_values filters separator sweep_svg
+                      errors no_partial_output)
   add_test(NAME plot_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})

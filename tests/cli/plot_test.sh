@@ -1,14 +1,16 @@
 #!/bin/sh
 # plot_test.sh CASE BUSCA SOURCE_DIR - `busca plot` as a user runs it: the
 # averaged series (exact, through --table), the SVG's series and legend,
-# filters, one-line errors and no output left behind by a failure.
+# filters, ';'-separated input, one-line errors with the exit codes of
+# WAVE.md (2 a bad command line, 1 an input that cannot be used), and no
+# output left behind by a failure.
 set -u
 case_name=$1
 B=$2
 SRC=$3
 DATA=$SRC/tests/data/plot
 MEANS=$DATA/means.csv
-EXPECT_RC=2 # usage errors
+EXPECT_RC=2 # usage errors; input errors set EXPECT_RC=1 for their checks
 . "$SRC/tests/cli/lib.sh"
 
 case $case_name in
@@ -16,8 +18,9 @@ help)
   "$B" plot --help >h.txt || fail "busca plot --help exited non-zero"
   grep -q "^usage: busca plot" h.txt || fail "no usage line"
   grep -q "standard error" h.txt || fail "--help does not say the bars are standard errors"
-  for opt in -x -y --by --where --mean --raw --no-errors --dashed --logx --logy --xlabel \
-    --ylabel --title --xmin --xmax --ymin --ymax --width --height --table -o; do
+  grep -q "Exit status: 0 success, 1 " h.txt || fail "--help does not give the exit codes"
+  for opt in -x -y --by --where --separator --mean --raw --no-errors --dashed --logx --logy \
+    --xlabel --ylabel --title --xmin --xmax --ymin --ymax --width --height --table -o; do
     grep -q -- "$opt" h.txt || fail "--help does not mention $opt"
   done
   "$B" --help | grep -q "plot" || fail "busca --help does not list plot"
@@ -59,6 +62,18 @@ EOF
   same_table a.csv want.csv
   echo "ok: --table gives the means, standard errors and counts computed by hand"
   ;;
+stored_tables)
+  # --table byte for byte as the busca before src/analysis wrote it (commit
+  # 80c0024), on a stored sweep of 5 trials a point
+  S5=$DATA/sweep5.csv
+  "$B" plot "$S5" -x alpha -y flow --by density_requested --table >f.csv || fail "flow"
+  cmp f.csv "$DATA/sweep5-flow.table.csv" || fail "flow table differs: $(cat f.csv)"
+  "$B" plot "$S5" -x density -y t_cap --by alpha --table >t.csv || fail "t_cap"
+  cmp t.csv "$DATA/sweep5-tcap.table.csv" || fail "t_cap table differs: $(cat t.csv)"
+  "$B" plot "$S5" -x alpha -y wait_mean_min --raw --table >r.csv || fail "raw"
+  cmp r.csv "$DATA/sweep5-raw.table.csv" || fail "raw table differs: $(cat r.csv)"
+  echo "ok: --table output is byte-identical to the stored tables"
+  ;;
 missing_values)
   # an empty y (t_cap never reached) is a missing value: left out of the mean
   "$B" plot "$MEANS" -x density_requested -y t_cap --by alpha --table >t.csv || fail "t_cap"
@@ -90,7 +105,7 @@ filters)
   printf 'density_requested,flow,flow_se,n\n0.1,0.3,0.05773502691896258,3\n0.2,0.6,0.1,2\n' \
     >want.csv
   same_table w.csv want.csv
-  expect_error "no rows left after --where alpha=0.01001" \
+  EXPECT_RC=1 expect_error "no rows left after --where alpha=0.01001" \
     "$B" plot "$MEANS" -x density_requested -y flow --where alpha=0.01001 --table
   "$B" plot "$MEANS" -x density_requested -y flow --by note --where note="a, quoted" --table \
     >w.csv || fail "where text"
@@ -132,6 +147,8 @@ errors)
   expect_error "allowed are model, point, trial, density_requested, alpha, flow, t_cap, note" \
     "$B" plot $S --by alfa -o o.svg
   expect_error "unknown column 'x' for --where" "$B" plot $S --where x=1 -o o.svg
+  # the inputs cannot be used: exit 1
+  EXPECT_RC=1
   expect_error "no rows left after --where alpha=0.5" "$B" plot $S --where alpha=0.5 -o o.svg
   expect_error "value 'ca' of column 'model' (-x) is not a number" \
     "$B" plot "$MEANS" -x model -y flow -o o.svg
@@ -140,6 +157,9 @@ errors)
   expect_error "bad_fields.csv:3: 2 fields, the header has 3" \
     "$B" plot "$DATA/bad_fields.csv" -x density_requested -y flow -o o.svg
   expect_error "missing.csv" "$B" plot missing.csv -x a -y b -o o.svg
+  : >empty.csv
+  expect_error "empty.csv: empty file" "$B" plot empty.csv -x a -y b -o o.svg
+  EXPECT_RC=2
   expect_error "missing -y" "$B" plot "$MEANS" -x density_requested -o o.svg
   expect_error "no output file" "$B" plot $S
   expect_error "no input" "$B" plot -x a -y b -o o.svg
@@ -155,15 +175,39 @@ errors)
   expect_error "--dashed '0' needs --by" "$B" plot $S --dashed 0 -o o.svg
   expect_error "must be a --by column" "$B" plot $S --by alpha --dashed model=ca -o o.svg
   expect_error "no series has alpha=0.5" "$B" plot $S --by alpha --dashed 0.5 -o o.svg
+  expect_error "'ab' for --separator" "$B" plot $S --separator ab -o o.svg
+  expect_error "'\"' for --separator" "$B" plot $S --separator '"' -o o.svg
+  ;;
+separator)
+  # ';' (SUMO's xml2csv.py) detected from the header line, or given; the
+  # table is the same as from the ',' file
+  "$B" plot "$MEANS" -x density_requested -y flow --by alpha --table >comma.csv || fail comma
+  sed -e 's/,/;/g' -e 's/"a; quoted"/"a, quoted"/' "$MEANS" >semi.csv
+  "$B" plot semi.csv -x density_requested -y flow --by alpha --table >auto.csv || fail auto
+  cmp -s comma.csv auto.csv || fail "detected ';' differs: $(cat auto.csv)"
+  "$B" plot semi.csv -x density_requested -y flow --by alpha --separator ';' --table >set.csv ||
+    fail "--separator ;"
+  cmp -s comma.csv set.csv || fail "--separator ';' differs"
+  "$B" plot semi.csv "$MEANS" -x density_requested -y flow --by note --where note="a, quoted" \
+    --table >mixed.csv || fail "mixed"
+  [ "$(sed -n 2p mixed.csv)" = '"a, quoted",0.2,0.5,0,2' ] || fail "mixed: $(cat mixed.csv)"
+  # forcing ',' on the ';' file: one column, so -x is unknown
+  expect_error "unknown column 'density_requested' for -x in semi.csv" \
+    "$B" plot semi.csv -x density_requested -y flow --separator , --table
+  tr ';' '\t' <semi.csv >tab.csv
+  "$B" plot tab.csv -x density_requested -y flow --by alpha --separator tab --table >tab.out ||
+    fail "tab"
+  cmp -s comma.csv tab.out || fail "tab differs"
+  echo "ok: ';' and tab separated inputs give the same table"
   ;;
 no_partial_output)
   echo keep >keep.svg
   expect_error "unknown column" "$B" plot "$MEANS" -x density_requested -y nope -o keep.svg
   [ "$(cat keep.svg)" = keep ] || fail "a failed plot replaced keep.svg"
-  expect_error "no rows left" "$B" plot "$MEANS" -x density_requested -y flow \
+  EXPECT_RC=1 expect_error "no rows left" "$B" plot "$MEANS" -x density_requested -y flow \
     --where alpha=7 -o new.svg
   [ ! -e new.svg ] || fail "a failed plot left new.svg"
-  expect_error "not a number" "$B" plot "$DATA/bad_number.csv" -x density_requested -y flow \
+  EXPECT_RC=1 expect_error "not a number" "$B" plot "$DATA/bad_number.csv" -x density_requested -y flow \
     --table -o new.csv
   [ ! -e new.csv ] || fail "a failed --table left new.csv"
   if "$B" plot "$MEANS" -x density_requested -y flow -o no-such-dir/p.svg 2>err.txt; then
