@@ -91,6 +91,11 @@ static int compare_series(const void *pa, const void *pb) {
   return 0;
 }
 
+static int in_range(const busca_series_def *def, double x) {
+  return (x >= def->x_min || busca_value_close(x, def->x_min, GROUP_TOL)) &&
+         (x <= def->x_max || busca_value_close(x, def->x_max, GROUP_TOL));
+}
+
 static int collect(const busca_table *t, const busca_series_def *def, storage *s) {
   size_t rows = busca_table_rows(t);
   s->entries = malloc((rows ? rows : 1) * sizeof *s->entries);
@@ -99,6 +104,7 @@ static int collect(const busca_table *t, const busca_series_def *def, storage *s
   for (size_t r = 0; ok && r < rows; ++r) {
     double x = busca_table_value(t, r, def->x), y = busca_table_value(t, r, def->y);
     if (isnan(x) || isnan(y)) continue;
+    if (def->x_range && !in_range(def, x)) continue;
     for (size_t k = 0; k < def->n_by; ++k) row_keys[k] = key_of(busca_table_text(t, r, def->by[k]));
     size_t g = group_of(s, def->n_by, row_keys);
     ok = g != (size_t)-1;

@@ -8,8 +8,8 @@
  * when there is a trial column, and their mean, standard error, median and
  * count. Groups are ordered by key (numbers numerically, before text, one
  * --by column after the other), points by x. With `raw`, every row is its
- * own point (sorted by x, input order on ties). Rows with x or y NaN (empty)
- * are left out. */
+ * own point (sorted by x, input order on ties). Rows with x or y NaN (empty),
+ * or with x outside the range when one is set, are left out. */
 #ifndef BUSCA_SERIES_H
 #define BUSCA_SERIES_H
 
@@ -29,6 +29,8 @@ typedef struct busca_series_def {
   size_t n_by;
   long trial;       /* trial label column, or -1 */
   int raw;          /* one point per row */
+  int x_range;      /* keep only rows with x_min <= x <= x_max (to 1e-9 relative) */
+  double x_min, x_max;
 } busca_series_def;
 
 typedef struct busca_point {

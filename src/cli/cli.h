@@ -64,6 +64,7 @@ int cli_run_main(int argc, char **argv);
 int cli_bench_main(int argc, char **argv);
 int cli_net_main(int argc, char **argv);
 int cli_plot_main(int argc, char **argv);
+int cli_analyze_main(int argc, char **argv);
 int cli_sumo_main(int argc, char **argv);
 int cli_fcd_main(int argc, char **argv);
 

@@ -448,7 +448,8 @@ int cli_plot_main(int argc, char **argv) {
   memset(&set, 0, sizeof set);
   size_t by[MAX_BY];
   for (int k = 0; k < o.data.n_by; ++k) by[k] = 2 + (size_t)k;
-  busca_series_def sdef = {0, 1, by, (size_t)o.data.n_by, -1, o.raw};
+  busca_series_def sdef = {.x = 0, .y = 1, .by = by, .n_by = (size_t)o.data.n_by, .trial = -1,
+                           .raw = o.raw};
   busca_diag diag;
   int ok = 1;
   if (busca_table_rows(t) == 0) {

@@ -16,6 +16,7 @@ static const char usage[] =
     "  bench    speed and memory figures of the CA core\n"
     "  net      generate a SUMO ring network\n"
     "  plot     line plots (SVG) from result CSVs, averaged over trials\n"
+    "  analyze  crossovers (alpha*, rho*) with bootstrap intervals, line fits\n"
     "  sumo     the CA's bus rules on SUMO vehicles (coupled run)\n"
     "  fcd      flow, speeds and a space-time diagram from an FCD file\n"
     "\n"
@@ -37,12 +38,13 @@ int main(int argc, char **argv) {
   if (!strcmp(cmd, "bench")) return cli_bench_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "plot")) return cli_plot_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "analyze")) return cli_analyze_main(argc - 1, argv + 1);
 #ifdef BUSCA_HAVE_SUMO
   if (!strcmp(cmd, "sumo")) return cli_sumo_main(argc - 1, argv + 1);
 #endif
   if (!strcmp(cmd, "fcd")) return cli_fcd_main(argc - 1, argv + 1);
   fprintf(stderr,
-          "busca: unknown command '%s': allowed are run, sweep, bench, net, plot, sumo, fcd\n",
+          "busca: unknown command '%s': allowed are run, sweep, bench, net, plot, analyze, sumo, fcd\n",
           cmd);
   return 2;
 }

@@ -19,6 +19,15 @@ foreach(case IN ITEMS help table_means stored_tables missing_values filters sepa
   set_tests_properties(plot_${case} PROPERTIES LABELS cli)
 endforeach()
 
+# busca analyze: crossover and fit on synthetic CSVs with known answers,
+# errors, and a small real sweep.
+foreach(case IN ITEMS help crossover fit errors real_sweep)
+  add_test(NAME analyze_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analyze_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(analyze_${case} PROPERTIES LABELS "cli;analysis")
+endforeach()
+
 # busca run --fcd and busca fcd: round trip, errors, SUMO's schema (skipped, 77,
 # without xmllint from libxml2-utils).
 foreach(case IN ITEMS help roundtrip bad_values truncated schema)

@@ -215,7 +215,7 @@ static busca_table *grouped_table(void) {
 static void test_series_groups(void) {
   busca_table *t = grouped_table();
   size_t by[] = {2, 3};
-  busca_series_def def = {0, 1, by, 2, 4, 0};
+  busca_series_def def = {.x = 0, .y = 1, .by = by, .n_by = 2, .trial = 4};
   busca_series_set set;
   busca_diag d;
   CHECK_OK(busca_series_build(t, &def, &set, &d), &d);
@@ -243,7 +243,7 @@ static void test_series_groups(void) {
   busca_series_set_free(&set);
 
   /* raw: one point per row, sorted by x; no --by: one series */
-  busca_series_def raw = {0, 1, NULL, 0, -1, 1};
+  busca_series_def raw = {.x = 0, .y = 1, .trial = -1, .raw = 1};
   CHECK_OK(busca_series_build(t, &raw, &set, &d), &d);
   CHECK_EQ(set.count, 1);
   CHECK_EQ(set.series[0].n_points, 8);
@@ -319,7 +319,7 @@ static busca_status crossover_of(const char *csv, const busca_crossover_def *def
                               {"trial", "trial", BUSCA_COLUMN_OPTIONAL}};
   busca_table *t = table_of(cols, 3, NULL, 0);
   CHECK_OK(read_text(t, csv, "synthetic.csv", d), d);
-  busca_series_def sdef = {0, 1, NULL, 0, 2, 0};
+  busca_series_def sdef = {.x = 0, .y = 1, .trial = 2};
   busca_series_set set;
   CHECK_OK(busca_series_build(t, &sdef, &set, d), d);
   busca_status st = busca_crossover_find(&set.series[0], def, 7, r, d);
