@@ -269,14 +269,7 @@ static int parse(int argc, char **argv, analyze_opts *o) {
     }
     if (!cli_table_input(CMD, arg, &o->data)) return 0;
   }
-  if (o->data.n_inputs == 0) {
-    cli_error(CMD, "no input: give a result CSV (see busca analyze --help)");
-    return 0;
-  }
-  if (!o->x || !o->y) {
-    cli_error(CMD, "missing %s COLUMN: both -x and -y are required", o->x ? "-y" : "-x");
-    return 0;
-  }
+  if (!cli_table_check_xy(CMD, &o->data, o->x, o->y)) return 0;
   if (o->x_range && !(o->x_min <= o->x_max)) {
     cli_error(CMD, "bad x range: --xmin %g must not be above --xmax %g", o->x_min, o->x_max);
     return 0;
@@ -295,27 +288,6 @@ static void put_measured(FILE *fp, double v) {
   fprintf(fp, "%.10g", v);
 }
 
-static void put_exact(FILE *fp, double v) {
-  char buf[BUSCA_CSV_DOUBLE_MAX];
-  if (isnan(v)) return;
-  busca_csv_format_double(v, buf);
-  fputs(buf, fp);
-}
-
-static void put_keys_header(FILE *fp, const analyze_opts *o) {
-  for (int k = 0; k < o->data.n_by; ++k) {
-    busca_csv_put_text(fp, o->data.by[k]);
-    fputc(',', fp);
-  }
-}
-
-static void put_keys(FILE *fp, const analyze_opts *o, const busca_series *s) {
-  for (int k = 0; k < o->data.n_by; ++k) {
-    busca_csv_put_text(fp, s->keys[k]);
-    fputc(',', fp);
-  }
-}
-
 /* "density_requested=0.4, model=ca: " for messages; "" without --by. */
 static void group_name(const analyze_opts *o, const busca_series *s, char *buf, size_t size) {
   size_t used = 0;
@@ -329,14 +301,14 @@ static void group_name(const analyze_opts *o, const busca_series *s, char *buf, 
 /* Crossover ---------------------------------------------------------------- */
 
 static void crossover_header(FILE *fp, const analyze_opts *o) {
-  put_keys_header(fp, o);
+  cli_table_put_by_names(fp, &o->data);
   fputs("x,y,x_star,x_star_lo,x_star_hi,trials,points,rule,status,plateau_before,"
         "plateau_after,change,scale,boot,boot_found,resample\n", fp);
 }
 
 static void crossover_row(FILE *fp, const analyze_opts *o, const busca_series *s,
                           const busca_crossover_result *r) {
-  put_keys(fp, o, s);
+  cli_table_put_keys(fp, &o->data, s);
   busca_csv_put_text(fp, o->x);
   fputc(',', fp);
   busca_csv_put_text(fp, o->y);
@@ -434,7 +406,7 @@ static int fit_points(const analyze_opts *o, const busca_table *t, const busca_s
 }
 
 static void fit_header(FILE *fp, const analyze_opts *o) {
-  put_keys_header(fp, o);
+  cli_table_put_by_names(fp, &o->data);
   fputs("x,y,n,slope,slope_se,slope_lo,slope_hi,intercept,intercept_se,intercept_lo,"
         "intercept_hi,r2,s,level,data\n", fp);
 }
@@ -447,7 +419,7 @@ static void put_name(FILE *fp, const char *name, int log) {
 
 static void fit_row(FILE *fp, const analyze_opts *o, const busca_series *s,
                     const busca_fit_result *f) {
-  put_keys(fp, o, s);
+  cli_table_put_keys(fp, &o->data, s);
   put_name(fp, o->x, o->log10_x);
   fputc(',', fp);
   put_name(fp, o->y, o->log10_y);
@@ -459,7 +431,7 @@ static void fit_row(FILE *fp, const analyze_opts *o, const busca_series *s,
     put_measured(fp, v[k]);
     fputc(',', fp);
   }
-  put_exact(fp, o->level);
+  cli_table_put_exact(fp, o->level);
   fprintf(fp, ",%s\n", o->means ? "means" : "rows");
 }
 
@@ -492,19 +464,6 @@ static int run_fit(const analyze_opts *o, const busca_table *t, const busca_seri
 }
 
 /* Main --------------------------------------------------------------------- */
-
-/* Table columns: x, y, the --by columns, then the trial column. */
-static busca_table *load(const analyze_opts *o, int *rc) {
-  busca_column_spec cols[3 + CLI_MAX_BY];
-  unsigned xy = BUSCA_COLUMN_NUMERIC | BUSCA_COLUMN_NEEDED;
-  cols[0] = (busca_column_spec){o->x, "-x", xy};
-  cols[1] = (busca_column_spec){o->y, "-y", xy};
-  size_t n = 2;
-  for (int k = 0; k < o->data.n_by; ++k) cols[n++] = (busca_column_spec){o->data.by[k], "--by", 0};
-  cols[n++] = (busca_column_spec){o->trial, "--trial-column",
-                                  o->trial_given ? 0u : (unsigned)BUSCA_COLUMN_OPTIONAL};
-  return cli_table_load(CMD, &o->data, cols, n, rc);
-}
 
 static int analyze(const analyze_opts *o, const busca_table *t, const busca_series_set *set) {
   busca_diag d;
@@ -551,25 +510,17 @@ int cli_analyze_main(int argc, char **argv) {
   }
   if (!parse(argc, argv, &o)) return 2;
   int rc = 1;
-  busca_table *t = load(&o, &rc);
-  if (!t) return rc;
+  busca_table *t = NULL;
   busca_series_set set;
-  memset(&set, 0, sizeof set);
-  size_t by[CLI_MAX_BY];
-  for (int k = 0; k < o.data.n_by; ++k) by[k] = 2 + (size_t)k;
-  busca_series_def sdef = {.x = 0,
-                           .y = 1,
-                           .by = by,
-                           .n_by = (size_t)o.data.n_by,
-                           .trial = 2 + (long)o.data.n_by,
-                           .x_range = o.x_range,
-                           .x_min = o.x_min,
-                           .x_max = o.x_max};
-  busca_diag d;
-  rc = 1;
-  if (busca_table_rows(t) == 0) cli_table_report_empty(CMD, &o.data, t, o.x, o.y);
-  else if (busca_series_build(t, &sdef, &set, &d) != BUSCA_OK) cli_error(CMD, "%s", d.message);
-  else if (analyze(&o, t, &set)) rc = 0;
+  cli_series_request req = {.x = o.x,
+                            .y = o.y,
+                            .trial = o.trial,
+                            .trial_required = o.trial_given,
+                            .x_range = o.x_range,
+                            .x_min = o.x_min,
+                            .x_max = o.x_max};
+  if (!cli_table_series(CMD, &o.data, &req, &t, &set, &rc)) return rc;
+  rc = analyze(&o, t, &set) ? 0 : 1;
   busca_series_set_free(&set);
   busca_table_destroy(t);
   return rc;

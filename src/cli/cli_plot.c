@@ -200,14 +200,7 @@ static int check_limits(const plot_opts *o) {
 
 static int check_opts(plot_opts *o) {
   const cli_table_opts *data = &o->data;
-  if (data->n_inputs == 0) {
-    cli_error(CMD, "no input: give a result CSV (see busca plot --help)");
-    return 0;
-  }
-  if (!o->x || !o->y) {
-    cli_error(CMD, "missing %s COLUMN: both -x and -y are required", o->x ? "-y" : "-x");
-    return 0;
-  }
+  if (!cli_table_check_xy(CMD, data, o->x, o->y)) return 0;
   if (!o->out && !o->table) {
     cli_error(CMD, "no output file: give -o FILE.svg (or --table for CSV)");
     return 0;
@@ -248,16 +241,6 @@ static int parse(int argc, char **argv, plot_opts *o) {
 }
 
 /* Reading and aggregation (src/analysis) --------------------------------- */
-
-/* The table's columns: x, y, then the --by columns. */
-static busca_table *load(const plot_opts *o, int *rc) {
-  busca_column_spec cols[2 + MAX_BY];
-  unsigned xy = BUSCA_COLUMN_NUMERIC | BUSCA_COLUMN_NEEDED;
-  cols[0] = (busca_column_spec){o->x, "-x", xy};
-  cols[1] = (busca_column_spec){o->y, "-y", xy};
-  for (int k = 0; k < o->data.n_by; ++k) cols[2 + k] = (busca_column_spec){o->data.by[k], "--by", 0};
-  return cli_table_load(CMD, &o->data, cols, 2 + (size_t)o->data.n_by, rc);
-}
 
 static char *series_label(const plot_opts *o, const busca_series *se) {
   char buf[1024];
@@ -353,20 +336,9 @@ static int check_dashed_used(const plot_opts *o, const busca_series_set *set) {
 
 /* Output ------------------------------------------------------------------- */
 
-
-static void put_double(FILE *fp, double v) {
-  char buf[BUSCA_CSV_DOUBLE_MAX];
-  if (isnan(v)) return; /* a missing value: empty field */
-  busca_csv_format_double(v, buf);
-  fputs(buf, fp);
-}
-
 static void print_table(FILE *fp, const plot_opts *o, const busca_series_set *set,
                         const agg_series *a) {
-  for (int k = 0; k < o->data.n_by; ++k) {
-    busca_csv_put_text(fp, o->data.by[k]);
-    fputc(',', fp);
-  }
+  cli_table_put_by_names(fp, &o->data);
   busca_csv_put_text(fp, o->x);
   fputc(',', fp);
   busca_csv_put_text(fp, o->y);
@@ -375,15 +347,12 @@ static void print_table(FILE *fp, const plot_opts *o, const busca_series_set *se
   fputs("_se,n\n", fp);
   for (size_t s = 0; s < set->count; ++s) {
     for (size_t i = 0; i < a[s].n; ++i) {
-      for (int k = 0; k < o->data.n_by; ++k) {
-        busca_csv_put_text(fp, set->series[s].keys[k]);
-        fputc(',', fp);
-      }
-      put_double(fp, a[s].x[i]);
+      cli_table_put_keys(fp, &o->data, &set->series[s]);
+      cli_table_put_exact(fp, a[s].x[i]);
       fputc(',', fp);
-      put_double(fp, a[s].y[i]);
+      cli_table_put_exact(fp, a[s].y[i]);
       fputc(',', fp);
-      put_double(fp, a[s].err[i]);
+      cli_table_put_exact(fp, a[s].err[i]);
       fprintf(fp, ",%zu\n", a[s].count[i]);
     }
   }
@@ -442,23 +411,10 @@ int cli_plot_main(int argc, char **argv) {
   o.def = busca_plot_def_default();
   if (!parse(argc, argv, &o)) return 2;
   int rc = 1;
-  busca_table *t = load(&o, &rc);
-  if (!t) return rc;
+  busca_table *t = NULL;
   busca_series_set set;
-  memset(&set, 0, sizeof set);
-  size_t by[MAX_BY];
-  for (int k = 0; k < o.data.n_by; ++k) by[k] = 2 + (size_t)k;
-  busca_series_def sdef = {.x = 0, .y = 1, .by = by, .n_by = (size_t)o.data.n_by, .trial = -1,
-                           .raw = o.raw};
-  busca_diag diag;
-  int ok = 1;
-  if (busca_table_rows(t) == 0) {
-    cli_table_report_empty(CMD, &o.data, t, o.x, o.y);
-    ok = 0;
-  } else if (busca_series_build(t, &sdef, &set, &diag) != BUSCA_OK) {
-    cli_error(CMD, "%s", diag.message);
-    ok = 0;
-  }
+  cli_series_request req = {.x = o.x, .y = o.y, .raw = o.raw};
+  int ok = cli_table_series(CMD, &o.data, &req, &t, &set, &rc);
   if (ok && !check_dashed_used(&o, &set)) rc = 2, ok = 0;
   agg_series *a = ok ? aggregate(&o, &set) : NULL;
   if (a) rc = (o.table ? write_table(&o, &set, a) : write_svg(&o, a, set.count)) ? 0 : 1;

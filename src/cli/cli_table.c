@@ -2,9 +2,11 @@
  * `busca plot` and `busca analyze` (see cli_table.h). */
 #include "cli_table.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "busca_csv.h"
 #include "cli.h"
 
 int cli_table_filter(const char *command, const char *opt, const char *text,
@@ -59,6 +61,19 @@ int cli_table_input(const char *command, const char *arg, cli_table_opts *o) {
   return 1;
 }
 
+int cli_table_check_xy(const char *command, const cli_table_opts *o, const char *x,
+                       const char *y) {
+  if (o->n_inputs == 0) {
+    cli_error(command, "no input: give a result CSV (see busca %s --help)", command);
+    return 0;
+  }
+  if (!x || !y) {
+    cli_error(command, "missing %s COLUMN: both -x and -y are required", x ? "-y" : "-x");
+    return 0;
+  }
+  return 1;
+}
+
 busca_table *cli_table_load(const char *command, const cli_table_opts *o,
                             const busca_column_spec *columns, size_t n_columns, int *rc) {
   busca_table_def def = {columns, n_columns, o->where, (size_t)o->n_where, o->separator};
@@ -96,6 +111,66 @@ void cli_table_report_empty(const char *command, const cli_table_opts *o, const 
   else
     cli_error(command, "no rows with both '%s' and '%s' present (%zu rows read)", x, y,
               busca_table_rows_read(t));
+}
+
+int cli_table_series(const char *command, const cli_table_opts *o, const cli_series_request *req,
+                     busca_table **table, busca_series_set *set, int *rc) {
+  memset(set, 0, sizeof *set);
+  busca_column_spec cols[3 + CLI_MAX_BY];
+  unsigned xy = BUSCA_COLUMN_NUMERIC | BUSCA_COLUMN_NEEDED;
+  cols[0] = (busca_column_spec){req->x, "-x", xy};
+  cols[1] = (busca_column_spec){req->y, "-y", xy};
+  size_t n = 2, by[CLI_MAX_BY];
+  for (int k = 0; k < o->n_by; ++k) {
+    by[k] = n;
+    cols[n++] = (busca_column_spec){o->by[k], "--by", 0};
+  }
+  long trial = -1;
+  if (req->trial) {
+    trial = (long)n;
+    cols[n++] = (busca_column_spec){req->trial, "--trial-column",
+                                    req->trial_required ? 0u : (unsigned)BUSCA_COLUMN_OPTIONAL};
+  }
+  *table = cli_table_load(command, o, cols, n, rc);
+  if (!*table) return 0;
+  *rc = 1;
+  busca_series_def def = {.x = 0,
+                          .y = 1,
+                          .by = by,
+                          .n_by = (size_t)o->n_by,
+                          .trial = trial,
+                          .raw = req->raw,
+                          .x_range = req->x_range,
+                          .x_min = req->x_min,
+                          .x_max = req->x_max};
+  busca_diag d;
+  if (busca_table_rows(*table) == 0) cli_table_report_empty(command, o, *table, req->x, req->y);
+  else if (busca_series_build(*table, &def, set, &d) != BUSCA_OK) cli_error(command, "%s", d.message);
+  else return 1;
+  busca_table_destroy(*table);
+  *table = NULL;
+  return 0;
+}
+
+void cli_table_put_by_names(FILE *fp, const cli_table_opts *o) {
+  for (int k = 0; k < o->n_by; ++k) {
+    busca_csv_put_text(fp, o->by[k]);
+    fputc(',', fp);
+  }
+}
+
+void cli_table_put_keys(FILE *fp, const cli_table_opts *o, const busca_series *s) {
+  for (int k = 0; k < o->n_by; ++k) {
+    busca_csv_put_text(fp, s->keys[k]);
+    fputc(',', fp);
+  }
+}
+
+void cli_table_put_exact(FILE *fp, double v) {
+  char buf[BUSCA_CSV_DOUBLE_MAX];
+  if (isnan(v)) return; /* a missing value: empty field */
+  busca_csv_format_double(v, buf);
+  fputs(buf, fp);
 }
 
 void cli_table_print_help(void) {
