@@ -179,6 +179,24 @@ errors)
     -e '^line.csv$' -e '^neg.csv$' || true)
   [ -z "$leftovers" ] || fail "files left behind: $leftovers"
   ;;
+paper_rho04)
+  # busca's rows on the authors' grid and window (L = 500, f_B = 1, rho = 0.4,
+  # alpha = geomspace(1e-4, 1, 49), 1000 + 3000 steps, 50 trials, seed 1;
+  # made by `busca sweep` at commit 4ea5332, columns cut to these four; 45 s
+  # on 2 threads): the authors' procedure gives the paper's 10^-1.91, exactly
+  # the grid value 10^(-4 + 25/12) = 10^-1.9167 as on their own code; the
+  # halfway point of the drop is lower, near 10^-1.97
+  P=$SRC/tests/data/analysis/authors-grid-rho0.4.csv
+  "$B" analyze crossover "$P" -x alpha -y speed --by density_requested --rule authors -o a.csv ||
+    fail "authors"
+  near "authors x*" "$(column a.csv x_star 1)" 0.01211527659 1e-11
+  [ "$(column a.csv trials 1)" = 50 ] && [ "$(column a.csv points 1)" = 49 ] || fail "counts"
+  "$B" analyze crossover "$P" -x alpha -y speed --by density_requested -o m.csv || fail "midpoint"
+  awk -v x="$(column m.csv x_star 1)" -v lo="$(column m.csv x_star_lo 1)" -v hi="$(column m.csv x_star_hi 1)" \
+    'BEGIN { l = log(x) / log(10); exit !(l > -2.0 && l < -1.94 && lo < x && x < hi) }' ||
+    fail "midpoint: $(sed -n 2p m.csv)"
+  echo "ok: the authors' rule on busca's rows gives the paper's 10^-1.917"
+  ;;
 real_sweep)
   # fig-speed-vs-alpha.xml reduced (6 trials, 500 + 1500 steps, rho 0.4 and
   # 0.6, log10 alpha step 0.1): at rho = 0.4 the speed drops from ~1.1 to the
