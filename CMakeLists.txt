@@ -7,6 +7,7 @@ project(busca VERSION 0.1.0 LANGUAGES C CXX)
 #     <- busca_measure (observables, space-time buffers)
 #     <- busca_scenario (parameter table, runs, sweeps; pthreads)
 #     <- busca_io (the only libxml2/libpng user: CSV, XML, FCD, PNG, networks)
+#     <- busca_analysis (CSV tables, series, crossovers, fits; beside sumo)
 #     <- busca_sumo (the only C++: libsumo bridge, and the C controller over it)
 #     <- busca (CLI; public headers only)
 
