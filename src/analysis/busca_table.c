@@ -206,6 +206,8 @@ static busca_status fail(busca_table *t, busca_diag *diag, busca_status st, cons
     va_start(ap, fmt);
     vsnprintf(t->message, (size_t)n + 1, fmt, ap);
     va_end(ap);
+    for (char *c = t->message; *c; ++c) /* one line, as busca_diag_set makes it */
+      if (*c == '\n' || *c == '\r') *c = ' ';
   }
   return busca_diag_set(diag, st, "%s", t->message ? t->message : "out of memory");
 }

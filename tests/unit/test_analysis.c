@@ -155,6 +155,10 @@ static void test_table_errors(void) {
   /* a bad row keeps none of its file's rows */
   CHECK(read_text(t, "x,y\n3,4\n5,fast\n", "n.csv", &d) == BUSCA_ERR_PARSE);
   CHECK_HAS(d.message, "n.csv:3: value 'fast' of column 'y' (-y) is not a number");
+  /* a quoted value with line breaks: the message stays one line */
+  CHECK(read_text(t, "x,y\n3,\"4\n5\r\n\"\n", "l.csv", &d) == BUSCA_ERR_PARSE);
+  CHECK_HAS(busca_table_message(t), "value '4 5  ' of column 'y'");
+  CHECK(!strchr(busca_table_message(t), '\n') && !strchr(d.message, '\n'));
   CHECK(read_text(t, "x,y\n3,4\n5\n", "c.csv", &d) == BUSCA_ERR_PARSE);
   CHECK_HAS(d.message, "c.csv:3: 1 fields, the header has 2");
   CHECK(read_text(t, "", "e.csv", &d) == BUSCA_ERR_PARSE);
