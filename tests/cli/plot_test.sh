@@ -198,6 +198,11 @@ separator)
   "$B" plot tab.csv -x density_requested -y flow --by alpha --separator tab --table >tab.out ||
     fail "tab"
   cmp -s comma.csv tab.out || fail "tab differs"
+  # a file as SUMO's xml2csv.py writes it (from busca run --fcd: 6 buses, 4 times)
+  "$B" plot "$DATA/xml2csv_fcd.csv" -x timestep_time -y vehicle_speed --by vehicle_type \
+    --table >fcd.csv || fail "xml2csv"
+  [ "$(wc -l <fcd.csv)" -eq 5 ] && [ "$(sed -n 2p fcd.csv)" = "bus,0,16.67,0,6" ] ||
+    fail "xml2csv table: $(cat fcd.csv)"
   echo "ok: ';' and tab separated inputs give the same table"
   ;;
 no_partial_output)
