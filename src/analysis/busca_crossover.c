@@ -76,27 +76,52 @@ static double window_median(const double *m, size_t lo, size_t hi) {
   return busca_stats_median(w, n, w);
 }
 
-static busca_crossover_point midpoint(const double *x, const double *m, size_t n,
-                                      const busca_crossover_def *def, int log_scale) {
+/* The transition [*a, *b] around the steepest step, and its direction (+1
+ * up, -1 down); 0 when the curve is flat. */
+static double transition(const double *m, size_t n, double fraction, size_t *a, size_t *b) {
   size_t j = 0;
   double steep = 0;
   for (size_t i = 0; i + 1 < n; ++i)
     if (fabs(m[i + 1] - m[i]) > steep) steep = fabs(m[i + 1] - m[i]), j = i;
-  if (!(steep > 0)) return none(BUSCA_CROSSOVER_SMALL_CHANGE);
-  double dir = m[j + 1] > m[j] ? 1 : -1, least = def->steep_fraction * steep;
-  size_t a = j, b = j + 1;
+  if (!(steep > 0)) return 0;
+  double dir = m[j + 1] > m[j] ? 1 : -1, least = fraction * steep;
+  *a = j;
+  *b = j + 1;
   for (;;) { /* one step, or two across a noisy one, in the direction */
-    if (a >= 1 && dir * (m[a] - m[a - 1]) >= least) a -= 1;
-    else if (a >= 2 && dir * (m[a] - m[a - 2]) >= least) a -= 2;
+    if (*a >= 1 && dir * (m[*a] - m[*a - 1]) >= least) *a -= 1;
+    else if (*a >= 2 && dir * (m[*a] - m[*a - 2]) >= least) *a -= 2;
     else break;
   }
   for (;;) {
-    if (b + 1 < n && dir * (m[b + 1] - m[b]) >= least) b += 1;
-    else if (b + 2 < n && dir * (m[b + 2] - m[b]) >= least) b += 2;
+    if (*b + 1 < n && dir * (m[*b + 1] - m[*b]) >= least) *b += 1;
+    else if (*b + 2 < n && dir * (m[*b + 2] - m[*b]) >= least) *b += 2;
     else break;
   }
-  size_t w = (size_t)(def->plateau_points < 1 ? 1 : def->plateau_points > 64 ? 64
-                                                                             : def->plateau_points);
+  return dir;
+}
+
+/* Where m crosses `level` going in direction dir inside [a, b]; NaN if not. */
+static double crossing(const double *x, const double *m, size_t a, size_t b, double dir,
+                       double level, int log_scale) {
+  for (size_t i = a; i < b; ++i) {
+    double lo = dir * (m[i] - level), hi = dir * (m[i + 1] - level);
+    if (lo <= 0 && hi >= 0 && hi > lo) {
+      double t = -lo / (hi - lo);
+      double u0 = log_scale ? log10(x[i]) : x[i], u1 = log_scale ? log10(x[i + 1]) : x[i + 1];
+      double u = u0 + t * (u1 - u0);
+      return log_scale ? pow(10.0, u) : u;
+    }
+  }
+  return NAN;
+}
+
+static busca_crossover_point midpoint(const double *x, const double *m, size_t n,
+                                      const busca_crossover_def *def, int log_scale) {
+  size_t a = 0, b = 0;
+  double dir = transition(m, n, def->steep_fraction, &a, &b);
+  if (dir == 0) return none(BUSCA_CROSSOVER_SMALL_CHANGE);
+  int points = def->plateau_points < 1 ? 1 : def->plateau_points;
+  size_t w = (size_t)(points > 64 ? 64 : points);
   busca_crossover_point p = none(BUSCA_CROSSOVER_FOUND);
   p.before = window_median(m, a + 1 >= w ? a + 1 - w : 0, a);
   p.after = window_median(m, b, b + w - 1 < n ? b + w - 1 : n - 1);
@@ -108,18 +133,8 @@ static busca_crossover_point midpoint(const double *x, const double *m, size_t n
   else if (b == n - 1) p.status = BUSCA_CROSSOVER_AT_END;
   else if ((p.change > 0) != (dir > 0)) p.status = BUSCA_CROSSOVER_NOT_CROSSED;
   if (p.status != BUSCA_CROSSOVER_FOUND) return p;
-  double level = (p.before + p.after) / 2, sign = dir;
-  for (size_t i = a; i < b; ++i) {
-    double lo = sign * (m[i] - level), hi = sign * (m[i + 1] - level);
-    if (lo <= 0 && hi >= 0 && hi > lo) {
-      double t = -lo / (hi - lo);
-      double u0 = log_scale ? log10(x[i]) : x[i], u1 = log_scale ? log10(x[i + 1]) : x[i + 1];
-      double u = u0 + t * (u1 - u0);
-      p.x_star = log_scale ? pow(10.0, u) : u;
-      return p;
-    }
-  }
-  p.status = BUSCA_CROSSOVER_NOT_CROSSED;
+  p.x_star = crossing(x, m, a, b, dir, (p.before + p.after) / 2, log_scale);
+  if (isnan(p.x_star)) p.status = BUSCA_CROSSOVER_NOT_CROSSED;
   return p;
 }
 
