@@ -77,18 +77,28 @@ static int compare_entries(const void *pa, const void *pb) {
   return a->row < b->row ? -1 : a->row > b->row;
 }
 
-/* qsort has no context argument: the storage whose groups are sorted. */
-static const storage *sort_storage;
-static size_t sort_n_by;
-
-static int compare_series(const void *pa, const void *pb) {
-  const busca_series *a = pa, *b = pb;
-  for (size_t k = 0; k < sort_n_by; ++k) {
-    int c = busca_value_compare(sort_storage->keys[a->index * sort_n_by + k].text,
-                                sort_storage->keys[b->index * sort_n_by + k].text);
+/* Key order of two series (their keys are set). */
+static int compare_series(const busca_series *a, const busca_series *b, size_t n_by) {
+  for (size_t k = 0; k < n_by; ++k) {
+    int c = busca_value_compare(a->keys[k], b->keys[k]);
     if (c) return c;
   }
   return 0;
+}
+
+/* Stable merge sort by key, with no global comparison context (qsort has
+ * none); tmp holds n series. */
+static void sort_series(busca_series *v, busca_series *tmp, size_t n, size_t n_by) {
+  for (size_t width = 1; width < n; width *= 2) {
+    for (size_t lo = 0; lo < n; lo += 2 * width) {
+      size_t mid = lo + width < n ? lo + width : n, hi = lo + 2 * width < n ? lo + 2 * width : n;
+      size_t i = lo, j = mid, k = lo;
+      while (i < mid && j < hi) tmp[k++] = compare_series(&v[j], &v[i], n_by) < 0 ? v[j++] : v[i++];
+      while (i < mid) tmp[k++] = v[i++];
+      while (j < hi) tmp[k++] = v[j++];
+    }
+    memcpy(v, tmp, n * sizeof *v);
+  }
 }
 
 static int in_range(const busca_series_def *def, double x) {
@@ -146,7 +156,7 @@ static int build_series(const busca_table *t, const busca_series_def *def, stora
   s->trial = malloc((n ? n : 1) * sizeof *s->trial);
   s->points = malloc((n ? n : 1) * sizeof *s->points);
   s->key_text = malloc((s->n_groups * def->n_by + 1) * sizeof *s->key_text);
-  out->series = calloc(s->n_groups + 1, sizeof *out->series);
+  out->series = calloc(2 * s->n_groups + 1, sizeof *out->series); /* + merge buffer */
   double *work = malloc((n ? n : 1) * sizeof *work);
   int ok = s->y && s->rows && s->trial && s->points && s->key_text && out->series && work;
   if (ok) {
@@ -171,9 +181,7 @@ static int build_series(const busca_table *t, const busca_series_def *def, stora
       first += len;
     }
     out->count = s->n_groups;
-    sort_storage = s;
-    sort_n_by = def->n_by;
-    qsort(out->series, out->count, sizeof *out->series, compare_series);
+    sort_series(out->series, out->series + s->n_groups + 1, out->count, def->n_by);
   }
   free(work);
   return ok;
