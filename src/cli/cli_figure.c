@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_table.h"
 #include "cli.h"
 #include "cli_labels.h"
 
@@ -121,15 +122,22 @@ int cli_figure_check(const char *command, const cli_figure_opts *f, busca_plot_d
   return 1;
 }
 
+/* A series' key equals a --label value: as --where matches. */
+static int value_matches(const char *field, const char *value) {
+  busca_filter f;
+  if (busca_filter_parse(value, "-", &f, NULL) != BUSCA_OK) return !strcmp(field, value);
+  return busca_filter_matches(&f, field);
+}
+
 /* One --by column's part of an entry: its --label, else "symbol = value"
  * (the --name, the column's symbol or its name; an empty name leaves the
  * value alone); nothing for a missing value. */
-static void label_part(cli_figure_opts *f, const char *column, const char *value,
-                       cli_figure_match match, char *buf, size_t size) {
+static void label_part(cli_figure_opts *f, const char *column, const char *value, char *buf,
+                       size_t size) {
   buf[0] = '\0';
   for (int j = 0; j < f->n_labels; ++j) {
     cli_figure_rule *r = &f->labels[j];
-    if (strcmp(r->column, column) || !match(value, r->value)) continue;
+    if (strcmp(r->column, column) || !value_matches(value, r->value)) continue;
     r->used = 1;
     snprintf(buf, size, "%s", r->text);
     return;
@@ -147,13 +155,13 @@ static void label_part(cli_figure_opts *f, const char *column, const char *value
     snprintf(buf, size, "%s", v);
 }
 
-char *cli_figure_label(cli_figure_opts *f, const char *const *by, char *const *values, int n_by,
-                       cli_figure_match match) {
+char *cli_figure_label(cli_figure_opts *f, const char *const *by, const char *const *values,
+                       int n_by) {
   char buf[1024], part[512];
   size_t used = 0;
   buf[0] = '\0';
   for (int k = 0; k < n_by && used < sizeof buf; ++k) {
-    label_part(f, by[k], values[k], match, part, sizeof part);
+    label_part(f, by[k], values[k], part, sizeof part);
     if (!*part) continue;
     used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s", used ? ", " : "", part);
   }

@@ -26,9 +26,6 @@ typedef struct cli_figure_opts {
   const char *format; /* --format, else from -o */
 } cli_figure_opts;
 
-/* Whether a CSV field equals a value the user typed (as --where matches). */
-typedef int (*cli_figure_match)(const char *field, const char *value);
-
 /* If argv[*i] is one of the options above: parses it into f / def,
  * advances *i past its value, returns 1; 0 if it is another argument; -1
  * after reporting a bad or missing value. */
@@ -41,9 +38,10 @@ int cli_figure_check(const char *command, const cli_figure_opts *f, busca_plot_d
                      const char *out, const char *const *by, int n_by);
 
 /* The legend entry of a series whose --by columns have these values
- * (malloc'd; NULL without memory). Marks the --label rules used. */
-char *cli_figure_label(cli_figure_opts *f, const char *const *by, char *const *values, int n_by,
-                       cli_figure_match match);
+ * (malloc'd; NULL without memory). --label values match as --where values
+ * do (busca_filter). Marks the --label rules used. */
+char *cli_figure_label(cli_figure_opts *f, const char *const *by, const char *const *values,
+                       int n_by);
 
 /* Every --label matched a series; 0 after reporting the first that did not. */
 int cli_figure_labels_used(const char *command, const cli_figure_opts *f);

@@ -10,13 +10,23 @@ foreach(case IN LISTS BUSCA_CLI_CASES)
   set_tests_properties(cli_${case} PROPERTIES LABELS cli)
 endforeach()
 
-# busca plot: averaged series, figures (SVG, PDF, PNG), legends, filters, errors.
-foreach(case IN ITEMS help table_means missing_values filters figures legend errors
-                     no_partial_output)
+# busca plot: averaged series, figures (SVG, PDF, PNG), legends, filters,
+# separators, errors.
+foreach(case IN ITEMS help table_means stored_tables missing_values filters separator figures
+                      legend errors no_partial_output)
   add_test(NAME plot_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})
   set_tests_properties(plot_${case} PROPERTIES LABELS cli)
+endforeach()
+
+# busca analyze: crossover and fit on synthetic CSVs with known answers,
+# errors, the paper's alpha* from stored rows, and a small real sweep.
+foreach(case IN ITEMS help crossover fit errors paper_rho04 real_sweep)
+  add_test(NAME analyze_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analyze_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(analyze_${case} PROPERTIES LABELS "cli;analysis")
 endforeach()
 
 # busca run --fcd and busca fcd: round trip, errors, SUMO's schema (skipped, 77,
