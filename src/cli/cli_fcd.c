@@ -220,8 +220,9 @@ static busca_status timeseries_row(void *user, const busca_fcd_timestep *ts, bus
   put_double(fp, ts->speed_car);
   put_double(fp, ts->speed_ms);
   if (fputc('\n', fp) == EOF)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write the time series '%s'",
-                          busca_atomic_path(a));
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write the time series '%s': %s",
+                          busca_atomic_path(a),
+                          strerror(busca_atomic_errno(a) ? busca_atomic_errno(a) : EIO));
   return BUSCA_OK;
 }
 
@@ -284,13 +285,10 @@ static busca_status run(const fcd_opts *o, busca_diag *diag) {
   return s;
 }
 
-/* Fails early on an output that cannot be created (before a long read). */
+/* Fails early on an output that cannot be created (before a long read),
+ * without opening it (a FIFO's reader would see an early end). */
 static int output_writable(const char *path, busca_diag *diag) {
-  if (!path || !strcmp(path, "-")) return 1;
-  busca_atomic *a = busca_atomic_open(path, diag);
-  int ok = a != NULL;
-  busca_atomic_abort(a);
-  return ok;
+  return !path || busca_atomic_check(path, diag) == BUSCA_OK;
 }
 
 int cli_fcd_main(int argc, char **argv) {

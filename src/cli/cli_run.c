@@ -1,6 +1,7 @@
 /* cli_run.c - `busca run`: realisations of one scenario, a CSV row each,
  * with optional trajectories, time series, space-time PNG and FCD of the
  * first realisation. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -264,7 +265,9 @@ static busca_status run_trials(const run_opts *o, const busca_state *state, busc
     if (st != BUSCA_OK) break;
     busca_csv_row row = {"ca", "nasch", 1.65, 0, trial, p, &obs};
     st = busca_csv_write_row(fp, &row);
-    if (st != BUSCA_OK) busca_diag_set(diag, st, "cannot write the result CSV");
+    if (st != BUSCA_OK)
+      busca_diag_set(diag, st, "cannot write the result CSV '%s': %s", busca_atomic_path(csv),
+                     strerror(busca_atomic_errno(csv) ? busca_atomic_errno(csv) : EIO));
   }
   cli_progress_done(&out.progress);
   outputs_abort(&out);

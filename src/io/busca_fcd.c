@@ -1,6 +1,7 @@
 /* busca_fcd.c - writing CA runs as SUMO FCD (see busca_fcd.h). */
 #include "busca_fcd.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -87,7 +88,9 @@ static busca_status fcd_hook(void *user, const busca_road *road, busca_diag *dia
     if (w->by_id[k] >= 0) st = write_vehicle(w, fp, &v, w->by_id[k]);
   if (st == BUSCA_OK && fputs("    </timestep>\n", fp) < 0) st = BUSCA_ERR_IO;
   if (st != BUSCA_OK)
-    return busca_diag_set(diag, st, "cannot write FCD to '%s'", busca_atomic_path(w->file));
+    return busca_diag_set(diag, st, "cannot write '%s': %s", busca_atomic_path(w->file),
+                          strerror(busca_atomic_errno(w->file) ? busca_atomic_errno(w->file)
+                                                                : EIO));
   return BUSCA_OK;
 }
 

@@ -4,8 +4,9 @@
  * lengths are whole cells and sum to exactly L*cell_length; node i sits on the
  * circle of radius R at angle 2*pi*start(i)/C; edge shapes follow the arc with
  * enough points that the outermost lane's polyline stays within SAGITTA_TOL of
- * its arc. The output file appears only by rename() of a complete network.
- * Depends on no other io file. */
+ * its arc. netconvert runs in a private temporary directory; the complete
+ * network is delivered by busca_atomic_install (renamed over a regular
+ * target, written into a device or FIFO), so path is never half-written. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "busca_net.h"
@@ -23,6 +24,8 @@
 #include <unistd.h>
 
 #include <libxml/xmlwriter.h>
+
+#include "busca_atomic.h"
 
 extern char **environ;
 
@@ -297,44 +300,35 @@ static int write_edges(const busca_net_def *def, const char *path) {
 
 /* ---- temporary files and netconvert ------------------------------------ */
 
+/* The plain files and netconvert's output live in a private temporary
+ * directory; the finished network is delivered by busca_atomic_install. */
 typedef struct tmpfiles {
-  char nod[4096], edg[4096], net[4096];
+  char dir[4096], nod[4200], edg[4200], net[4200];
 } tmpfiles;
 
-/* Directory part of path ("." when it has none) into dir. */
-static void dir_of(const char *path, char *dir, size_t size) {
-  const char *slash = strrchr(path, '/');
-  if (slash == NULL) {
-    snprintf(dir, size, ".");
-  } else if (slash == path) {
-    snprintf(dir, size, "/");
-  } else {
-    snprintf(dir, size, "%.*s", (int)(slash - path), path);
+/* Creates the private directory "$TMPDIR/busca-net.XXXXXX" (or /tmp). */
+static busca_status make_temps(tmpfiles *t, busca_diag *diag) {
+  const char *base = getenv("TMPDIR");
+  if (!base || !base[0]) base = "/tmp";
+  int n = snprintf(t->dir, sizeof t->dir, "%s/busca-net.XXXXXX", base);
+  if (n < 0 || (size_t)n >= sizeof t->dir || !mkdtemp(t->dir)) {
+    int e = n < 0 || (size_t)n >= sizeof t->dir ? ENAMETOOLONG : errno;
+    t->dir[0] = '\0';
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot create a temporary directory in '%s': %s",
+                          base, strerror(e));
   }
-}
-
-/* Creates an empty temporary file "<dir>/.busca_net_<tag>_XXXXXX" in out. */
-static int make_temp(const char *dir, const char *tag, char *out, size_t size) {
-  int fd, n = snprintf(out, size, "%s/.busca_net_%s_XXXXXX", dir, tag);
-  if (n < 0 || (size_t)n >= size) {
-    errno = ENAMETOOLONG;
-    out[0] = '\0';
-    return -1;
-  }
-  fd = mkstemp(out);
-  if (fd < 0) {
-    out[0] = '\0';
-    return -1;
-  }
-  (void)fchmod(fd, 0644);
-  close(fd);
-  return 0;
+  snprintf(t->nod, sizeof t->nod, "%s/ring.nod.xml", t->dir);
+  snprintf(t->edg, sizeof t->edg, "%s/ring.edg.xml", t->dir);
+  snprintf(t->net, sizeof t->net, "%s/ring.net.xml", t->dir);
+  return BUSCA_OK;
 }
 
 static void remove_temps(tmpfiles *t) {
-  if (t->nod[0]) unlink(t->nod);
-  if (t->edg[0]) unlink(t->edg);
-  if (t->net[0]) unlink(t->net);
+  if (!t->dir[0]) return;
+  unlink(t->nod);
+  unlink(t->edg);
+  unlink(t->net);
+  rmdir(t->dir);
 }
 
 /* Reads the child's output until EOF, keeping the first OUTPUT_KEEP bytes. */
@@ -412,36 +406,31 @@ static busca_status run_netconvert(const busca_net_def *def, const tmpfiles *t, 
   return spawn_and_wait(prog, argv, out, sizeof out, diag);
 }
 
-static busca_status write_plain(const busca_net_def *def, const char *dir, tmpfiles *t,
-                                busca_diag *diag) {
-  if (make_temp(dir, "nod", t->nod, sizeof t->nod) != 0 ||
-      make_temp(dir, "edg", t->edg, sizeof t->edg) != 0 ||
-      make_temp(dir, "net", t->net, sizeof t->net) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot create a temporary file in '%s': %s", dir,
-                          strerror(errno));
+static busca_status write_plain(const busca_net_def *def, tmpfiles *t, busca_diag *diag) {
+  busca_status st = make_temps(t, diag);
+  if (st != BUSCA_OK) return st;
+  errno = 0;
   if (write_nodes(def, t->nod) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s'", t->nod);
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s': %s", t->nod,
+                          strerror(errno ? errno : EIO));
+  errno = 0;
   if (write_edges(def, t->edg) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s'", t->edg);
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s': %s", t->edg,
+                          strerror(errno ? errno : EIO));
   return BUSCA_OK;
 }
 
 busca_status busca_net_write(const busca_net_def *def, const char *path, busca_diag *diag) {
   tmpfiles t;
-  char dir[4096];
   busca_status st = busca_net_def_check(def, diag);
   if (st != BUSCA_OK) return st;
   if (path == NULL || path[0] == '\0')
     return busca_diag_set(diag, BUSCA_ERR_INVALID, "network path is empty");
   memset(&t, 0, sizeof t);
-  dir_of(path, dir, sizeof dir);
-  st = write_plain(def, dir, &t, diag);
+  st = busca_atomic_check(path, diag);
+  if (st == BUSCA_OK) st = write_plain(def, &t, diag);
   if (st == BUSCA_OK) st = run_netconvert(def, &t, diag);
-  if (st == BUSCA_OK && rename(t.net, path) != 0)
-    st = busca_diag_set(diag, BUSCA_ERR_IO, "cannot rename '%s' to '%s': %s", t.net, path,
-                        strerror(errno));
-  else if (st == BUSCA_OK)
-    t.net[0] = '\0';
+  if (st == BUSCA_OK) st = busca_atomic_install(t.net, path, diag);
   remove_temps(&t);
   return st;
 }

@@ -52,7 +52,8 @@ busca_net_def busca_net_def_default(void);
 busca_status busca_net_def_check(const busca_net_def *def, busca_diag *diag);
 
 /* Writes the ring as a SUMO .net.xml at path: plain XML files and a netconvert
- * run in path's directory, then rename(), so path is never half-written. */
+ * run in a private temporary directory, then busca_atomic_install (path is
+ * never half-written; a symlink is followed, a device or FIFO written). */
 busca_status busca_net_write(const busca_net_def *def, const char *path, busca_diag *diag);
 
 /* Edge count actually used: def->edges, or min(64, max(3, cells / 4)) for 0. */

@@ -9,6 +9,7 @@
 
 #include "busca_outputs.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -48,8 +49,9 @@ static busca_status sink_flush(sink *s, busca_diag *diag) {
   s->len = 0;
   return BUSCA_OK;
 fail:
-  return busca_diag_set(diag, BUSCA_ERR_IO, "error writing '%s'",
-                        busca_atomic_path(s->file));
+  return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s': %s",
+                        busca_atomic_path(s->file),
+                        strerror(busca_atomic_errno(s->file) ? busca_atomic_errno(s->file) : EIO));
 }
 
 /* Room for one line of at most LINE_MAX_BYTES; NULL after a write error. */

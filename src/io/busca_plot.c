@@ -467,7 +467,10 @@ busca_status busca_plot_svg_write(const char *path, const busca_plot_def *def,
   if (!a) return diag ? diag->status : BUSCA_ERR_IO;
   st = busca_plot_svg_print(busca_atomic_file(a), def, s, count, diag);
   if (st != BUSCA_OK) {
+    int e = busca_atomic_errno(a);
     busca_atomic_abort(a);
+    if (st == BUSCA_ERR_IO && e)
+      st = busca_diag_set(diag, st, "cannot write '%s': %s", path, strerror(e));
     return st;
   }
   return busca_atomic_commit(a, diag);

@@ -169,9 +169,10 @@ busca_status busca_png_write_spacetime(const char *path, const busca_spacetime *
   } else {
     png_failure f = {{0}};
     if (write_image(busca_atomic_file(a), &img, &f) != 0) {
+      int e = busca_atomic_errno(a);
       busca_atomic_abort(a);
       status = busca_diag_set(diag, BUSCA_ERR_IO, "cannot write PNG '%s': %s", path,
-                              f.message);
+                              e ? strerror(e) : f.message);
     } else {
       status = busca_atomic_commit(a, diag);
     }

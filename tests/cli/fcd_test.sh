@@ -115,11 +115,11 @@ schema)
   XSD=/usr/share/sumo/data/xsd/fcd_file.xsd
   [ -r $XSD ] || { echo "skip: no $XSD"; exit 77; }
   "$B" run --cells 100 --lanes 2 --density 0.3 --bus-fraction 0.5 --transient 5 --steps 20 \
-    --fcd ca.fcd.xml -o /dev/null || fail "busca run --fcd"
+    --fcd ca.fcd.xml -o run.csv || fail "busca run --fcd"
   xmllint --noout --nonet --schema $XSD ca.fcd.xml 2>err.txt || fail "invalid: $(head -3 err.txt)"
   grep -q "validates" err.txt || fail "xmllint: $(cat err.txt)"
   # a window of steps
-  "$B" run --cells 100 --transient 5 --steps 20 --from 10 --to 12 --fcd w.xml -o /dev/null ||
+  "$B" run --cells 100 --transient 5 --steps 20 --from 10 --to 12 --fcd w.xml -o w.csv ||
     fail "busca run --fcd --from --to"
   xmllint --noout --nonet --schema $XSD w.xml 2>/dev/null || fail "window file invalid"
   [ "$(grep -c '<timestep' w.xml)" -eq 3 ] || fail "steps 10..12 are 3 timesteps"

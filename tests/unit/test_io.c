@@ -463,9 +463,9 @@ static void test_atomic_abort(void) {
   CHECK(busca_atomic_open("atomic_no_such_dir/x.csv", &d) == NULL);
   CHECK(d.status == BUSCA_ERR_IO);
   CHECK_HAS(d.message, "atomic_no_such_dir/x.csv");
-  /* "-" is stdout: commit only flushes. */
+  /* "-" is stdout (its own stream over descriptor 1): commit only flushes. */
   a = busca_atomic_open("-", &d);
-  CHECK(a && busca_atomic_file(a) == stdout);
+  CHECK(a && busca_atomic_file(a) != NULL);
   CHECK(busca_atomic_commit(a, &d) == BUSCA_OK);
 }
 
