@@ -41,6 +41,7 @@ int cli_sumo_main(int argc, char **argv) {
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "busca_atomic.h"
 #include "busca_cosim.h"
 #include "busca_csv.h"
 #include "busca_png.h"
@@ -511,10 +512,11 @@ typedef struct first_outputs {
 } first_outputs;
 
 static busca_status finish_first(const sumo_opts *o, first_outputs *f, busca_diag *diag) {
-  if (o->fcd && rename(f->fcd_tmp, o->fcd) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot rename '%s' to '%s': %s", f->fcd_tmp,
-                          o->fcd, strerror(errno));
-  f->fcd_tmp[0] = '\0';
+  if (o->fcd) {
+    busca_status st = busca_atomic_install(f->fcd_tmp, o->fcd, diag);
+    f->fcd_tmp[0] = '\0';
+    if (st != BUSCA_OK) return st;
+  }
   if (o->spacetime) {
     busca_png_opts opts = busca_png_opts_default();
     return busca_png_write_spacetime(o->spacetime, f->st, &opts, diag);
@@ -567,8 +569,14 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
   first_outputs f;
   memset(&f, 0, sizeof f);
   busca_status st = BUSCA_OK;
-  if (rc->start == 0 && o->fcd)
-    snprintf(f.fcd_tmp, sizeof f.fcd_tmp, "%s.tmp.%ld", o->fcd, (long)getpid());
+  if (rc->start == 0 && o->fcd) {
+    /* SUMO writes its FCD in the work directory; finish_first delivers it */
+    int n = snprintf(f.fcd_tmp, sizeof f.fcd_tmp, "%s/fcd.%ld.xml", rc->dir, (long)getpid());
+    if (n < 0 || (size_t)n >= sizeof f.fcd_tmp)
+      st = busca_diag_set(diag, BUSCA_ERR_RANGE, "work directory path too long: '%s'", rc->dir);
+    else if (busca_atomic_check(o->fcd, diag) != BUSCA_OK)
+      st = diag->status;
+  }
   if (rc->start == 0 && o->spacetime) {
     f.st = busca_spacetime_create(o->first.road.cells, o->first.road.lanes, 0,
                                   o->first.transient + o->first.steps + 1, diag);
@@ -606,19 +614,20 @@ static busca_status expected_row(void *user, int64_t r, busca_csv_row *row, busc
   return point_params(o, (size_t)(r / o->trials), p, diag);
 }
 
-/* Opens the output: stdout, or FILE.partial resumed or afresh. */
-static FILE *open_output(const sumo_opts *o, const char *partial, int64_t total,
+/* Opens the output: stdout, or FILE.partial (locked) resumed or afresh. */
+static FILE *open_output(const sumo_opts *o, busca_resume *res, int64_t total,
                          int64_t *start) {
   *start = 0;
   busca_diag diag;
   busca_diag_clear(&diag);
-  if (!o->out) {
+  if (!res) {
     if (busca_csv_write_header(stdout) == BUSCA_OK && fflush(stdout) == 0) return stdout;
     cli_error(CMD, "cannot write to stdout: %s", strerror(errno));
     return NULL;
   }
+  const char *partial = busca_resume_partial(res);
   busca_resume_plan plan = {0, -1};
-  if (busca_resume_plan_file(partial, total, expected_row, (void *)o, &plan, &diag) != BUSCA_OK) {
+  if (busca_resume_plan_file(res, total, expected_row, (void *)o, &plan, &diag) != BUSCA_OK) {
     if (o->resume) {
       cli_error(CMD, "cannot resume %s: %s (remove it to start afresh)", partial, diag.message);
       return NULL;
@@ -628,7 +637,7 @@ static FILE *open_output(const sumo_opts *o, const char *partial, int64_t total,
     plan.start = 0;
     plan.offset = -1;
   }
-  FILE *fp = busca_resume_open(partial, &plan, &diag);
+  FILE *fp = busca_resume_open(res, &plan, &diag);
   if (!fp) {
     cli_error(CMD, "%s", diag.message);
     return NULL;
@@ -643,18 +652,21 @@ static FILE *open_output(const sumo_opts *o, const char *partial, int64_t total,
 }
 
 
-/* The run proper, into `partial` (or stdout); returns the exit code. */
+/* The run proper, into -o FILE (res) or stdout; returns the exit code. */
 static int run_grid(const sumo_opts *o, const busca_state *state, const char *dir,
-                    const char *partial) {
-  run_ctx rc = {o, state, dir, NULL, partial ? partial : "stdout", 0, 0, 0};
+                    busca_resume *res) {
+  const char *partial = res ? busca_resume_partial(res) : NULL;
+  run_ctx rc = {o, state, dir, NULL, partial ? partial : res ? o->out : "stdout", 0, 0, 0};
   rc.total = (int64_t)o->points * o->trials;
-  rc.out = open_output(o, partial, rc.total, &rc.start);
-  if (!rc.out) return EXIT_FAILURE_RUN;
+  rc.out = open_output(o, res, rc.total, &rc.start);
+  if (!rc.out) {
+    busca_resume_end(res);
+    return EXIT_FAILURE_RUN;
+  }
   busca_diag diag;
   busca_diag_clear(&diag);
   busca_status st = run_all(&rc, &diag);
   if (st == BUSCA_ERR_INTERRUPTED) {
-    if (partial) fclose(rc.out);
     int sig = cli_stop_signal ? (int)cli_stop_signal : SIGINT;
     if (partial)
       cli_error(CMD, "interrupted after %lld of %lld realisations; %s keeps the rows done: run "
@@ -664,10 +676,11 @@ static int run_grid(const sumo_opts *o, const busca_state *state, const char *di
       cli_error(CMD, "interrupted after %lld of %lld realisations; the output is incomplete "
                      "(with -o FILE a run can be resumed)",
                 (long long)rc.next, (long long)rc.total);
+    busca_resume_end(res);
     return 128 + sig;
   }
-  if (st == BUSCA_OK && partial) st = busca_resume_finish(rc.out, partial, o->out, &diag);
-  else if (partial) fclose(rc.out);
+  if (st == BUSCA_OK && res) st = busca_resume_finish(res, &diag);
+  else if (res) busca_resume_end(res);
   else if (st == BUSCA_OK && (fflush(stdout) != 0 || ferror(stdout)))
     st = busca_diag_set(&diag, BUSCA_ERR_IO, "cannot write to stdout: %s", strerror(errno));
   if (st != BUSCA_OK) {
@@ -688,17 +701,19 @@ static int run_command(const sumo_opts *o) {
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;
   }
-  char dir[PATH_MAX], partial[PATH_MAX];
-  if (o->out && snprintf(partial, sizeof partial, "%s.partial", o->out) >= (int)sizeof partial) {
-    cli_error(CMD, "output path too long: '%s'", o->out);
-    busca_state_free(&state);
-    return EXIT_USAGE;
-  }
-  if (!make_work_dir(o, dir, sizeof dir)) {
+  char dir[PATH_MAX];
+  busca_resume *res = o->out ? busca_resume_begin(o->out, &diag) : NULL;
+  if (o->out && !res) {
+    cli_error(CMD, "%s", diag.message);
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;
   }
-  int rc = run_grid(o, o->state ? &state : NULL, dir, o->out ? partial : NULL);
+  if (!make_work_dir(o, dir, sizeof dir)) {
+    busca_resume_end(res);
+    busca_state_free(&state);
+    return EXIT_FAILURE_RUN;
+  }
+  int rc = run_grid(o, o->state ? &state : NULL, dir, res);
   busca_state_free(&state);
   if (!o->keep) remove_work_dir(dir);
   return rc;

@@ -39,6 +39,7 @@ typedef struct options {
 typedef struct cli {
   const busca_scenario *sc;
   FILE *out;
+  busca_resume *res;    /* -o FILE: the locked FILE.partial (or a direct output) */
   const char *out_name; /* for messages */
   int64_t start;        /* first realisation run in this session */
   int show_progress;
@@ -274,18 +275,20 @@ static busca_status expected_row(void *user, int64_t r, busca_csv_row *row,
 /* Decides where to start from FILE.partial (busca_resume_plan_file); a
  * file of another scenario is started afresh with a warning, or is an
  * error with --resume. Returns 0 after reporting an error. */
-static int plan_resume(const options *o, const busca_scenario *sc, const char *partial,
+static int plan_resume(const options *o, const busca_scenario *sc, busca_resume *res,
                        int64_t total, busca_resume_plan *plan) {
+  const char *partial = busca_resume_partial(res);
   plan->start = 0;
   plan->offset = -1;
-  if (access(partial, F_OK) != 0) {
+  if (!busca_resume_found(res)) {
     if (o->resume && !o->quiet)
-      report("nothing to resume: no %s; starting afresh", partial);
+      report("nothing to resume: %s %s; starting afresh", partial ? "no" : o->output,
+             partial ? partial : "is written directly (not a regular file)");
     return 1;
   }
   busca_diag d;
   busca_diag_clear(&d);
-  if (busca_resume_plan_file(partial, total, expected_row, (void *)sc, plan, &d) == BUSCA_OK)
+  if (busca_resume_plan_file(res, total, expected_row, (void *)sc, plan, &d) == BUSCA_OK)
     return 1;
   plan->start = 0;
   plan->offset = -1;
@@ -361,9 +364,9 @@ static busca_status run(cli *c, const options *o, int64_t start, busca_sweep_sum
   return st;
 }
 
-static int interrupted(const options *o, const char *partial, const busca_sweep_summary *s) {
+static int interrupted(const char *partial, const busca_sweep_summary *s) {
   int sig = cli_stop_signal ? (int)cli_stop_signal : SIGINT;
-  if (o->output)
+  if (partial)
     report("interrupted after %lld of %lld realisations; %s keeps the rows done: run the "
            "same command again to resume",
            (long long)s->next, (long long)s->total, partial);
@@ -374,24 +377,28 @@ static int interrupted(const options *o, const char *partial, const busca_sweep_
   return 128 + sig;
 }
 
-static int sweep_to(cli *c, const options *o, const char *partial, int64_t start) {
+static int sweep_to(cli *c, const options *o, int64_t start) {
   busca_sweep_summary sum;
   busca_diag d;
   busca_diag_clear(&d);
   c->start = start;
   c->show_progress = !o->quiet && isatty(STDERR_FILENO);
   busca_status st = run(c, o, start, &sum, &d);
+  const char *partial = c->res ? busca_resume_partial(c->res) : NULL;
   if (st == BUSCA_ERR_INTERRUPTED) {
-    if (o->output) fclose(c->out);
-    return interrupted(o, partial, &sum);
+    int rc = interrupted(partial, &sum);
+    busca_resume_end(c->res);
+    return rc;
   }
   if (st != BUSCA_OK) {
     report("%s", d.message[0] ? d.message : busca_status_str(st));
-    if (o->output) fclose(c->out);
+    busca_resume_end(c->res);
     return BUSCA_SWEEP_EXIT_FAILURE;
   }
-  if (o->output) {
-    if (busca_resume_finish(c->out, partial, o->output, &d) != BUSCA_OK) {
+  if (c->res) {
+    busca_status fs = busca_resume_finish(c->res, &d);
+    c->res = NULL;
+    if (fs != BUSCA_OK) {
       report("%s", d.message);
       return BUSCA_SWEEP_EXIT_FAILURE;
     }
@@ -407,44 +414,42 @@ static int sweep_to(cli *c, const options *o, const char *partial, int64_t start
   return BUSCA_SWEEP_EXIT_OK;
 }
 
+/* -o FILE: locks FILE.partial, plans the resume and opens the stream. */
+static int open_output(const options *o, const busca_scenario *sc, int64_t total, cli *c,
+                       busca_resume_plan *plan) {
+  busca_diag d;
+  busca_diag_clear(&d);
+  if (!(c->res = busca_resume_begin(o->output, &d))) {
+    report("%s", d.message);
+    return 0;
+  }
+  const char *partial = busca_resume_partial(c->res);
+  if (!plan_resume(o, sc, c->res, total, plan) || !(c->out = busca_resume_open(c->res, plan, &d))) {
+    if (d.message[0]) report("%s", d.message);
+    busca_resume_end(c->res);
+    c->res = NULL;
+    return 0;
+  }
+  c->out_name = partial ? partial : o->output;
+  if (plan->start > 0 && !o->quiet)
+    report("resuming %s after %lld of %lld realisations", partial, (long long)plan->start,
+           (long long)total);
+  return 1;
+}
+
 static int sweep_scenario(const options *o, const busca_scenario *sc) {
   if (!check_points(sc)) return BUSCA_SWEEP_EXIT_FAILURE;
   if (o->dry_run) return dry_run(sc);
   int64_t total = (int64_t)busca_scenario_points(sc) * sc->base.trials;
-  cli c = {sc, stdout, "stdout", 0, 0, 0};
-  char *partial = NULL;
+  cli c = {sc, stdout, NULL, "stdout", 0, 0, 0};
   busca_resume_plan plan = {0, -1};
   if (o->output) {
-    size_t n = strlen(o->output) + sizeof ".partial";
-    partial = malloc(n);
-    if (!partial) {
-      report("out of memory");
-      return BUSCA_SWEEP_EXIT_FAILURE;
-    }
-    snprintf(partial, n, "%s.partial", o->output);
-    busca_diag d;
-    busca_diag_clear(&d);
-    if (!plan_resume(o, sc, partial, total, &plan)) {
-      free(partial);
-      return BUSCA_SWEEP_EXIT_FAILURE;
-    }
-    if (!(c.out = busca_resume_open(partial, &plan, &d))) {
-      report("%s", d.message);
-      free(partial);
-      return BUSCA_SWEEP_EXIT_FAILURE;
-    }
-    c.out_name = partial;
-    if (plan.start > 0 && !o->quiet)
-      report("resuming %s after %lld of %lld realisations", partial, (long long)plan.start,
-             (long long)total);
+    if (!open_output(o, sc, total, &c, &plan)) return BUSCA_SWEEP_EXIT_FAILURE;
   } else if (busca_csv_write_header(c.out) != BUSCA_OK || fflush(c.out) != 0) {
     report("cannot write %s: %s", c.out_name, strerror(errno));
     return BUSCA_SWEEP_EXIT_FAILURE;
   }
-  int64_t start = plan.start;
-  int rc = sweep_to(&c, o, partial, start);
-  free(partial);
-  return rc;
+  return sweep_to(&c, o, plan.start);
 }
 
 int cli_sweep_main(int argc, char **argv) {

@@ -494,6 +494,9 @@ static int header_prefix(const busca_csv_reader *r, const char *expected, size_t
   return 1;
 }
 
+static busca_status scan_complete_rows(busca_csv_reader *r, const char *expected_header,
+                                       int64_t *rows, int64_t *offset, busca_diag *diag);
+
 busca_status busca_csv_scan_complete_rows(const char *path, const char *expected_header,
                                           int64_t *rows, int64_t *offset,
                                           busca_diag *diag) {
@@ -501,6 +504,23 @@ busca_status busca_csv_scan_complete_rows(const char *path, const char *expected
   *offset = 0;
   busca_csv_reader *r = busca_csv_reader_open(path, diag);
   if (!r) return BUSCA_ERR_IO;
+  return scan_complete_rows(r, expected_header, rows, offset, diag);
+}
+
+busca_status busca_csv_scan_complete_rows_memory(const char *data, size_t size,
+                                                 const char *name,
+                                                 const char *expected_header, int64_t *rows,
+                                                 int64_t *offset, busca_diag *diag) {
+  *rows = 0;
+  *offset = 0;
+  busca_csv_reader *r = busca_csv_reader_open_memory(data, size, name, diag);
+  if (!r) return BUSCA_ERR_NOMEM;
+  return scan_complete_rows(r, expected_header, rows, offset, diag);
+}
+
+/* The scan over an open reader, which it closes. */
+static busca_status scan_complete_rows(busca_csv_reader *r, const char *expected_header,
+                                       int64_t *rows, int64_t *offset, busca_diag *diag) {
   size_t exp_len = header_length(expected_header);
   int eof = 0;
   busca_status st = busca_csv_reader_next(r, &eof, diag);

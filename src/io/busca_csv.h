@@ -113,6 +113,13 @@ busca_status busca_csv_scan_complete_rows(const char *path, const char *expected
                                           int64_t *rows, int64_t *offset,
                                           busca_diag *diag);
 
+/* Same, over `size` bytes in memory (e.g. a mapped file); `name` is used
+ * in messages. */
+busca_status busca_csv_scan_complete_rows_memory(const char *data, size_t size,
+                                                 const char *name,
+                                                 const char *expected_header, int64_t *rows,
+                                                 int64_t *offset, busca_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

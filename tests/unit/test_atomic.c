@@ -369,12 +369,171 @@ static void test_install(void) {
   CHECK(access(tmp, F_OK) != 0);
 }
 
+/* busca_resume ----------------------------------------------------------------- */
+
+/* Realisation r of a one-point run with default parameters. */
+static busca_status id_row(void *user, int64_t r, busca_csv_row *row, busca_params *p,
+                           busca_diag *d) {
+  (void)user;
+  *p = busca_params_default();
+  busca_status st = busca_params_resolve(p, d);
+  busca_csv_row id = {"ca", "nasch", 1.65, 0, (int32_t)r, p, row->obs};
+  *row = id;
+  return st;
+}
+
+/* Writes rows from..to-1 and flushes. */
+static void put_rows(FILE *fp, int64_t from, int64_t to) {
+  busca_params p;
+  busca_observables obs;
+  memset(&obs, 0, sizeof obs);
+  for (int64_t r = from; r < to; r++) {
+    busca_csv_row row = {"", "", 0, 0, 0, &p, &obs};
+    id_row(NULL, r, &row, &p, NULL);
+    row.obs = &obs;
+    busca_csv_write_row(fp, &row);
+  }
+  fflush(fp);
+}
+
+/* Lines in a file (-1 when missing). */
+static int lines_of(const char *path) {
+  char *s = slurp(path);
+  if (!s) return -1;
+  int n = 0;
+  for (const char *c = s; *c; c++) n += *c == '\n';
+  free(s);
+  return n;
+}
+
+/* Begin, plan, open: a stream after the kept rows, *start the first row. */
+static FILE *start_table(busca_resume *r, int64_t total, int64_t *start, busca_diag *d) {
+  busca_resume_plan plan = {0, -1};
+  if (busca_resume_plan_file(r, total, id_row, NULL, &plan, d) != BUSCA_OK) return NULL;
+  *start = plan.start;
+  return busca_resume_open(r, &plan, d);
+}
+
+/* While one process holds out.csv.partial a second refuses at once, naming
+ * the file and the holder's pid; afterwards the name is free again. */
+static void test_resume_lock(void) {
+  char dir[64], out[128], partial[160];
+  case_dir("atomic_resume_lock", dir, sizeof dir);
+  path_in(dir, "out.csv", out, sizeof out);
+  snprintf(partial, sizeof partial, "%s.partial", out);
+  int ready[2], go[2];
+  CHECK(pipe(ready) == 0 && pipe(go) == 0);
+  pid_t child = fork();
+  if (child == 0) {
+    busca_diag cd;
+    int64_t start = -1;
+    busca_resume *r = busca_resume_begin(out, &cd);
+    FILE *fp = r ? start_table(r, 3, &start, &cd) : NULL;
+    if (!fp || start != 0) _exit(3);
+    put_rows(fp, 0, 2);
+    char c = 'r';
+    if (write(ready[1], &c, 1) != 1 || read(go[0], &c, 1) != 1) _exit(4);
+    put_rows(fp, 2, 3);
+    _exit(busca_resume_finish(r, &cd) == BUSCA_OK ? 0 : 5);
+  }
+  char c;
+  CHECK(read(ready[0], &c, 1) == 1);
+  busca_diag d;
+  busca_diag_clear(&d);
+  CHECK(busca_resume_begin(out, &d) == NULL);
+  char want[256];
+  snprintf(want, sizeof want, "%s is in use by process %ld (another run on the same output)",
+           partial, (long)child);
+  CHECK_HAS(d.message, want);
+  CHECK_EQ(lines_of(partial), 3); /* the holder's rows, untouched */
+  CHECK(write(go[1], "g", 1) == 1);
+  CHECK(child_ok(child));
+  CHECK_EQ(lines_of(out), 4);
+  CHECK(access(partial, F_OK) != 0);
+  /* free again: a new run may begin; ending it unused leaves no .partial */
+  busca_resume *r = busca_resume_begin(out, &d);
+  CHECK(r != NULL && !busca_resume_found(r));
+  busca_resume_end(r);
+  CHECK(access(partial, F_OK) != 0);
+  CHECK_EQ(lines_of(out), 4);
+}
+
+/* An interrupted table (rows and a cut-off line) resumes after its last
+ * complete row; through a symlink the .partial lives beside the target
+ * and the link stays a link. */
+static void test_resume_symlink(void) {
+  char dir[64], data[128], link[128], real[160], partial[200];
+  case_dir("atomic_resume_symlink", dir, sizeof dir);
+  path_in(dir, "data", data, sizeof data);
+  CHECK(mkdir(data, 0755) == 0);
+  path_in(dir, "link.csv", link, sizeof link);
+  path_in(data, "real.csv", real, sizeof real);
+  snprintf(partial, sizeof partial, "%s.partial", real);
+  CHECK(symlink("data/real.csv", link) == 0);
+  CHECK(write_file(real, "old\n") == 0 && chmod(real, 0640) == 0);
+  busca_diag d;
+  busca_diag_clear(&d);
+  int64_t start = -1;
+  busca_resume *r = busca_resume_begin(link, &d);
+  CHECK(r != NULL);
+  if (!r) return;
+  CHECK_STR(busca_resume_partial(r), partial);
+  FILE *fp = start_table(r, 4, &start, &d);
+  CHECK(fp && start == 0);
+  put_rows(fp, 0, 2);
+  fputs("ca,nasch,1.65,0,2,cut off", fp);
+  busca_resume_end(r); /* interrupted */
+  CHECK_EQ(lines_of(partial), 3);
+  r = busca_resume_begin(link, &d);
+  CHECK(r && busca_resume_found(r));
+  fp = r ? start_table(r, 4, &start, &d) : NULL;
+  CHECK(fp && start == 2);
+  if (fp) put_rows(fp, 2, 4);
+  CHECK_OK(busca_resume_finish(r, &d), &d);
+  struct stat st;
+  CHECK(lstat(link, &st) == 0 && S_ISLNK(st.st_mode));
+  CHECK(stat(real, &st) == 0 && (st.st_mode & 0777) == 0640);
+  CHECK_EQ(lines_of(real), 5);
+  char *s = slurp(real);
+  CHECK(s && !strstr(s, "cut off"));
+  free(s);
+  CHECK(access(partial, F_OK) != 0);
+  CHECK_EQ(entries(data), 1);
+}
+
+/* A FIFO output is written directly: no .partial, the reader gets the
+ * table. */
+static void test_resume_fifo(void) {
+  char dir[64], fifo[128], got[128];
+  case_dir("atomic_resume_fifo", dir, sizeof dir);
+  path_in(dir, "pipe", fifo, sizeof fifo);
+  path_in(dir, "got.csv", got, sizeof got);
+  CHECK(mkfifo(fifo, 0644) == 0);
+  pid_t reader = spawn_reader(fifo, got);
+  busca_diag d;
+  busca_diag_clear(&d);
+  int64_t start = -1;
+  busca_resume *r = busca_resume_begin(fifo, &d);
+  CHECK(r && busca_resume_partial(r) == NULL && !busca_resume_found(r));
+  FILE *fp = r ? start_table(r, 2, &start, &d) : NULL;
+  CHECK(fp && start == 0);
+  if (fp) put_rows(fp, 0, 2);
+  CHECK_OK(busca_resume_finish(r, &d), &d);
+  CHECK(child_ok(reader));
+  CHECK_EQ(lines_of(got), 3);
+  struct stat st;
+  CHECK(lstat(fifo, &st) == 0 && S_ISFIFO(st.st_mode));
+  CHECK_EQ(entries(dir), 2);
+}
+
 /* Driver --------------------------------------------------------------------- */
 
 static const check_case cases[] = {
     {"fifo", test_fifo},         {"device", test_device}, {"symlink", test_symlink},
     {"dangling", test_dangling}, {"stdout", test_stdout}, {"socket", test_socket},
     {"check", test_check},       {"install", test_install},
+    {"resume_lock", test_resume_lock}, {"resume_symlink", test_resume_symlink},
+    {"resume_fifo", test_resume_fifo},
 };
 
 int main(int argc, char **argv) {
