@@ -26,3 +26,12 @@ foreach(case IN ITEMS help roundtrip bad_values truncated schema)
                    ${CMAKE_SOURCE_DIR})
   set_tests_properties(fcd_cli_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endforeach()
+
+# Outputs that never harm: FIFOs, private device nodes, symlinks, dangling
+# links, stdout, full disks, two sweeps on one output (77 = skipped: not root).
+foreach(case IN ITEMS fifo device symlink dangling stdout full two_sweeps)
+  add_test(NAME outputs_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(outputs_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endforeach()

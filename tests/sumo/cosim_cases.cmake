@@ -14,7 +14,8 @@ foreach(case IN LISTS BUSCA_COSIM_CASES)
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300)
 endforeach()
 
-set(BUSCA_COSIM_CLI_CASES help bad_values run_outputs scenario grid grid_resume grid_errors gui)
+set(BUSCA_COSIM_CLI_CASES help bad_values run_outputs scenario grid grid_resume grid_errors outputs
+    gui)
 foreach(case IN LISTS BUSCA_COSIM_CLI_CASES)
   add_test(NAME sumo_cli_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cosim_cli.sh $<TARGET_FILE:busca> ${case}

@@ -155,6 +155,36 @@ grid_errors)
   expect_error 2 "--quit-on-end only applies with --gui" --quit-on-end
   expect_error 2 "no_such.xml" "$W/no_such.xml"
   ;;
+outputs)
+  # outputs that never harm: links stay links, FIFOs and device nodes are
+  # written directly, a second run on the same -o refuses at once
+  R="--cells 100 --density 0.2 --alpha 0.05 --transient 0 --steps 10"
+  mkdir -p "$W/data"
+  ln -s data/r.csv "$W/r.link" && ln -s data/f.xml "$W/f.link"
+  "$B" sumo $R -o "$W/r.link" --fcd "$W/f.link" 2>"$W/err" || fail "links: $(cat "$W/err")"
+  [ -L "$W/r.link" ] && [ -L "$W/f.link" ] || fail "a link was replaced"
+  [ "$(wc -l <"$W/data/r.csv")" -eq 2 ] || fail "the CSV link's target"
+  grep -q '</fcd-export>' "$W/data/f.xml" || fail "the FCD link's target"
+  mkfifo "$W/f.pipe" && cat "$W/f.pipe" >"$W/f.got" &
+  sleep 0.2
+  "$B" sumo $R -o "$W/r2.csv" --fcd "$W/f.pipe" 2>"$W/err" || fail "FIFO: $(cat "$W/err")"
+  wait
+  [ -p "$W/f.pipe" ] && grep -q '</fcd-export>' "$W/f.got" || fail "SUMO's FCD through a FIFO"
+  if mknod -m 666 "$W/null" c 1 3 2>/dev/null; then
+    "$B" sumo $R -o "$W/null" --fcd "$W/null" 2>"$W/err" || fail "device: $(cat "$W/err")"
+    [ -c "$W/null" ] || fail "the null node is no longer a device"
+  fi
+  ls "$W" "$W/data" | grep -q 'tmp\|partial' && fail "temporary files left: $(ls "$W" "$W/data")"
+  "$B" sumo $R --trials 40 -o "$W/two.csv" 2>"$W/first.err" &
+  first=$!
+  i=0
+  while [ ! -s "$W/two.csv.partial" ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
+  expect_error 1 "two.csv.partial is in use by process $first (another run on the same output)" \
+    $R --trials 40 -o "$W/two.csv"
+  wait $first || fail "the first run failed: $(cat "$W/first.err")"
+  [ "$(wc -l <"$W/two.csv")" -eq 41 ] && [ -z "$(sort "$W/two.csv" | uniq -d)" ] ||
+    fail "the first run's table: $(wc -l <"$W/two.csv") lines"
+  ;;
 gui)
   # `busca sumo --gui` runs busca-gui (libtraci) from busca's directory; without
   # a display it fails at once with one line
