@@ -2,8 +2,9 @@
  *
  * Reader invariants: libxml2 reads through read_input() (our FILE or
  * memory), so bytes consumed are known and nothing else opens the file; the
- * reader's structured error handler keeps the first error, and with
- * XML_PARSE_NOERROR | XML_PARSE_NOWARNING libxml2 prints nothing. in_timestep
+ * reader's structured error handler and, around every libxml2 call,
+ * busca_xml_errors (encoding and I/O errors) keep the first error, so
+ * libxml2 prints nothing. in_timestep
  * is 1 exactly between a non-empty <timestep> and its end tag. Once an error
  * is returned, `failed` is set and every later call fails.
  *
@@ -26,18 +27,14 @@
 #include <libxml/xmlerror.h>
 #include <libxml/xmlreader.h>
 
+#include "busca_xml_errors.h"
+
 /* Reader ------------------------------------------------------------------ */
 
 typedef struct strbuf {
   char *s;
   size_t cap;
 } strbuf;
-
-typedef struct xml_error {
-  int set;
-  long line;
-  char message[300];
-} xml_error;
 
 struct busca_fcd_reader {
   xmlTextReaderPtr xr;
@@ -54,7 +51,7 @@ struct busca_fcd_reader {
   int64_t timesteps, records;
   busca_fcd_vehicle v;
   strbuf id, type, lane;
-  xml_error err;
+  busca_xml_errors err; /* the first libxml2 error, of the reader or global */
 };
 
 static busca_status reader_fail(busca_fcd_reader *r, busca_diag *diag, busca_status st,
@@ -79,19 +76,9 @@ static busca_status reader_fail(busca_fcd_reader *r, busca_diag *diag, busca_sta
   return busca_diag_set_at(diag, st, r->name, 0, "%s: %s", r->name, msg);
 }
 
-#if LIBXML_VERSION >= 21200
-static void on_xml_error(void *user, const xmlError *e) {
-#else
-static void on_xml_error(void *user, xmlErrorPtr e) {
-#endif
+static void on_xml_error(void *user, busca_xml_error_ptr e) {
   busca_fcd_reader *r = user;
-  if (!r || r->err.set || !e || e->level < XML_ERR_ERROR) return;
-  r->err.set = 1;
-  r->err.line = e->line;
-  snprintf(r->err.message, sizeof r->err.message, "%s", e->message ? e->message : "XML error");
-  size_t n = strlen(r->err.message);
-  while (n > 0 && (r->err.message[n - 1] == '\n' || r->err.message[n - 1] == ' '))
-    r->err.message[--n] = '\0';
+  if (r) busca_xml_errors_note(&r->err, e);
 }
 
 static int read_input(void *ctx, char *buf, int len) {
@@ -128,7 +115,9 @@ static busca_fcd_reader *reader_new(const char *name, busca_diag *diag) {
 static busca_fcd_reader *reader_start(busca_fcd_reader *r, busca_diag *diag) {
   int options = XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOERROR |
                 XML_PARSE_NOWARNING | XML_PARSE_NOCDATA | XML_PARSE_COMPACT;
+  busca_xml_errors_begin(&r->err);
   r->xr = xmlReaderForIO(read_input, NULL, r, r->name, NULL, options);
+  busca_xml_errors_end(&r->err);
   if (!r->xr) {
     busca_diag_set(diag, BUSCA_ERR_NOMEM, "cannot start the XML reader for '%s'", r->name);
     busca_fcd_reader_close(r);
@@ -173,7 +162,11 @@ busca_fcd_reader *busca_fcd_reader_open_memory(const char *data, size_t size,
 
 void busca_fcd_reader_close(busca_fcd_reader *r) {
   if (!r) return;
-  if (r->xr) xmlFreeTextReader(r->xr);
+  if (r->xr) {
+    busca_xml_errors_begin(&r->err);
+    xmlFreeTextReader(r->xr);
+    busca_xml_errors_end(&r->err);
+  }
   if (r->own_fp && r->fp) fclose(r->fp);
   free(r->id.s);
   free(r->type.s);
@@ -405,8 +398,20 @@ static busca_status xml_failure(busca_fcd_reader *r, busca_diag *diag) {
   return reader_fail(r, diag, BUSCA_ERR_PARSE, 0, "malformed XML");
 }
 
+static busca_status next_event(busca_fcd_reader *r, busca_fcd_event *event,
+                               busca_diag *diag);
+
 busca_status busca_fcd_reader_next(busca_fcd_reader *r, busca_fcd_event *event,
                                    busca_diag *diag) {
+  busca_xml_errors_begin(&r->err);
+  busca_status st = next_event(r, event, diag);
+  busca_xml_errors_end(&r->err);
+  return st;
+}
+
+/* busca_fcd_reader_next under busca_xml_errors. */
+static busca_status next_event(busca_fcd_reader *r, busca_fcd_event *event,
+                               busca_diag *diag) {
   *event = BUSCA_FCD_END;
   if (r->failed)
     return busca_diag_set(diag, BUSCA_ERR_STATE, "%s: reader used after an error", r->name);

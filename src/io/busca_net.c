@@ -26,6 +26,7 @@
 #include <libxml/xmlwriter.h>
 
 #include "busca_atomic.h"
+#include "busca_xml_errors.h"
 
 extern char **environ;
 
@@ -406,18 +407,28 @@ static busca_status run_netconvert(const busca_net_def *def, const tmpfiles *t, 
   return spawn_and_wait(prog, argv, out, sizeof out, diag);
 }
 
+/* Writes one plain file with writer(), libxml2's messages kept in the
+ * diagnostic (busca_xml_errors), never printed. */
+static busca_status write_one(const busca_net_def *def, const char *path,
+                              int (*writer)(const busca_net_def *, const char *),
+                              busca_diag *diag) {
+  busca_xml_errors xe;
+  busca_xml_errors_clear(&xe);
+  busca_xml_errors_begin(&xe);
+  errno = 0;
+  int rc = writer(def, path);
+  int e = errno;
+  busca_xml_errors_end(&xe);
+  if (rc == 0) return BUSCA_OK;
+  return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s': %s", path,
+                        xe.set ? xe.message : strerror(e ? e : EIO));
+}
+
 static busca_status write_plain(const busca_net_def *def, tmpfiles *t, busca_diag *diag) {
   busca_status st = make_temps(t, diag);
-  if (st != BUSCA_OK) return st;
-  errno = 0;
-  if (write_nodes(def, t->nod) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s': %s", t->nod,
-                          strerror(errno ? errno : EIO));
-  errno = 0;
-  if (write_edges(def, t->edg) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s': %s", t->edg,
-                          strerror(errno ? errno : EIO));
-  return BUSCA_OK;
+  if (st == BUSCA_OK) st = write_one(def, t->nod, write_nodes, diag);
+  if (st == BUSCA_OK) st = write_one(def, t->edg, write_edges, diag);
+  return st;
 }
 
 busca_status busca_net_write(const busca_net_def *def, const char *path, busca_diag *diag) {

@@ -2,8 +2,9 @@
  *
  * Invariants: after a successful read every axis has at least one value,
  * each accepted by busca_params_set for its key; the axis keys are distinct;
- * the grid has at most BUSCA_SCENARIO_MAX_POINTS points. libxml2 errors go
- * to a handler on the parser context (nothing reaches stderr). */
+ * the grid has at most BUSCA_SCENARIO_MAX_POINTS points. libxml2's errors,
+ * the parser context's and its global ones (encoding, I/O), go through
+ * busca_xml_errors into the diagnostic (nothing reaches stderr). */
 #define _POSIX_C_SOURCE 200809L
 
 #include "busca_scenario_xml.h"
@@ -22,6 +23,7 @@
 #include <libxml/xmlerror.h>
 
 #include "busca_csv.h"
+#include "busca_xml_errors.h"
 
 typedef struct parse_ctx {
   busca_scenario *sc;
@@ -47,6 +49,7 @@ static busca_status fail(const parse_ctx *pc, busca_status st, int line, const c
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
+  if (line <= 0) return busca_diag_set_at(pc->diag, st, pc->file, 0, "%s: %s", pc->file, msg);
   return busca_diag_set_at(pc->diag, st, pc->file, line, "%s:%d: %s", pc->file, line, msg);
 }
 
@@ -468,35 +471,24 @@ static busca_status read_document(parse_ctx *pc, const xmlDoc *doc) {
 
 /* libxml2 plumbing ------------------------------------------------------------ */
 
-typedef struct xml_error {
-  int set;
-  int line;
-  char message[300];
-} xml_error;
-
-#if LIBXML_VERSION >= 21200
-static void on_xml_error(void *user, const xmlError *e) {
-#else
-static void on_xml_error(void *user, xmlErrorPtr e) {
-#endif
+static void on_xml_error(void *user, busca_xml_error_ptr e) {
   xmlParserCtxtPtr ctxt = user;
-  xml_error *x = ctxt ? ctxt->_private : NULL;
-  if (!x || x->set || !e || e->level < XML_ERR_ERROR) return;
-  x->set = 1;
-  x->line = e->line;
-  snprintf(x->message, sizeof x->message, "%s", e->message ? e->message : "XML error");
-  size_t n = strlen(x->message);
-  while (n > 0 && (x->message[n - 1] == '\n' || x->message[n - 1] == ' '))
-    x->message[--n] = '\0';
+  busca_xml_errors_note(ctxt ? ctxt->_private : NULL, e);
 }
 
+/* Parses under busca_xml_errors: libxml2's own messages (encoding, I/O)
+ * and the parser's become the one diagnostic, nothing reaches stderr. */
 static busca_status parse_xml(parse_ctx *pc, const char *data, size_t size) {
   if (size > (size_t)INT_MAX)
     return fail(pc, BUSCA_ERR_RANGE, 0, "file too large (%zu bytes)", size);
+  busca_xml_errors xe;
+  busca_xml_errors_clear(&xe);
+  busca_xml_errors_begin(&xe);
   xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
-  if (!ctxt) return fail(pc, BUSCA_ERR_NOMEM, 0, "out of memory");
-  xml_error xe;
-  memset(&xe, 0, sizeof xe);
+  if (!ctxt) {
+    busca_xml_errors_end(&xe);
+    return fail(pc, BUSCA_ERR_NOMEM, 0, "out of memory");
+  }
   ctxt->_private = &xe;
   ctxt->sax->serror = on_xml_error;
   int options = XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOERROR |
@@ -509,13 +501,18 @@ static busca_status parse_xml(parse_ctx *pc, const char *data, size_t size) {
       xe.line = e ? e->line : 0;
       snprintf(xe.message, sizeof xe.message, "%s",
                e && e->message ? e->message : "malformed XML");
+      size_t n = strlen(xe.message);
+      while (n > 0 && (xe.message[n - 1] == '\n' || xe.message[n - 1] == ' '))
+        xe.message[--n] = '\0';
     }
-    st = fail(pc, BUSCA_ERR_PARSE, xe.line, "malformed XML: %s", xe.message);
+    st = fail(pc, BUSCA_ERR_PARSE, xe.line > INT_MAX ? INT_MAX : (int)xe.line,
+              "malformed XML: %s", xe.message);
   } else {
     st = read_document(pc, doc);
   }
   if (doc) xmlFreeDoc(doc);
   xmlFreeParserCtxt(ctxt);
+  busca_xml_errors_end(&xe);
   return st;
 }
 

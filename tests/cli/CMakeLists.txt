@@ -35,3 +35,11 @@ foreach(case IN ITEMS fifo device symlink dangling stdout full two_sweeps)
                    ${CMAKE_SOURCE_DIR})
   set_tests_properties(outputs_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endforeach()
+
+# libxml2's messages as one-line diagnostics: broken encodings.
+foreach(case IN ITEMS scenario fcd)
+  add_test(NAME xml_errors_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/xml_errors_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(xml_errors_${case} PROPERTIES LABELS cli)
+endforeach()

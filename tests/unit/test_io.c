@@ -8,8 +8,11 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <libxml/globals.h>
+#include <libxml/xmlerror.h>
 #include <math.h>
 #include <png.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -467,6 +470,71 @@ static void test_atomic_abort(void) {
   a = busca_atomic_open("-", &d);
   CHECK(a && busca_atomic_file(a) != NULL);
   CHECK(busca_atomic_commit(a, &d) == BUSCA_OK);
+}
+
+/* libxml2 messages ------------------------------------------------------------ */
+
+typedef struct encoding_job {
+  const char *data, *want;
+  int ok;
+} encoding_job;
+
+/* Parses a broken-encoding scenario many times; ok when every message is
+ * this job's own. */
+static void *parse_broken(void *user) {
+  encoding_job *j = user;
+  j->ok = 1;
+  for (int i = 0; i < 200; ++i) {
+    busca_scenario sc;
+    busca_diag d;
+    busca_diag_clear(&d);
+    if (busca_scenario_parse(j->data, strlen(j->data), "enc.xml", &sc, &d) != BUSCA_ERR_PARSE ||
+        !strstr(d.message, j->want) || strchr(d.message, '\n'))
+      j->ok = 0;
+    busca_scenario_free(&sc);
+  }
+  return NULL;
+}
+
+static int marker_calls;
+static void marker_handler(void *ctx, const char *msg, ...) {
+  (void)ctx;
+  (void)msg;
+  marker_calls++;
+}
+
+/* Broken encodings give one diagnostic and nothing on stderr, in two
+ * threads at once; the caller's own libxml2 handler is put back. */
+static void test_scenario_encoding(void) {
+  const char *iso =
+      "<?xml version=\"1.0\" encoding=\"ISO-2022-JP\"?>\n<busca-scenario seed=\"1\">"
+      "<!-- \x1b$B\xff\xfe\x80 --></busca-scenario>\n";
+  const char *euc = "<?xml version=\"1.0\" encoding=\"EUC-JP\"?>\n<busca-scenario seed=\"1\">"
+                    "<!-- \x8f\xff\xff --></busca-scenario>\n";
+  fflush(stderr);
+  int saved = dup(STDERR_FILENO);
+  int fd = open("scenario_encoding.err", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  CHECK(saved >= 0 && fd >= 0 && dup2(fd, STDERR_FILENO) == STDERR_FILENO);
+  close(fd);
+  int marker = 0;
+  xmlSetGenericErrorFunc(&marker, marker_handler);
+  encoding_job jobs[2] = {{iso, "bytes 0xFF 0xFE 0x80", 0}, {euc, "bytes 0x8F 0xFF 0xFF", 0}};
+  pthread_t t[2];
+  for (int k = 0; k < 2; ++k) CHECK(pthread_create(&t[k], NULL, parse_broken, &jobs[k]) == 0);
+  for (int k = 0; k < 2; ++k) pthread_join(t[k], NULL);
+  parse_broken(&jobs[0]); /* and on this thread */
+  int restored = xmlGenericErrorContext == (void *)&marker && marker_calls == 0;
+  xmlSetGenericErrorFunc(NULL, NULL);
+  fflush(stderr);
+  dup2(saved, STDERR_FILENO);
+  close(saved);
+  CHECK(jobs[0].ok && jobs[1].ok);
+  CHECK(restored);
+  size_t n = 0;
+  char *err = slurp("scenario_encoding.err", &n);
+  CHECK_EQ(n, 0);
+  if (n) fprintf(stderr, "stderr: %s\n", err);
+  free(err);
 }
 
 /* State files --------------------------------------------------------------- */
@@ -1257,6 +1325,7 @@ static const check_case cases[] = {
     {"scenario_bad_value", test_scenario_bad_value},
     {"scenario_malformed", test_scenario_malformed},
     {"scenario_point", test_scenario_point},
+    {"scenario_encoding", test_scenario_encoding},
     {"png_write", test_png_write},
     {"png_downsample", test_png_downsample},
     {"trajectory_writer", test_trajectory_writer},
