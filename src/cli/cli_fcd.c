@@ -44,7 +44,8 @@ static void usage(void) {
       "  --to S                 window end in seconds, inclusive (default: none)\n"
       "  -o FILE                result CSV (default stdout)\n"
       "  --timeseries FILE      per timestep: time,vehicles,buses,cars,density,flow,\n"
-      "                         flow_lane1..4,speed,speed_bus,speed_car,speed_ms\n"
+      "                         flow_lane1..4,speed,speed_bus,speed_car,speed_ms,\n"
+      "                         load_bus\n"
       "  --spacetime FILE.png   space-time diagram of the window (cars black, buses\n"
       "                         red); at most 1 GiB of lanes x cells x timesteps\n"
       "  --no-geometry-check    accept x,y that are not on the ring's geometry (by\n"
@@ -54,7 +55,9 @@ static void usage(void) {
       "\n"
       "columns: file,cells,lanes,edges,from,to,timesteps,first_time,last_time,dt,\n"
       "records,vehicles,buses,cars,density,flow,flow_lane1..4,flow_veh_h_lane,\n"
-      "speed,speed_bus,speed_car,speed_ms,speed_bus_ms,speed_car_ms (empty = none)\n");
+      "speed,speed_bus,speed_car,speed_ms,speed_bus_ms,speed_car_ms,load_bus (empty =\n"
+      "none); load_bus is the mean passengers on board per bus record, from the\n"
+      "records' personNumber (written by busca run --fcd and busca sumo --fcd)\n");
 }
 
 typedef struct fcd_opts {
@@ -173,7 +176,8 @@ static void put_int(FILE *fp, int64_t x) { fprintf(fp, ",%lld", (long long)x); }
 static void write_result(FILE *fp, const fcd_opts *o, const busca_fcd_result *r) {
   fputs("file,cells,lanes,edges,from,to,timesteps,first_time,last_time,dt,records,vehicles,"
         "buses,cars,density,flow,flow_lane1,flow_lane2,flow_lane3,flow_lane4,"
-        "flow_veh_h_lane,speed,speed_bus,speed_car,speed_ms,speed_bus_ms,speed_car_ms\n",
+        "flow_veh_h_lane,speed,speed_bus,speed_car,speed_ms,speed_bus_ms,speed_car_ms,"
+        "load_bus\n",
         fp);
   busca_csv_put_text(fp, o->file);
   put_int(fp, o->net.cells);
@@ -199,6 +203,7 @@ static void write_result(FILE *fp, const fcd_opts *o, const busca_fcd_result *r)
   put_double(fp, r->speed_ms);
   put_double(fp, r->speed_bus_ms);
   put_double(fp, r->speed_car_ms);
+  put_double(fp, r->load_bus);
   fputc('\n', fp);
 }
 
@@ -219,6 +224,7 @@ static busca_status timeseries_row(void *user, const busca_fcd_timestep *ts, bus
   put_double(fp, ts->speed_bus);
   put_double(fp, ts->speed_car);
   put_double(fp, ts->speed_ms);
+  put_double(fp, ts->load_bus);
   if (fputc('\n', fp) == EOF)
     return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write the time series '%s': %s",
                           busca_atomic_path(a),
@@ -245,7 +251,7 @@ static busca_status run(const fcd_opts *o, busca_diag *diag) {
       return diag->status;
     }
     fputs("time,vehicles,buses,cars,density,flow,flow_lane1,flow_lane2,flow_lane3,"
-          "flow_lane4,speed,speed_bus,speed_car,speed_ms\n",
+          "flow_lane4,speed,speed_bus,speed_car,speed_ms,load_bus\n",
           busca_atomic_file(ts));
   }
   cli_progress progress;

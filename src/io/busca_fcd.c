@@ -60,8 +60,10 @@ static busca_status write_vehicle(busca_fcd_writer *w, FILE *fp, const busca_veh
   double speed = (double)v->speed[i] * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS;
   int n = fprintf(fp,
                   "        <vehicle id=\"%s%d\" x=\"%.2f\" y=\"%.2f\" angle=\"%.2f\" "
-                  "type=\"%s\" speed=\"%.2f\" pos=\"%.2f\" lane=\"%s\" slope=\"0.00\"/>\n",
+                  "type=\"%s\" speed=\"%.2f\" pos=\"%.2f\" lane=\"%s\" slope=\"0.00\"",
                   kind, v->id[i], x, y, angle, kind, speed, pos, lane);
+  if (n >= 0 && v->kind[i] == BUSCA_BUS) n = fprintf(fp, " personNumber=\"%d\"", v->load[i]);
+  if (n >= 0) n = fputs("/>\n", fp);
   w->records++;
   return n < 0 ? BUSCA_ERR_IO : BUSCA_OK;
 }

@@ -7,7 +7,13 @@
  * vehicle in cell k has its front at ring position 5.5 k m, lane k of the
  * CA is SUMO lane index k-1, speeds are cells/step x 5.5 / 1.65 m/s, ids are
  * "car<id>" / "bus<id>" with the CA's stable ids (the coupled SUMO run uses
- * the same ids). Written through busca_atomic: nothing half-written stays. */
+ * the same ids). A bus also carries personNumber="K", its passengers on
+ * board after the step (the attribute SUMO uses for a vehicle's person count
+ * in its state and netstate files; SUMO 1.15's fcd_file.xsd has no place
+ * for it, so a file with buses validates against that schema plus this one
+ * optional attribute; the coupled run's SUMO FCD carries the same attribute
+ * through --fcd-output.params). Written through busca_atomic: nothing
+ * half-written stays. */
 #ifndef BUSCA_FCD_H
 #define BUSCA_FCD_H
 

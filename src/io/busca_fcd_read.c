@@ -291,12 +291,35 @@ static busca_status vehicle_attr(busca_fcd_reader *r, int k, const char *value,
   return BUSCA_OK;
 }
 
+/* personNumber="K": a whole number of passengers, 0 or more. */
+static busca_status read_load(busca_fcd_reader *r, const xmlAttr *a, busca_diag *diag) {
+  xmlChar *copy;
+  const char *text = attr_text(a, &copy);
+  char *end = NULL;
+  errno = 0;
+  long k = strtol(text, &end, 10);
+  int ok = end != text && *end == '\0' && errno == 0 && k >= 0 && k <= INT_MAX;
+  busca_status st = BUSCA_OK;
+  if (ok) r->v.load = (int)k;
+  else
+    st = reader_fail(r, diag, BUSCA_ERR_PARSE, r->line,
+                     "<vehicle> attribute personNumber=\"%.60s\": allowed is a whole number "
+                     ">= 0 (passengers on board)",
+                     text);
+  if (copy) xmlFree(copy);
+  return st;
+}
+
 static busca_status read_vehicle(busca_fcd_reader *r, const xmlNode *node, busca_diag *diag) {
   unsigned seen = 0;
   busca_status st = BUSCA_OK;
+  r->v.load = -1;
   for (const xmlAttr *a = node->properties; a && st == BUSCA_OK; a = a->next) {
     int k = attr_index((const char *)a->name);
-    if (k < 0) continue;
+    if (k < 0) {
+      if (!strcmp((const char *)a->name, "personNumber")) st = read_load(r, a, diag);
+      continue;
+    }
     xmlChar *copy;
     st = vehicle_attr(r, k, attr_text(a, &copy), diag);
     if (copy) xmlFree(copy);
@@ -484,11 +507,12 @@ typedef struct analysis {
   double ts_lane[BUSCA_MAX_LANES];
   double ts_bus, ts_car;
   int64_t ts_n, ts_bus_n, ts_car_n;
+  int64_t ts_load, ts_load_n; /* personNumber of bus records giving it */
   /* totals over the window */
   int64_t timesteps;
   double first_time, last_time, gap;
   double sum_speed, sum_lane[BUSCA_MAX_LANES], sum_bus, sum_car;
-  int64_t n_records, n_bus, n_car;
+  int64_t n_records, n_bus, n_car, sum_load, n_load;
   int64_t veh_max, veh_min, bus_max, car_max;
   /* space-time: grown buffer and the caller's */
   uint8_t *grown;
@@ -533,6 +557,7 @@ static busca_status report_timestep(const analysis *a) {
   ts.speed = ts.speed_ms * a->to_cells;
   ts.speed_bus = ratio(a->ts_bus, (double)a->ts_bus_n) * a->to_cells;
   ts.speed_car = ratio(a->ts_car, (double)a->ts_car_n) * a->to_cells;
+  ts.load_bus = ratio((double)a->ts_load, (double)a->ts_load_n);
   return a->opts->on_timestep(a->opts->timestep_user, &ts, a->diag);
 }
 
@@ -547,6 +572,8 @@ static busca_status finish_timestep(analysis *a) {
   a->n_records += a->ts_n;
   a->n_bus += a->ts_bus_n;
   a->n_car += a->ts_car_n;
+  a->sum_load += a->ts_load;
+  a->n_load += a->ts_load_n;
   if (a->timesteps == 1 || a->ts_n > a->veh_max) a->veh_max = a->ts_n;
   if (a->timesteps == 1 || a->ts_n < a->veh_min) a->veh_min = a->ts_n;
   if (a->timesteps == 1 || a->ts_bus_n > a->bus_max) a->bus_max = a->ts_bus_n;
@@ -650,6 +677,7 @@ static busca_status on_timestep(analysis *a, int *stop) {
   a->ts_speed = a->ts_bus = a->ts_car = 0.0;
   memset(a->ts_lane, 0, sizeof a->ts_lane);
   a->ts_n = a->ts_bus_n = a->ts_car_n = 0;
+  a->ts_load = a->ts_load_n = 0;
   return start_rows(a);
 }
 
@@ -688,6 +716,10 @@ static busca_status on_vehicle(analysis *a) {
   if (bus) {
     a->ts_bus += v->speed;
     a->ts_bus_n++;
+    if (v->load >= 0) {
+      a->ts_load += v->load;
+      a->ts_load_n++;
+    }
   } else {
     a->ts_car += v->speed;
     a->ts_car_n++;
@@ -724,6 +756,7 @@ static void fill_result(const analysis *a, busca_fcd_result *out) {
   out->flow_veh_h_lane = a->sum_speed / T / (a->ring * a->lanes) * 3600.0;
   out->speed_ms = ratio(a->sum_speed, (double)a->n_records);
   out->speed_bus_ms = ratio(a->sum_bus, (double)a->n_bus);
+  out->load_bus = ratio((double)a->sum_load, (double)a->n_load);
   out->speed_car_ms = ratio(a->sum_car, (double)a->n_car);
   out->speed = out->speed_ms * a->to_cells;
   out->speed_bus = out->speed_bus_ms * a->to_cells;

@@ -6,9 +6,11 @@
  * prints: its errors become a busca_diag with the file and line). The
  * document is <fcd-export> holding <timestep time="..."> elements, each
  * holding <vehicle id x y angle type speed pos lane .../> records, as
- * `sumo --fcd-output` and busca_fcd.h write them. Other elements inside a
- * timestep (<person>, <container>) and extra vehicle attributes (slope,
- * acceleration, ...) are skipped. Errors (BUSCA_ERR_PARSE, message
+ * `sumo --fcd-output` and busca_fcd.h write them. An optional
+ * personNumber="K" (a bus's passengers on board, as busca writes it) is
+ * read into the record's load. Other elements inside a timestep (<person>,
+ * <container>) and extra vehicle attributes (slope, acceleration, ...) are
+ * skipped. Errors (BUSCA_ERR_PARSE, message
  * "file:line: ..."): malformed XML, a root that is not <fcd-export>, a
  * <vehicle> outside a <timestep>, a nested <timestep>, a missing attribute
  * of those eight, a non-numeric or non-finite number, a lane id not of the
@@ -61,6 +63,8 @@ typedef struct busca_fcd_vehicle {
   double pos;                   /* m, front position on the lane */
   double time;                  /* s, of the enclosing timestep */
   long line;                    /* line of the <vehicle> tag */
+  int load;                     /* personNumber: passengers on board (busca's buses,
+                                   SUMO's --fcd-output.params personNumber); -1 absent */
 } busca_fcd_vehicle;
 
 /* Opens path ("-" = standard input) for reading; NULL and diag on failure. */
@@ -116,6 +120,7 @@ typedef struct busca_fcd_timestep {
   double flow, flow_lane[BUSCA_MAX_LANES]; /* cells/step, as the result's */
   double speed, speed_bus, speed_car;      /* cells/step */
   double speed_ms;                  /* m/s */
+  double load_bus;                  /* mean personNumber of the bus records giving it */
 } busca_fcd_timestep;
 
 typedef struct busca_fcd_opts {
@@ -179,6 +184,8 @@ typedef struct busca_fcd_result {
   double flow_veh_h_lane;        /* mean sum(speed) / (ring length x N) x 3600 */
   double speed, speed_bus, speed_car;          /* cells/step, mean of records */
   double speed_ms, speed_bus_ms, speed_car_ms; /* m/s */
+  double load_bus;               /* passengers per bus: mean personNumber of the bus
+                                    records that give it (NaN when none does) */
   int64_t spacetime_rows;        /* rows written to opts->spacetime */
   int64_t bytes;                 /* input bytes read (reading stops at the
                                     first timestep after `to`) */

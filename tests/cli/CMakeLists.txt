@@ -20,7 +20,7 @@ endforeach()
 
 # busca run --fcd and busca fcd: round trip, errors, SUMO's schema (skipped, 77,
 # without xmllint from libxml2-utils).
-foreach(case IN ITEMS help roundtrip bad_values truncated schema)
+foreach(case IN ITEMS help roundtrip bad_values truncated schema loads)
   add_test(NAME fcd_cli_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fcd_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})

@@ -116,15 +116,49 @@ schema)
   [ -r $XSD ] || { echo "skip: no $XSD"; exit 77; }
   "$B" run --cells 100 --lanes 2 --density 0.3 --bus-fraction 0.5 --transient 5 --steps 20 \
     --fcd ca.fcd.xml -o run.csv || fail "busca run --fcd"
-  xmllint --noout --nonet --schema $XSD ca.fcd.xml 2>err.txt || fail "invalid: $(head -3 err.txt)"
+  # buses carry personNumber, which SUMO 1.15's schema lacks: the file
+  # validates against SUMO's schema plus that one optional attribute, and
+  # without the attribute against SUMO's schema as it is
+  grep -q '<vehicle id="bus[0-9]*" .* personNumber="[0-9]*"/>' ca.fcd.xml || fail "no bus load"
+  grep -q '<vehicle id="car[0-9]*" .*personNumber' ca.fcd.xml && fail "a car has a load"
+  sed -e "s|schemaLocation=\"baseTypes.xsd\"|schemaLocation=\"$(dirname $XSD)/baseTypes.xsd\"|" \
+    -e 's|\(<xsd:attribute name="slope".*/>\)|\1<xsd:attribute name="personNumber" use="optional" type="xsd:nonNegativeInteger"/>|' \
+    $XSD >loads.xsd
+  grep -q personNumber loads.xsd || fail "could not extend $XSD"
+  xmllint --noout --nonet --schema loads.xsd ca.fcd.xml 2>err.txt || fail "invalid: $(head -3 err.txt)"
   grep -q "validates" err.txt || fail "xmllint: $(cat err.txt)"
+  sed 's/ personNumber="[0-9]*"//' ca.fcd.xml >stripped.xml
+  xmllint --noout --nonet --schema $XSD stripped.xml 2>err.txt || fail "invalid: $(head -3 err.txt)"
   # a window of steps
   "$B" run --cells 100 --transient 5 --steps 20 --from 10 --to 12 --fcd w.xml -o w.csv ||
     fail "busca run --fcd --from --to"
-  xmllint --noout --nonet --schema $XSD w.xml 2>/dev/null || fail "window file invalid"
+  xmllint --noout --nonet --schema loads.xsd w.xml 2>/dev/null || fail "window file invalid"
   [ "$(grep -c '<timestep' w.xml)" -eq 3 ] || fail "steps 10..12 are 3 timesteps"
   grep -q '<timestep time="16.50">' w.xml || fail "step 10 is at 16.50 s"
-  echo "ok: busca run --fcd validates against $XSD"
+  echo "ok: busca run --fcd validates against $XSD (plus personNumber)"
+  ;;
+loads)
+  # one bus, one passenger ahead: personNumber is 0 until it boards, then 1;
+  # busca fcd reports the mean load of the bus records
+  printf 'kind,lane,cell,speed\nbus,1,0,0\npassenger,,10,\n' >state.csv
+  "$B" run --cells 100 --alpha 0 --transient 0 --steps 30 --state state.csv --fcd f.xml \
+    -o run.csv || fail "busca run --state --fcd"
+  [ "$(column run.csv boarded 1)" = 1 ] || fail "the passenger did not board"
+  loads=$(grep -o 'personNumber="[0-9]*"' f.xml | tr -dc '01\n' | uniq | tr '\n' ' ')
+  [ "$loads" = "0 1 " ] || fail "loads over time: '$loads', want '0 1 '"
+  ones=$(grep -c 'personNumber="1"' f.xml)
+  "$B" fcd f.xml --cells 100 --lanes 1 -o fcd.csv --timeseries ts.csv || fail "busca fcd"
+  near load_bus "$(column fcd.csv load_bus 1)" "$(awk -v n=$ones 'BEGIN { printf "%.15g", n / 31 }')" 1e-9
+  [ "$(column ts.csv load_bus 1)" = 0 ] && [ "$(column ts.csv load_bus 31)" = 1 ] ||
+    fail "time series load_bus"
+  "$B" run --cells 100 --bus-fraction 0 --transient 0 --steps 5 --fcd cars.xml -o r2.csv ||
+    fail "cars only"
+  "$B" fcd cars.xml --cells 100 --lanes 1 -o c.csv || fail "busca fcd of cars"
+  [ -z "$(column c.csv load_bus 1)" ] || fail "load_bus without buses is not empty"
+  sed 's/personNumber="1"/personNumber="-1"/' f.xml >bad.xml
+  expect_error "personNumber=\"-1\": allowed is a whole number >= 0" \
+    "$B" fcd bad.xml --cells 100 --lanes 1
+  echo "ok: bus loads in the CA's FCD, read back by busca fcd"
   ;;
 *)
   echo "unknown case '$case_name'" >&2
