@@ -330,16 +330,21 @@ static void write_routes(FILE *fp, const busca_cosim *c) {
   }
 }
 
+/* With FCD output a bus starts with its load as the generic parameter
+ * personNumber (SUMO writes it through --fcd-output.params). */
 static void write_vehicles(FILE *fp, const busca_cosim *c) {
   for (int32_t i = 0; i < c->n; ++i) {
     char name[32];
     double pos;
     int e = place_on_edge(c, c->s0[i], &pos);
+    int load = c->def.fcd_output && c->kind[i] == BUSCA_BUS;
     fprintf(fp,
             "  <vehicle id=\"%s\" type=\"%s\" route=\"loop%d\" depart=\"0\" departLane=\"%d\" "
-            "departPos=\"%.17g\" departSpeed=\"%.17g\" insertionChecks=\"none\"/>\n",
+            "departPos=\"%.17g\" departSpeed=\"%.17g\" insertionChecks=\"none\"%s\n",
             veh_name(c, i, name, sizeof name), c->kind[i] == BUSCA_BUS ? "bus" : "car", e,
-            c->lane[i], pos, c->speed[i]);
+            c->lane[i], pos, c->speed[i], load ? ">" : "/>");
+    if (load)
+      fprintf(fp, "    <param key=\"personNumber\" value=\"%d\"/>\n  </vehicle>\n", c->load[i]);
   }
 }
 
@@ -382,13 +387,15 @@ static busca_status start_sumo(busca_cosim *c, busca_diag *diag) {
                         "--start",
                         "true",
                         "--fcd-output",
-                        c->def.fcd_output ? c->def.fcd_output : ""};
+                        c->def.fcd_output ? c->def.fcd_output : "",
+                        "--fcd-output.params",
+                        "personNumber"};
   int gui = c->def.program && strstr(c->def.program, "gui");
   const char *argv[sizeof opts / sizeof opts[0]];
   int m = 0;
   for (int i = 0; i < (int)(sizeof opts / sizeof opts[0]); i += 2) {
     if (!strcmp(opts[i], "--start") && !gui) continue; /* a sumo-gui option */
-    if (!strcmp(opts[i], "--fcd-output") && !c->def.fcd_output) continue;
+    if (!strncmp(opts[i], "--fcd-output", 12) && !c->def.fcd_output) continue;
     argv[m++] = opts[i];
     argv[m++] = opts[i + 1];
   }
@@ -811,6 +818,14 @@ static void board(busca_cosim *c, int32_t i, int64_t t) {
   c->leave_time[i] = NAN;
 }
 
+/* With FCD output: the bus's new load as SUMO's personNumber parameter. */
+static busca_status report_load(busca_cosim *c, int32_t i, busca_diag *diag) {
+  if (!c->def.fcd_output) return BUSCA_OK;
+  char load[16];
+  snprintf(load, sizeof load, "%d", c->load[i]);
+  return busca_sumo_vehicle_set_parameter(c->handles[i], "personNumber", load, diag);
+}
+
 static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag *diag) {
   if (c->phase[i] == BUSCA_COSIM_FREE) {
     if (!bus_full(c, i)) bus_look(c, i);
@@ -829,6 +844,7 @@ static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag
   if (st != BUSCA_OK) return st;
   if (stopped) { /* MODEL.md bus loading: board, stand T_wait steps */
     board(c, i, t);
+    st = report_load(c, i, diag);
   } else if (ahead(c, cell_pos(x), c->s[i]) < c->ring / 2 &&
              ahead(c, cell_pos(x), c->s[i]) > BUSCA_CELL_METRES) {
     /* drove past its stop without stopping: give the passenger back */

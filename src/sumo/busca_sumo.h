@@ -258,6 +258,12 @@ busca_status busca_sumo_vehicle_is_stopped(int handle, int *stopped,
 busca_status busca_sumo_vehicle_set_speed(int handle, double speed,
                                           busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
+/* Sets a generic parameter of the vehicle (SUMO's Vehicle::setParameter);
+ * SUMO's --fcd-output.params KEY writes it as attribute KEY of the
+ * vehicle's FCD records. */
+busca_status busca_sumo_vehicle_set_parameter(int handle, const char *key, const char *value,
+                                              busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
 /* Sets SUMO's speed-mode bits (safety checks honoured by set_speed). */
 busca_status busca_sumo_vehicle_set_speed_mode(int handle, int mode,
                                                busca_diag *diag) BUSCA_SUMO_NOEXCEPT;

@@ -1060,6 +1060,15 @@ busca_status busca_sumo_vehicle_set_speed(int handle, double speed, busca_diag *
              [&] { sumo::Vehicle::setSpeed(vehicle(handle), speed); });
 }
 
+busca_status busca_sumo_vehicle_set_parameter(int handle, const char *key, const char *value,
+                                              busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_set_parameter", [&] {
+    const std::string &id = vehicle(handle);
+    sumo::Vehicle::setParameter(id, require_str(key, "parameter key"),
+                                require_str(value, "parameter value"));
+  });
+}
+
 busca_status busca_sumo_vehicle_set_speed_mode(int handle, int mode, busca_diag *diag) noexcept {
   return run(diag, "busca_sumo_vehicle_set_speed_mode",
              [&] { sumo::Vehicle::setSpeedMode(vehicle(handle), mode); });

@@ -155,6 +155,36 @@ grid_errors)
   expect_error 2 "--quit-on-end only applies with --gui" --quit-on-end
   expect_error 2 "no_such.xml" "$W/no_such.xml"
   ;;
+fcd_loads)
+  # SUMO's own FCD of the coupled run carries each bus's load (personNumber,
+  # set by the controller, written by --fcd-output.params): one bus, one
+  # passenger: 0 until it boards, then 1, as in the CA's FCD
+  "$B" sumo --cells 200 --alpha 0 --transient 0 --steps 30 --state "$D/one_bus.csv" \
+    -o "$W/s.csv" --fcd "$W/s.xml" 2>"$W/err" || fail "run: $(cat "$W/err")"
+  loads=$(grep -o 'personNumber="[0-9]*"' "$W/s.xml" | uniq | tr -dc '01\n' | tr '\n' ' ')
+  [ "$loads" = "0 1 " ] || fail "loads over time: '$loads'"
+  [ "$(grep -c '<vehicle' "$W/s.xml")" -eq "$(grep -c 'personNumber="' "$W/s.xml")" ] ||
+    fail "a bus record without personNumber"
+  "$B" fcd "$W/s.xml" --cells 200 --lanes 1 -o "$W/f.csv" 2>"$W/err" || fail "busca fcd"
+  python3 - "$W/f.csv" "$W/s.xml" <<'PY' || fail "load_bus"
+import csv, re, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+loads = [int(x) for x in re.findall(r'personNumber="(\d+)"', open(sys.argv[2]).read())]
+assert abs(float(row["load_bus"]) - sum(loads) / len(loads)) < 1e-9, row["load_bus"]
+PY
+  # cars only: no load attribute at all
+  "$B" sumo --cells 100 --bus-fraction 0 --transient 0 --steps 5 -o "$W/c.csv" \
+    --fcd "$W/c.xml" 2>"$W/err" || fail "cars: $(cat "$W/err")"
+  grep -q 'personNumber="' "$W/c.xml" && fail "a car has personNumber"
+  if command -v xmllint >/dev/null 2>&1 && [ -r "$SUMO_HOME/data/xsd/fcd_file.xsd" ]; then
+    X=$SUMO_HOME/data/xsd
+    sed -e "s|schemaLocation=\"baseTypes.xsd\"|schemaLocation=\"$X/baseTypes.xsd\"|" \
+      -e 's|\(<xsd:attribute name="slope".*/>\)|\1<xsd:attribute name="personNumber" use="optional" type="xsd:nonNegativeInteger"/>|' \
+      "$X/fcd_file.xsd" >"$W/loads.xsd"
+    xmllint --noout --nonet --schema "$W/loads.xsd" "$W/s.xml" 2>"$W/err" ||
+      fail "SUMO's FCD: $(head -2 "$W/err")"
+  fi
+  ;;
 outputs)
   # outputs that never harm: links stay links, FIFOs and device nodes are
   # written directly, a second run on the same -o refuses at once
