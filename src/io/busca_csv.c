@@ -223,7 +223,7 @@ struct busca_csv_reader {
   size_t in_len, in_pos;
   unsigned char *chunk; /* file read buffer */
   int64_t consumed;     /* bytes taken so far */
-  int io_error;
+  int io_error; /* errno of a failed read, 0 if none */
   char name[256];
   int line;        /* line of the next byte */
   int record_line; /* line the current record starts on */
@@ -291,7 +291,7 @@ static int fill(busca_csv_reader *r) {
   if (!r->fp) return 0;
   size_t n = fread(r->chunk, 1, READ_CHUNK, r->fp);
   if (n == 0) {
-    if (ferror(r->fp)) r->io_error = 1;
+    if (ferror(r->fp)) r->io_error = errno ? errno : EIO;
     return 0;
   }
   r->in = r->chunk;
@@ -418,7 +418,8 @@ busca_status busca_csv_reader_next(busca_csv_reader *r, int *eof, busca_diag *di
     if (st != BUSCA_OK) return st;
     if (r->io_error)
       return busca_diag_set_at(diag, BUSCA_ERR_IO, r->name, r->line,
-                               "%s:%d: read error", r->name, r->line);
+                               "%s:%d: read error: %s", r->name, r->line,
+                               strerror(r->io_error));
     if (!got) {
       r->nfields = 0;
       *eof = 1;

@@ -555,12 +555,12 @@ static char *read_file(const char *path, size_t *size, busca_diag *diag) {
     buf = nb;
     cap *= 2;
   }
-  int err = ferror(f);
+  int err = ferror(f) ? (errno ? errno : EIO) : 0;
   fclose(f);
   if (!buf || err) {
     free(buf);
-    busca_diag_set(diag, err ? BUSCA_ERR_IO : BUSCA_ERR_NOMEM, "cannot read '%s'%s", path,
-                   err ? ": read error" : ": out of memory");
+    busca_diag_set(diag, err ? BUSCA_ERR_IO : BUSCA_ERR_NOMEM, "cannot read '%s': %s", path,
+                   err ? strerror(err) : "out of memory");
     return NULL;
   }
   *size = len;
