@@ -166,27 +166,29 @@ full)
   ;;
 two_sweeps)
   # the second sweep on the same -o refuses at once, naming the file and
-  # the first one's pid; the first completes with every row once
+  # the first one's pid; the first completes with every row once. The first
+  # is stopped (SIGSTOP) while it holds the lock, so the second cannot miss
+  # it; a second that waited for the lock would hang until `timeout` ends it.
   cat >long.xml <<EOF
 <busca-scenario seed="5" trials="6">
   <param key="cells" value="20000"/><param key="transient" value="0"/>
-  <param key="steps" value="5000"/>
+  <param key="steps" value="2000"/>
   <sweep key="density" values="0.2 0.3"/>
 </busca-scenario>
 EOF
   "$B" sweep long.xml -o out.csv -j 1 -q 2>first.err &
   first=$!
   i=0
-  while [ ! -s out.csv.partial ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
+  while [ ! -s out.csv.partial ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i + 1)); done
+  kill -STOP $first
   [ -s out.csv.partial ] || fail "the first sweep wrote no out.csv.partial"
-  start=$(date +%s)
   EXPECT_RC=1 expect_error \
     "busca sweep: out.csv.partial is in use by process $first (another run on the same output); wait for it or choose another -o" \
-    "$B" sweep long.xml -o out.csv -j 1 -q
-  [ $(($(date +%s) - start)) -le 2 ] || fail "the second sweep did not refuse at once"
+    timeout 60 "$B" sweep long.xml -o out.csv -j 1 -q
   ln -s out.csv link.csv
   EXPECT_RC=1 expect_error "out.csv.partial is in use by process $first" \
-    "$B" sweep long.xml -o link.csv -j 1 -q
+    timeout 60 "$B" sweep long.xml -o link.csv -j 1 -q
+  kill -CONT $first
   wait $first || fail "the first sweep failed: $(cat first.err)"
   [ "$(wc -l <out.csv)" -eq 13 ] || fail "out.csv has $(wc -l <out.csv) lines, want 13"
   [ -z "$(sort out.csv | uniq -d)" ] || fail "duplicated rows"

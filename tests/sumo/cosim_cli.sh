@@ -205,14 +205,17 @@ outputs)
     [ -c "$W/null" ] || fail "the null node is no longer a device"
   fi
   ls "$W" "$W/data" | grep -q 'tmp\|partial' && fail "temporary files left: $(ls "$W" "$W/data")"
-  "$B" sumo $R --trials 40 -o "$W/two.csv" 2>"$W/first.err" &
+  # the first run is stopped (SIGSTOP) while it holds the lock
+  "$B" sumo $R --trials 6 -o "$W/two.csv" 2>"$W/first.err" &
   first=$!
   i=0
-  while [ ! -s "$W/two.csv.partial" ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i + 1)); done
+  while [ ! -s "$W/two.csv.partial" ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i + 1)); done
+  kill -STOP $first
   expect_error 1 "two.csv.partial is in use by process $first (another run on the same output)" \
-    $R --trials 40 -o "$W/two.csv"
+    $R --trials 6 -o "$W/two.csv"
+  kill -CONT $first
   wait $first || fail "the first run failed: $(cat "$W/first.err")"
-  [ "$(wc -l <"$W/two.csv")" -eq 41 ] && [ -z "$(sort "$W/two.csv" | uniq -d)" ] ||
+  [ "$(wc -l <"$W/two.csv")" -eq 7 ] && [ -z "$(sort "$W/two.csv" | uniq -d)" ] ||
     fail "the first run's table: $(wc -l <"$W/two.csv") lines"
   ;;
 gui)
