@@ -274,12 +274,15 @@ static busca_status run(const fcd_opts *o, busca_diag *diag) {
   busca_fcd_result res;
   busca_status s = busca_fcd_analyse(o->file, &o->net, &fo, &res, diag);
   cli_progress_done(&progress);
-  /* the PNG first: it is the output most likely to fail, and it can be
-   * removed again if a commit after it fails */
-  int png = 0;
+  /* the PNG first: it is the output most likely to fail, and a file (not
+   * a device, FIFO or stdout; through a link, its target) can be removed
+   * again if a commit after it fails */
+  char png[4096] = "";
   if (s == BUSCA_OK && st) {
     s = busca_png_write_spacetime(o->spacetime, st, NULL, diag);
-    png = s == BUSCA_OK && strcmp(o->spacetime, "-") != 0;
+    if (s == BUSCA_OK && !busca_atomic_is_direct(o->spacetime) &&
+        busca_atomic_resolve(o->spacetime, png, sizeof png, NULL) != BUSCA_OK)
+      png[0] = '\0';
   }
   busca_spacetime_destroy(st);
   if (s == BUSCA_OK) write_result(busca_atomic_file(out), o, &res);
@@ -287,7 +290,7 @@ static busca_status run(const fcd_opts *o, busca_diag *diag) {
   else busca_atomic_abort(ts);
   if (s == BUSCA_OK) s = busca_atomic_commit(out, diag);
   else busca_atomic_abort(out);
-  if (s != BUSCA_OK && png) remove(o->spacetime);
+  if (s != BUSCA_OK && png[0]) remove(png);
   return s;
 }
 
