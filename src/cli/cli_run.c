@@ -39,11 +39,15 @@ static void usage(void) {
       "  --trajectory FILE      every vehicle at every step: step,id,kind,lane,cell,speed\n"
       "  --timeseries FILE      per step: step,flow,speed,waiting,full_buses,boarded,spawned\n"
       "  --spacetime FILE.png   space-time diagram (cars black, buses red, passengers blue)\n"
-      "  --fcd FILE             trajectories in SUMO's FCD schema (metres, seconds)\n"
+      "  --fcd FILE             trajectories in SUMO's FCD schema (metres, seconds;\n"
+      "                         buses with personNumber, their passengers on board)\n"
       "  --from S --to S        step window of the per-step outputs (default: whole run)\n"
       "                         (per-step outputs describe the first realisation)\n"
       "  --check                verify the invariants after every step (slow)\n"
-      "  -h, --help             this help\n");
+      "  -h, --help             this help\n"
+      "\n"
+      "A file output is replaced whole when the run succeeds (a symlink's target,\n"
+      "the link kept); '-', devices and FIFOs are written directly.\n");
 }
 
 typedef struct run_opts {
