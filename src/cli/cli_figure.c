@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_atomic.h"
 #include "busca_table.h"
 #include "cli.h"
 #include "cli_labels.h"
@@ -102,8 +103,8 @@ int cli_figure_check(const char *command, const cli_figure_opts *f, busca_plot_d
                 BUSCA_PLOT_FORMAT_NAMES);
       return 0;
     }
-  } else if (out && !strcmp(out, "-")) {
-    def->format = BUSCA_PLOT_SVG;
+  } else if (out && busca_atomic_is_direct(out) && !busca_plot_format_of_path(out, &def->format)) {
+    def->format = BUSCA_PLOT_SVG; /* stdout, a device or FIFO of any name */
   } else if (out && !busca_plot_format_of_path(out, &def->format)) {
     cli_error(command,
               "cannot tell the figure format of '%s': allowed extensions are .svg, .pdf, .png "

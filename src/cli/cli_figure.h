@@ -32,8 +32,9 @@ typedef struct cli_figure_opts {
 int cli_figure_option(const char *command, int argc, char **argv, int *i, cli_figure_opts *f,
                       busca_plot_def *def);
 
-/* After parsing: def->format from --format or the extension of out ("-":
- * SVG); --name and --label name --by columns. 0 after reporting. */
+/* After parsing: def->format from --format or the extension of out (SVG
+ * for "-", a device or a FIFO without one); --name and --label name --by
+ * columns. 0 after reporting. */
 int cli_figure_check(const char *command, const cli_figure_opts *f, busca_plot_def *def,
                      const char *out, const char *const *by, int n_by);
 

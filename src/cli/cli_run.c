@@ -1,6 +1,7 @@
 /* cli_run.c - `busca run`: realisations of one scenario, a CSV row each,
  * with optional trajectories, time series, space-time PNG and FCD of the
  * first realisation. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,13 +38,17 @@ static void usage(void) {
       "                         (kind car|bus|passenger; lanes from 1)\n"
       "  --trajectory FILE      every vehicle at every step: step,id,kind,lane,cell,speed\n"
       "  --timeseries FILE      per step: step,flow,speed,waiting,full_buses,boarded,spawned\n"
-      "  --fcd FILE             trajectories in SUMO's FCD schema (metres, seconds)\n");
+      "  --fcd FILE             trajectories in SUMO's FCD schema (metres, seconds;\n"
+      "                         buses with personNumber, their passengers on board)\n");
   cli_spacetime_usage("the first realisation");
   printf(
       "  --from S --to S        step window of the per-step outputs (default: whole run)\n"
       "                         (per-step outputs describe the first realisation)\n"
       "  --check                verify the invariants after every step (slow)\n"
-      "  -h, --help             this help\n");
+      "  -h, --help             this help\n"
+      "\n"
+      "A file output is replaced whole when the run succeeds (a symlink's target,\n"
+      "the link kept); '-', devices and FIFOs are written directly.\n");
 }
 
 typedef struct run_opts {
@@ -271,7 +276,9 @@ static busca_status run_trials(const run_opts *o, const busca_state *state, busc
     if (st != BUSCA_OK) break;
     busca_csv_row row = {"ca", "nasch", 1.65, 0, trial, p, &obs};
     st = busca_csv_write_row(fp, &row);
-    if (st != BUSCA_OK) busca_diag_set(diag, st, "cannot write the result CSV");
+    if (st != BUSCA_OK)
+      busca_diag_set(diag, st, "cannot write the result CSV '%s': %s", busca_atomic_path(csv),
+                     strerror(busca_atomic_errno(csv) ? busca_atomic_errno(csv) : EIO));
   }
   cli_progress_done(&out.progress);
   outputs_abort(&out);

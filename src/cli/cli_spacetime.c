@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_atomic.h"
 #include "busca_png.h"
 #include "cli.h"
 
@@ -72,8 +73,8 @@ int cli_spacetime_takes_value(const char *arg) {
 
 int cli_spacetime_check(const char *command, cli_spacetime *s) {
   if (!s->path) return 1;
-  if (!strcmp(s->path, "-")) {
-    s->def.format = BUSCA_PLOT_PNG;
+  if (busca_atomic_is_direct(s->path) && !busca_plot_format_of_path(s->path, &s->def.format)) {
+    s->def.format = BUSCA_PLOT_PNG; /* stdout, a device or FIFO of any name */
     return 1;
   }
   if (!busca_plot_format_of_path(s->path, &s->def.format)) {

@@ -26,8 +26,8 @@ int cli_spacetime_option(const char *command, int argc, char **argv, int *i, cli
 /* 1 if argv[i] is one of these options and takes the next argument. */
 int cli_spacetime_takes_value(const char *arg);
 
-/* After parsing: the format from the path's extension (raw needs .png);
- * 0 after reporting. */
+/* After parsing: the format from the path's extension (PNG for "-", a
+ * device or a FIFO without one; raw needs a PNG); 0 after reporting. */
 int cli_spacetime_check(const char *command, cli_spacetime *s);
 
 /* The help lines of the three options. */

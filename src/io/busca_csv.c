@@ -223,7 +223,7 @@ struct busca_csv_reader {
   size_t in_len, in_pos;
   unsigned char *chunk; /* file read buffer */
   int64_t consumed;     /* bytes taken so far */
-  int io_error;
+  int io_error; /* errno of a failed read, 0 if none */
   char name[256];
   int line;        /* line of the next byte */
   int record_line; /* line the current record starts on */
@@ -308,7 +308,7 @@ static int fill(busca_csv_reader *r) {
   if (!r->fp) return 0;
   size_t n = fread(r->chunk, 1, READ_CHUNK, r->fp);
   if (n == 0) {
-    if (ferror(r->fp)) r->io_error = 1;
+    if (ferror(r->fp)) r->io_error = errno ? errno : EIO;
     return 0;
   }
   r->in = r->chunk;
@@ -451,7 +451,8 @@ busca_status busca_csv_reader_next(busca_csv_reader *r, int *eof, busca_diag *di
     if (st != BUSCA_OK) return st;
     if (r->io_error)
       return busca_diag_set_at(diag, BUSCA_ERR_IO, r->name, r->line,
-                               "%s:%d: read error", r->name, r->line);
+                               "%s:%d: read error: %s", r->name, r->line,
+                               strerror(r->io_error));
     if (!got) {
       r->nfields = 0;
       *eof = 1;
@@ -527,6 +528,9 @@ static int header_prefix(const busca_csv_reader *r, const char *expected, size_t
   return 1;
 }
 
+static busca_status scan_complete_rows(busca_csv_reader *r, const char *expected_header,
+                                       int64_t *rows, int64_t *offset, busca_diag *diag);
+
 busca_status busca_csv_scan_complete_rows(const char *path, const char *expected_header,
                                           int64_t *rows, int64_t *offset,
                                           busca_diag *diag) {
@@ -534,6 +538,23 @@ busca_status busca_csv_scan_complete_rows(const char *path, const char *expected
   *offset = 0;
   busca_csv_reader *r = busca_csv_reader_open(path, diag);
   if (!r) return BUSCA_ERR_IO;
+  return scan_complete_rows(r, expected_header, rows, offset, diag);
+}
+
+busca_status busca_csv_scan_complete_rows_memory(const char *data, size_t size,
+                                                 const char *name,
+                                                 const char *expected_header, int64_t *rows,
+                                                 int64_t *offset, busca_diag *diag) {
+  *rows = 0;
+  *offset = 0;
+  busca_csv_reader *r = busca_csv_reader_open_memory(data, size, name, diag);
+  if (!r) return BUSCA_ERR_NOMEM;
+  return scan_complete_rows(r, expected_header, rows, offset, diag);
+}
+
+/* The scan over an open reader, which it closes. */
+static busca_status scan_complete_rows(busca_csv_reader *r, const char *expected_header,
+                                       int64_t *rows, int64_t *offset, busca_diag *diag) {
   size_t exp_len = header_length(expected_header);
   int eof = 0;
   busca_status st = busca_csv_reader_next(r, &eof, diag);
