@@ -24,6 +24,7 @@ busca_road_def busca_road_def_default(void) {
   d.dwell = 1;
   d.p_lane = 1.0;
   d.update = BUSCA_UPDATE_PARALLEL;
+  d.full_bus = BUSCA_FULL_BUS_IGNORE;
   return d;
 }
 
@@ -95,6 +96,10 @@ busca_status busca_road_def_validate(const busca_road_def *d, busca_diag *diag) 
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
                           "bad update scheme %d: allowed is parallel or sequential",
                           (int)d->update);
+  if (d->full_bus != BUSCA_FULL_BUS_IGNORE && d->full_bus != BUSCA_FULL_BUS_BRAKE)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad full_bus behaviour %d: allowed is ignore or brake",
+                          (int)d->full_bus);
   return BUSCA_OK;
 }
 
@@ -341,7 +346,30 @@ int64_t busca_road_total_spawned(const busca_road *r) { return r->total_spawned;
 
 int64_t busca_road_total_boarded(const busca_road *r) { return r->total_boarded; }
 
-void busca_road_force_general_kernel(busca_road *r, int on) { r->force_general = on != 0; }
+static int kernel_applies(const busca_road *r, busca_kernel k) {
+  switch (k) {
+    case BUSCA_KERNEL_AUTO:
+    case BUSCA_KERNEL_REFERENCE:
+      return 1;
+    case BUSCA_KERNEL_RING:
+      return r->N == 1;
+  }
+  return 0;
+}
+
+busca_status busca_road_force_kernel(busca_road *r, busca_kernel k, busca_diag *diag) {
+  if (!kernel_applies(r, k))
+    return busca_diag_set(diag, BUSCA_ERR_UNSUPPORTED,
+                          "kernel %d does not apply to a road of %d x %d cells", (int)k, r->N,
+                          r->L);
+  r->forced = k;
+  return BUSCA_OK;
+}
+
+busca_kernel busca_road_kernel(const busca_road *r) {
+  if (r->forced != BUSCA_KERNEL_AUTO) return r->forced;
+  return r->N == 1 ? BUSCA_KERNEL_RING : BUSCA_KERNEL_REFERENCE;
+}
 
 static busca_status check_vehicles(const busca_road *r, busca_diag *diag) {
   int32_t buses = 0, full = 0;

@@ -26,6 +26,13 @@ typedef enum busca_update {
 
 typedef enum busca_kind { BUSCA_CAR = 0, BUSCA_BUS = 1 } busca_kind;
 
+/* What a full bus does about waiting passengers (it never boards them). */
+typedef enum busca_full_bus {
+  BUSCA_FULL_BUS_IGNORE = 0, /* MODEL.md: it treats the sidewalk as empty */
+  BUSCA_FULL_BUS_BRAKE = 1   /* the authors' code: it still applies the bus
+                                deceleration rule toward the nearest one */
+} busca_full_bus;
+
 /* Model parameters (MODEL.md names in brackets). */
 typedef struct busca_road_def {
   int cells;           /* L, cells per lane (>= 2) */
@@ -41,10 +48,12 @@ typedef struct busca_road_def {
   int dwell;           /* T_wait, steps a bus stands per boarding (>= 1) */
   double p_lane;       /* p_l of cars (buses never change lanes) */
   busca_update update; /* parallel (default) or random-sequential */
+  busca_full_bus full_bus; /* ignore (default) or brake */
 } busca_road_def;
 
 /* MODEL.md defaults: L=500, N=1, vmax=5, p_slow=0.1, a_dec=2, rho=0.2,
- * f_B=1, alpha=0.01, d=1, c unlimited, T_wait=1, p_l=1, parallel. */
+ * f_B=1, alpha=0.01, d=1, c unlimited, T_wait=1, p_l=1, parallel,
+ * full_bus = ignore. */
 busca_road_def busca_road_def_default(void);
 
 /* Checks every field and the cross-field rule f_B <= 1/N. */
@@ -142,9 +151,22 @@ int64_t busca_road_total_boarded(const busca_road *road);
  * message naming the broken one. O(L N). */
 busca_status busca_road_check(const busca_road *road, busca_diag *diag);
 
-/* Testing hook: 1 forces the general (occupancy-scan) kernel also on single-
- * lane roads, which must then give identical trajectories. */
-void busca_road_force_general_kernel(busca_road *road, int on);
+/* The step kernels. All give identical trajectories for the same stream
+ * (tests/unit/test_core.c proves it); AUTO picks the fastest that applies. */
+typedef enum busca_kernel {
+  BUSCA_KERNEL_AUTO = 0,
+  BUSCA_KERNEL_REFERENCE = 1, /* plain occupancy scans, rule by rule */
+  BUSCA_KERNEL_RING = 2       /* one lane: headways from the leader's cell */
+} busca_kernel;
+
+/* Testing hook: the kernel the following steps use. BUSCA_ERR_UNSUPPORTED
+ * (and no change) when it does not apply to the road (RING with several
+ * lanes). */
+busca_status busca_road_force_kernel(busca_road *road, busca_kernel kernel,
+                                     busca_diag *diag);
+
+/* The kernel the next step runs (never AUTO). */
+busca_kernel busca_road_kernel(const busca_road *road);
 
 #ifdef __cplusplus
 }

@@ -46,7 +46,7 @@ struct busca_road {
   int32_t full_buses, waiting;
   int64_t total_spawned, total_boarded, initial_passengers;
   int order_dirty;   /* vehicles added since the last ring-order sort */
-  int force_general; /* testing: general kernel on single-lane roads */
+  busca_kernel forced; /* testing: AUTO, or the kernel every step uses */
   busca_step_stats stats;
 };
 

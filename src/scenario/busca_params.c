@@ -55,6 +55,10 @@ static const busca_param_info table[] = {
      "a number in [0, 1]", BUSCA_PARAM_DOUBLE, ROAD(p_lane), 0, 1, 0, 0},
     {"update", "--update", "update", "update scheme", "parallel or sequential",
      BUSCA_PARAM_UPDATE, ROAD(update), 0, 1, 0, 0},
+    {"full_bus", "--full-bus", "full_bus",
+     "a full bus ignores waiting passengers (MODEL.md) or brakes for them (authors' code; CA "
+     "only)",
+     "ignore or brake", BUSCA_PARAM_FULL_BUS, ROAD(full_bus), 0, 1, 0, 0},
     {"transient", "--transient", "transient", "transient steps T_tau before measuring",
      "an integer in [0, 1000000000]", BUSCA_PARAM_INT64, TOP(transient), 0, 1e9, 0, 0},
     {"steps", "--steps", "steps", "measured steps T", "an integer in [1, 1000000000]",
@@ -133,6 +137,14 @@ busca_status busca_params_set(busca_params *p, const char *key, const char *valu
       else if (!strcmp(value, "sequential")) u = BUSCA_UPDATE_SEQUENTIAL;
       else return bad_value(diag, info, value);
       memcpy(field, &u, sizeof u);
+      return BUSCA_OK;
+    }
+    case BUSCA_PARAM_FULL_BUS: {
+      busca_full_bus f;
+      if (!strcmp(value, "ignore")) f = BUSCA_FULL_BUS_IGNORE;
+      else if (!strcmp(value, "brake")) f = BUSCA_FULL_BUS_BRAKE;
+      else return bad_value(diag, info, value);
+      memcpy(field, &f, sizeof f);
       return BUSCA_OK;
     }
     case BUSCA_PARAM_U64:
@@ -218,6 +230,12 @@ void busca_params_format(const busca_params *p, const busca_param_info *info, ch
       busca_update u;
       memcpy(&u, field, sizeof u);
       snprintf(buf, size, "%s", u == BUSCA_UPDATE_SEQUENTIAL ? "sequential" : "parallel");
+      return;
+    }
+    case BUSCA_PARAM_FULL_BUS: {
+      busca_full_bus f;
+      memcpy(&f, field, sizeof f);
+      snprintf(buf, size, "%s", f == BUSCA_FULL_BUS_BRAKE ? "brake" : "ignore");
       return;
     }
   }

@@ -33,6 +33,7 @@ typedef enum busca_param_type {
   BUSCA_PARAM_U64,      /* uint64_t field */
   BUSCA_PARAM_DOUBLE,   /* double field */
   BUSCA_PARAM_UPDATE,   /* busca_update: "parallel" | "sequential" */
+  BUSCA_PARAM_FULL_BUS, /* busca_full_bus: "ignore" | "brake" */
   BUSCA_PARAM_CAPACITY  /* int field, 0 = unlimited: "inf" accepted/printed */
 } busca_param_type;
 

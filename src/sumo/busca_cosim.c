@@ -140,6 +140,10 @@ busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag)
   if (def->params.road.lanes > BUSCA_MAX_LANES)
     return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad lanes %d: allowed is 1..%d",
                           def->params.road.lanes, BUSCA_MAX_LANES);
+  if (def->params.road.full_bus != BUSCA_FULL_BUS_IGNORE)
+    return busca_diag_set(diag, BUSCA_ERR_UNSUPPORTED,
+                          "full_bus brake is CA-only: the SUMO controller implements ignore "
+                          "(MODEL.md)");
   return BUSCA_OK;
 }
 

@@ -7,6 +7,7 @@ set(BUSCA_CORE_CASES
   bus_case_brake_early
   bus_case_otherwise
   capacity
+  full_bus
   dwell
   lane_change_no_slowdown
   lane_change_safety

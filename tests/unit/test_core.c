@@ -192,6 +192,76 @@ static void test_capacity(void) {
   busca_road_destroy(r);
 }
 
+static void expect_param_error(const char *key, const char *value, const char *needle);
+
+/* Every kernel that applies to a def (the reference first). */
+enum { KERNEL_LAST = BUSCA_KERNEL_RING };
+static int kernels_for(busca_road_def d, busca_kernel *out) {
+  busca_road *r = make(d);
+  int n = 0;
+  for (int k = BUSCA_KERNEL_REFERENCE; k <= KERNEL_LAST; ++k)
+    if (busca_road_force_kernel(r, (busca_kernel)k, NULL) == BUSCA_OK) out[n++] = (busca_kernel)k;
+  busca_road_destroy(r);
+  return n;
+}
+
+/* full_bus: a bus of capacity 1 boards at 11, then meets a passenger at
+ * 13. ignore (MODEL.md): it treats the sidewalk as empty and accelerates
+ * past; brake (the authors' code): from 12 (v_prev 1, p = 1 < a_dec) it
+ * stops beside the passenger, at 13, but never boards. Both updates, one
+ * and two lanes, every kernel. */
+static void full_bus_case(busca_full_bus full_bus, busca_update update, int lanes,
+                          const int *speeds, const int *cells, int steps) {
+  busca_road_def d = quiet_def(60, lanes);
+  d.capacity = 1;
+  d.full_bus = full_bus;
+  d.update = update;
+  busca_kernel kernels[8];
+  int nk = kernels_for(d, kernels);
+  for (int k = 0; k < nk; ++k) {
+    busca_road *r = make(d);
+    CHECK(busca_road_force_kernel(r, kernels[k], NULL) == BUSCA_OK);
+    add(r, BUSCA_BUS, 0, 10, 0);
+    add_passenger(r, 11);
+    add_passenger(r, 13);
+    for (int t = 0; t < steps; ++t) {
+      busca_road_step(r);
+      if (speed_of(r, 0) != speeds[t] || cell_of(r, 0) != cells[t])
+        fprintf(stderr, "  full_bus %d update %d lanes %d kernel %d step %d: v %d x %d\n",
+                (int)full_bus, (int)update, lanes, (int)kernels[k], t + 1, speed_of(r, 0),
+                cell_of(r, 0));
+      CHECK_EQ(speed_of(r, 0), speeds[t]);
+      CHECK_EQ(cell_of(r, 0), cells[t]);
+    }
+    CHECK_EQ(busca_road_total_boarded(r), 1);
+    CHECK_EQ(busca_road_sidewalk(r)[13], 0); /* still waiting */
+    CHECK_EQ(busca_road_last_step(r)->full_buses, 1);
+    busca_road_destroy(r);
+  }
+}
+
+static void test_full_bus(void) {
+  const int ignore_v[] = {1, 0, 1, 2, 3, 4}, ignore_x[] = {11, 11, 12, 14, 17, 21};
+  const int brake_v[] = {1, 0, 1, 1, 2, 3}, brake_x[] = {11, 11, 12, 13, 15, 18};
+  for (int lanes = 1; lanes <= 2; ++lanes)
+    for (int u = 0; u < 2; ++u) {
+      full_bus_case(BUSCA_FULL_BUS_IGNORE, (busca_update)u, lanes, ignore_v, ignore_x, 6);
+      full_bus_case(BUSCA_FULL_BUS_BRAKE, (busca_update)u, lanes, brake_v, brake_x, 6);
+    }
+  /* the default is MODEL.md's; the parameter table reads and writes it */
+  CHECK_EQ(busca_road_def_default().full_bus, BUSCA_FULL_BUS_IGNORE);
+  busca_params p = busca_params_default();
+  busca_diag diag;
+  char buf[32];
+  busca_params_format(&p, busca_params_find("full_bus"), buf, sizeof buf);
+  CHECK_STR(buf, "ignore");
+  CHECK_OK(busca_params_set(&p, "--full-bus", "brake", &diag), &diag);
+  CHECK_EQ(p.road.full_bus, BUSCA_FULL_BUS_BRAKE);
+  busca_params_format(&p, busca_params_find("full_bus"), buf, sizeof buf);
+  CHECK_STR(buf, "brake");
+  expect_param_error("full_bus", "stop", "ignore or brake");
+}
+
 static void test_dwell(void) {
   int dwells[] = {1, 2, 4};
   for (int k = 0; k < 3; ++k) {
@@ -445,56 +515,127 @@ static void test_invariants(void) {
   }
 }
 
+/* Same vehicles (index by index), sidewalk and step counts; waits of a
+ * step compared as multisets (their order within a step is unspecified).
+ * Prints the first difference. */
+static int cmp_int32(const void *a, const void *b) {
+  int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+  return (x > y) - (x < y);
+}
+
+static int same_stats(const busca_step_stats *a, const busca_step_stats *b) {
+  if (a->step != b->step || a->moved_bus != b->moved_bus || a->moved_car != b->moved_car ||
+      a->spawned != b->spawned || a->boarded != b->boarded ||
+      a->bus_crossings != b->bus_crossings || a->full_buses != b->full_buses ||
+      a->waiting != b->waiting || a->lane_changes != b->lane_changes)
+    return 0;
+  for (int l = 0; l < BUSCA_MAX_LANES; ++l)
+    if (a->moved[l] != b->moved[l] || a->in_lane[l] != b->in_lane[l]) return 0;
+  static int32_t wa[1 << 16], wb[1 << 16];
+  if (a->boarded > (1 << 16)) return 0;
+  memcpy(wa, a->waits, (size_t)a->boarded * sizeof *wa);
+  memcpy(wb, b->waits, (size_t)b->boarded * sizeof *wb);
+  qsort(wa, (size_t)a->boarded, sizeof *wa, cmp_int32);
+  qsort(wb, (size_t)b->boarded, sizeof *wb, cmp_int32);
+  return memcmp(wa, wb, (size_t)a->boarded * sizeof *wa) == 0;
+}
+
 static int same_roads(const busca_road *a, const busca_road *b) {
   busca_vehicles va = busca_road_vehicles(a), vb = busca_road_vehicles(b);
-  if (va.n != vb.n) return 0;
+  if (va.n != vb.n || va.n_bus != vb.n_bus) return 0;
   for (int32_t i = 0; i < va.n; ++i)
-    if (va.cell[i] != vb.cell[i] || va.speed[i] != vb.speed[i] || va.id[i] != vb.id[i] ||
-        va.load[i] != vb.load[i])
+    if (va.id[i] != vb.id[i] || va.kind[i] != vb.kind[i] || va.lane[i] != vb.lane[i] ||
+        va.cell[i] != vb.cell[i] || va.speed[i] != vb.speed[i] || va.load[i] != vb.load[i] ||
+        va.dwell[i] != vb.dwell[i]) {
+      fprintf(stderr, "  vehicle %d: lane %d/%d cell %d/%d speed %d/%d load %d/%d\n", i,
+              va.lane[i], vb.lane[i], va.cell[i], vb.cell[i], va.speed[i], vb.speed[i],
+              va.load[i], vb.load[i]);
       return 0;
+    }
   const int64_t *sa = busca_road_sidewalk(a), *sb = busca_road_sidewalk(b);
   for (int32_t x = 0; x < busca_road_def_of(a)->cells; ++x)
-    if (sa[x] != sb[x]) return 0;
+    if (sa[x] != sb[x]) {
+      fprintf(stderr, "  sidewalk cell %d: %lld/%lld\n", x, (long long)sa[x], (long long)sb[x]);
+      return 0;
+    }
+  if (!same_stats(busca_road_last_step(a), busca_road_last_step(b))) {
+    fprintf(stderr, "  step counts differ\n");
+    return 0;
+  }
   return 1;
 }
 
+/* A random def over every rule parameter (lanes, f_B, alpha, d, c, T_wait,
+ * p_l, a_dec, vmax, full_bus, update, p_slow, density, L). */
+static busca_road_def random_def(busca_rng *g) {
+  busca_road_def d = busca_road_def_default();
+  d.lanes = 1 + (int)busca_rng_below(g, 4);
+  d.cells = 32 + (int)busca_rng_below(g, busca_rng_below(g, 2) ? 120 : 600);
+  d.vmax = (int[]){5, 5, 5, 1, 2, 3, 7, 9, 12}[busca_rng_below(g, 9)];
+  d.a_dec = 1 + (int)busca_rng_below(g, 3);
+  d.p_slow = (double[]){0.1, 0.0, 0.5, 1.0}[busca_rng_below(g, 4)];
+  d.density = 0.02 + 0.9 * busca_rng_uniform(g);
+  double fb = (double[]){1.0, 0.0, 0.5, -1.0}[busca_rng_below(g, 4)];
+  d.bus_fraction = (fb < 0 ? busca_rng_uniform(g) : fb) / d.lanes;
+  d.alpha = (double[]){0.0, 1.0, 0.01, 0.1, 0.3, 0.001}[busca_rng_below(g, 6)];
+  d.stop_spacing = busca_rng_below(g, 2) ? 1 : 1 + (int)busca_rng_below(g, 5);
+  d.capacity = busca_rng_below(g, 2) ? 0 : 1 + (int)busca_rng_below(g, 10);
+  d.dwell = 1 + (int)busca_rng_below(g, 3);
+  d.p_lane = (double[]){1.0, 0.5, 0.0}[busca_rng_below(g, 3)];
+  d.update = (busca_update)busca_rng_below(g, 2);
+  d.full_bus = (busca_full_bus)busca_rng_below(g, 2);
+  return d;
+}
+
+static void describe(const busca_road_def *d) {
+  fprintf(stderr,
+          "  L=%d N=%d vmax=%d a_dec=%d p_slow=%g rho=%g f_B=%g alpha=%g d=%d c=%d "
+          "T_wait=%d p_l=%g update=%d full_bus=%d\n",
+          d->cells, d->lanes, d->vmax, d->a_dec, d->p_slow, d->density, d->bus_fraction,
+          d->alpha, d->stop_spacing, d->capacity, d->dwell, d->p_lane, (int)d->update,
+          (int)d->full_bus);
+}
+
+/* Every kernel against the reference: the same trajectories, sidewalk and
+ * step counts, step by step, for many random defs (and the invariants). */
 static void test_kernels_agree(void) {
-  for (int k = 0; k < 28; ++k) {
-    busca_road_def d = busca_road_def_default();
-    d.cells = 300;
-    d.density = 0.05 + 0.06 * (k % 16);
-    d.bus_fraction = (k % 4) / 3.0;
-    d.alpha = k % 3 == 0 ? 0.3 : 0.01;
-    d.stop_spacing = 1 + k % 3;
-    d.capacity = k % 5 == 0 ? 3 : 0;
-    d.dwell = 1 + k % 2;
-    d.update = (busca_update)(k % 2);
-    if (k >= 16) { /* the ring kernel's specialised loops: parallel, T_wait = 1, c = inf,
-                      all buses or mixed, with MODEL.md's vmax = 5, a_dec = 2 and others */
-      d.update = BUSCA_UPDATE_PARALLEL;
-      d.dwell = 1;
-      d.capacity = 0;
-      d.bus_fraction = k % 2 ? 1.0 : 0.5;
-      d.vmax = (int32_t[]){5, 5, 3, 7, 5, 9}[(k - 16) % 6];
-      d.a_dec = (int32_t[]){2, 2, 1, 2, 1, 3}[(k - 16) % 6];
+  busca_rng g;
+  busca_rng_seed(&g, 2024, 8);
+  int compared = 0;
+  for (int c = 0; c < 400; ++c) {
+    busca_road_def d = random_def(&g);
+    busca_kernel kernels[8];
+    int nk = kernels_for(d, kernels);
+    busca_road *ref = make(d);
+    CHECK(busca_road_force_kernel(ref, BUSCA_KERNEL_REFERENCE, NULL) == BUSCA_OK);
+    busca_road_seed(ref, 99, (uint64_t)c);
+    CHECK(busca_road_place_random(ref, NULL) == BUSCA_OK);
+    for (int k = 1; k < nk; ++k) {
+      busca_road *a = make(d);
+      CHECK(busca_road_force_kernel(a, kernels[k], NULL) == BUSCA_OK);
+      busca_road_seed(a, 99, (uint64_t)c);
+      CHECK(busca_road_place_random(a, NULL) == BUSCA_OK);
+      busca_road_seed(ref, 99, (uint64_t)c);
+      CHECK(busca_road_place_random(ref, NULL) == BUSCA_OK);
+      int agree = 1, t;
+      busca_diag diag;
+      for (t = 0; t < 300 && agree; ++t) {
+        busca_road_step(ref);
+        busca_road_step(a);
+        agree = same_roads(ref, a) && busca_road_check(a, &diag) == BUSCA_OK;
+      }
+      if (!agree) {
+        fprintf(stderr, "  case %d, kernel %d differs from the reference at step %d\n", c,
+                (int)kernels[k], t);
+        describe(&d);
+      }
+      CHECK(agree);
+      compared++;
+      busca_road_destroy(a);
     }
-    busca_road *a = make(d), *b = make(d);
-    busca_road_seed(a, 99, (uint64_t)k);
-    busca_road_seed(b, 99, (uint64_t)k);
-    busca_road_force_general_kernel(b, 1);
-    CHECK(busca_road_place_random(a, NULL) == BUSCA_OK);
-    CHECK(busca_road_place_random(b, NULL) == BUSCA_OK);
-    int agree = 1;
-    for (int t = 0; t < 400 && agree; ++t) {
-      busca_road_step(a);
-      busca_road_step(b);
-      agree = same_roads(a, b);
-    }
-    if (!agree) fprintf(stderr, "  case %d: kernels disagree\n", k);
-    CHECK(agree);
-    busca_road_destroy(a);
-    busca_road_destroy(b);
+    busca_road_destroy(ref);
   }
+  CHECK(compared >= 50);
 }
 
 static void test_determinism(void) {
@@ -720,6 +861,7 @@ static const check_case cases[] = {
     {"bus_case_brake_early", test_bus_case_brake_early},
     {"bus_case_otherwise", test_bus_case_otherwise},
     {"capacity", test_capacity},
+    {"full_bus", test_full_bus},
     {"dwell", test_dwell},
     {"lane_change_no_slowdown", test_lane_change_and_no_slowdown},
     {"lane_change_safety", test_lane_change_safety},

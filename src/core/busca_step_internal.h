@@ -1,0 +1,184 @@
+/* busca_step_internal.h - what the step kernels share: the rule constants,
+ * MODEL.md's per-vehicle rules as inline functions, and the out-of-line
+ * pieces (spawn, shuffle, boarding) every kernel calls in the same order.
+ *
+ * The order of random draws is part of the model's definition here, since
+ * every kernel must reproduce the reference's trajectories for a stream:
+ * per step, the spawn draws (busca_step_spawn); with several lanes or the
+ * sequential update one shuffle of the processing order; then per vehicle
+ * in processing order its lane-change draws (parallel: all of phase 3
+ * before any slowdown); one slowdown bit per vehicle that did not change
+ * lanes (parallel: in reverse index order), served 64 at a time by
+ * busca_bits. No allocation anywhere. */
+#ifndef BUSCA_STEP_INTERNAL_H
+#define BUSCA_STEP_INTERNAL_H
+
+#include <string.h>
+
+#include "busca_road_internal.h"
+
+static inline int32_t busca_min32(int32_t a, int32_t b) { return a < b ? a : b; }
+static inline int32_t busca_max32(int32_t a, int32_t b) { return a > b ? a : b; }
+
+/* The rule constants, copied by each kernel into locals (registers): stores
+ * through the int32 vehicle arrays could otherwise alias the road's fields. */
+typedef struct busca_rules {
+  int32_t L, vmax, a_dec, K, S_const, look, capacity, p_none;
+  int32_t full_brakes; /* full_bus = brake: full buses still brake */
+  uint64_t thr_slow;
+  uint64_t mask0, mask1; /* look-ahead bytes of the first two words */
+} busca_rules;
+
+static inline uint64_t busca_byte_mask(int32_t bytes) {
+  if (bytes <= 0) return 0;
+  return bytes >= 8 ? ~(uint64_t)0 : ((uint64_t)1 << (8 * bytes)) - 1;
+}
+
+static inline busca_rules busca_rules_of(const busca_road *r) {
+  busca_rules k = {r->L,
+                   r->def.vmax,
+                   r->def.a_dec,
+                   r->K,
+                   r->S_const,
+                   r->look,
+                   r->def.capacity,
+                   2 * r->def.vmax + 1,
+                   r->def.full_bus == BUSCA_FULL_BUS_BRAKE,
+                   r->thr_slow,
+                   busca_byte_mask(r->look),
+                   busca_byte_mask(r->look - 8)};
+  return k;
+}
+
+static inline int32_t busca_accelerate(int32_t v, int32_t vmax) {
+  return v < vmax ? v + 1 : vmax;
+}
+
+static inline int busca_is_full(int32_t load, int32_t capacity) {
+  return capacity > 0 && load >= capacity;
+}
+
+/* A bus applies the passenger rule of step 4 unless it is full and full
+ * buses ignore the sidewalk. */
+static inline int busca_bus_brakes(const busca_rules *k, int32_t load) {
+  return !busca_is_full(load, k->capacity) || k->full_brakes;
+}
+
+static inline uint64_t busca_load_word(const uint8_t *p) {
+  uint64_t w;
+  memcpy(&w, p, sizeof w);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+  w = __builtin_bswap64(w);
+#endif
+  return w;
+}
+
+/* Distance p to the nearest waiting passenger ahead of cell x (cells x+1 ..
+ * x+look), or 2 vmax + 1 when there is none (MODEL.md). Reads the byte map
+ * a word at a time: bytes are 0 or 1, so the lowest set bit marks the
+ * first passenger; the mirrored cells past L make the window contiguous. */
+static inline int32_t busca_passenger_ahead(const uint8_t *side8, const busca_rules *k,
+                                            int32_t x) {
+  const uint8_t *ahead = side8 + x + 1;
+  if (k->look <= 16) { /* vmax <= 8: two words, no loop */
+    uint64_t w0 = busca_load_word(ahead) & k->mask0;
+    uint64_t w1 = busca_load_word(ahead + 8) & k->mask1;
+    if (w0) return (__builtin_ctzll(w0) >> 3) + 1;
+    return w1 ? (__builtin_ctzll(w1) >> 3) + 9 : k->p_none;
+  }
+  for (int32_t off = 0; off < k->look; off += 8) {
+    uint64_t w = busca_load_word(ahead + off);
+    int32_t rem = k->look - off;
+    if (rem < 8) w &= ((uint64_t)1 << (8 * rem)) - 1;
+    if (w) return off + (__builtin_ctzll(w) >> 3) + 1;
+  }
+  return k->p_none;
+}
+
+/* MODEL.md step 4 for a bus that brakes: lim = min(v, dx), p the distance
+ * to the nearest passenger ahead (2 vmax + 1 for none), vp = v_prev. Case 1
+ * (too fast to stop: S > p) leaves lim; case 2 brakes early but never
+ * harder than a_dec; otherwise the bus stops no further than the passenger.
+ * With no passenger within 2 vmax every case gives lim, and lim = 0 gives 0. */
+static inline int32_t busca_bus_brake(const busca_rules *k, int32_t vp, int32_t lim,
+                                      int32_t p) {
+  int32_t S = k->K * vp - k->S_const; /* sum_{j=1..K} (vp - j a_dec) */
+  if (S > p) return lim;
+  if (vp + k->a_dec >= p && p >= k->a_dec)
+    return busca_min32(lim, busca_max32(vp - k->a_dec, k->a_dec));
+  return busca_min32(lim, p);
+}
+
+/* MODEL.md step 4, random slowdown: one Bernoulli(p_slow) bit per vehicle
+ * (also at v = 0, where it cannot change anything: drawing keeps the loops
+ * free of data-dependent branches); callers skip it after a lane change. */
+static inline int32_t busca_slow_down(busca_bits *bits, busca_rng *rng, int32_t v) {
+  return v - ((v > 0) & busca_bits_next(bits, rng));
+}
+
+static inline int32_t busca_advance(int32_t L, int32_t x, int32_t v) {
+  x += v;
+  return x >= L ? x - L : x;
+}
+
+/* Empty cells between x and its leader at leader_cell on a ring of L. */
+static inline int32_t busca_ring_gap(int32_t L, int32_t x, int32_t leader_cell) {
+  int32_t dx = leader_cell - x - 1;
+  return dx + ((dx >> 31) & L);
+}
+
+/* Adds vehicle i's move of v cells from cell `from` to the step's counts. */
+static inline void busca_count_move(busca_road *r, int32_t i, int32_t from, int32_t v) {
+  busca_step_stats *s = &r->stats;
+  s->moved[r->lane[i]] += v;
+  s->in_lane[r->lane[i]]++;
+  if (r->kind[i] == BUSCA_BUS) {
+    s->moved_bus += v;
+    if (from + v >= r->L) s->bus_crossings++;
+  } else {
+    s->moved_car += v;
+  }
+}
+
+/* Bus loading: the passenger beside bus i (at cell x) boards. */
+void busca_step_board(busca_road *r, int32_t i, int32_t x);
+
+/* MODEL.md step 1 (Bernoulli(alpha) per stop cell, drawn as geometric gaps
+ * between successes; a passenger appears where the sidewalk cell is empty
+ * and no vehicle stands in lane 1 beside it). */
+void busca_step_spawn(busca_road *r);
+
+/* Fisher-Yates shuffle of r->order with busca_rng_below, from the top. */
+void busca_step_shuffle(busca_road *r);
+
+/* MODEL.md step 3's first two rules for vehicle i: acceleration (a dwelling
+ * bus counts down and stays at 0), then bus loading. Returns the new speed;
+ * records v_prev. */
+static inline int32_t busca_accelerate_and_load(busca_road *r, const busca_rules *k,
+                                                int32_t i) {
+  int32_t v = r->speed[i];
+  r->vprev[i] = v;
+  if (r->kind[i] != BUSCA_BUS) return busca_accelerate(v, k->vmax);
+  if (r->dwell[i] > 0) {
+    r->dwell[i]--;
+    v = 0;
+  } else {
+    v = busca_accelerate(v, k->vmax);
+  }
+  int32_t x = r->cell[i];
+  if (r->side8[x] && !busca_is_full(r->load[i], k->capacity)) {
+    busca_step_board(r, i, x);
+    v = 0;
+  }
+  return v;
+}
+
+/* The kernels: one whole step (spawn included) after busca_road_step has
+ * advanced the clock and zeroed r->stats, which they fill except for the
+ * end-of-step counts. busca_step_ref.c, busca_step_ring.c. */
+void busca_ref_parallel(busca_road *r);
+void busca_ref_sequential(busca_road *r);
+void busca_ring_parallel(busca_road *r);
+void busca_ring_sequential(busca_road *r);
+
+#endif

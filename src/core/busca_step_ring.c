@@ -1,0 +1,205 @@
+/* busca_step_ring.c - the ring kernel: single-lane roads, whose vehicle
+ * indices are in ring order (i+1 is i's leader, n-1's leader is 0), so that
+ * each headway comes from the leader's cell without any scan.
+ *
+ * Parallel update: phases 3-5 fused in one pass over the vehicles in
+ * reverse ring order (see ring_parallel). Random-sequential update: one
+ * pass in the shuffled order, each vehicle moving before the next starts.
+ * Specialised loops (kinds present, capacity, T_wait, MODEL.md's vmax and
+ * a_dec as constants) let the compiler drop the tests that cannot succeed.
+ * Same trajectories as the reference kernel. Never allocates. */
+#include "busca_step_internal.h"
+
+/* Running totals of the ring kernel, kept in registers. */
+typedef struct ring_sums {
+  int64_t moved_bus, moved_car;
+  int32_t crossings;
+} ring_sums;
+
+/* What a loop may assume of the road: which kinds exist; `limited`:
+ * buses may be full (capacity) and a dwell may outlast the boarding step
+ * (T_wait > 1). */
+enum { KINDS_MIXED = 0, KINDS_BUSES = 1, KINDS_CARS = 2 };
+
+/* The arrays the ring kernel walks, as locals (restrict: no two alias). */
+typedef struct ring_arrays {
+  int32_t *restrict cell, *restrict speed, *restrict occ;
+} ring_arrays;
+
+/* MODEL.md's vmax = 5, a_dec = 2 as constants: fewer live registers. */
+static inline busca_rules paper_rules(busca_rules k) {
+  k.vmax = 5;
+  k.a_dec = 2;
+  k.K = 2;
+  k.S_const = 6;
+  k.look = 10;
+  k.p_none = 11;
+  k.mask0 = ~(uint64_t)0;
+  k.mask1 = 0xffff;
+  return k;
+}
+
+static inline int paper_applies(const busca_rules *k) {
+  return k->vmax == 5 && k->a_dec == 2 && k->look == 10;
+}
+
+static inline void add_move(ring_sums *sums, int bus, int32_t to, int32_t L, int32_t v) {
+  if (bus) {
+    sums->moved_bus += v;
+    sums->crossings += to >= L;
+  } else {
+    sums->moved_car += v;
+  }
+}
+
+/* ---- parallel ------------------------------------------------------------ */
+
+/* Phases 3 (unless done early), 4 and 5 for vehicle i of a single-lane
+ * road whose leader stood at leader_old when the step began. The rules come
+ * by value and the running state by pointer to locals of the caller, so
+ * that after inlining they all live in registers. */
+static inline __attribute__((always_inline)) void ring_vehicle(
+    busca_road *r, const busca_rules k, ring_arrays a, busca_rng *rng, busca_bits *bits,
+    ring_sums *sums, int32_t i, int32_t leader_old, int phase3_done, int kinds, int limited) {
+  const int32_t x = a.cell[i];
+  const int bus = kinds == KINDS_BUSES ? 1 : kinds == KINDS_CARS ? 0 : r->kind[i] == BUSCA_BUS;
+  int32_t vp, v;
+  if (phase3_done) {
+    vp = r->vprev[i];
+    v = a.speed[i];
+  } else {
+    vp = a.speed[i];
+    v = busca_accelerate(vp, k.vmax);
+    if (bus) {
+      if (limited && r->dwell[i] > 0) {
+        r->dwell[i]--;
+        v = 0;
+      }
+      if (r->side8[x] && !(limited && busca_is_full(r->load[i], k.capacity))) {
+        busca_step_board(r, i, x);
+        v = 0;
+      }
+    }
+  }
+  v = busca_min32(v, busca_ring_gap(k.L, x, leader_old));
+  if (bus && (!limited || busca_bus_brakes(&k, r->load[i])))
+    v = busca_bus_brake(&k, vp, v, busca_passenger_ahead(r->side8, &k, x));
+  v = busca_slow_down(bits, rng, v);
+  a.speed[i] = v;
+  int32_t to = x + v;
+  add_move(sums, bus, to, k.L, v);
+  to = to >= k.L ? to - k.L : to;
+  a.cell[i] = to;
+  /* the last vehicle may already have moved into vehicle 0's old cell */
+  if (a.occ[x] == i) a.occ[x] = -1;
+  a.occ[to] = i;
+}
+
+/* Vehicles n-1 down to `early`, for one combination of assumptions. */
+static inline __attribute__((always_inline)) int32_t ring_main(
+    busca_road *r, const busca_rules *rules_in, busca_rng *rng, busca_bits *bits_io,
+    ring_sums *sums_io, int32_t early, int kinds, int limited, int paper) {
+  const busca_rules k = paper ? paper_rules(*rules_in) : *rules_in;
+  const ring_arrays a = {r->cell, r->speed, r->occ};
+  busca_bits bits = *bits_io;
+  ring_sums sums = *sums_io;
+  int32_t leader_old = a.cell[0];
+  for (int32_t i = r->n - 1; i >= early; --i) {
+    int32_t x = a.cell[i];
+    ring_vehicle(r, k, a, rng, &bits, &sums, i, leader_old, 0, kinds, limited);
+    leader_old = x;
+  }
+  *bits_io = bits;
+  *sums_io = sums;
+  return leader_old;
+}
+
+#define RING_MAIN_VARIANT(name, kinds, limited, paper)                                   \
+  static __attribute__((noinline)) int32_t name(busca_road *r, const busca_rules *k,     \
+                                                busca_rng *rng, busca_bits *bits,        \
+                                                ring_sums *sums, int32_t early) {        \
+    return ring_main(r, k, rng, bits, sums, early, kinds, limited, paper);               \
+  }
+RING_MAIN_VARIANT(ring_main_buses, KINDS_BUSES, 0, 0)
+RING_MAIN_VARIANT(ring_main_cars, KINDS_CARS, 0, 0)
+RING_MAIN_VARIANT(ring_main_mixed, KINDS_MIXED, 0, 0)
+RING_MAIN_VARIANT(ring_main_limited, KINDS_MIXED, 1, 0)
+RING_MAIN_VARIANT(ring_main_buses_paper, KINDS_BUSES, 0, 1)
+RING_MAIN_VARIANT(ring_main_mixed_paper, KINDS_MIXED, 0, 1)
+#undef RING_MAIN_VARIANT
+
+/* The hot loop of the benchmarks. Phases 3-5 fused in one pass over the
+ * vehicles in reverse ring order: when vehicle i is decelerated, every
+ * vehicle ahead of it has already done its phase 3 (loading), as the
+ * parallel update requires, and i's leader has moved, so its old cell is
+ * carried along. Vehicles at the start of the array within the look-ahead
+ * of the last one get their phase 3 first (the ring wraps). Slowdown draws
+ * come in reverse index order, as in the reference. */
+void busca_ring_parallel(busca_road *r) {
+  busca_step_spawn(r);
+  const busca_rules k = busca_rules_of(r);
+  const int32_t n = r->n;
+  if (n == 0) return;
+  int32_t early = 0;
+  const int32_t x_last = r->cell[n - 1];
+  while (early < n - 1) {
+    int32_t ahead = r->cell[early] - x_last;
+    if (ahead <= 0) ahead += k.L;
+    if (ahead > k.look) break;
+    r->speed[early] = busca_accelerate_and_load(r, &k, early);
+    early++;
+  }
+  busca_rng rng = r->rng;
+  busca_bits bits = r->slow_bits;
+  ring_sums sums = {0, 0, 0};
+  int32_t leader_old;
+  if (k.capacity > 0 || r->def.dwell > 1)
+    leader_old = ring_main_limited(r, &k, &rng, &bits, &sums, early);
+  else if (r->n_bus == 0)
+    leader_old = ring_main_cars(r, &k, &rng, &bits, &sums, early);
+  else if (paper_applies(&k))
+    leader_old = r->n_bus == n ? ring_main_buses_paper(r, &k, &rng, &bits, &sums, early)
+                               : ring_main_mixed_paper(r, &k, &rng, &bits, &sums, early);
+  else if (r->n_bus == n)
+    leader_old = ring_main_buses(r, &k, &rng, &bits, &sums, early);
+  else
+    leader_old = ring_main_mixed(r, &k, &rng, &bits, &sums, early);
+  const ring_arrays a = {r->cell, r->speed, r->occ};
+  for (int32_t i = early - 1; i >= 0; --i) {
+    int32_t x = r->cell[i];
+    ring_vehicle(r, k, a, &rng, &bits, &sums, i, leader_old, 1, KINDS_MIXED, 1);
+    leader_old = x;
+  }
+  r->rng = rng;
+  r->slow_bits = bits;
+  busca_step_stats *s = &r->stats;
+  s->moved[0] = sums.moved_bus + sums.moved_car;
+  s->in_lane[0] = n;
+  s->moved_bus = sums.moved_bus;
+  s->moved_car = sums.moved_car;
+  s->bus_crossings = sums.crossings;
+}
+
+/* ---- random-sequential ------------------------------------------------------ */
+
+void busca_ring_sequential(busca_road *r) {
+  busca_step_spawn(r);
+  const busca_rules k = busca_rules_of(r);
+  int32_t n = r->n;
+  busca_step_shuffle(r);
+  for (int32_t j = 0; j < n; ++j) {
+    int32_t i = r->order[j];
+    int32_t x = r->cell[i];
+    int32_t v = busca_accelerate_and_load(r, &k, i);
+    int32_t lim = busca_min32(v, busca_ring_gap(k.L, x, r->cell[i + 1 < n ? i + 1 : 0]));
+    v = lim;
+    if (r->kind[i] == BUSCA_BUS && busca_bus_brakes(&k, r->load[i]))
+      v = busca_bus_brake(&k, r->vprev[i], lim, busca_passenger_ahead(r->side8, &k, x));
+    v = busca_slow_down(&r->slow_bits, &r->rng, v);
+    r->speed[i] = v;
+    busca_count_move(r, i, x, v);
+    r->occ[x] = -1;
+    r->cell[i] = busca_advance(k.L, x, v);
+    r->occ[r->cell[i]] = i;
+  }
+}
