@@ -139,6 +139,11 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->side = xcalloc((size_t)r->L, sizeof(int64_t), &failed);
   r->side8 = xcalloc((size_t)r->L + BUSCA_SIDE_PAD, 1, &failed);
   r->waits = xcalloc((size_t)r->L, sizeof(int32_t), &failed);
+  if (r->L >= BUSCA_LANES_MIN_CELLS) {
+    r->ob_words = (r->L + 2 * BUSCA_OB_BASE) / 64 + 2;
+    r->ob = xcalloc((size_t)r->N * (size_t)r->ob_words, sizeof(uint64_t), &failed);
+    r->ob_next = xcalloc((size_t)r->N * (size_t)r->ob_words, sizeof(uint64_t), &failed);
+  }
   if (failed) {
     busca_road_destroy(r);
     busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory creating a road of %d x %d cells",
@@ -177,6 +182,8 @@ void busca_road_destroy(busca_road *r) {
   free(r->side);
   free(r->side8);
   free(r->waits);
+  free(r->ob);
+  free(r->ob_next);
   free(r);
 }
 
@@ -195,6 +202,7 @@ void busca_road_clear(busca_road *r) {
   r->full_buses = r->waiting = 0;
   r->total_spawned = r->total_boarded = r->initial_passengers = 0;
   r->order_dirty = 0;
+  r->ob_stale = 1;
   const int32_t *waits = r->stats.waits;
   memset(&r->stats, 0, sizeof r->stats);
   r->stats.waits = waits;
@@ -221,6 +229,7 @@ static void push_vehicle(busca_road *r, busca_kind kind, int32_t lane, int32_t c
   r->occ[lane * r->L + cell] = i;
   if (kind == BUSCA_BUS) r->n_bus++;
   r->order_dirty = 1;
+  r->ob_stale = 1;
 }
 
 /* Draws k distinct entries of a[0..m-1] into a[0..k-1] (partial Fisher-Yates). */
@@ -353,6 +362,8 @@ static int kernel_applies(const busca_road *r, busca_kernel k) {
       return 1;
     case BUSCA_KERNEL_RING:
       return r->N == 1;
+    case BUSCA_KERNEL_LANES:
+      return r->L >= BUSCA_LANES_MIN_CELLS;
   }
   return 0;
 }
@@ -368,7 +379,8 @@ busca_status busca_road_force_kernel(busca_road *r, busca_kernel k, busca_diag *
 
 busca_kernel busca_road_kernel(const busca_road *r) {
   if (r->forced != BUSCA_KERNEL_AUTO) return r->forced;
-  return r->N == 1 ? BUSCA_KERNEL_RING : BUSCA_KERNEL_REFERENCE;
+  if (r->N == 1) return BUSCA_KERNEL_RING;
+  return r->L >= BUSCA_LANES_MIN_CELLS ? BUSCA_KERNEL_LANES : BUSCA_KERNEL_REFERENCE;
 }
 
 static busca_status check_vehicles(const busca_road *r, busca_diag *diag) {

@@ -156,12 +156,13 @@ busca_status busca_road_check(const busca_road *road, busca_diag *diag);
 typedef enum busca_kernel {
   BUSCA_KERNEL_AUTO = 0,
   BUSCA_KERNEL_REFERENCE = 1, /* plain occupancy scans, rule by rule */
-  BUSCA_KERNEL_RING = 2       /* one lane: headways from the leader's cell */
+  BUSCA_KERNEL_RING = 2,      /* one lane: headways from the leader's cell */
+  BUSCA_KERNEL_LANES = 3      /* occupancy bitmaps: any lanes, L >= 32 */
 } busca_kernel;
 
 /* Testing hook: the kernel the following steps use. BUSCA_ERR_UNSUPPORTED
  * (and no change) when it does not apply to the road (RING with several
- * lanes). */
+ * lanes, LANES with L < 32). */
 busca_status busca_road_force_kernel(busca_road *road, busca_kernel kernel,
                                      busca_diag *diag);
 

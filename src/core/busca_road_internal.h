@@ -15,6 +15,13 @@
 
 enum { BUSCA_SIDE_PAD = 80 }; /* side8 bytes past L: mirror + word reads */
 
+/* Occupancy bitmaps of the bitmap kernel (busca_step_lanes.c), one row of
+ * `ob_words` words per lane: bit c + 64 is cell c; cells L-32 .. L-1 are
+ * repeated at bits 32 .. 63 and cells 0 .. 31 at bits L+64 .. L+95, so that
+ * a window of 31 cells ahead of or behind any cell is one unaligned 64-bit
+ * read. Needs L >= BUSCA_LANES_MIN_CELLS. */
+enum { BUSCA_OB_BASE = 64, BUSCA_OB_MIRROR = 32, BUSCA_LANES_MIN_CELLS = 32 };
+
 struct busca_road {
   busca_road_def def;
   int32_t L, N, cap; /* cells, lanes, L*N */
@@ -31,6 +38,11 @@ struct busca_road {
   uint8_t *side8; /* 1 iff side[x] >= 0; cells 0..look-1 mirrored at L.. */
 
   int32_t *waits; /* waits of this step's boardings (at most n_bus) */
+
+  uint64_t *ob, *ob_next; /* occupancy bitmaps (NULL when L < 32), and the
+                             parallel update's buffer for the next step */
+  int32_t ob_words;       /* words per lane row */
+  int ob_stale;           /* ob must be rebuilt from the vehicles */
 
   busca_rng rng;
   busca_bits slow_bits; /* random slowdown draws, Bernoulli(p_slow) */

@@ -4,8 +4,8 @@
  * pieces the fast kernels share (spawning, the shuffle, boarding).
  *
  * Kernels (busca_road.h's busca_kernel): the reference (busca_step_ref.c,
- * plain occupancy scans) and the ring kernel for one lane
- * (busca_step_ring.c). They give
+ * plain occupancy scans), the ring kernel for one lane (busca_step_ring.c)
+ * and the bitmap kernel for several (busca_step_lanes.c). They give
  * identical trajectories for the same stream, since they all draw in the
  * order busca_step_internal.h states. Never allocates. */
 #include "busca_step_internal.h"
@@ -102,12 +102,17 @@ void busca_road_step(busca_road *r) {
       if (sequential) busca_ring_sequential(r);
       else busca_ring_parallel(r);
       break;
+    case BUSCA_KERNEL_LANES:
+      if (sequential) busca_lanes_sequential(r);
+      else busca_lanes_parallel(r);
+      break;
     case BUSCA_KERNEL_AUTO:
     case BUSCA_KERNEL_REFERENCE:
       if (sequential) busca_ref_sequential(r);
       else busca_ref_parallel(r);
       break;
   }
+  if (busca_road_kernel(r) != BUSCA_KERNEL_LANES) r->ob_stale = 1;
   r->total_spawned += s->spawned;
   s->full_buses = r->full_buses;
   s->waiting = r->waiting;

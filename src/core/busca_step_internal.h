@@ -175,10 +175,13 @@ static inline int32_t busca_accelerate_and_load(busca_road *r, const busca_rules
 
 /* The kernels: one whole step (spawn included) after busca_road_step has
  * advanced the clock and zeroed r->stats, which they fill except for the
- * end-of-step counts. busca_step_ref.c, busca_step_ring.c. */
+ * end-of-step counts. busca_step_ref.c, busca_step_ring.c,
+ * busca_step_lanes.c. */
 void busca_ref_parallel(busca_road *r);
 void busca_ref_sequential(busca_road *r);
 void busca_ring_parallel(busca_road *r);
 void busca_ring_sequential(busca_road *r);
+void busca_lanes_parallel(busca_road *r);
+void busca_lanes_sequential(busca_road *r);
 
 #endif

@@ -195,7 +195,7 @@ static void test_capacity(void) {
 static void expect_param_error(const char *key, const char *value, const char *needle);
 
 /* Every kernel that applies to a def (the reference first). */
-enum { KERNEL_LAST = BUSCA_KERNEL_RING };
+enum { KERNEL_LAST = BUSCA_KERNEL_LANES };
 static int kernels_for(busca_road_def d, busca_kernel *out) {
   busca_road *r = make(d);
   int n = 0;
@@ -635,7 +635,7 @@ static void test_kernels_agree(void) {
     }
     busca_road_destroy(ref);
   }
-  CHECK(compared >= 50);
+  CHECK(compared >= 400);
 }
 
 static void test_determinism(void) {
