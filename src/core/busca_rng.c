@@ -56,18 +56,3 @@ void busca_geometric_init(busca_geometric *g, double p) {
     g->guide[j] = (uint16_t)k;
   }
 }
-
-int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng, int64_t cap) {
-  /* u uniform in [0, 1): the first success is trial k of the block iff
-   * q^(k+1) <= u < q^k; none in the block iff u < q^B. */
-  const int64_t B = BUSCA_GEOMETRIC_BLOCK;
-  for (int64_t base = 0; base < cap; base += B) {
-    double u = busca_rng_uniform(rng);
-    if (u < g->pow_q[B - 1]) continue;
-    /* k = number of entries > u: at least those >= the slice's upper end */
-    int64_t k = g->guide[(int)(u * BUSCA_GEOMETRIC_GUIDE)];
-    while (k < B && g->pow_q[k] > u) ++k;
-    return base + k < cap ? base + k : cap;
-  }
-  return cap;
-}

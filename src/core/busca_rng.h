@@ -113,8 +113,22 @@ typedef struct busca_geometric {
 
 void busca_geometric_init(busca_geometric *g, double p);
 
-/* One geometric draw, capped at cap. */
-int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng, int64_t cap);
+/* One geometric draw, capped at cap. A uniform u decides a block: the
+ * first success is trial k of the block iff q^(k+1) <= u < q^k; none in
+ * the block iff u < q^B. */
+static inline int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng,
+                                           int64_t cap) {
+  const int64_t B = BUSCA_GEOMETRIC_BLOCK;
+  for (int64_t base = 0; base < cap; base += B) {
+    double u = busca_rng_uniform(rng);
+    if (u < g->pow_q[B - 1]) continue;
+    /* k = number of entries > u: at least those >= the slice's upper end */
+    int64_t k = g->guide[(int)(u * BUSCA_GEOMETRIC_GUIDE)];
+    while (k < B && g->pow_q[k] > u) ++k;
+    return base + k < cap ? base + k : cap;
+  }
+  return cap;
+}
 
 #ifdef __cplusplus
 }

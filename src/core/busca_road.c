@@ -140,9 +140,13 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->side8 = xcalloc((size_t)r->L + BUSCA_SIDE_PAD, 1, &failed);
   r->waits = xcalloc((size_t)r->L, sizeof(int32_t), &failed);
   if (r->L >= BUSCA_LANES_MIN_CELLS) {
-    r->ob_words = (r->L + 2 * BUSCA_OB_BASE) / 64 + 2;
-    r->ob = xcalloc((size_t)r->N * (size_t)r->ob_words, sizeof(uint64_t), &failed);
-    r->ob_next = xcalloc((size_t)r->N * (size_t)r->ob_words, sizeof(uint64_t), &failed);
+    r->o8_stride = r->L + 2 * BUSCA_O8_MIRROR;
+    /* + 8: a window read past the last row stays inside */
+    r->o8 = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
+    r->o8_next = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
+    r->by_kind = xcalloc(cap, sizeof(int32_t), &failed);
+    r->slow_rev = xcalloc(cap + 8, 1, &failed);
+    r->slow_stream = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
   }
   if (failed) {
     busca_road_destroy(r);
@@ -182,8 +186,11 @@ void busca_road_destroy(busca_road *r) {
   free(r->side);
   free(r->side8);
   free(r->waits);
-  free(r->ob);
-  free(r->ob_next);
+  free(r->o8);
+  free(r->o8_next);
+  free(r->by_kind);
+  free(r->slow_rev);
+  free(r->slow_stream);
   free(r);
 }
 
@@ -197,15 +204,23 @@ void busca_road_clear(busca_road *r) {
   r->next_id = 0;
   r->t = 0;
   for (int32_t i = 0; i < r->cap; ++i) r->occ[i] = -1;
+  r->occ_stale = 0;
   for (int32_t x = 0; x < r->L; ++x) r->side[x] = -1;
   memset(r->side8, 0, (size_t)r->L + BUSCA_SIDE_PAD);
   r->full_buses = r->waiting = 0;
   r->total_spawned = r->total_boarded = r->initial_passengers = 0;
   r->order_dirty = 0;
-  r->ob_stale = 1;
+  r->o8_stale = r->kinds_stale = 1;
   const int32_t *waits = r->stats.waits;
   memset(&r->stats, 0, sizeof r->stats);
   r->stats.waits = waits;
+}
+
+void busca_road_sync_occ(busca_road *r) {
+  if (!r->occ_stale) return;
+  for (int32_t c = 0; c < r->cap; ++c) r->occ[c] = -1;
+  for (int32_t i = 0; i < r->n; ++i) r->occ[r->lane[i] * r->L + r->cell[i]] = i;
+  r->occ_stale = 0;
 }
 
 static int bus_full(const busca_road *r, int32_t i) {
@@ -229,7 +244,7 @@ static void push_vehicle(busca_road *r, busca_kind kind, int32_t lane, int32_t c
   r->occ[lane * r->L + cell] = i;
   if (kind == BUSCA_BUS) r->n_bus++;
   r->order_dirty = 1;
-  r->ob_stale = 1;
+  r->o8_stale = r->kinds_stale = 1;
 }
 
 /* Draws k distinct entries of a[0..m-1] into a[0..k-1] (partial Fisher-Yates). */
@@ -292,6 +307,7 @@ busca_status busca_road_add_vehicle(busca_road *r, busca_kind kind, int lane, in
     return busca_diag_set(diag, BUSCA_ERR_STATE,
                           "bus in lane %d: buses must stay in lane 1, beside the sidewalk",
                           lane + 1);
+  busca_road_sync_occ(r);
   if (r->occ[lane * r->L + cell] >= 0)
     return busca_diag_set(diag, BUSCA_ERR_STATE,
                           "two vehicles in lane %d cell %d: a cell holds at most one",
@@ -344,6 +360,7 @@ busca_vehicles busca_road_vehicles(const busca_road *r) {
 
 int32_t busca_road_vehicle_at(const busca_road *r, int lane, int cell) {
   if (lane < 0 || lane >= r->N || cell < 0 || cell >= r->L) return -1;
+  busca_road_sync_occ((busca_road *)r);
   return r->occ[lane * r->L + cell];
 }
 
@@ -385,6 +402,7 @@ busca_kernel busca_road_kernel(const busca_road *r) {
 
 static busca_status check_vehicles(const busca_road *r, busca_diag *diag) {
   int32_t buses = 0, full = 0;
+  busca_road_sync_occ((busca_road *)r);
   for (int32_t i = 0; i < r->n; ++i) {
     int32_t l = r->lane[i], x = r->cell[i];
     if (l < 0 || l >= r->N || x < 0 || x >= r->L)

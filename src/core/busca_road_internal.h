@@ -1,7 +1,9 @@
 /* busca_road_internal.h - the road's layout, for the core's own files.
  *
  * Hot data is struct-of-arrays over vehicle indices 0..n-1; `occ` maps
- * (lane, cell) to a vehicle index or -1 and is kept exact between steps;
+ * (lane, cell) to a vehicle index or -1 and is exact between steps unless
+ * `occ_stale` (the lanes kernel does not keep it: busca_road_sync_occ
+ * rebuilds it for the views, the checks and the other kernels);
  * the sidewalk is an array of appearance steps (-1 empty) mirrored by a
  * byte map for the bounded passenger look-ahead, whose first `look` cells
  * are repeated past its end so that a look-ahead never wraps. On single-lane roads the
@@ -15,12 +17,13 @@
 
 enum { BUSCA_SIDE_PAD = 80 }; /* side8 bytes past L: mirror + word reads */
 
-/* Occupancy bitmaps of the bitmap kernel (busca_step_lanes.c), one row of
- * `ob_words` words per lane: bit c + 64 is cell c; cells L-32 .. L-1 are
- * repeated at bits 32 .. 63 and cells 0 .. 31 at bits L+64 .. L+95, so that
- * a window of 31 cells ahead of or behind any cell is one unaligned 64-bit
- * read. Needs L >= BUSCA_LANES_MIN_CELLS. */
-enum { BUSCA_OB_BASE = 64, BUSCA_OB_MIRROR = 32, BUSCA_LANES_MIN_CELLS = 32 };
+/* Occupancy byte maps of the lanes kernel (busca_step_lanes.c), one row of
+ * L + 2 M bytes per lane, cell c at byte M + c (0 = empty, else the speed
+ * of the vehicle there + 1, exact in the own cells only), with cells
+ * L-M .. L-1 repeated before cell 0 and cells 0 .. M-1 after cell L-1, so
+ * that the M cells ahead of or behind any cell are contiguous: headways are
+ * one unaligned 64-bit read and a count of zeros. Needs L >= M. */
+enum { BUSCA_O8_MIRROR = 32, BUSCA_LANES_MIN_CELLS = 32 };
 
 struct busca_road {
   busca_road_def def;
@@ -39,10 +42,16 @@ struct busca_road {
 
   int32_t *waits; /* waits of this step's boardings (at most n_bus) */
 
-  uint64_t *ob, *ob_next; /* occupancy bitmaps (NULL when L < 32), and the
-                             parallel update's buffer for the next step */
-  int32_t ob_words;       /* words per lane row */
-  int ob_stale;           /* ob must be rebuilt from the vehicles */
+  uint8_t *o8, *o8_next; /* occupancy byte maps (NULL when L < 32), and the
+                            parallel update's maps for the next step */
+  int32_t o8_stride;      /* bytes per lane row, L + 2 M */
+  int o8_stale;           /* o8 and lane_count must be rebuilt */
+  int occ_stale;          /* occ must be rebuilt (busca_road_sync_occ) */
+  int32_t lane_count[BUSCA_MAX_LANES]; /* vehicles per lane (lanes kernel) */
+  int32_t *by_kind;       /* vehicle indices, buses first, then cars */
+  uint8_t *slow_rev;      /* this step's slowdown bits by reverse index */
+  uint64_t *slow_stream;  /* the bits drawn for them */
+  int kinds_stale;        /* by_kind must be rebuilt */
 
   busca_rng rng;
   busca_bits slow_bits; /* random slowdown draws, Bernoulli(p_slow) */
@@ -61,6 +70,10 @@ struct busca_road {
   busca_kernel forced; /* testing: AUTO, or the kernel every step uses */
   busca_step_stats stats;
 };
+
+/* Rebuilds occ from the vehicles when the lanes kernel left it stale. The
+ * const views call it too (a cache; roads are never const objects). */
+void busca_road_sync_occ(struct busca_road *r);
 
 /* Sets the sidewalk byte map at cell x (and its mirror). */
 static inline void busca_side8_set(struct busca_road *r, int32_t x, uint8_t on) {

@@ -22,10 +22,12 @@ void busca_step_board(busca_road *r, int32_t i, int32_t x) {
 }
 
 /* A passenger appears at stop cell x unless one waits there or a vehicle
- * stands beside it; without branches on the outcome (it is hard to
- * predict at high densities). */
-static inline void try_spawn(busca_road *r, int32_t x) {
-  int32_t ok = (r->side[x] < 0) & (r->occ[x] < 0);
+ * stands beside it (lane-1 occupancy from occ8, a byte map, when given,
+ * else from occ); without branches on the outcome (it is hard to predict
+ * at high densities). */
+static inline void try_spawn(busca_road *r, const uint8_t *occ8, int32_t x) {
+  int32_t empty = occ8 ? occ8[x] == 0 : r->occ[x] < 0;
+  int32_t ok = (r->side[x] < 0) & empty;
   r->side[x] = ok ? r->t : r->side[x];
   r->side8[x] = (uint8_t)(r->side8[x] | ok);
   int32_t mirror = x < r->look ? r->L + x : x;
@@ -34,20 +36,26 @@ static inline void try_spawn(busca_road *r, int32_t x) {
   r->stats.spawned += ok;
 }
 
-void busca_step_spawn(busca_road *r) {
+static inline __attribute__((always_inline)) void spawn(busca_road *r, const uint8_t *occ8) {
   double alpha = r->def.alpha;
   int32_t d = r->def.stop_spacing;
   if (!(alpha > 0.0)) return;
   if (alpha >= 1.0) {
-    for (int32_t j = 0; j < r->n_stops; ++j) try_spawn(r, j * d);
+    for (int32_t j = 0; j < r->n_stops; ++j) try_spawn(r, occ8, j * d);
     return;
   }
-  int64_t j = busca_geometric_draw(&r->spawn_gaps, &r->rng, r->n_stops);
+  busca_rng rng = r->rng;
+  int64_t j = busca_geometric_draw(&r->spawn_gaps, &rng, r->n_stops);
   while (j < r->n_stops) {
-    try_spawn(r, (int32_t)j * d);
-    j += 1 + busca_geometric_draw(&r->spawn_gaps, &r->rng, r->n_stops - j - 1);
+    try_spawn(r, occ8, (int32_t)j * d);
+    j += 1 + busca_geometric_draw(&r->spawn_gaps, &rng, r->n_stops - j - 1);
   }
+  r->rng = rng;
 }
+
+void busca_step_spawn(busca_road *r) { spawn(r, NULL); }
+
+void busca_step_spawn_map(busca_road *r, const uint8_t *occ8) { spawn(r, occ8); }
 
 void busca_step_shuffle(busca_road *r) {
   int32_t *order = r->order;
@@ -65,6 +73,7 @@ void busca_step_shuffle(busca_road *r) {
  * them in any order. Re-numbers indices by cell (ids are kept). Runs once,
  * before the first step after additions; uses only preallocated scratch. */
 static void sort_ring_order(busca_road *r) {
+  busca_road_sync_occ(r);
   int32_t n = r->n;
   int32_t *perm = r->scratch; /* perm[new] = old */
   int32_t m = 0;
@@ -85,6 +94,7 @@ static void sort_ring_order(busca_road *r) {
     r->occ[r->lane[k] * r->L + r->cell[k]] = k;
   }
   r->order_dirty = 0;
+  r->kinds_stale = 1;
 }
 
 void busca_road_step(busca_road *r) {
@@ -97,7 +107,9 @@ void busca_road_step(busca_road *r) {
   s->step = r->t;
 
   int sequential = r->def.update == BUSCA_UPDATE_SEQUENTIAL;
-  switch (busca_road_kernel(r)) {
+  busca_kernel kernel = busca_road_kernel(r);
+  if (kernel != BUSCA_KERNEL_LANES) busca_road_sync_occ(r);
+  switch (kernel) {
     case BUSCA_KERNEL_RING:
       if (sequential) busca_ring_sequential(r);
       else busca_ring_parallel(r);
@@ -112,7 +124,8 @@ void busca_road_step(busca_road *r) {
       else busca_ref_parallel(r);
       break;
   }
-  if (busca_road_kernel(r) != BUSCA_KERNEL_LANES) r->ob_stale = 1;
+  if (kernel != BUSCA_KERNEL_LANES) r->o8_stale = 1;
+  else r->occ_stale = 1;
   r->total_spawned += s->spawned;
   s->full_buses = r->full_buses;
   s->waiting = r->waiting;

@@ -80,11 +80,14 @@ static inline uint64_t busca_load_word(const uint8_t *p) {
 static inline int32_t busca_passenger_ahead(const uint8_t *side8, const busca_rules *k,
                                             int32_t x) {
   const uint8_t *ahead = side8 + x + 1;
-  if (k->look <= 16) { /* vmax <= 8: two words, no loop */
+  if (k->look <= 16) { /* vmax <= 8: two words, no branch: with bit 63 set
+                          a miss counts 63 zeros (odd), a hit 8 j (even) */
     uint64_t w0 = busca_load_word(ahead) & k->mask0;
     uint64_t w1 = busca_load_word(ahead + 8) & k->mask1;
-    if (w0) return (__builtin_ctzll(w0) >> 3) + 1;
-    return w1 ? (__builtin_ctzll(w1) >> 3) + 9 : k->p_none;
+    int32_t c0 = __builtin_ctzll(w0 | (uint64_t)1 << 63);
+    int32_t c1 = __builtin_ctzll(w1 | (uint64_t)1 << 63);
+    int32_t p1 = c1 & 1 ? k->p_none : (c1 >> 3) + 9;
+    return c0 & 1 ? p1 : (c0 >> 3) + 1;
   }
   for (int32_t off = 0; off < k->look; off += 8) {
     uint64_t w = busca_load_word(ahead + off);
@@ -102,11 +105,13 @@ static inline int32_t busca_passenger_ahead(const uint8_t *side8, const busca_ru
  * With no passenger within 2 vmax every case gives lim, and lim = 0 gives 0. */
 static inline int32_t busca_bus_brake(const busca_rules *k, int32_t vp, int32_t lim,
                                       int32_t p) {
+  /* the three cases computed, then selected: which one applies is data-
+   * dependent and a branch on it would mispredict */
   int32_t S = k->K * vp - k->S_const; /* sum_{j=1..K} (vp - j a_dec) */
-  if (S > p) return lim;
-  if (vp + k->a_dec >= p && p >= k->a_dec)
-    return busca_min32(lim, busca_max32(vp - k->a_dec, k->a_dec));
-  return busca_min32(lim, p);
+  int32_t early = busca_min32(lim, busca_max32(vp - k->a_dec, k->a_dec));
+  int32_t stop = busca_min32(lim, p);
+  int32_t rest = (vp + k->a_dec >= p) & (p >= k->a_dec) ? early : stop;
+  return S > p ? lim : rest;
 }
 
 /* MODEL.md step 4, random slowdown: one Bernoulli(p_slow) bit per vehicle
@@ -147,6 +152,10 @@ void busca_step_board(busca_road *r, int32_t i, int32_t x);
  * between successes; a passenger appears where the sidewalk cell is empty
  * and no vehicle stands in lane 1 beside it). */
 void busca_step_spawn(busca_road *r);
+
+/* The same, with lane 1's occupancy from a byte map (0 = empty) instead
+ * of occ: the lanes kernel's. */
+void busca_step_spawn_map(busca_road *r, const uint8_t *occ8);
 
 /* Fisher-Yates shuffle of r->order with busca_rng_below, from the top. */
 void busca_step_shuffle(busca_road *r);

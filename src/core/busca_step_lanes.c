@@ -1,145 +1,130 @@
-/* busca_step_lanes.c - the bitmap kernel: any number of lanes (L >= 32).
+/* busca_step_lanes.c - the lanes kernel: any number of lanes (L >= 32).
  *
- * Every lane keeps an occupancy bitmap (layout in busca_road_internal.h)
- * next to the exact index grid `occ`: headways ahead and the trailing
- * vehicle of the lane-change safety rule are one unaligned 64-bit read and
- * a count of trailing or leading zeros, never a scan (only the true
- * headways of a middle lane with two candidates, MODEL.md's "largest
- * headway", read on word by word). Same rules, order and draws as the
- * reference kernel, so the same trajectories.
+ * Every lane keeps a byte map (layout in busca_road_internal.h) holding the
+ * speed + 1 of the vehicle in each cell: headways ahead and the trailing
+ * vehicle of the lane-change safety rule (and its speed) are one unaligned
+ * 64-bit read and a count of zeros, never a scan (only the true headways of
+ * a middle lane with two candidates, MODEL.md's "largest headway", read on
+ * word by word). The index grid `occ` is not kept (busca_road_sync_occ
+ * rebuilds it on demand). Same rules, order and draws as the reference
+ * kernel, so the same trajectories (tests/unit/test_core.c, kernels_agree).
  *
- * Parallel update: phase 3 in the shuffled order updates ob and occ as
- * cars change lanes; phases 4-5 in reverse index order read ob and write
- * the next step's bitmap into ob_next (swapped at the end). Sequential:
- * each vehicle moves in ob and occ before the next one starts. */
+ * Parallel update, in passes that each do one thing with few branches:
+ * phase 3 in the shuffled order (acceleration, loading, the new speed
+ * published in the map at the vehicle's turn, so that the safety rule sees
+ * "already updated if earlier in the order", lane changes); the slowdown
+ * bits of every vehicle that did not change lanes, in reverse index order as
+ * the reference draws them; then deceleration and movement, buses and cars
+ * in separate loops (by_kind), into the next step's maps. Sequential
+ * update: each vehicle in the shuffled order moves in the maps before the
+ * next one starts. Never allocates. */
 #include "busca_step_internal.h"
 
-/* 64 bits of a bitmap row starting at bit b. */
-static inline uint64_t bits_at(const uint64_t *row, int32_t b) {
-  int32_t q = b >> 6, s = b & 63;
-  return (row[q] >> s) | ((row[q + 1] << 1) << (63 - s));
+enum { M = BUSCA_O8_MIRROR };
+
+typedef int32_t busca_v4i __attribute__((vector_size(16)));
+
+static inline uint8_t *row_of(uint8_t *maps, int32_t stride, int32_t lane) {
+  return maps + (size_t)lane * (size_t)stride + M;
 }
 
-static inline void bit_set(uint64_t *row, int32_t b) { row[b >> 6] |= (uint64_t)1 << (b & 63); }
-static inline void bit_clear(uint64_t *row, int32_t b) {
-  row[b >> 6] &= ~((uint64_t)1 << (b & 63));
-}
-
-/* The bits of cell c: its own and its mirrors (the same bit when none). */
-typedef struct cell_bits {
-  int32_t own, front, back;
-} cell_bits;
-
-static inline cell_bits bits_of(int32_t L, int32_t c) {
-  cell_bits b;
-  b.own = c + BUSCA_OB_BASE;
-  b.front = c >= L - BUSCA_OB_MIRROR ? c - L + BUSCA_OB_BASE : b.own;
-  b.back = c < BUSCA_OB_MIRROR ? c + L + BUSCA_OB_BASE : b.own;
-  return b;
-}
-
-static inline void cell_set(uint64_t *row, int32_t L, int32_t c) {
-  cell_bits b = bits_of(L, c);
-  bit_set(row, b.own);
-  bit_set(row, b.front);
-  bit_set(row, b.back);
-}
-
-static inline void cell_clear(uint64_t *row, int32_t L, int32_t c) {
-  cell_bits b = bits_of(L, c);
-  bit_clear(row, b.own);
-  bit_clear(row, b.front);
-  bit_clear(row, b.back);
-}
-
-static inline int cell_occupied(const uint64_t *row, int32_t c) {
-  return (int)((row[(c + BUSCA_OB_BASE) >> 6] >> ((c + BUSCA_OB_BASE) & 63)) & 1u);
-}
-
-/* Empty cells ahead of x, at most lim (<= 31). */
-static inline int32_t gap_ahead(const uint64_t *row, int32_t x, int32_t lim) {
-  uint64_t w = bits_at(row, x + 1 + BUSCA_OB_BASE);
-  return __builtin_ctzll(w | ((uint64_t)1 << lim));
-}
-
-/* Empty cells between x and the nearest vehicle behind it, at most lim
- * (<= 31): lim means none within lim cells. */
-static inline int32_t gap_behind(const uint64_t *row, int32_t x, int32_t lim) {
-  uint64_t w = bits_at(row, x + BUSCA_OB_BASE - 64); /* bit 63: cell x - 1 */
-  return __builtin_clzll(w | ((uint64_t)1 << (63 - lim)));
-}
-
-/* First set bit of a row in [from, to), or -1. */
-static int32_t first_bit(const uint64_t *row, int32_t from, int32_t to) {
-  if (from >= to) return -1;
-  int32_t q = from >> 6;
-  uint64_t w = row[q] & (~(uint64_t)0 << (from & 63));
-  for (;;) {
-    if (w) {
-      int32_t b = (q << 6) + __builtin_ctzll(w);
-      return b < to ? b : -1;
-    }
-    if (((q + 1) << 6) >= to) return -1;
-    w = row[++q];
+/* Empty cells ahead of x, at most vmax (<= 31); `small` (a constant after
+ * inlining) says vmax <= 7: one word. */
+static inline __attribute__((always_inline)) int32_t gap_ahead_k(const uint8_t *row, int32_t x,
+                                                                 int32_t vmax, int small) {
+  if (small) {
+    uint64_t w = busca_load_word(row + x + 1) | ((uint64_t)1 << (8 * vmax));
+    return __builtin_ctzll(w) >> 3;
   }
+  for (int32_t off = 0; off < vmax; off += 8) {
+    uint64_t w = busca_load_word(row + x + 1 + off);
+    if (w) return busca_min32(off + (__builtin_ctzll(w) >> 3), vmax);
+  }
+  return vmax;
+}
+
+static inline int32_t gap_ahead(const uint8_t *row, int32_t x, int32_t vmax) {
+  return gap_ahead_k(row, x, vmax, vmax <= 7);
+}
+
+/* Empty cells between x and the nearest vehicle behind it, at most vmax:
+ * vmax means none within vmax cells. */
+static inline int32_t gap_behind(const uint8_t *row, int32_t x, int32_t vmax) {
+  if (vmax <= 7) { /* byte 7 is cell x - 1 */
+    uint64_t w = busca_load_word(row + x - 8) | ((uint64_t)1 << (8 * (7 - vmax)));
+    return __builtin_clzll(w) >> 3;
+  }
+  for (int32_t off = 0; off < vmax; off += 8) {
+    uint64_t w = busca_load_word(row + x - 8 - off);
+    if (w) return busca_min32(off + (__builtin_clzll(w) >> 3), vmax);
+  }
+  return vmax;
 }
 
 /* True headway ahead of x (cells x+1 .. x+L-1), L - 1 when the lane holds
  * no other vehicle: the reference's empty_ahead(lane, x, L - 1). */
-static int32_t headway_true(const uint64_t *row, int32_t L, int32_t x) {
-  int32_t near = gap_ahead(row, x, BUSCA_OB_MIRROR - 1);
-  if (near < BUSCA_OB_MIRROR - 1) return near; /* within the window */
-  int32_t b = first_bit(row, x + 1 + BUSCA_OB_BASE, L + BUSCA_OB_BASE);
-  if (b >= 0) return b - BUSCA_OB_BASE - x - 1;
-  b = first_bit(row, BUSCA_OB_BASE, x + BUSCA_OB_BASE);
-  if (b >= 0) return L - x - 1 + (b - BUSCA_OB_BASE);
+static int32_t headway_true(const uint8_t *row, int32_t L, int32_t x) {
+  for (int32_t off = 0; off < L - 1; off += 8) {
+    int32_t c = x + 1 + off;
+    c -= c >= L ? L : 0;
+    uint64_t w = busca_load_word(row + c);
+    if (L - 1 - off < 8) w &= busca_byte_mask(L - 1 - off);
+    if (w) return off + (__builtin_ctzll(w) >> 3);
+  }
   return L - 1;
 }
 
-/* Builds every lane's bitmap from the vehicles. */
-static void rebuild(busca_road *r) {
-  memset(r->ob, 0, (size_t)r->N * (size_t)r->ob_words * sizeof(uint64_t));
-  for (int32_t i = 0; i < r->n; ++i)
-    cell_set(r->ob + (size_t)r->lane[i] * (size_t)r->ob_words, r->L, r->cell[i]);
-  r->ob_stale = 0;
+/* Cell c's byte and its mirrors (both when L < 2 M). */
+static inline void cell_put(uint8_t *row, int32_t L, int32_t c, uint8_t on) {
+  row[c] = on;
+  row[c < M ? c + L : c] = on;
+  row[c >= L - M ? c - L : c] = on;
 }
 
-/* Copies a row's mirrored cells from their own bits (after own bits only
- * were set): front bits 32..63 <- cells L-32..L-1, back bits L+64.. <-
- * cells 0..31. */
-static void copy_mirrors(uint64_t *row, int32_t L) {
-  uint64_t tail = bits_at(row, L - BUSCA_OB_MIRROR + BUSCA_OB_BASE) & 0xffffffffu;
-  uint64_t head = bits_at(row, BUSCA_OB_BASE) & 0xffffffffu;
-  row[0] = (row[0] & 0xffffffffu) | (tail << 32);
-  for (int32_t k = 0; k < BUSCA_OB_MIRROR; ++k) {
-    int32_t b = L + BUSCA_OB_BASE + k;
-    if ((head >> k) & 1u) bit_set(row, b);
-    else bit_clear(row, b);
+static inline void copy_mirrors(uint8_t *row, int32_t L) {
+  memcpy(row - M, row + L - M, M);
+  memcpy(row + L, row, M);
+}
+
+/* Rebuilds what other kernels or additions left stale. */
+static void prepare(busca_road *r) {
+  if (r->o8_stale) {
+    memset(r->o8, 0, (size_t)r->N * (size_t)r->o8_stride);
+    for (int32_t l = 0; l < BUSCA_MAX_LANES; ++l) r->lane_count[l] = 0;
+    for (int32_t i = 0; i < r->n; ++i) {
+      cell_put(row_of(r->o8, r->o8_stride, r->lane[i]), r->L, r->cell[i],
+               (uint8_t)(r->speed[i] + 1));
+      r->lane_count[r->lane[i]]++;
+    }
+    r->o8_stale = 0;
+  }
+  if (r->kinds_stale) {
+    int32_t b = 0, c = r->n_bus;
+    for (int32_t i = 0; i < r->n; ++i) r->by_kind[r->kind[i] == BUSCA_BUS ? b++ : c++] = i;
+    r->kinds_stale = 0;
   }
 }
 
-/* The lane-change safety rule for car (v) moving beside x into `lane`. */
-static inline int safe(const busca_road *r, const uint64_t *row, int32_t lane, int32_t x,
-                       int32_t v) {
+/* The lane-change safety rule for a car (speed v) moving beside x into
+ * the lane of map row `row`: the trailing vehicle's speed is its byte - 1
+ * (read in its own cell: only those are exact). */
+static inline int safe(const busca_road *r, const uint8_t *row, int32_t x, int32_t v) {
   int32_t vmax = r->def.vmax, g = gap_behind(row, x, vmax);
   if (g >= vmax) return 1;
   int32_t c = x - 1 - g;
   c += (c >> 31) & r->L;
-  int32_t j = r->occ[lane * r->L + c];
-  return g + v >= r->speed[j] - r->def.a_dec;
+  return g + v >= row[c] - 1 - r->def.a_dec;
 }
 
-/* MODEL.md step 3, lane change of car i (speed v already accelerated). */
-static void lane_change(busca_road *r, int32_t i) {
-  const int32_t L = r->L, W = r->ob_words, vmax = r->def.vmax;
-  int32_t l = r->lane[i], x = r->cell[i], v = r->speed[i];
-  uint64_t *own = r->ob + (size_t)l * (size_t)W;
-  int32_t dx = gap_ahead(own, x, vmax);
-  if (v <= dx) return;
+/* MODEL.md step 3, lane change of car i with speed v > dx (its headway). */
+static void lane_change(busca_road *r, int32_t i, int32_t v, int32_t dx) {
+  const int32_t L = r->L, S = r->o8_stride, vmax = r->def.vmax;
+  const int32_t l = r->lane[i], x = r->cell[i];
   if (!busca_rng_bernoulli(&r->rng, r->thr_lane)) return;
+  uint8_t *own = row_of(r->o8, S, l);
   int32_t target, h;
   if (l > 0 && l + 1 < r->N) {
-    int32_t h_lo = headway_true(own - W, L, x), h_hi = headway_true(own + W, L, x);
+    int32_t h_lo = headway_true(own - S, L, x), h_hi = headway_true(own + S, L, x);
     if (h_lo == h_hi) {
       target = (busca_rng_next(&r->rng) >> 63) ? l + 1 : l - 1;
       h = h_lo;
@@ -149,82 +134,265 @@ static void lane_change(busca_road *r, int32_t i) {
     }
   } else {
     target = l > 0 ? l - 1 : l + 1;
-    h = gap_ahead(r->ob + (size_t)target * (size_t)W, x, vmax);
+    h = gap_ahead(row_of(r->o8, S, target), x, vmax);
   }
-  uint64_t *row = r->ob + (size_t)target * (size_t)W;
-  if (h <= dx || cell_occupied(row, x) || !safe(r, row, target, x, v)) return;
-  cell_clear(own, L, x);
-  cell_set(row, L, x);
-  r->occ[l * L + x] = -1;
-  r->occ[target * L + x] = i;
+  uint8_t *row = row_of(r->o8, S, target);
+  if (h <= dx || row[x] || !safe(r, row, x, v)) return;
+  cell_put(own, L, x, 0);
+  cell_put(row, L, x, (uint8_t)(v + 1));
   r->lane[i] = target;
+  r->lane_count[l]--;
+  r->lane_count[target]++;
   r->changed[i] = 1;
   r->stats.lane_changes++;
 }
 
-static inline void phase_three(busca_road *r, const busca_rules *k, int32_t i) {
-  r->changed[i] = 0;
-  r->speed[i] = busca_accelerate_and_load(r, k, i);
-  if (r->N > 1 && r->kind[i] == BUSCA_CAR) lane_change(r, i);
+/* ---- parallel ------------------------------------------------------------ */
+
+/* The lane rows of the current and the next step's maps. */
+typedef struct rows {
+  uint8_t *now[BUSCA_MAX_LANES], *next[BUSCA_MAX_LANES];
+} rows;
+
+static rows rows_of(busca_road *r) {
+  rows w;
+  for (int32_t l = 0; l < BUSCA_MAX_LANES; ++l) {
+    int32_t m = l < r->N ? l : 0;
+    w.now[l] = row_of(r->o8, r->o8_stride, m);
+    w.next[l] = row_of(r->o8_next, r->o8_stride, m);
+  }
+  return w;
 }
 
-/* Deceleration and random slowdown of vehicle i in lane row `row`. */
-static inline int32_t phase_four(busca_road *r, const busca_rules *k, const uint64_t *row,
-                                 int32_t i) {
-  int32_t x = r->cell[i];
-  int32_t v = busca_min32(r->speed[i], gap_ahead(row, x, k->vmax));
-  if (r->kind[i] == BUSCA_BUS && busca_bus_brakes(k, r->load[i]))
-    v = busca_bus_brake(k, r->vprev[i], v, busca_passenger_ahead(r->side8, k, x));
-  if (!r->changed[i]) v = busca_slow_down(&r->slow_bits, &r->rng, v);
-  return v;
+/* Phase 3 for every vehicle in processing order (shuffled with several
+ * lanes, index order on one): acceleration, loading (rare: the only
+ * branch on the vehicle), the new speed published, lane changes tried. */
+static inline __attribute__((always_inline)) void phase_three_all(busca_road *r,
+                                                                  const busca_rules *k,
+                                                                  int small) {
+  const int32_t n = r->n, vmax = k->vmax, cap = k->capacity, lanes = r->N;
+  const rows w = rows_of(r);
+  int32_t *restrict speed = r->speed, *restrict vprev = r->vprev, *restrict dwell = r->dwell;
+  const int32_t *restrict cell = r->cell, *restrict lane = r->lane, *restrict load = r->load;
+  const int32_t *restrict order = r->order;
+  const uint8_t *restrict kind = r->kind;
+  const uint8_t *side8 = r->side8; /* boarding writes it: not restrict */
+  memset(r->changed, 0, (size_t)n);
+  for (int32_t j = 0; j < n; ++j) {
+    const int32_t i = lanes > 1 ? order[j] : j, x = cell[i], l = lane[i];
+    int32_t vp = speed[i], d = dwell[i]; /* cars never dwell */
+    vprev[i] = vp;
+    dwell[i] = d - (d > 0);
+    int32_t v = d > 0 ? 0 : busca_min32(vp + 1, vmax);
+    if (kind[i] & side8[x] & !((cap > 0) & (load[i] >= cap))) {
+      busca_step_board(r, i, x);
+      v = 0;
+    }
+    speed[i] = v;
+    w.now[l][x] = (uint8_t)(v + 1);
+    if (lanes > 1) {
+      int32_t dx = gap_ahead_k(w.now[l], x, vmax, small);
+      if ((kind[i] == BUSCA_CAR) & (v > dx)) lane_change(r, i, v, dx);
+    }
+  }
 }
+
+/* The slowdown bits of the parallel update: one per vehicle that did not
+ * change lanes, in reverse index order, as the reference draws them. In
+ * this phase the stream serves only the refills, so all those the step
+ * needs are drawn first, in the same order, into one contiguous bit stream;
+ * then 8 vehicles at a time take 8 consecutive bits where none of them
+ * changed lanes. slow_rev[n-1-i] is vehicle i's bit (0 after a change). */
+static inline uint64_t stream_bits(const uint64_t *stream, int32_t p) {
+  int32_t q = p >> 6, s = p & 63;
+  return (stream[q] >> s) | ((stream[q + 1] << 1) << (63 - s));
+}
+
+/* Bits b0..b7 of b as bytes 0..7 (each 0 or 1). */
+static inline uint64_t spread_bits(uint64_t b) {
+  uint64_t t = (b * 0x0101010101010101u) & 0x8040201008040201u;
+  return ((t + 0x7f7f7f7f7f7f7f7fu) >> 7) & 0x0101010101010101u;
+}
+
+static void deal_slowdowns(busca_road *r) {
+  const int32_t n = r->n, takers = n - r->stats.lane_changes;
+  busca_bits b = r->slow_bits;
+  busca_rng rng = r->rng;
+  uint64_t *stream = r->slow_stream;
+  int32_t need = takers > b.left ? (takers - b.left + 63) / 64 : 0;
+  int32_t fill = b.left, q = 0; /* bits of cur that belong to the stream */
+  uint64_t cur = b.left ? b.bits : 0, last = 0;
+  for (int32_t t = 0; t < need; ++t) {
+    last = busca_rng_bernoulli_mask(&rng, b.threshold);
+    if (fill == 0) {
+      cur = last;
+      fill = 64;
+    } else if (fill == 64) {
+      stream[q++] = cur;
+      cur = last;
+    } else {
+      stream[q++] = cur | (last << fill);
+      cur = last >> (64 - fill);
+    }
+  }
+  stream[q] = cur;
+  stream[q + 1] = 0;
+  const uint8_t *changed = r->changed;
+  uint8_t *slow = r->slow_rev;
+  int32_t p = 0, k = 0;
+  for (; k + 8 <= n; k += 8) { /* vehicles n-1-k down to n-8-k */
+    if (busca_load_word(changed + n - 8 - k) == 0) {
+      uint64_t bytes = spread_bits(stream_bits(stream, p) & 0xffu);
+      memcpy(slow + k, &bytes, sizeof bytes);
+      p += 8;
+      continue;
+    }
+    for (int32_t j = k; j < k + 8; ++j) {
+      int take = !changed[n - 1 - j];
+      slow[j] = (uint8_t)(stream_bits(stream, p) & (uint64_t)take);
+      p += take;
+    }
+  }
+  for (; k < n; ++k) {
+    int take = !changed[n - 1 - k];
+    slow[k] = (uint8_t)(stream_bits(stream, p) & (uint64_t)take);
+    p += take;
+  }
+  if (need == 0) {
+    b.bits = takers >= 64 ? 0 : b.bits >> takers;
+    b.left -= takers;
+  } else {
+    int32_t used = takers - b.left - 64 * (need - 1); /* of the last word: 1..64 */
+    b.bits = used >= 64 ? 0 : last >> used;
+    b.left = 64 - used;
+  }
+  r->slow_bits = b;
+  r->rng = rng;
+}
+
+/* Phases 4 and 5 of the buses (all in lane 0). */
+static inline __attribute__((always_inline)) void move_buses(busca_road *r,
+                                                             const busca_rules *k,
+                                                             int small) {
+  const int32_t L = k->L, vmax = k->vmax;
+  const rows w = rows_of(r);
+  int32_t *restrict cell = r->cell, *restrict speed = r->speed;
+  const int32_t *restrict vprev = r->vprev, *restrict load = r->load, *restrict list = r->by_kind;
+  const uint8_t *restrict slow = r->slow_rev, *restrict side8 = r->side8;
+  const int32_t n1 = r->n - 1;
+  int64_t moved = 0;
+  int32_t crossings = 0;
+  for (int32_t b = 0; b < r->n_bus; ++b) {
+    int32_t i = list[b], x = cell[i];
+    int32_t lim = busca_min32(speed[i], gap_ahead_k(w.now[0], x, vmax, small));
+    int32_t braked = busca_bus_brake(k, vprev[i], lim, busca_passenger_ahead(side8, k, x));
+    int32_t v = busca_bus_brakes(k, load[i]) ? braked : lim;
+    v -= slow[n1 - i] & (v > 0);
+    speed[i] = v;
+    moved += v;
+    crossings += x + v >= L;
+    int32_t to = x + v - (x + v >= L ? L : 0);
+    cell[i] = to;
+    w.next[0][to] = (uint8_t)(v + 1);
+  }
+  busca_step_stats *s = &r->stats;
+  s->moved[0] += moved;
+  s->moved_bus = moved;
+  s->bus_crossings = crossings;
+}
+
+/* Phases 4 and 5 of the cars; per-lane sums packed in 16-bit fields of one
+ * word, flushed every FLUSH cars (FLUSH * vmax < 2^16). */
+enum { FLUSH = 2048 };
+static inline __attribute__((always_inline)) void move_cars(busca_road *r, const busca_rules *k,
+                                                            int small) {
+  const int32_t L = k->L, vmax = k->vmax;
+  const rows w = rows_of(r);
+  int32_t *restrict cell = r->cell, *restrict speed = r->speed;
+  const int32_t *restrict lane = r->lane, *restrict list = r->by_kind;
+  const uint8_t *restrict slow = r->slow_rev;
+  const int32_t n1 = r->n - 1;
+  busca_step_stats *s = &r->stats;
+  int64_t moved_all = 0;
+  for (int32_t lo = r->n_bus; lo < r->n; lo += FLUSH) {
+    int32_t hi = busca_min32(lo + FLUSH, r->n);
+    uint64_t moved = 0;
+    for (int32_t c = lo; c < hi; ++c) {
+      int32_t i = list[c], l = lane[i], x = cell[i];
+      int32_t v = busca_min32(speed[i], gap_ahead_k(w.now[l], x, vmax, small));
+      v -= slow[n1 - i] & (v > 0);
+      speed[i] = v;
+      moved += (uint64_t)v << (16 * l);
+      int32_t to = x + v - (x + v >= L ? L : 0);
+      cell[i] = to;
+      w.next[l][to] = (uint8_t)(v + 1);
+    }
+    for (int l = 0; l < BUSCA_MAX_LANES; ++l) {
+      int64_t m = (int64_t)((moved >> (16 * l)) & 0xffffu);
+      s->moved[l] += m;
+      moved_all += m;
+    }
+  }
+  s->moved_car = moved_all;
+}
+
+static inline __attribute__((always_inline)) void parallel_body(busca_road *r, int small) {
+  const busca_rules k = busca_rules_of(r);
+  if (r->N > 1) busca_step_shuffle(r);
+  phase_three_all(r, &k, small);
+  deal_slowdowns(r);
+  memset(r->o8_next, 0, (size_t)r->N * (size_t)r->o8_stride);
+  move_buses(r, &k, small);
+  move_cars(r, &k, small);
+}
+
+static __attribute__((noinline)) void parallel_small(busca_road *r) { parallel_body(r, 1); }
+static __attribute__((noinline)) void parallel_any(busca_road *r) { parallel_body(r, 0); }
 
 void busca_lanes_parallel(busca_road *r) {
-  busca_step_spawn(r);
-  if (r->ob_stale) rebuild(r);
-  const busca_rules k = busca_rules_of(r);
-  const int32_t n = r->n, L = r->L, W = r->ob_words;
-  int shuffle = r->N > 1;
-  if (shuffle) busca_step_shuffle(r);
-  for (int32_t j = 0; j < n; ++j) phase_three(r, &k, shuffle ? r->order[j] : j);
-  memset(r->ob_next, 0, (size_t)r->N * (size_t)W * sizeof(uint64_t));
-  for (int32_t i = n - 1; i >= 0; --i) {
-    int32_t l = r->lane[i], x = r->cell[i];
-    int32_t v = phase_four(r, &k, r->ob + (size_t)l * (size_t)W, i);
-    r->speed[i] = v;
-    busca_count_move(r, i, x, v);
-    int32_t to = busca_advance(L, x, v);
-    r->cell[i] = to;
-    bit_set(r->ob_next + (size_t)l * (size_t)W, to + BUSCA_OB_BASE);
-    /* occ: a vehicle behind may already have moved into x */
-    if (r->occ[l * L + x] == i) r->occ[l * L + x] = -1;
-    r->occ[l * L + to] = i;
+  prepare(r);
+  busca_step_spawn_map(r, row_of(r->o8, r->o8_stride, 0));
+  if (r->def.vmax <= 7) parallel_small(r);
+  else parallel_any(r);
+  for (int32_t l = 0; l < r->N; ++l) {
+    r->stats.in_lane[l] = r->lane_count[l];
+    copy_mirrors(row_of(r->o8_next, r->o8_stride, l), r->L);
   }
-  for (int32_t l = 0; l < r->N; ++l) copy_mirrors(r->ob_next + (size_t)l * (size_t)W, L);
-  uint64_t *swap = r->ob;
-  r->ob = r->ob_next;
-  r->ob_next = swap;
+  uint8_t *swap = r->o8;
+  r->o8 = r->o8_next;
+  r->o8_next = swap;
 }
 
+/* ---- random-sequential ------------------------------------------------------ */
+
 void busca_lanes_sequential(busca_road *r) {
-  busca_step_spawn(r);
-  if (r->ob_stale) rebuild(r);
+  prepare(r);
+  busca_step_spawn_map(r, row_of(r->o8, r->o8_stride, 0));
   const busca_rules k = busca_rules_of(r);
-  const int32_t n = r->n, L = r->L, W = r->ob_words;
+  const int32_t n = r->n, L = r->L, S = r->o8_stride;
   busca_step_shuffle(r);
   for (int32_t j = 0; j < n; ++j) {
     int32_t i = r->order[j];
-    phase_three(r, &k, i);
+    r->changed[i] = 0;
+    int32_t v = busca_accelerate_and_load(r, &k, i);
+    r->speed[i] = v;
+    row_of(r->o8, S, r->lane[i])[r->cell[i]] = (uint8_t)(v + 1);
+    if (r->kind[i] == BUSCA_CAR) {
+      int32_t dx = gap_ahead(row_of(r->o8, S, r->lane[i]), r->cell[i], k.vmax);
+      if (r->N > 1 && v > dx) lane_change(r, i, v, dx);
+    }
     int32_t l = r->lane[i], x = r->cell[i];
-    uint64_t *row = r->ob + (size_t)l * (size_t)W;
-    int32_t v = phase_four(r, &k, row, i);
+    uint8_t *row = row_of(r->o8, S, l);
+    int32_t lim = busca_min32(v, gap_ahead(row, x, k.vmax));
+    v = lim;
+    if (r->kind[i] == BUSCA_BUS && busca_bus_brakes(&k, r->load[i]))
+      v = busca_bus_brake(&k, r->vprev[i], lim, busca_passenger_ahead(r->side8, &k, x));
+    if (!r->changed[i]) v = busca_slow_down(&r->slow_bits, &r->rng, v);
     r->speed[i] = v;
     busca_count_move(r, i, x, v);
     int32_t to = busca_advance(L, x, v);
     r->cell[i] = to;
-    cell_clear(row, L, x);
-    cell_set(row, L, to);
-    r->occ[l * L + x] = -1;
-    r->occ[l * L + to] = i;
+    cell_put(row, L, x, 0);
+    cell_put(row, L, to, (uint8_t)(v + 1));
   }
 }
