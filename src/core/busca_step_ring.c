@@ -182,24 +182,82 @@ void busca_ring_parallel(busca_road *r) {
 
 /* ---- random-sequential ------------------------------------------------------ */
 
+/* Vehicles in the shuffled order, each moving before the next starts: its
+ * headway comes from its leader's cell now (moved or not). One combination
+ * of assumptions, as ring_main. */
+static inline __attribute__((always_inline)) void sequential_main(busca_road *r,
+                                                                  const busca_rules *rules_in,
+                                                                  int kinds, int limited,
+                                                                  int paper) {
+  const busca_rules k = paper ? paper_rules(*rules_in) : *rules_in;
+  const int32_t n = r->n, L = k.L;
+  int32_t *restrict cell = r->cell, *restrict speed = r->speed, *restrict occ = r->occ;
+  int32_t *restrict dwell = r->dwell;
+  const int32_t *restrict order = r->order, *restrict load = r->load;
+  const uint8_t *restrict kind = r->kind;
+  const uint8_t *side8 = r->side8; /* boarding writes it */
+  busca_rng rng = r->rng;
+  busca_bits bits = r->slow_bits;
+  ring_sums sums = {0, 0, 0};
+  for (int32_t j = 0; j < n; ++j) {
+    const int32_t i = order[j], x = cell[i];
+    const int32_t leader = cell[i + 1 < n ? i + 1 : 0];
+    const int bus = kinds == KINDS_BUSES ? 1 : kinds == KINDS_CARS ? 0 : kind[i];
+    const int32_t vp = speed[i];
+    int32_t v = busca_accelerate(vp, k.vmax);
+    if (bus) {
+      if (limited && dwell[i] > 0) {
+        dwell[i]--;
+        v = 0;
+      }
+      if (side8[x] && !(limited && busca_is_full(load[i], k.capacity))) {
+        busca_step_board(r, i, x);
+        v = 0;
+      }
+    }
+    v = busca_min32(v, busca_ring_gap(L, x, leader));
+    if (bus && (!limited || busca_bus_brakes(&k, load[i])))
+      v = busca_bus_brake(&k, vp, v, busca_passenger_ahead(side8, &k, x));
+    v = busca_slow_down(&bits, &rng, v);
+    speed[i] = v;
+    int32_t to = x + v;
+    add_move(&sums, bus, to, L, v);
+    to -= to >= L ? L : 0;
+    cell[i] = to;
+    occ[x] = -1;
+    occ[to] = i;
+  }
+  r->rng = rng;
+  r->slow_bits = bits;
+  busca_step_stats *s = &r->stats;
+  s->moved[0] = sums.moved_bus + sums.moved_car;
+  s->in_lane[0] = n;
+  s->moved_bus = sums.moved_bus;
+  s->moved_car = sums.moved_car;
+  s->bus_crossings = sums.crossings;
+}
+
+#define SEQUENTIAL_VARIANT(name, kinds, limited, paper)                             \
+  static __attribute__((noinline)) void name(busca_road *r, const busca_rules *k) { \
+    sequential_main(r, k, kinds, limited, paper);                                   \
+  }
+SEQUENTIAL_VARIANT(sequential_buses, KINDS_BUSES, 0, 0)
+SEQUENTIAL_VARIANT(sequential_cars, KINDS_CARS, 0, 0)
+SEQUENTIAL_VARIANT(sequential_mixed, KINDS_MIXED, 0, 0)
+SEQUENTIAL_VARIANT(sequential_limited, KINDS_MIXED, 1, 0)
+SEQUENTIAL_VARIANT(sequential_buses_paper, KINDS_BUSES, 0, 1)
+SEQUENTIAL_VARIANT(sequential_mixed_paper, KINDS_MIXED, 0, 1)
+#undef SEQUENTIAL_VARIANT
+
 void busca_ring_sequential(busca_road *r) {
   busca_step_spawn(r);
-  const busca_rules k = busca_rules_of(r);
-  int32_t n = r->n;
   busca_step_shuffle(r);
-  for (int32_t j = 0; j < n; ++j) {
-    int32_t i = r->order[j];
-    int32_t x = r->cell[i];
-    int32_t v = busca_accelerate_and_load(r, &k, i);
-    int32_t lim = busca_min32(v, busca_ring_gap(k.L, x, r->cell[i + 1 < n ? i + 1 : 0]));
-    v = lim;
-    if (r->kind[i] == BUSCA_BUS && busca_bus_brakes(&k, r->load[i]))
-      v = busca_bus_brake(&k, r->vprev[i], lim, busca_passenger_ahead(r->side8, &k, x));
-    v = busca_slow_down(&r->slow_bits, &r->rng, v);
-    r->speed[i] = v;
-    busca_count_move(r, i, x, v);
-    r->occ[x] = -1;
-    r->cell[i] = busca_advance(k.L, x, v);
-    r->occ[r->cell[i]] = i;
-  }
+  const busca_rules k = busca_rules_of(r);
+  if (r->n == 0) return;
+  if (k.capacity > 0 || r->def.dwell > 1) sequential_limited(r, &k);
+  else if (r->n_bus == 0) sequential_cars(r, &k);
+  else if (paper_applies(&k))
+    r->n_bus == r->n ? sequential_buses_paper(r, &k) : sequential_mixed_paper(r, &k);
+  else if (r->n_bus == r->n) sequential_buses(r, &k);
+  else sequential_mixed(r, &k);
 }
