@@ -115,7 +115,9 @@ void busca_geometric_init(busca_geometric *g, double p);
 
 /* One geometric draw, capped at cap. A uniform u decides a block: the
  * first success is trial k of the block iff q^(k+1) <= u < q^k; none in
- * the block iff u < q^B. */
+ * the block iff u < q^B. Past that test k < B, so the table is never read
+ * past its end; the first two steps of the search take no branch (the
+ * guide leaves at most one or two entries to pass for alpha >= 0.005). */
 static inline int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng,
                                            int64_t cap) {
   const int64_t B = BUSCA_GEOMETRIC_BLOCK;
@@ -124,7 +126,9 @@ static inline int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *
     if (u < g->pow_q[B - 1]) continue;
     /* k = number of entries > u: at least those >= the slice's upper end */
     int64_t k = g->guide[(int)(u * BUSCA_GEOMETRIC_GUIDE)];
-    while (k < B && g->pow_q[k] > u) ++k;
+    k += g->pow_q[k] > u;
+    k += g->pow_q[k] > u;
+    while (g->pow_q[k] > u) ++k;
     return base + k < cap ? base + k : cap;
   }
   return cap;

@@ -217,6 +217,7 @@ void busca_road_clear(busca_road *r) {
 }
 
 void busca_road_sync_occ(busca_road *r) {
+  busca_road_sync_vehicles(r);
   if (!r->occ_stale) return;
   for (int32_t c = 0; c < r->cap; ++c) r->occ[c] = -1;
   for (int32_t i = 0; i < r->n; ++i) r->occ[r->lane[i] * r->L + r->cell[i]] = i;
@@ -345,6 +346,7 @@ const busca_road_def *busca_road_def_of(const busca_road *r) { return &r->def; }
 int64_t busca_road_time(const busca_road *r) { return r->t; }
 
 busca_vehicles busca_road_vehicles(const busca_road *r) {
+  busca_road_sync_vehicles((busca_road *)r);
   busca_vehicles v;
   v.n = r->n;
   v.n_bus = r->n_bus;
@@ -367,6 +369,8 @@ int32_t busca_road_vehicle_at(const busca_road *r, int lane, int cell) {
 const int64_t *busca_road_sidewalk(const busca_road *r) { return r->side; }
 
 const busca_step_stats *busca_road_last_step(const busca_road *r) { return &r->stats; }
+
+int32_t busca_road_bus_count(const busca_road *r) { return r->n_bus; }
 
 int64_t busca_road_total_spawned(const busca_road *r) { return r->total_spawned; }
 

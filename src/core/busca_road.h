@@ -143,6 +143,9 @@ typedef struct busca_step_stats {
 } busca_step_stats;
 const busca_step_stats *busca_road_last_step(const busca_road *road);
 
+/* Buses on the road (cheap: no view is built). */
+int32_t busca_road_bus_count(const busca_road *road);
+
 /* Totals since the last clear: passengers appeared and boarded. */
 int64_t busca_road_total_spawned(const busca_road *road);
 int64_t busca_road_total_boarded(const busca_road *road);

@@ -47,6 +47,10 @@ struct busca_road {
   int32_t o8_stride;      /* bytes per lane row, L + 2 M */
   int o8_stale;           /* o8 and lane_count must be rebuilt */
   int occ_stale;          /* occ must be rebuilt (busca_road_sync_occ) */
+
+  struct busca_batch *batch; /* the batch the road is a member of, or NULL */
+  int32_t member;            /* its index there */
+  int vehicles_stale;        /* the batch's vector state holds the vehicles */
   int32_t lane_count[BUSCA_MAX_LANES]; /* vehicles per lane (lanes kernel) */
   int32_t *by_kind;       /* vehicle indices, buses first, then cars */
   uint8_t *slow_rev;      /* this step's slowdown bits by reverse index */
@@ -74,6 +78,13 @@ struct busca_road {
 /* Rebuilds occ from the vehicles when the lanes kernel left it stale. The
  * const views call it too (a cache; roads are never const objects). */
 void busca_road_sync_occ(struct busca_road *r);
+
+/* Brings a batch member's vehicle arrays (and stream) up to date from its
+ * batch's vector state (busca_batch.c); the views call it. */
+void busca_batch_sync_member(struct busca_batch *b, int32_t member);
+static inline void busca_road_sync_vehicles(struct busca_road *r) {
+  if (r->vehicles_stale) busca_batch_sync_member(r->batch, r->member);
+}
 
 /* Sets the sidewalk byte map at cell x (and its mirror). */
 static inline void busca_side8_set(struct busca_road *r, int32_t x, uint8_t on) {

@@ -8,6 +8,7 @@
  * and the bitmap kernel for several (busca_step_lanes.c). They give
  * identical trajectories for the same stream, since they all draw in the
  * order busca_step_internal.h states. Never allocates. */
+#include "busca_batch_internal.h"
 #include "busca_step_internal.h"
 
 void busca_step_board(busca_road *r, int32_t i, int32_t x) {
@@ -97,14 +98,26 @@ static void sort_ring_order(busca_road *r) {
   r->kinds_stale = 1;
 }
 
-void busca_road_step(busca_road *r) {
-  if (r->order_dirty) sort_ring_order(r);
+void busca_road_begin_step(busca_road *r) {
   r->t++;
   busca_step_stats *s = &r->stats;
   const int32_t *waits = s->waits;
   memset(s, 0, sizeof *s);
   s->waits = waits;
   s->step = r->t;
+}
+
+void busca_road_end_step(busca_road *r) {
+  busca_step_stats *s = &r->stats;
+  r->total_spawned += s->spawned;
+  s->full_buses = r->full_buses;
+  s->waiting = r->waiting;
+}
+
+void busca_road_step(busca_road *r) {
+  busca_road_sync_vehicles(r);
+  if (r->order_dirty) sort_ring_order(r);
+  busca_road_begin_step(r);
 
   int sequential = r->def.update == BUSCA_UPDATE_SEQUENTIAL;
   busca_kernel kernel = busca_road_kernel(r);
@@ -126,7 +139,5 @@ void busca_road_step(busca_road *r) {
   }
   if (kernel != BUSCA_KERNEL_LANES) r->o8_stale = 1;
   else r->occ_stale = 1;
-  r->total_spawned += s->spawned;
-  s->full_buses = r->full_buses;
-  s->waiting = r->waiting;
+  busca_road_end_step(r);
 }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_batch.h"
 #include "busca_measure.h"
 #include "busca_params.h"
 #include "busca_rng.h"
@@ -638,6 +639,76 @@ static void test_kernels_agree(void) {
   CHECK(compared >= 400);
 }
 
+/* A random def that the batch's vector kernel covers (one lane, parallel
+ * update, vmax <= 12), with every other rule parameter drawn. */
+static busca_road_def random_lockstep_def(busca_rng *g) {
+  busca_road_def d = random_def(g);
+  d.lanes = 1;
+  d.update = BUSCA_UPDATE_PARALLEL;
+  d.bus_fraction = (double[]){1.0, 1.0, 0.0, 0.5, -1.0}[busca_rng_below(g, 5)];
+  if (d.bus_fraction < 0) d.bus_fraction = busca_rng_uniform(g);
+  if (d.vmax > 12) d.vmax = 12;
+  if (d.cells <= 2 * d.vmax) d.cells = 2 * d.vmax + 1 + (int)busca_rng_below(g, 50);
+  return d;
+}
+
+/* Members of a batch against roads stepped alone with the same streams, on
+ * every path the CPU offers (scalar, AVX2, AVX-512: forced through the
+ * testing hook, so a CPU without AVX-512 is covered too), for batch sizes
+ * with full groups and members left over, and defs outside the vector
+ * kernel (several lanes, sequential) that take the scalar path. */
+static void test_batch_agree(void) {
+  busca_rng g;
+  busca_rng_seed(&g, 77, 1);
+  const int32_t sizes[] = {16, 17, 35, 3};
+  busca_isa best = busca_isa_detect();
+  int vector_cases = 0;
+  for (int c = 0; c < 90; ++c) {
+    busca_road_def d = c % 10 == 9 ? random_def(&g) : random_lockstep_def(&g);
+    int32_t K = sizes[c % 4];
+    for (int isa = BUSCA_ISA_SCALAR; isa <= (int)best; ++isa) {
+      busca_diag diag;
+      busca_batch *b = busca_batch_create(&d, K, &diag);
+      CHECK(b != NULL);
+      if (!b) continue;
+      CHECK_OK(busca_batch_force_isa(b, (busca_isa)isa, &diag), &diag);
+      vector_cases += busca_batch_isa(b) != BUSCA_ISA_SCALAR;
+      busca_batch_seed(b, 5, 100);
+      CHECK_OK(busca_batch_place_random(b, &diag), &diag);
+      busca_road **alone = calloc((size_t)K, sizeof *alone);
+      for (int32_t k = 0; k < K; ++k) {
+        alone[k] = make(d);
+        busca_road_seed(alone[k], 5, 100 + (uint64_t)k);
+        CHECK(busca_road_place_random(alone[k], NULL) == BUSCA_OK);
+      }
+      int agree = 1, t;
+      for (t = 0; t < 160 && agree; ++t) {
+        busca_batch_step(b);
+        for (int32_t k = 0; k < K; ++k) {
+          busca_road_step(alone[k]);
+          /* every 7th step through the views (sync), else the counts only */
+          int same = t % 7 == 3 ? same_roads(busca_batch_member(b, k), alone[k])
+                                : same_stats(busca_batch_last_step(b, k),
+                                             busca_road_last_step(alone[k]));
+          if (!same) {
+            fprintf(stderr, "  case %d (%s, K=%d): member %d differs at step %d\n", c,
+                    busca_isa_name((busca_isa)isa), K, k, t + 1);
+            describe(&d);
+            agree = 0;
+            break;
+          }
+        }
+      }
+      for (int32_t k = 0; agree && k < K; ++k) agree = same_roads(busca_batch_member(b, k), alone[k]);
+      CHECK(agree);
+      for (int32_t k = 0; k < K; ++k) busca_road_destroy(alone[k]);
+      free(alone);
+      busca_batch_destroy(b);
+    }
+  }
+  if (best != BUSCA_ISA_SCALAR) CHECK(vector_cases >= 60);
+}
+
 static void test_determinism(void) {
   busca_params p = busca_params_default();
   p.road.lanes = 2;
@@ -873,6 +944,7 @@ static const check_case cases[] = {
     {"bus_stop_go_limit", test_bus_stop_go_limit},
     {"invariants", test_invariants},
     {"kernels_agree", test_kernels_agree},
+    {"batch_agree", test_batch_agree},
     {"determinism", test_determinism},
     {"floor_guard", test_floor_guard},
     {"bad_parameters", test_bad_parameters},

@@ -1,0 +1,40 @@
+/* busca_batch_avx512.c - the batch kernel for AVX-512 (F, BW, DQ, VL, CD):
+ * 16 members in one register per quantity, gathers and scatters in
+ * hardware. Runs only when busca_isa_detect finds them (target attribute
+ * per function: the rest of busca builds for the baseline CPU). */
+#include <string.h>
+
+#include "busca_batch_internal.h"
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+
+#define VW 16
+#define K_LANES 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15
+#include "busca_batch_vec.h"
+
+#define TARGET_ISA "avx512f,avx512bw,avx512dq,avx512vl,avx512cd"
+#define KT static inline __attribute__((always_inline, target(TARGET_ISA)))
+#define KERNEL_TARGET __attribute__((target(TARGET_ISA)))
+#define KERNEL_NAME busca_batch_step_avx512
+
+KT vi k_gather_bytes(const void *base, vi offsets) {
+  return (vi)_mm512_i32gather_epi32((__m512i)offsets, base, 1);
+}
+
+KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {
+  _mm512_i32scatter_epi32(base, (__m512i)index, _mm512_set1_epi32((int)value), 4);
+}
+
+KT uint32_t k_movemask(vi mask) { return _mm512_movepi32_mask((__m512i)mask); }
+KT int k_any(vi mask) { return k_movemask(mask) != 0; }
+KT int k_anyq(vq mask) { return _mm512_test_epi64_mask((__m512i)mask, (__m512i)mask) != 0; }
+
+#include "busca_batch_kernel.inc"
+
+#else
+void busca_batch_step_avx512(busca_batch *b, busca_batch_group *g) {
+  (void)b;
+  (void)g; /* never chosen: busca_isa_detect finds no AVX-512 here */
+}
+#endif

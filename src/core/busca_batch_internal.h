@@ -1,0 +1,73 @@
+/* busca_batch_internal.h - the batch's layout, for busca_batch.c and the
+ * vector kernels (busca_batch_avx512.c, busca_batch_avx2.c, both built from
+ * busca_batch_kernel.inc).
+ *
+ * Members are busca_roads. Full groups of BUSCA_BATCH_WIDTH members may run
+ * the vector kernel; a group then holds its members' vehicle state
+ * interleaved ([vehicle][lane], one 64-byte row per vehicle index, the
+ * members' ring orders side by side), their random streams and slowdown
+ * buffers lane by lane, and two structures the scalar kernels do without:
+ * - stamp[lane][cell]: the last step at whose end a vehicle stood there
+ *   (spawning's "no vehicle beside" is stamp == t - 1: one scatter per
+ *   row instead of an occupancy grid to clear);
+ * - pbits[lane]: the sidewalk as bits (cells 0..31 repeated past L), for the
+ *   passenger look-ahead as one 32-bit gather per row;
+ * - pb[row][lane]: -1 when a passenger waits beside the vehicle at the
+ *   start of the step (known from the previous step's look-ahead: nothing
+ *   can appear beside a vehicle, and only it can board there).
+ * While a group is `in_vector` its roads' vehicle arrays, streams and occ
+ * are stale (vehicles_stale: the views call busca_batch_sync_member); the
+ * sidewalk, its byte map, counts, totals and step counts of the roads are
+ * always kept exact. */
+#ifndef BUSCA_BATCH_INTERNAL_H
+#define BUSCA_BATCH_INTERNAL_H
+
+#include "busca_batch.h"
+#include "busca_road_internal.h"
+
+enum {
+  BUSCA_BATCH_WIDTH = 16,   /* members per vector group (32-bit lanes of 512 bits) */
+  BUSCA_BATCH_VMAX = 12,    /* look-ahead 2 vmax <= 24 bits: one 32-bit window */
+  BUSCA_BATCH_MIRROR = 32,  /* pbits: cells repeated past L */
+  BUSCA_BATCH_FLUSH = 4096  /* rows between 32-bit sum flushes (4096 * 31 < 2^31) */
+};
+
+typedef struct busca_batch_group {
+  int in_vector;
+  int32_t *cell, *speed, *load, *dwell, *kind, *pb; /* [n][W]; kind, pb: 0 / -1 */
+  int32_t *vprev;   /* [n][W]: v_prev of rows whose phase 3 ran early */
+  uint64_t *rng;    /* [4][W]: xoshiro256** state word s, lane j */
+  uint64_t *bits;   /* [W]: slowdown bits left (busca_bits.bits) */
+  int32_t left;     /* busca_bits.left, the same for every lane */
+  uint32_t *stamp;  /* [W][L] */
+  uint8_t *pbits;   /* [W][pstride] */
+} busca_batch_group;
+
+struct busca_batch {
+  busca_road_def def;
+  int32_t K, groups;  /* members; full vector groups */
+  int32_t n, L;       /* vehicles per member (after placement), cells */
+  int32_t pstride;    /* bytes per lane of pbits */
+  busca_road **roads;
+  busca_batch_group *group;
+  int vector_ok;      /* the def is within the vector kernel's cover */
+  busca_isa detected;
+  int forced;         /* -1, or the forced busca_isa */
+};
+
+/* The vector kernels: one step of group g (its members' time included). */
+void busca_batch_step_avx512(busca_batch *b, busca_batch_group *g);
+void busca_batch_step_avx2(busca_batch *b, busca_batch_group *g);
+
+/* Scalar pieces the kernels call (busca_batch.c). */
+void busca_batch_begin_step(busca_batch *b, busca_batch_group *g);
+void busca_batch_board(busca_batch *b, busca_batch_group *g, int32_t lane, int32_t x,
+                       int32_t new_load);
+void busca_batch_end_step(busca_batch *b, busca_batch_group *g, const int64_t *moved_bus,
+                          const int64_t *moved_car, const int32_t *crossings);
+
+/* What busca_road_step does around a kernel (busca_step.c). */
+void busca_road_begin_step(busca_road *r);
+void busca_road_end_step(busca_road *r);
+
+#endif

@@ -1,0 +1,292 @@
+/* busca_batch_kernel.inc - one parallel-update step of a batch group (16
+ * single-lane members in lockstep), written once with GCC/Clang vector
+ * extensions and compiled per instruction set by busca_batch_avx512.c and
+ * busca_batch_avx2.c. Those define, before including this file:
+ *   KT                 attributes of every helper (inline, the target);
+ *   KERNEL_TARGET      the target attribute of the exported function;
+ *   KERNEL_NAME        its name;
+ *   k_gather_bytes(base, offsets)    16 x 32-bit loads at byte offsets;
+ *   k_scatter_u32(base, index, v)    16 x 32-bit stores of v at indices;
+ *   k_any(mask), k_movemask(mask), k_anyq(mask64);
+ *   VW                 lanes per vector (16, or 8: a row in two halves);
+ *   K_LANES            the list 0, 1, ..., VW - 1 (shuffle indices);
+ * and the vector types vi, vu, vf (VW x 32 bits), vq (VW/2 x 64 bits) and
+ * vh (VW/2 x 32 bits).
+ *
+ * Row i of a group holds vehicle i of the 16 members: lane j is member j.
+ * The step is the ring kernel's (busca_step_ring.c) with the rules as lane-
+ * wise selects: phases 3-5 fused in reverse ring order, phase 3 done first
+ * for the rows within the look-ahead of the last vehicle in any lane; each
+ * lane draws from its own stream exactly what its member draws alone (the
+ * spawn draws, then one slowdown bit per vehicle in reverse index order;
+ * the refill of all 16 buffers falls on the same rows since every member
+ * has the same n). Boarding, rare, runs in scalar code per lane. */
+
+/* ---- lane-wise helpers ------------------------------------------------------ */
+
+KT vi v_load(const int32_t *p) {
+  vi v;
+  memcpy(&v, p, sizeof v);
+  return v;
+}
+
+KT void v_store(int32_t *p, vi v) { memcpy(p, &v, sizeof v); }
+
+KT vi v_sel(vi m, vi a, vi b) { return (a & m) | (b & ~m); }
+KT vi v_min(vi a, vi b) { return v_sel(a < b, a, b); }
+KT vi v_max(vi a, vi b) { return v_sel(a > b, a, b); }
+
+/* Trailing zeros of lanes 1 <= x < 2^24, from the exponent of the lowest
+ * set bit as a float (exact: a power of two). */
+KT vi v_ctz_small(vi x) {
+  vi low = x & -x;
+  vf f = __builtin_convertvector(low, vf);
+  vi e;
+  memcpy(&e, &f, sizeof e);
+  return (e >> 23) - 127;
+}
+
+KT vq q_rotl(vq x, int k) { return (x << k) | (x >> (64 - k)); }
+KT vq q_sel(vq m, vq a, vq b) { return (a & m) | (b & ~m); }
+
+/* busca_rng_bernoulli_mask for 16 streams at once: the state of a lane
+ * advances only while that lane is undecided, as it would alone. */
+KT void refill(busca_batch_group *g, int32_t lane0, uint64_t thr, vq *bits) {
+  if (thr == UINT64_MAX) {
+    bits[0] = bits[1] = (vq){0} - 1;
+    return;
+  }
+  vq s[4][2];
+  for (int w = 0; w < 4; ++w)
+    for (int h = 0; h < 2; ++h)
+      memcpy(&s[w][h], g->rng + w * 16 + lane0 + h * (VW / 2), sizeof(vq));
+  vq und[2] = {(vq){0} - 1, (vq){0} - 1}, succ[2] = {(vq){0}, (vq){0}};
+  for (int level = 63; level >= 0 && k_anyq(und[0] | und[1]); --level) {
+    int one = (int)((thr >> level) & 1u);
+    for (int h = 0; h < 2; ++h) {
+      vq act = (vq)(und[h] != 0);
+      vq s0 = s[0][h], s1 = s[1][h], s2 = s[2][h], s3 = s[3][h];
+      vq x = (s1 << 2) + s1; /* s1 * 5 */
+      vq r = q_rotl(x, 7);
+      vq u = (r << 3) + r; /* * 9 */
+      vq t = s1 << 17;
+      vq n2 = s2 ^ s0, n3 = s3 ^ s1;
+      vq n1 = s1 ^ n2, n0 = s0 ^ n3;
+      n2 ^= t;
+      n3 = q_rotl(n3, 45);
+      s[0][h] = q_sel(act, n0, s0);
+      s[1][h] = q_sel(act, n1, s1);
+      s[2][h] = q_sel(act, n2, s2);
+      s[3][h] = q_sel(act, n3, s3);
+      if (one) {
+        succ[h] |= und[h] & ~u;
+        und[h] &= u;
+      } else {
+        und[h] &= ~u;
+      }
+    }
+  }
+  for (int w = 0; w < 4; ++w)
+    for (int h = 0; h < 2; ++h)
+      memcpy(g->rng + w * 16 + lane0 + h * (VW / 2), &s[w][h], sizeof(vq));
+  bits[0] = succ[0];
+  bits[1] = succ[1];
+}
+
+/* Each lane's next slowdown bit (0 or 1). */
+KT vi take_bit(vq *bits) {
+  vh lo = __builtin_convertvector(bits[0] & 1, vh);
+  vh hi = __builtin_convertvector(bits[1] & 1, vh);
+  bits[0] >>= 1;
+  bits[1] >>= 1;
+  return __builtin_shufflevector(lo, hi, K_LANES);
+}
+
+/* ---- the step ------------------------------------------------------------------- */
+
+enum { K_MIXED = 0, K_BUSES = 1, K_CARS = 2 };
+
+typedef struct k_rules {
+  int32_t L, vmax, a_dec, K, S_const, look_mask, p_none, capacity, tw, full_brakes;
+} k_rules;
+
+/* Phase 3 of row i in registers: acceleration, dwell, loading (scalar per
+ * boarding lane). Returns v; sets *vp, *ld (load after boarding). */
+KT vi phase3(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i,
+             vi x, vi bus, vi *vp_out, vi *ld_out, int kinds, int limited) {
+  i = i * 16 + lane0; /* from here on: the offset of the row's part */
+  vi vp = v_load(g->speed + i);
+  vi v = v_min(vp + 1, (vi){0} + k->vmax);
+  vi ld = (vi){0};
+  if (limited) {
+    ld = v_load(g->load + i);
+    vi dw = v_load(g->dwell + i);
+    vi stand = dw > 0;
+    v &= ~stand;
+    dw += stand; /* -1 where standing */
+    v_store(g->dwell + i, dw);
+  }
+  if (kinds != K_CARS) {
+    vi board = v_load(g->pb + i) & bus;
+    if (limited && k->capacity > 0) board &= ~(ld >= k->capacity);
+    if (k_any(board)) {
+      if (!limited) ld = v_load(g->load + i);
+      ld -= board; /* + 1 where boarding */
+      uint32_t m = k_movemask(board);
+      while (m) {
+        int j = __builtin_ctz(m);
+        m &= m - 1;
+        busca_batch_board(b, g, lane0 + j, x[j], ld[j]);
+      }
+      v &= ~board;
+      v_store(g->load + i, ld);
+      if (limited) {
+        vi dw = v_load(g->dwell + i);
+        v_store(g->dwell + i, v_sel(board, (vi){0} + (k->tw - 1), dw));
+      }
+    }
+  }
+  *vp_out = vp;
+  *ld_out = ld;
+  return v;
+}
+
+/* Lanes lane0 .. lane0 + VW - 1 of a group, all rows. */
+KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32_t lane0,
+                  int64_t *moved_bus, int64_t *moved_car, int32_t *crossings, int kinds,
+                  int limited) {
+  const k_rules k = *kr;
+  const int32_t n = b->n, L = b->L;
+  const busca_road *r0 = b->roads[(g - b->group) * 16];
+  const uint32_t t = (uint32_t)r0->t;
+  const uint64_t thr = r0->thr_slow;
+  const vi lanes = {K_LANES};
+  const vi pbase = (lanes + lane0) * b->pstride, sbase = (lanes + lane0) * L;
+  const vi all = (vi){0} - 1;
+#define ROW(a, i) ((a) + (i) * 16 + lane0)
+  /* rows within the look-ahead of the last vehicle, in any lane */
+  int32_t E = 0;
+  {
+    vi xl = v_load(ROW(g->cell, n - 1)), active = all;
+    for (int32_t i = 0; i < n - 1; ++i) {
+      vi ahead = v_load(ROW(g->cell, i)) - xl;
+      ahead += (ahead <= 0) & L;
+      active &= ahead <= 2 * k.vmax;
+      if (!k_any(active)) break;
+      E = i + 1;
+    }
+  }
+  for (int32_t i = 0; i < E; ++i) {
+    vi x = v_load(ROW(g->cell, i)), vp, ld;
+    vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
+    vi v = phase3(b, g, &k, lane0, i, x, bus, &vp, &ld, kinds, limited);
+    v_store(ROW(g->speed, i), v);
+    v_store(ROW(g->vprev, i), vp);
+  }
+  vq bits[2];
+  memcpy(&bits[0], g->bits + lane0, sizeof(vq));
+  memcpy(&bits[1], g->bits + lane0 + VW / 2, sizeof(vq));
+  int32_t left = g->left;
+  vi sum_bus = (vi){0}, sum_car = (vi){0}, sum_cross = (vi){0};
+  vi leader_old = v_load(ROW(g->cell, 0));
+  for (int32_t i = n - 1; i >= 0; --i) {
+    vi x = v_load(ROW(g->cell, i)), v, vp, ld;
+    vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
+    if (i >= E) {
+      v = phase3(b, g, &k, lane0, i, x, bus, &vp, &ld, kinds, limited);
+    } else {
+      v = v_load(ROW(g->speed, i));
+      vp = v_load(ROW(g->vprev, i));
+      ld = limited ? v_load(ROW(g->load, i)) : (vi){0};
+    }
+    vi gap = leader_old - x - 1;
+    gap += (gap >> 31) & L;
+    vi lim = v_min(v, gap);
+    vu w = (vu){0}; /* the sidewalk from cell x on, when a bus needs it */
+    v = lim;
+    if (kinds == K_BUSES || (kinds == K_MIXED && k_any(bus))) {
+      w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
+      vi ahead = (vi)(w >> 1) & k.look_mask;
+      vi none = ahead == 0;
+      vi p = v_sel(none, (vi){0} + k.p_none, v_ctz_small(ahead | (none & 1)) + 1);
+      vi S = vp * k.K - k.S_const;
+      vi early = v_min(lim, v_max(vp - k.a_dec, (vi){0} + k.a_dec));
+      vi rest = v_sel((vp + k.a_dec >= p) & (p >= k.a_dec), early, v_min(lim, p));
+      vi braked = v_sel(S > p, lim, rest);
+      vi brakes = bus;
+      if (limited && k.capacity > 0 && !k.full_brakes) brakes &= ~(ld >= k.capacity);
+      v = v_sel(brakes, braked, lim);
+    }
+    if (left == 0) {
+      refill(g, lane0, thr, bits);
+      left = 64;
+    }
+    vi slow = take_bit(bits);
+    left--;
+    v -= slow & (v > 0);
+    vi pb_next = -(vi)((w >> (vu)v) & 1); /* a passenger beside the new cell */
+    v_store(ROW(g->speed, i), v);
+    vi to = x + v, cross = to >= L;
+    to -= cross & L;
+    sum_bus += v & bus;
+    sum_car += v & ~bus;
+    sum_cross -= cross & bus;
+    v_store(ROW(g->cell, i), to);
+    v_store(ROW(g->pb, i), pb_next);
+    k_scatter_u32(g->stamp, sbase + to, t);
+    leader_old = x;
+    if ((i & (BUSCA_BATCH_FLUSH - 1)) == 0) {
+      for (int j = 0; j < VW; ++j) {
+        moved_bus[lane0 + j] += sum_bus[j];
+        moved_car[lane0 + j] += sum_car[j];
+        crossings[lane0 + j] += sum_cross[j];
+      }
+      sum_bus = sum_car = sum_cross = (vi){0};
+    }
+  }
+#undef ROW
+  memcpy(g->bits + lane0, &bits[0], sizeof(vq));
+  memcpy(g->bits + lane0 + VW / 2, &bits[1], sizeof(vq));
+  if (lane0 + VW == 16) g->left = left;
+}
+
+KT void group_step(busca_batch *b, busca_batch_group *g, int kinds, int limited) {
+  const busca_road_def *d = &b->def;
+  k_rules k;
+  k.L = b->L;
+  k.vmax = d->vmax;
+  k.a_dec = d->a_dec;
+  k.K = d->vmax / d->a_dec;
+  k.S_const = d->a_dec * k.K * (k.K + 1) / 2;
+  k.look_mask = (int32_t)((1u << (2 * d->vmax)) - 1u); /* L > 2 vmax: look = 2 vmax */
+  k.p_none = 2 * d->vmax + 1;
+  k.capacity = d->capacity;
+  k.tw = d->dwell;
+  k.full_brakes = d->full_bus == BUSCA_FULL_BUS_BRAKE;
+  busca_batch_begin_step(b, g);
+  int64_t moved_bus[16] = {0}, moved_car[16] = {0};
+  int32_t crossings[16] = {0};
+  if (b->n > 0)
+    for (int32_t lane0 = 0; lane0 < 16; lane0 += VW)
+      part_step(b, g, &k, lane0, moved_bus, moved_car, crossings, kinds, limited);
+  busca_batch_end_step(b, g, moved_bus, moved_car, crossings);
+}
+
+#define K_VARIANT(name, kinds, limited)                                              \
+  static __attribute__((noinline)) KERNEL_TARGET void name(busca_batch *b,           \
+                                                           busca_batch_group *g) {   \
+    group_step(b, g, kinds, limited);                                                \
+  }
+K_VARIANT(step_buses, K_BUSES, 0)
+K_VARIANT(step_cars, K_CARS, 0)
+K_VARIANT(step_mixed, K_MIXED, 0)
+K_VARIANT(step_limited, K_MIXED, 1)
+#undef K_VARIANT
+
+KERNEL_TARGET void KERNEL_NAME(busca_batch *b, busca_batch_group *g) {
+  const busca_road *r0 = b->roads[(g - b->group) * 16];
+  if (b->def.capacity > 0 || b->def.dwell > 1) step_limited(b, g);
+  else if (r0->n_bus == 0) step_cars(b, g);
+  else if (r0->n_bus == r0->n) step_buses(b, g);
+  else step_mixed(b, g);
+}
