@@ -75,9 +75,8 @@ void busca_measure_observe(busca_measure *m, const busca_road *road) {
   const busca_road_def *def = busca_road_def_of(road);
   int64_t t = s->step;
   if (t <= 0) return;
-  busca_vehicles veh = busca_road_vehicles(road);
-  if (m->t_cap < 0 && def->capacity > 0 && veh.n_bus > 0 && s->full_buses == veh.n_bus)
-    m->t_cap = t;
+  int32_t n_bus = busca_road_bus_count(road); /* no view: batch members stay in vectors */
+  if (m->t_cap < 0 && def->capacity > 0 && n_bus > 0 && s->full_buses == n_bus) m->t_cap = t;
   if (t <= m->transient || t > m->transient + m->steps) return;
   for (int l = 0; l < m->lanes; ++l) m->moved[l] += s->moved[l];
   m->moved_bus += s->moved_bus;

@@ -2,6 +2,7 @@
 #include "busca_run.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 
 busca_status busca_state_apply(const busca_state *state, busca_road *road,
                                busca_diag *diag) {
@@ -68,5 +69,30 @@ busca_status busca_run_realisation(const busca_params *p, int32_t trial,
   if (st == BUSCA_OK && out) busca_measure_result(m, road, out);
   busca_measure_destroy(m);
   busca_road_destroy(road);
+  return st;
+}
+
+busca_status busca_run_trials(const busca_params *p, int32_t trial0, int32_t k,
+                              busca_observables *out, busca_diag *diag) {
+  busca_batch *b = busca_batch_create(&p->road, k, diag);
+  if (!b) return diag ? diag->status : BUSCA_ERR_NOMEM;
+  busca_batch_seed(b, p->seed, (uint64_t)trial0);
+  busca_status st = busca_batch_place_random(b, diag);
+  busca_measure **m = st == BUSCA_OK ? calloc((size_t)k, sizeof *m) : NULL;
+  if (st == BUSCA_OK && !m) st = busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
+  for (int32_t j = 0; st == BUSCA_OK && j < k; ++j) {
+    m[j] = busca_measure_create(busca_batch_member(b, j), p->transient, p->steps, diag);
+    if (!m[j]) st = diag ? diag->status : BUSCA_ERR_NOMEM;
+  }
+  int64_t total = p->transient + p->steps;
+  for (int64_t t = 1; st == BUSCA_OK && t <= total; ++t) {
+    busca_batch_step(b);
+    for (int32_t j = 0; j < k; ++j) busca_measure_observe(m[j], busca_batch_member(b, j));
+  }
+  for (int32_t j = 0; st == BUSCA_OK && j < k; ++j)
+    busca_measure_result(m[j], busca_batch_member(b, j), &out[j]);
+  for (int32_t j = 0; m && j < k; ++j) busca_measure_destroy(m[j]);
+  free(m);
+  busca_batch_destroy(b);
   return st;
 }

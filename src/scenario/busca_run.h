@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "busca_batch.h"
 #include "busca_measure.h"
 #include "busca_params.h"
 #include "busca_road.h"
@@ -62,6 +63,14 @@ busca_status busca_run_realisation(const busca_params *p, int32_t trial,
                                    const busca_run_hooks *hooks,
                                    int check_invariants,
                                    busca_observables *out, busca_diag *diag);
+
+/* Runs trials trial0 .. trial0 + k - 1 of resolved params `p` together (a
+ * busca_batch: in SIMD lockstep where the CPU and the def allow), random
+ * placement, transient + steps steps, and fills out[0 .. k-1]: the same
+ * observables, bit for bit, as busca_run_realisation(p, trial0 + j) for
+ * each j (tests/unit/test_core.c, trials_rows). No hooks, no initial state. */
+busca_status busca_run_trials(const busca_params *p, int32_t trial0, int32_t k,
+                              busca_observables *out, busca_diag *diag);
 
 #ifdef __cplusplus
 }

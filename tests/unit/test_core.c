@@ -709,6 +709,37 @@ static void test_batch_agree(void) {
   if (best != BUSCA_ISA_SCALAR) CHECK(vector_cases >= 60);
 }
 
+/* busca_run_trials: rows identical, bit for bit, to busca_run_realisation
+ * of each trial, on every vector path (and with members left over). */
+static void test_trials_rows(void) {
+  busca_rng g;
+  busca_rng_seed(&g, 3, 3);
+  for (int c = 0; c < 12; ++c) {
+    busca_params p = busca_params_default();
+    p.road = c % 4 == 3 ? random_def(&g) : random_lockstep_def(&g);
+    p.road.cells = 60 + (int)busca_rng_below(&g, 400);
+    if (p.road.cells <= 2 * p.road.vmax) p.road.cells = 2 * p.road.vmax + 1;
+    if (p.road.bus_fraction * p.road.lanes > 1) p.road.bus_fraction = 1.0 / p.road.lanes;
+    p.transient = 50;
+    p.steps = 150;
+    p.seed = 11 + (uint64_t)c;
+    busca_diag diag;
+    CHECK_OK(busca_params_resolve(&p, &diag), &diag);
+    enum { K = 19, T0 = 4 };
+    busca_observables rows[K], alone;
+    CHECK_OK(busca_run_trials(&p, T0, K, rows, &diag), &diag);
+    for (int j = 0; j < K; ++j) {
+      CHECK_OK(busca_run_realisation(&p, T0 + j, NULL, NULL, 0, &alone, &diag), &diag);
+      if (memcmp(&rows[j], &alone, sizeof alone) != 0) {
+        fprintf(stderr, "  case %d trial %d: row differs (flow %.17g / %.17g)\n", c, T0 + j,
+                rows[j].flow, alone.flow);
+        describe(&p.road);
+      }
+      CHECK(memcmp(&rows[j], &alone, sizeof alone) == 0);
+    }
+  }
+}
+
 static void test_determinism(void) {
   busca_params p = busca_params_default();
   p.road.lanes = 2;
@@ -945,6 +976,7 @@ static const check_case cases[] = {
     {"invariants", test_invariants},
     {"kernels_agree", test_kernels_agree},
     {"batch_agree", test_batch_agree},
+    {"trials_rows", test_trials_rows},
     {"determinism", test_determinism},
     {"floor_guard", test_floor_guard},
     {"bad_parameters", test_bad_parameters},
