@@ -61,6 +61,7 @@ static void group_free(busca_batch_group *g) {
   free(g->bits);
   free(g->stamp);
   free(g->pbits);
+  free(g->boarded);
 }
 
 /* What the vector kernel covers: one lane, parallel update, the one-word
@@ -85,6 +86,7 @@ static int group_alloc(busca_batch *b, busca_batch_group *g) {
   g->bits = aligned(W * sizeof(uint64_t), &failed);
   g->stamp = aligned((size_t)W * (size_t)b->L * sizeof(uint32_t), &failed);
   g->pbits = aligned((size_t)W * (size_t)b->pstride, &failed);
+  g->boarded = aligned(3 * rows * W * sizeof(int32_t), &failed);
   return !failed;
 }
 
@@ -155,6 +157,7 @@ static void sync_out_lane(busca_batch *b, busca_batch_group *g, int32_t gi, int3
   for (int w = 0; w < 4; ++w) r->rng.s[w] = g->rng[w * W + j];
   r->slow_bits.bits = g->bits[j];
   r->slow_bits.left = g->left;
+  for (int32_t x = 0; x < r->L; ++x) busca_side8_set(r, x, r->side[x] >= 0);
   r->occ_stale = r->o8_stale = 1;
   r->vehicles_stale = 0;
 }
@@ -248,10 +251,7 @@ static void spawn_lane(busca_batch *b, busca_batch_group *g, busca_road *r, int3
   while (next < r->n_stops) {
     int32_t x = (int32_t)next * d;
     int32_t ok = (r->side[x] < 0) & (stamp[x] != occupied);
-    r->side[x] = ok ? r->t : r->side[x];
-    r->side8[x] = (uint8_t)(r->side8[x] | ok);
-    int32_t mirror = x < r->look ? L + x : x;
-    r->side8[mirror] = (uint8_t)(r->side8[mirror] | ok);
+    r->side[x] = ok ? r->t : r->side[x]; /* side8 is rebuilt when leaving */
     pbit_or(bits, L, x, ok);
     r->waiting += ok;
     r->stats.spawned += ok;
@@ -261,31 +261,34 @@ static void spawn_lane(busca_batch *b, busca_batch_group *g, busca_road *r, int3
   for (int w = 0; w < 4; ++w) g->rng[w * W + j] = rng.s[w];
 }
 
-void busca_batch_begin_step(busca_batch *b, busca_batch_group *g) {
+void busca_batch_begin_step(busca_batch *b, busca_batch_group *g, int vector_spawn) {
   int32_t gi = (int32_t)(g - b->group);
   for (int32_t j = 0; j < W; ++j) {
     busca_road *r = b->roads[gi * W + j];
     busca_road_begin_step(r);
-    spawn_lane(b, g, r, j);
+    if (!vector_spawn) spawn_lane(b, g, r, j);
   }
 }
 
-void busca_batch_board(busca_batch *b, busca_batch_group *g, int32_t j, int32_t x,
-                       int32_t new_load) {
+void busca_batch_book_boardings(busca_batch *b, busca_batch_group *g) {
   int32_t gi = (int32_t)(g - b->group);
-  busca_road *r = b->roads[gi * W + j];
-  r->waits[r->stats.boarded++] = (int32_t)(r->t - r->side[x]);
-  r->side[x] = -1;
-  busca_side8_set(r, x, 0);
-  pbit_set(g->pbits + (size_t)j * (size_t)b->pstride, b->L, x, 0);
-  r->waiting--;
-  r->total_boarded++;
-  if (busca_is_full(new_load, r->def.capacity)) r->full_buses++;
+  for (int32_t e = 0; e < g->n_boarded; ++e) {
+    const int32_t *rec = g->boarded + 3 * e;
+    busca_road *r = b->roads[gi * W + rec[0]];
+    int32_t x = rec[1];
+    r->waits[r->stats.boarded++] = (int32_t)(r->t - r->side[x]);
+    r->side[x] = -1;
+    r->waiting--;
+    r->total_boarded++;
+    if (busca_is_full(rec[2], r->def.capacity)) r->full_buses++;
+  }
+  g->n_boarded = 0;
 }
 
 void busca_batch_end_step(busca_batch *b, busca_batch_group *g, const int64_t *moved_bus,
                           const int64_t *moved_car, const int32_t *crossings) {
   int32_t gi = (int32_t)(g - b->group);
+  busca_batch_book_boardings(b, g);
   for (int32_t j = 0; j < W; ++j) {
     busca_road *r = b->roads[gi * W + j];
     busca_step_stats *s = &r->stats;

@@ -11,6 +11,8 @@
 
 #define VW 8
 #define K_LANES 0, 1, 2, 3, 4, 5, 6, 7
+#define K_LO 0, 1, 2, 3
+#define K_HI 4, 5, 6, 7
 #include "busca_batch_vec.h"
 
 #define TARGET_ISA "avx2"
@@ -20,6 +22,18 @@
 
 KT vi k_gather_bytes(const void *base, vi offsets) {
   return (vi)_mm256_i32gather_epi32((const int *)base, (__m256i)offsets, 1);
+}
+
+KT vi k_gather_u16(const uint16_t *base, vi index) {
+  return (vi)_mm256_i32gather_epi32((const int *)base, (__m256i)index, 2) & 0xffff;
+}
+
+KT vi k_gather_u32(const uint32_t *base, vi index) {
+  return (vi)_mm256_i32gather_epi32((const int *)base, (__m256i)index, 4);
+}
+
+KT vd k_gather_f64(const double *base, vh index) {
+  return (vd)_mm256_i32gather_pd(base, (__m128i)index, 8);
 }
 
 KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {

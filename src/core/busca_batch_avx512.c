@@ -11,6 +11,8 @@
 
 #define VW 16
 #define K_LANES 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15
+#define K_LO 0, 1, 2, 3, 4, 5, 6, 7
+#define K_HI 8, 9, 10, 11, 12, 13, 14, 15
 #include "busca_batch_vec.h"
 
 #define TARGET_ISA "avx512f,avx512bw,avx512dq,avx512vl,avx512cd"
@@ -20,6 +22,18 @@
 
 KT vi k_gather_bytes(const void *base, vi offsets) {
   return (vi)_mm512_i32gather_epi32((__m512i)offsets, base, 1);
+}
+
+KT vi k_gather_u16(const uint16_t *base, vi index) {
+  return (vi)_mm512_i32gather_epi32((__m512i)index, base, 2) & 0xffff;
+}
+
+KT vi k_gather_u32(const uint32_t *base, vi index) {
+  return (vi)_mm512_i32gather_epi32((__m512i)index, base, 4);
+}
+
+KT vd k_gather_f64(const double *base, vh index) {
+  return (vd)_mm512_i32gather_pd((__m256i)index, base, 8);
 }
 
 KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {

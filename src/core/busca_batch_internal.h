@@ -15,10 +15,11 @@
  * - pb[row][lane]: -1 when a passenger waits beside the vehicle at the
  *   start of the step (known from the previous step's look-ahead: nothing
  *   can appear beside a vehicle, and only it can board there).
- * While a group is `in_vector` its roads' vehicle arrays, streams and occ
- * are stale (vehicles_stale: the views call busca_batch_sync_member); the
- * sidewalk, its byte map, counts, totals and step counts of the roads are
- * always kept exact. */
+ * While a group is `in_vector` its roads' vehicle arrays, streams, occ and
+ * sidewalk byte maps are stale (vehicles_stale: the views call
+ * busca_batch_sync_member); the sidewalk, counts, totals and step counts
+ * of the roads are kept exact. Boardings found in a step's rows clear their
+ * pbits at once and are booked on the roads after the rows (boarded[]). */
 #ifndef BUSCA_BATCH_INTERNAL_H
 #define BUSCA_BATCH_INTERNAL_H
 
@@ -41,6 +42,8 @@ typedef struct busca_batch_group {
   int32_t left;     /* busca_bits.left, the same for every lane */
   uint32_t *stamp;  /* [W][L] */
   uint8_t *pbits;   /* [W][pstride] */
+  int32_t *boarded; /* this step's boardings: (lane, cell, new load) triples */
+  int32_t n_boarded;
 } busca_batch_group;
 
 struct busca_batch {
@@ -60,9 +63,10 @@ void busca_batch_step_avx512(busca_batch *b, busca_batch_group *g);
 void busca_batch_step_avx2(busca_batch *b, busca_batch_group *g);
 
 /* Scalar pieces the kernels call (busca_batch.c). */
-void busca_batch_begin_step(busca_batch *b, busca_batch_group *g);
-void busca_batch_board(busca_batch *b, busca_batch_group *g, int32_t lane, int32_t x,
-                       int32_t new_load);
+/* Begins the step of every member; spawns with scalar code unless
+ * `vector_spawn` (the kernel then spawns itself; alpha in (0, 1)). */
+void busca_batch_begin_step(busca_batch *b, busca_batch_group *g, int vector_spawn);
+void busca_batch_book_boardings(busca_batch *b, busca_batch_group *g);
 void busca_batch_end_step(busca_batch *b, busca_batch_group *g, const int64_t *moved_bus,
                           const int64_t *moved_car, const int32_t *crossings);
 

@@ -7,11 +7,12 @@
  *   KERNEL_NAME        its name;
  *   k_gather_bytes(base, offsets)    16 x 32-bit loads at byte offsets;
  *   k_scatter_u32(base, index, v)    16 x 32-bit stores of v at indices;
+ *   k_gather_u16(base, index), k_gather_u32(base, index), k_gather_f64(base, index);
  *   k_any(mask), k_movemask(mask), k_anyq(mask64);
  *   VW                 lanes per vector (16, or 8: a row in two halves);
- *   K_LANES            the list 0, 1, ..., VW - 1 (shuffle indices);
- * and the vector types vi, vu, vf (VW x 32 bits), vq (VW/2 x 64 bits) and
- * vh (VW/2 x 32 bits).
+ *   K_LANES, K_LO, K_HI the lists 0 .. VW-1, 0 .. VW/2-1, VW/2 .. VW-1;
+ * and the vector types vi, vu, vf (VW x 32 bits), vq, vl, vd (VW/2 x 64
+ * bits) and vh (VW/2 x 32 bits).
  *
  * Row i of a group holds vehicle i of the 16 members: lane j is member j.
  * The step is the ring kernel's (busca_step_ring.c) with the rules as lane-
@@ -102,6 +103,154 @@ KT vi take_bit(vq *bits) {
   return __builtin_shufflevector(lo, hi, K_LANES);
 }
 
+/* ---- spawning --------------------------------------------------------------------- */
+
+/* 64-bit lane masks (two halves) as one 32-bit lane mask. */
+KT vi mask_of(vq lo, vq hi) {
+  vh a = __builtin_convertvector(lo, vh), c = __builtin_convertvector(hi, vh);
+  return __builtin_shufflevector(a, c, K_LANES) != 0;
+}
+
+KT vh half_of(vi v, int hi) {
+  return hi ? __builtin_shufflevector(v, v, K_HI) : __builtin_shufflevector(v, v, K_LO);
+}
+
+/* The streams of lanes lane0 .. lane0 + VW - 1, in registers. */
+typedef struct k_streams {
+  vq s[4][2];
+} k_streams;
+
+KT void streams_load(k_streams *st, const busca_batch_group *g, int32_t lane0) {
+  for (int w = 0; w < 4; ++w)
+    for (int h = 0; h < 2; ++h)
+      memcpy(&st->s[w][h], g->rng + w * 16 + lane0 + h * (VW / 2), sizeof(vq));
+}
+
+KT void streams_store(const k_streams *st, busca_batch_group *g, int32_t lane0) {
+  for (int w = 0; w < 4; ++w)
+    for (int h = 0; h < 2; ++h)
+      memcpy(g->rng + w * 16 + lane0 + h * (VW / 2), &st->s[w][h], sizeof(vq));
+}
+
+/* busca_rng_uniform of the lanes in `want` (the others do not advance). */
+KT void uniforms(k_streams *st, vi want, vd *u) {
+  vq act[2] = {(vq)__builtin_convertvector(half_of(want, 0), vl),
+               (vq)__builtin_convertvector(half_of(want, 1), vl)};
+  for (int h = 0; h < 2; ++h) {
+    vq s0 = st->s[0][h], s1 = st->s[1][h], s2 = st->s[2][h], s3 = st->s[3][h];
+    vq x = (s1 << 2) + s1;
+    vq r = q_rotl(x, 7);
+    vq out = (r << 3) + r;
+    vq t = s1 << 17;
+    vq n2 = s2 ^ s0, n3 = s3 ^ s1;
+    vq n1 = s1 ^ n2, n0 = s0 ^ n3;
+    n2 ^= t;
+    n3 = q_rotl(n3, 45);
+    st->s[0][h] = q_sel(act[h], n0, s0);
+    st->s[1][h] = q_sel(act[h], n1, s1);
+    st->s[2][h] = q_sel(act[h], n2, s2);
+    st->s[3][h] = q_sel(act[h], n3, s3);
+    u[h] = __builtin_convertvector(out >> 11, vd) * 0x1.0p-53;
+  }
+}
+
+/* busca_geometric_draw(geo, rng, cap) for the lanes in `want` (cap >= 0);
+ * the others return 0 and draw nothing. */
+KT vi geometric(k_streams *st, const busca_geometric *geo, vi want, vi cap) {
+  const int32_t B = BUSCA_GEOMETRIC_BLOCK;
+  const double q_last = geo->pow_q[B - 1];
+  vi res = cap & want, base = (vi){0};
+  vi pending = want & (cap > 0);
+  while (k_any(pending)) {
+    vd u[2];
+    uniforms(st, pending, u);
+    vi skip = mask_of((vq)(u[0] < q_last), (vq)(u[1] < q_last));
+    vi found = pending & ~skip;
+    if (k_any(found)) {
+      vi slice = __builtin_shufflevector(
+          __builtin_convertvector(u[0] * BUSCA_GEOMETRIC_GUIDE, vh),
+          __builtin_convertvector(u[1] * BUSCA_GEOMETRIC_GUIDE, vh), K_LANES);
+      vi k = k_gather_u16(geo->guide, slice);
+      for (int pass = 0;; ++pass) {
+        vd p0 = k_gather_f64(geo->pow_q, half_of(k, 0));
+        vd p1 = k_gather_f64(geo->pow_q, half_of(k, 1));
+        vi above = found & mask_of((vq)(p0 > u[0]), (vq)(p1 > u[1]));
+        if (pass >= 2 && !k_any(above)) break;
+        k -= above; /* + 1 */
+      }
+      res = v_sel(found, v_min(base + k, cap), res);
+    }
+    base += skip & B;
+    pending &= skip & (base < cap);
+  }
+  return res;
+}
+
+/* MODEL.md step 1 for lanes lane0 .. lane0 + VW - 1 (busca_step_spawn's
+ * draws, lane by lane): in rounds, each lane still below its last stop
+ * tries its candidate cell (no passenger there, and with `stamps` no
+ * vehicle at the end of the last step) and draws the gap to its next one.
+ * Booked at once; without stamps the rows withdraw the candidates that a
+ * vehicle stands on (withdraw). */
+KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stamps) {
+  const int32_t gi = (int32_t)(g - b->group), L = b->L;
+  const busca_road *r0 = b->roads[gi * 16];
+  const busca_geometric *geo = &r0->spawn_gaps;
+  const int32_t n_stops = r0->n_stops, d = r0->def.stop_spacing;
+  const uint32_t occupied = (uint32_t)r0->t - 1u;
+  const vi lanes = {K_LANES};
+  const vi pbase = (lanes + lane0) * b->pstride, sbase = (lanes + lane0) * L;
+  const vi all = (vi){0} - 1;
+  k_streams st;
+  streams_load(&st, g, lane0);
+  vi next = geometric(&st, geo, all, (vi){0} + n_stops);
+  vi active = next < n_stops;
+  while (k_any(active)) {
+    vi x = next * d;
+    vu word = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
+    vi waiting = (vi)(word & 1) != 0;
+    vi stamped = stamps ? (vi)k_gather_u32(g->stamp, sbase + x) == (vi){0} + (int32_t)occupied
+                        : (vi){0};
+    uint32_t m = k_movemask(active & ~waiting & ~stamped);
+    while (m) {
+      int j = __builtin_ctz(m);
+      m &= m - 1;
+      int32_t c = x[j], lane = lane0 + j;
+      uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
+      bits[c >> 3] = (uint8_t)(bits[c >> 3] | 1u << (c & 7));
+      int32_t y = c < BUSCA_BATCH_MIRROR ? c + L : c;
+      bits[y >> 3] = (uint8_t)(bits[y >> 3] | 1u << (y & 7));
+      busca_road *r = b->roads[gi * 16 + lane];
+      r->side[c] = r->t;
+      r->waiting++;
+      r->stats.spawned++;
+    }
+    vi gap = geometric(&st, geo, active, n_stops - next - 1);
+    next = v_sel(active, next + 1 + gap, next);
+    active &= next < n_stops;
+  }
+  streams_store(&st, g, lane0);
+}
+
+/* A candidate of this step's spawn under a vehicle (lanes `m` at cells x)
+ * was never eligible: its booking is undone. */
+KT void withdraw(busca_batch *b, busca_batch_group *g, int32_t lane0, uint32_t m, vi x) {
+  const int32_t gi = (int32_t)(g - b->group);
+  while (m) {
+    int j = __builtin_ctz(m);
+    m &= m - 1;
+    int32_t c = x[j], lane = lane0 + j;
+    uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
+    bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
+    int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
+    bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
+    busca_road *r = b->roads[gi * 16 + lane];
+    r->side[c] = -1;
+    r->waiting--;
+    r->stats.spawned--;
+  }
+}
+
 /* ---- the step ------------------------------------------------------------------- */
 
 enum { K_MIXED = 0, K_BUSES = 1, K_CARS = 2 };
@@ -132,11 +281,23 @@ KT vi phase3(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lan
     if (k_any(board)) {
       if (!limited) ld = v_load(g->load + i);
       ld -= board; /* + 1 where boarding */
+      /* inline, no call (a call would spill every vector register): the
+       * passenger's bit goes now, the road's books after the rows */
       uint32_t m = k_movemask(board);
+      int32_t *rec = g->boarded + 3 * g->n_boarded;
+      g->n_boarded += __builtin_popcount(m);
       while (m) {
         int j = __builtin_ctz(m);
         m &= m - 1;
-        busca_batch_board(b, g, lane0 + j, x[j], ld[j]);
+        int32_t c = x[j], lane = lane0 + j;
+        uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
+        bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
+        int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
+        bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
+        rec[0] = lane;
+        rec[1] = c;
+        rec[2] = ld[j];
+        rec += 3;
       }
       v &= ~board;
       v_store(g->load + i, ld);
@@ -155,6 +316,9 @@ KT vi phase3(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lan
 KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32_t lane0,
                   int64_t *moved_bus, int64_t *moved_car, int32_t *crossings, int kinds,
                   int limited) {
+  /* only buses without capacity: after its boarding a bus has no waiting
+   * passenger at its own cell, so one there is a candidate to withdraw */
+  const int tentative = kinds == K_BUSES && !limited && b->def.alpha > 0.0 && b->def.alpha < 1.0;
   const k_rules k = *kr;
   const int32_t n = b->n, L = b->L;
   const busca_road *r0 = b->roads[(g - b->group) * 16];
@@ -182,6 +346,11 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     vi v = phase3(b, g, &k, lane0, i, x, bus, &vp, &ld, kinds, limited);
     v_store(ROW(g->speed, i), v);
     v_store(ROW(g->vprev, i), vp);
+    if (tentative) { /* before the rows that look across the ring's end */
+      vu w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
+      uint32_t m = k_movemask((vi)(w & 1) != 0);
+      if (m) withdraw(b, g, lane0, m, x);
+    }
   }
   vq bits[2];
   memcpy(&bits[0], g->bits + lane0, sizeof(vq));
@@ -206,6 +375,11 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     v = lim;
     if (kinds == K_BUSES || (kinds == K_MIXED && k_any(bus))) {
       w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
+      if (tentative) {
+        uint32_t m = k_movemask((vi)(w & 1) != 0);
+        if (m) withdraw(b, g, lane0, m, x);
+        w &= (vu){0} + 0xfffffffeu; /* withdrawn: bit 0 also serves pb_next at v = 0 */
+      }
       vi ahead = (vi)(w >> 1) & k.look_mask;
       vi none = ahead == 0;
       vi p = v_sel(none, (vi){0} + k.p_none, v_ctz_small(ahead | (none & 1)) + 1);
@@ -233,7 +407,7 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     sum_cross -= cross & bus;
     v_store(ROW(g->cell, i), to);
     v_store(ROW(g->pb, i), pb_next);
-    k_scatter_u32(g->stamp, sbase + to, t);
+    if (!tentative) k_scatter_u32(g->stamp, sbase + to, t);
     leader_old = x;
     if ((i & (BUSCA_BATCH_FLUSH - 1)) == 0) {
       for (int j = 0; j < VW; ++j) {
@@ -263,7 +437,11 @@ KT void group_step(busca_batch *b, busca_batch_group *g, int kinds, int limited)
   k.capacity = d->capacity;
   k.tw = d->dwell;
   k.full_brakes = d->full_bus == BUSCA_FULL_BUS_BRAKE;
-  busca_batch_begin_step(b, g);
+  int vector_spawn = d->alpha > 0.0 && d->alpha < 1.0;
+  busca_batch_begin_step(b, g, vector_spawn);
+  if (vector_spawn)
+    for (int32_t lane0 = 0; lane0 < 16; lane0 += VW)
+      spawn_part(b, g, lane0, !(kinds == K_BUSES && !limited)); /* see part_step */
   int64_t moved_bus[16] = {0}, moved_car[16] = {0};
   int32_t crossings[16] = {0};
   if (b->n > 0)

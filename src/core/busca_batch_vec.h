@@ -11,6 +11,8 @@
 typedef int32_t vi __attribute__((vector_size(4 * VW)));
 typedef uint32_t vu __attribute__((vector_size(4 * VW)));
 typedef uint64_t vq __attribute__((vector_size(4 * VW)));
+typedef int64_t vl __attribute__((vector_size(4 * VW)));
+typedef double vd __attribute__((vector_size(4 * VW)));
 typedef int32_t vh __attribute__((vector_size(2 * VW)));
 typedef float vf __attribute__((vector_size(4 * VW)));
 

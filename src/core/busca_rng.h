@@ -107,8 +107,9 @@ static inline uint32_t busca_rng_below(busca_rng *rng, uint32_t n) {
 enum { BUSCA_GEOMETRIC_BLOCK = 256, BUSCA_GEOMETRIC_GUIDE = 512 };
 typedef struct busca_geometric {
   double pow_q[BUSCA_GEOMETRIC_BLOCK]; /* (1 - p)^(k + 1), decreasing */
-  /* guide[j] = entries >= (j + 1) / GUIDE: all above any u in that slice */
-  uint16_t guide[BUSCA_GEOMETRIC_GUIDE];
+  /* guide[j] = entries >= (j + 1) / GUIDE: all above any u in that slice;
+   * two spare entries: vector code reads it 32 bits at a time */
+  uint16_t guide[BUSCA_GEOMETRIC_GUIDE + 2];
 } busca_geometric;
 
 void busca_geometric_init(busca_geometric *g, double p);

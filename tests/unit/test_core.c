@@ -663,7 +663,8 @@ static void test_batch_agree(void) {
   const int32_t sizes[] = {16, 17, 35, 3};
   busca_isa best = busca_isa_detect();
   int vector_cases = 0;
-  for (int c = 0; c < 90; ++c) {
+  int cases = getenv("BUSCA_TEST_CASES") ? atoi(getenv("BUSCA_TEST_CASES")) : 90;
+  for (int c = 0; c < cases; ++c) {
     busca_road_def d = c % 10 == 9 ? random_def(&g) : random_lockstep_def(&g);
     int32_t K = sizes[c % 4];
     for (int isa = BUSCA_ISA_SCALAR; isa <= (int)best; ++isa) {
