@@ -5,6 +5,7 @@
  * Layout and invariants in busca_batch_internal.h. */
 #include "busca_batch.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -90,6 +91,33 @@ static int group_alloc(busca_batch *b, busca_batch_group *g) {
   return !failed;
 }
 
+/* C(k) of busca_batch_internal.h: ceil(p 2^53) - 1, exact (p in (0, 1)). */
+static uint64_t threshold_of(double p) {
+  double y = ceil(p * 9007199254740992.0); /* 2^53: scaling is exact */
+  return (uint64_t)y - 1u;
+}
+
+static int build_slices(busca_batch *b, const busca_geometric *geo) {
+  int failed = 0;
+  const int B = BUSCA_GEOMETRIC_BLOCK;
+  b->spawn_slices = aligned(BUSCA_BATCH_SLICES * sizeof(uint64_t) + 64, &failed);
+  b->spawn_thresholds = aligned((size_t)B * sizeof(uint64_t) + 64, &failed);
+  if (failed) return 0;
+  for (int k = 0; k < B; ++k) b->spawn_thresholds[k] = threshold_of(geo->pow_q[k]);
+  b->spawn_skip = threshold_of(geo->pow_q[B - 1]);
+  int above = 0; /* entries >= the upper end of slice j, j decreasing */
+  for (int j = BUSCA_BATCH_SLICES - 1; j >= 0; --j) {
+    double hi = (double)(j + 1) / BUSCA_BATCH_SLICES, lo = (double)j / BUSCA_BATCH_SLICES;
+    while (above < B && geo->pow_q[above] >= hi) above++;
+    int in = 0;
+    while (above + in < B && geo->pow_q[above + in] >= lo) in++;
+    uint64_t count = (uint64_t)(in > 2 ? 2 : in);
+    uint64_t c = above < B ? threshold_of(geo->pow_q[above]) : 0;
+    b->spawn_slices[j] = count << 62 | (uint64_t)above << BUSCA_SLICE_C_BITS | c;
+  }
+  return 1;
+}
+
 busca_batch *busca_batch_create(const busca_road_def *def, int32_t members, busca_diag *diag) {
   if (members < 1)
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
@@ -121,6 +149,9 @@ busca_batch *busca_batch_create(const busca_road_def *def, int32_t members, busc
   }
   for (int32_t g = 0; !failed && g < b->groups; ++g)
     if (!group_alloc(b, &b->group[g])) failed = 1;
+  if (!failed && b->groups > 0 && def->alpha > 0.0 && def->alpha < 1.0 &&
+      !build_slices(b, &b->roads[0]->spawn_gaps))
+    failed = 1;
   if (failed) {
     busca_batch_destroy(b);
     busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory creating a batch of %d roads",
@@ -138,6 +169,8 @@ void busca_batch_destroy(busca_batch *b) {
     for (int32_t g = 0; g < b->groups; ++g) group_free(&b->group[g]);
   free(b->roads);
   free(b->group);
+  free(b->spawn_slices);
+  free(b->spawn_thresholds);
   free(b);
 }
 

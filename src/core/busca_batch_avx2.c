@@ -36,6 +36,10 @@ KT vd k_gather_f64(const double *base, vh index) {
   return (vd)_mm256_i32gather_pd(base, (__m128i)index, 8);
 }
 
+KT vq k_gather_u64(const uint64_t *base, vh index) {
+  return (vq)_mm256_i32gather_epi64((const long long *)base, (__m128i)index, 8);
+}
+
 KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {
   for (int j = 0; j < VW; ++j) base[index[j]] = value;
 }

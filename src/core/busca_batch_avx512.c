@@ -36,6 +36,10 @@ KT vd k_gather_f64(const double *base, vh index) {
   return (vd)_mm512_i32gather_pd((__m256i)index, base, 8);
 }
 
+KT vq k_gather_u64(const uint64_t *base, vh index) {
+  return (vq)_mm512_i32gather_epi64((__m256i)index, base, 8);
+}
+
 KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {
   _mm512_i32scatter_epi32(base, (__m512i)index, _mm512_set1_epi32((int)value), 4);
 }

@@ -30,7 +30,8 @@ enum {
   BUSCA_BATCH_WIDTH = 16,   /* members per vector group (32-bit lanes of 512 bits) */
   BUSCA_BATCH_VMAX = 12,    /* look-ahead 2 vmax <= 24 bits: one 32-bit window */
   BUSCA_BATCH_MIRROR = 32,  /* pbits: cells repeated past L */
-  BUSCA_BATCH_FLUSH = 4096  /* rows between 32-bit sum flushes (4096 * 31 < 2^31) */
+  BUSCA_BATCH_FLUSH = 4096, /* rows between 32-bit sum flushes (4096 * 31 < 2^31) */
+  BUSCA_BATCH_SLICES = 2048 /* spawn_slices: a finer guide for the vector search */
 };
 
 typedef struct busca_batch_group {
@@ -46,8 +47,21 @@ typedef struct busca_batch_group {
   int32_t n_boarded;
 } busca_batch_group;
 
+/* The geometric search of busca_geometric_draw in integers, for the vector
+ * spawn: u = U 2^-53 with U = the draw >> 11, and pow_q[k] > u iff
+ * C(k) >= U with C(k) = ceil(pow_q[k] 2^53) - 1 (exact). Slice j of
+ * BUSCA_BATCH_SLICES (U >> 42) packs g = the entries above the slice (bits
+ * 53..61), the number of entries in it (0, 1, 2 = more; bits 62..63) and
+ * C(g) (bits 0..52): k = g + (count >= 1 and C(g) >= U), searched on in
+ * pow_q only when count is 2 and C(g) >= U. spawn_skip = C(B - 1): the
+ * block holds no success iff spawn_skip >= U. */
+enum { BUSCA_SLICE_C_BITS = 53 };
+
 struct busca_batch {
   busca_road_def def;
+  uint64_t *spawn_slices;     /* NULL unless 0 < alpha < 1 */
+  uint64_t *spawn_thresholds; /* C(k), k = 0 .. B - 1 */
+  uint64_t spawn_skip;
   int32_t K, groups;  /* members; full vector groups */
   int32_t n, L;       /* vehicles per member (after placement), cells */
   int32_t pstride;    /* bytes per lane of pbits */

@@ -7,7 +7,7 @@
  *   KERNEL_NAME        its name;
  *   k_gather_bytes(base, offsets)    16 x 32-bit loads at byte offsets;
  *   k_scatter_u32(base, index, v)    16 x 32-bit stores of v at indices;
- *   k_gather_u16(base, index), k_gather_u32(base, index), k_gather_f64(base, index);
+ *   k_gather_u16, k_gather_u32, k_gather_f64 (VW lanes), k_gather_u64 (VW/2 lanes);
  *   k_any(mask), k_movemask(mask), k_anyq(mask64);
  *   VW                 lanes per vector (16, or 8: a row in two halves);
  *   K_LANES, K_LO, K_HI the lists 0 .. VW-1, 0 .. VW/2-1, VW/2 .. VW-1;
@@ -132,8 +132,9 @@ KT void streams_store(const k_streams *st, busca_batch_group *g, int32_t lane0) 
       memcpy(g->rng + w * 16 + lane0 + h * (VW / 2), &st->s[w][h], sizeof(vq));
 }
 
-/* busca_rng_uniform of the lanes in `want` (the others do not advance). */
-KT void uniforms(k_streams *st, vi want, vd *u) {
+/* The next output >> 11 (the 53 bits of busca_rng_uniform) of the lanes
+ * in `want`; the others do not advance. */
+KT void uniforms53(k_streams *st, vi want, vq *u) {
   vq act[2] = {(vq)__builtin_convertvector(half_of(want, 0), vl),
                (vq)__builtin_convertvector(half_of(want, 1), vl)};
   for (int h = 0; h < 2; ++h) {
@@ -150,33 +151,45 @@ KT void uniforms(k_streams *st, vi want, vd *u) {
     st->s[1][h] = q_sel(act[h], n1, s1);
     st->s[2][h] = q_sel(act[h], n2, s2);
     st->s[3][h] = q_sel(act[h], n3, s3);
-    u[h] = __builtin_convertvector(out >> 11, vd) * 0x1.0p-53;
+    u[h] = out >> 11;
   }
 }
 
+/* The lanes whose 53-bit value is at most c (signed compares: both < 2^53). */
+KT vi at_most(vq c0, vq c1, const vq *u) {
+  return mask_of((vq)((vl)u[0] <= (vl)c0), (vq)((vl)u[1] <= (vl)c1));
+}
+
 /* busca_geometric_draw(geo, rng, cap) for the lanes in `want` (cap >= 0);
- * the others return 0 and draw nothing. */
-KT vi geometric(k_streams *st, const busca_geometric *geo, vi want, vi cap) {
+ * the others return 0 and draw nothing. Exact integer search
+ * (busca_batch_internal.h): one table read per lane and round. */
+KT vi geometric(k_streams *st, const busca_batch *b, vi want, vi cap) {
   const int32_t B = BUSCA_GEOMETRIC_BLOCK;
-  const double q_last = geo->pow_q[B - 1];
+  const vq skip_at = (vq){0} + b->spawn_skip, c_mask = (vq){0} + (((uint64_t)1 << BUSCA_SLICE_C_BITS) - 1);
   vi res = cap & want, base = (vi){0};
   vi pending = want & (cap > 0);
   while (k_any(pending)) {
-    vd u[2];
-    uniforms(st, pending, u);
-    vi skip = mask_of((vq)(u[0] < q_last), (vq)(u[1] < q_last));
+    vq u[2];
+    uniforms53(st, pending, u);
+    vi skip = at_most(skip_at, skip_at, u);
     vi found = pending & ~skip;
     if (k_any(found)) {
-      vi slice = __builtin_shufflevector(
-          __builtin_convertvector(u[0] * BUSCA_GEOMETRIC_GUIDE, vh),
-          __builtin_convertvector(u[1] * BUSCA_GEOMETRIC_GUIDE, vh), K_LANES);
-      vi k = k_gather_u16(geo->guide, slice);
-      for (int pass = 0;; ++pass) {
-        vd p0 = k_gather_f64(geo->pow_q, half_of(k, 0));
-        vd p1 = k_gather_f64(geo->pow_q, half_of(k, 1));
-        vi above = found & mask_of((vq)(p0 > u[0]), (vq)(p1 > u[1]));
-        if (pass >= 2 && !k_any(above)) break;
-        k -= above; /* + 1 */
+      vi slice = __builtin_shufflevector(__builtin_convertvector(u[0] >> 42, vh),
+                                         __builtin_convertvector(u[1] >> 42, vh), K_LANES);
+      vq e0 = k_gather_u64(b->spawn_slices, half_of(slice, 0));
+      vq e1 = k_gather_u64(b->spawn_slices, half_of(slice, 1));
+      vi g = __builtin_shufflevector(__builtin_convertvector((e0 >> 53) & 511, vh),
+                                     __builtin_convertvector((e1 >> 53) & 511, vh), K_LANES);
+      vi count = __builtin_shufflevector(__builtin_convertvector(e0 >> 62, vh),
+                                         __builtin_convertvector(e1 >> 62, vh), K_LANES);
+      vi first = at_most(e0 & c_mask, e1 & c_mask, u) & (count > 0);
+      vi k = g - first; /* + 1 where the slice's entry is above u */
+      vi more = found & first & (count > 1);
+      while (k_any(more)) { /* rare: several entries in the slice */
+        vi above = more & at_most(k_gather_u64(b->spawn_thresholds, half_of(k, 0)),
+                                  k_gather_u64(b->spawn_thresholds, half_of(k, 1)), u);
+        k -= above;
+        more = above;
       }
       res = v_sel(found, v_min(base + k, cap), res);
     }
@@ -195,7 +208,6 @@ KT vi geometric(k_streams *st, const busca_geometric *geo, vi want, vi cap) {
 KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stamps) {
   const int32_t gi = (int32_t)(g - b->group), L = b->L;
   const busca_road *r0 = b->roads[gi * 16];
-  const busca_geometric *geo = &r0->spawn_gaps;
   const int32_t n_stops = r0->n_stops, d = r0->def.stop_spacing;
   const uint32_t occupied = (uint32_t)r0->t - 1u;
   const vi lanes = {K_LANES};
@@ -203,7 +215,7 @@ KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stam
   const vi all = (vi){0} - 1;
   k_streams st;
   streams_load(&st, g, lane0);
-  vi next = geometric(&st, geo, all, (vi){0} + n_stops);
+  vi next = geometric(&st, b, all, (vi){0} + n_stops);
   vi active = next < n_stops;
   while (k_any(active)) {
     vi x = next * d;
@@ -225,7 +237,7 @@ KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stam
       r->waiting++;
       r->stats.spawned++;
     }
-    vi gap = geometric(&st, geo, active, n_stops - next - 1);
+    vi gap = geometric(&st, b, active, n_stops - next - 1);
     next = v_sel(active, next + 1 + gap, next);
     active &= next < n_stops;
   }
