@@ -261,7 +261,8 @@ static int sync_in(busca_batch *b, int32_t gi) {
     }
     for (int w = 0; w < 4; ++w) g->rng[w * W + j] = r->rng.s[w];
     g->bits[j] = r->slow_bits.bits;
-    r->vehicles_stale = 1;
+    r->vehicles_stale = BUSCA_STALE_BATCH;
+    r->lv_valid = 0;
   }
   g->in_vector = 1;
   return 1;
@@ -331,7 +332,7 @@ void busca_batch_end_step(busca_batch *b, busca_batch_group *g, const int64_t *m
     s->moved_car = moved_car[j];
     s->bus_crossings = crossings[j];
     busca_road_end_step(r);
-    r->vehicles_stale = 1;
+    r->vehicles_stale = BUSCA_STALE_BATCH;
   }
 }
 

@@ -145,6 +145,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
     r->o8 = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
     r->o8_next = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
     r->by_kind = xcalloc(cap, sizeof(int32_t), &failed);
+    r->lv = xcalloc(cap, sizeof *r->lv, &failed);
     r->slow_rev = xcalloc(cap + 8, 1, &failed);
     r->slow_stream = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
   }
@@ -189,6 +190,7 @@ void busca_road_destroy(busca_road *r) {
   free(r->o8);
   free(r->o8_next);
   free(r->by_kind);
+  free(r->lv);
   free(r->slow_rev);
   free(r->slow_stream);
   free(r);
@@ -200,7 +202,9 @@ void busca_road_seed(busca_road *r, uint64_t seed, uint64_t stream) {
 }
 
 void busca_road_clear(busca_road *r) {
+  busca_road_sync_vehicles(r); /* a batch group or the lanes records let go */
   r->n = r->n_bus = 0;
+  r->lv_valid = 0;
   r->next_id = 0;
   r->t = 0;
   for (int32_t i = 0; i < r->cap; ++i) r->occ[i] = -1;
@@ -246,6 +250,7 @@ static void push_vehicle(busca_road *r, busca_kind kind, int32_t lane, int32_t c
   if (kind == BUSCA_BUS) r->n_bus++;
   r->order_dirty = 1;
   r->o8_stale = r->kinds_stale = 1;
+  r->lv_valid = 0;
 }
 
 /* Draws k distinct entries of a[0..m-1] into a[0..k-1] (partial Fisher-Yates). */

@@ -50,7 +50,11 @@ struct busca_road {
 
   struct busca_batch *batch; /* the batch the road is a member of, or NULL */
   int32_t member;            /* its index there */
-  int vehicles_stale;        /* the batch's vector state holds the vehicles */
+  int vehicles_stale;        /* the vehicle arrays are stale: STALE_BATCH (the
+                                batch's vector state holds them) or STALE_LANES
+                                (the lanes kernel's records do) */
+  struct busca_lane_vehicle *lv; /* the lanes kernel's records (L >= 32) */
+  int lv_valid;                  /* lv holds the vehicles' state */
   int32_t lane_count[BUSCA_MAX_LANES]; /* vehicles per lane (lanes kernel) */
   int32_t *by_kind;       /* vehicle indices, buses first, then cars */
   uint8_t *slow_rev;      /* this step's slowdown bits by reverse index */
@@ -79,11 +83,22 @@ struct busca_road {
  * const views call it too (a cache; roads are never const objects). */
 void busca_road_sync_occ(struct busca_road *r);
 
-/* Brings a batch member's vehicle arrays (and stream) up to date from its
- * batch's vector state (busca_batch.c); the views call it. */
+/* The lanes kernel's hot state of one vehicle, 16 bytes: one cache line
+ * per random access in the shuffled pass (busca_step_lanes.c). */
+typedef struct busca_lane_vehicle {
+  int32_t cell, load, dwell;
+  uint8_t speed, vprev, lane, kind;
+} busca_lane_vehicle;
+
+enum { BUSCA_STALE_BATCH = 1, BUSCA_STALE_LANES = 2 };
+
+/* Bring the vehicle arrays up to date from a batch's vector state
+ * (busca_batch.c) or the lanes kernel's records (busca_step_lanes.c). */
 void busca_batch_sync_member(struct busca_batch *b, int32_t member);
+void busca_lanes_sync_out(struct busca_road *r);
 static inline void busca_road_sync_vehicles(struct busca_road *r) {
-  if (r->vehicles_stale) busca_batch_sync_member(r->batch, r->member);
+  if (r->vehicles_stale == BUSCA_STALE_BATCH) busca_batch_sync_member(r->batch, r->member);
+  else if (r->vehicles_stale == BUSCA_STALE_LANES) busca_lanes_sync_out(r);
 }
 
 /* Sets the sidewalk byte map at cell x (and its mirror). */

@@ -75,6 +75,7 @@ void busca_step_shuffle(busca_road *r) {
  * before the first step after additions; uses only preallocated scratch. */
 static void sort_ring_order(busca_road *r) {
   busca_road_sync_occ(r);
+  r->lv_valid = 0;
   int32_t n = r->n;
   int32_t *perm = r->scratch; /* perm[new] = old */
   int32_t m = 0;
@@ -115,13 +116,17 @@ void busca_road_end_step(busca_road *r) {
 }
 
 void busca_road_step(busca_road *r) {
-  busca_road_sync_vehicles(r);
+  busca_kernel kernel = busca_road_kernel(r);
+  /* the lanes kernel keeps its own records; the others need the arrays */
+  if (kernel != BUSCA_KERNEL_LANES || !r->lv_valid) busca_road_sync_vehicles(r);
   if (r->order_dirty) sort_ring_order(r);
   busca_road_begin_step(r);
 
   int sequential = r->def.update == BUSCA_UPDATE_SEQUENTIAL;
-  busca_kernel kernel = busca_road_kernel(r);
-  if (kernel != BUSCA_KERNEL_LANES) busca_road_sync_occ(r);
+  if (kernel != BUSCA_KERNEL_LANES) {
+    busca_road_sync_occ(r);
+    r->lv_valid = 0;
+  }
   switch (kernel) {
     case BUSCA_KERNEL_RING:
       if (sequential) busca_ring_sequential(r);

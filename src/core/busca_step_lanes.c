@@ -5,8 +5,10 @@
  * vehicle of the lane-change safety rule (and its speed) are one unaligned
  * 64-bit read and a count of zeros, never a scan (only the true headways of
  * a middle lane with two candidates, MODEL.md's "largest headway", read on
- * word by word). The index grid `occ` is not kept (busca_road_sync_occ
- * rebuilds it on demand). Same rules, order and draws as the reference
+ * word by word). The vehicles' hot state lives in one 16-byte record each
+ * (r->lv); the road's arrays and the index grid `occ` are brought up to
+ * date only when a view or another kernel needs them (busca_lanes_sync_out,
+ * busca_road_sync_occ). Same rules, order and draws as the reference
  * kernel, so the same trajectories (tests/unit/test_core.c, kernels_agree).
  *
  * Parallel update, in passes that each do one thing with few branches:
@@ -86,21 +88,47 @@ static inline void copy_mirrors(uint8_t *row, int32_t L) {
   memcpy(row + L, row, M);
 }
 
+void busca_lanes_sync_out(busca_road *r) {
+  for (int32_t i = 0; i < r->n; ++i) {
+    const busca_lane_vehicle *v = &r->lv[i];
+    r->cell[i] = v->cell;
+    r->load[i] = v->load;
+    r->dwell[i] = v->dwell;
+    r->speed[i] = v->speed;
+    r->vprev[i] = v->vprev;
+    r->lane[i] = v->lane;
+  }
+  r->vehicles_stale = 0;
+}
+
 /* Rebuilds what other kernels or additions left stale. */
 static void prepare(busca_road *r) {
+  if (!r->lv_valid) {
+    for (int32_t i = 0; i < r->n; ++i) {
+      busca_lane_vehicle *v = &r->lv[i];
+      v->cell = r->cell[i];
+      v->load = r->load[i];
+      v->dwell = r->dwell[i];
+      v->speed = (uint8_t)r->speed[i];
+      v->vprev = (uint8_t)r->vprev[i];
+      v->lane = (uint8_t)r->lane[i];
+      v->kind = r->kind[i];
+    }
+    r->lv_valid = 1;
+  }
   if (r->o8_stale) {
     memset(r->o8, 0, (size_t)r->N * (size_t)r->o8_stride);
     for (int32_t l = 0; l < BUSCA_MAX_LANES; ++l) r->lane_count[l] = 0;
     for (int32_t i = 0; i < r->n; ++i) {
-      cell_put(row_of(r->o8, r->o8_stride, r->lane[i]), r->L, r->cell[i],
-               (uint8_t)(r->speed[i] + 1));
-      r->lane_count[r->lane[i]]++;
+      const busca_lane_vehicle *v = &r->lv[i];
+      cell_put(row_of(r->o8, r->o8_stride, v->lane), r->L, v->cell, (uint8_t)(v->speed + 1));
+      r->lane_count[v->lane]++;
     }
     r->o8_stale = 0;
   }
   if (r->kinds_stale) {
     int32_t b = 0, c = r->n_bus;
-    for (int32_t i = 0; i < r->n; ++i) r->by_kind[r->kind[i] == BUSCA_BUS ? b++ : c++] = i;
+    for (int32_t i = 0; i < r->n; ++i) r->by_kind[r->lv[i].kind == BUSCA_BUS ? b++ : c++] = i;
     r->kinds_stale = 0;
   }
 }
@@ -119,7 +147,7 @@ static inline int safe(const busca_road *r, const uint8_t *row, int32_t x, int32
 /* MODEL.md step 3, lane change of car i with speed v > dx (its headway). */
 static void lane_change(busca_road *r, int32_t i, int32_t v, int32_t dx) {
   const int32_t L = r->L, S = r->o8_stride, vmax = r->def.vmax;
-  const int32_t l = r->lane[i], x = r->cell[i];
+  const int32_t l = r->lv[i].lane, x = r->lv[i].cell;
   if (!busca_rng_bernoulli(&r->rng, r->thr_lane)) return;
   uint8_t *own = row_of(r->o8, S, l);
   int32_t target, h;
@@ -140,9 +168,46 @@ static void lane_change(busca_road *r, int32_t i, int32_t v, int32_t dx) {
   if (h <= dx || row[x] || !safe(r, row, x, v)) return;
   cell_put(own, L, x, 0);
   cell_put(row, L, x, (uint8_t)(v + 1));
-  r->lane[i] = target;
+  r->lv[i].lane = (uint8_t)target;
   r->lane_count[l]--;
   r->lane_count[target]++;
+  r->changed[i] = 1;
+  r->stats.lane_changes++;
+}
+
+/* Bus loading on a record (busca_step_board's books). */
+static __attribute__((noinline)) void board(busca_road *r, busca_lane_vehicle *v, int32_t x) {
+  r->waits[r->stats.boarded++] = (int32_t)(r->t - r->side[x]);
+  r->side[x] = -1;
+  busca_side8_set(r, x, 0);
+  r->waiting--;
+  r->total_boarded++;
+  v->load++;
+  if (busca_is_full(v->load, r->def.capacity)) r->full_buses++;
+  v->dwell = r->def.dwell - 1;
+}
+
+/* Two lanes, p_l = 1 (no draw): the whole lane-change rule for car i (own
+ * row `own`, the other `oth`) with selects only; 1 when it changes. */
+static inline int32_t changes_two(const uint8_t *own, const uint8_t *oth, int32_t L, int32_t x,
+                                  int32_t v, int32_t vmax, int32_t a_dec, int small) {
+  int32_t dx = gap_ahead_k(own, x, vmax, small);
+  int32_t h = gap_ahead_k(oth, x, vmax, small);
+  int32_t g = gap_behind(oth, x, vmax);
+  int32_t c = x - 1 - g;
+  c += (c >> 31) & L;
+  int32_t safe = (g >= vmax) | (g + v >= oth[c] - 1 - a_dec);
+  return (v > dx) & (h > dx) & (oth[x] == 0) & safe;
+}
+
+/* Moves car i beside x from lane l to lane 1 - l (the rule said so). */
+static void change_two(busca_road *r, int32_t i, int32_t l, int32_t x, int32_t v) {
+  uint8_t *own = row_of(r->o8, r->o8_stride, l), *oth = row_of(r->o8, r->o8_stride, 1 - l);
+  cell_put(own, r->L, x, 0);
+  cell_put(oth, r->L, x, (uint8_t)(v + 1));
+  r->lv[i].lane = (uint8_t)(1 - l);
+  r->lane_count[l]--;
+  r->lane_count[1 - l]++;
   r->changed[i] = 1;
   r->stats.lane_changes++;
 }
@@ -169,30 +234,37 @@ static rows rows_of(busca_road *r) {
  * branch on the vehicle), the new speed published, lane changes tried. */
 static inline __attribute__((always_inline)) void phase_three_all(busca_road *r,
                                                                   const busca_rules *k,
-                                                                  int small) {
+                                                                  int small, int limited,
+                                                                  int two_sure) {
   const int32_t n = r->n, vmax = k->vmax, cap = k->capacity, lanes = r->N;
   const rows w = rows_of(r);
-  int32_t *restrict speed = r->speed, *restrict vprev = r->vprev, *restrict dwell = r->dwell;
-  const int32_t *restrict cell = r->cell, *restrict lane = r->lane, *restrict load = r->load;
+  busca_lane_vehicle *restrict lv = r->lv;
   const int32_t *restrict order = r->order;
-  const uint8_t *restrict kind = r->kind;
   const uint8_t *side8 = r->side8; /* boarding writes it: not restrict */
   memset(r->changed, 0, (size_t)n);
   for (int32_t j = 0; j < n; ++j) {
-    const int32_t i = lanes > 1 ? order[j] : j, x = cell[i], l = lane[i];
-    int32_t vp = speed[i], d = dwell[i]; /* cars never dwell */
-    vprev[i] = vp;
-    dwell[i] = d - (d > 0);
-    int32_t v = d > 0 ? 0 : busca_min32(vp + 1, vmax);
-    if (kind[i] & side8[x] & !((cap > 0) & (load[i] >= cap))) {
-      busca_step_board(r, i, x);
+    const int32_t i = lanes > 1 ? order[j] : j;
+    busca_lane_vehicle *veh = &lv[i];
+    const int32_t x = veh->cell, l = veh->lane, vp = veh->speed;
+    veh->vprev = (uint8_t)vp;
+    int32_t v = busca_min32(vp + 1, vmax);
+    if (limited) { /* cars never dwell */
+      int32_t d = veh->dwell;
+      veh->dwell = d - (d > 0);
+      v = d > 0 ? 0 : v;
+    }
+    if (veh->kind & side8[x] & !(limited && (cap > 0) & (veh->load >= cap))) {
+      board(r, veh, x);
       v = 0;
     }
-    speed[i] = v;
+    veh->speed = (uint8_t)v;
     w.now[l][x] = (uint8_t)(v + 1);
-    if (lanes > 1) {
+    if (two_sure) {
+      int32_t ch = changes_two(w.now[l], w.now[1 - l], k->L, x, v, vmax, k->a_dec, small);
+      if (ch & (veh->kind == BUSCA_CAR)) change_two(r, i, l, x, v);
+    } else if (lanes > 1) {
       int32_t dx = gap_ahead_k(w.now[l], x, vmax, small);
-      if ((kind[i] == BUSCA_CAR) & (v > dx)) lane_change(r, i, v, dx);
+      if ((veh->kind == BUSCA_CAR) & (v > dx)) lane_change(r, i, v, dx);
     }
   }
 }
@@ -273,26 +345,28 @@ static void deal_slowdowns(busca_road *r) {
 /* Phases 4 and 5 of the buses (all in lane 0). */
 static inline __attribute__((always_inline)) void move_buses(busca_road *r,
                                                              const busca_rules *k,
-                                                             int small) {
+                                                             int small, int limited) {
   const int32_t L = k->L, vmax = k->vmax;
   const rows w = rows_of(r);
-  int32_t *restrict cell = r->cell, *restrict speed = r->speed;
-  const int32_t *restrict vprev = r->vprev, *restrict load = r->load, *restrict list = r->by_kind;
+  busca_lane_vehicle *restrict lv = r->lv;
+  const int32_t *restrict list = r->by_kind;
   const uint8_t *restrict slow = r->slow_rev, *restrict side8 = r->side8;
   const int32_t n1 = r->n - 1;
   int64_t moved = 0;
   int32_t crossings = 0;
   for (int32_t b = 0; b < r->n_bus; ++b) {
-    int32_t i = list[b], x = cell[i];
-    int32_t lim = busca_min32(speed[i], gap_ahead_k(w.now[0], x, vmax, small));
-    int32_t braked = busca_bus_brake(k, vprev[i], lim, busca_passenger_ahead(side8, k, x));
-    int32_t v = busca_bus_brakes(k, load[i]) ? braked : lim;
+    int32_t i = list[b];
+    busca_lane_vehicle *veh = &lv[i];
+    int32_t x = veh->cell;
+    int32_t lim = busca_min32(veh->speed, gap_ahead_k(w.now[0], x, vmax, small));
+    int32_t braked = busca_bus_brake(k, veh->vprev, lim, busca_passenger_ahead(side8, k, x));
+    int32_t v = !limited || busca_bus_brakes(k, veh->load) ? braked : lim;
     v -= slow[n1 - i] & (v > 0);
-    speed[i] = v;
+    veh->speed = (uint8_t)v;
     moved += v;
     crossings += x + v >= L;
     int32_t to = x + v - (x + v >= L ? L : 0);
-    cell[i] = to;
+    veh->cell = to;
     w.next[0][to] = (uint8_t)(v + 1);
   }
   busca_step_stats *s = &r->stats;
@@ -308,8 +382,8 @@ static inline __attribute__((always_inline)) void move_cars(busca_road *r, const
                                                             int small) {
   const int32_t L = k->L, vmax = k->vmax;
   const rows w = rows_of(r);
-  int32_t *restrict cell = r->cell, *restrict speed = r->speed;
-  const int32_t *restrict lane = r->lane, *restrict list = r->by_kind;
+  busca_lane_vehicle *restrict lv = r->lv;
+  const int32_t *restrict list = r->by_kind;
   const uint8_t *restrict slow = r->slow_rev;
   const int32_t n1 = r->n - 1;
   busca_step_stats *s = &r->stats;
@@ -318,13 +392,15 @@ static inline __attribute__((always_inline)) void move_cars(busca_road *r, const
     int32_t hi = busca_min32(lo + FLUSH, r->n);
     uint64_t moved = 0;
     for (int32_t c = lo; c < hi; ++c) {
-      int32_t i = list[c], l = lane[i], x = cell[i];
-      int32_t v = busca_min32(speed[i], gap_ahead_k(w.now[l], x, vmax, small));
+      int32_t i = list[c];
+      busca_lane_vehicle *veh = &lv[i];
+      int32_t l = veh->lane, x = veh->cell;
+      int32_t v = busca_min32(veh->speed, gap_ahead_k(w.now[l], x, vmax, small));
       v -= slow[n1 - i] & (v > 0);
-      speed[i] = v;
+      veh->speed = (uint8_t)v;
       moved += (uint64_t)v << (16 * l);
       int32_t to = x + v - (x + v >= L ? L : 0);
-      cell[i] = to;
+      veh->cell = to;
       w.next[l][to] = (uint8_t)(v + 1);
     }
     for (int l = 0; l < BUSCA_MAX_LANES; ++l) {
@@ -336,24 +412,38 @@ static inline __attribute__((always_inline)) void move_cars(busca_road *r, const
   s->moved_car = moved_all;
 }
 
-static inline __attribute__((always_inline)) void parallel_body(busca_road *r, int small) {
+/* small: vmax <= 7; limited: buses may be full and dwell past the boarding
+ * step (capacity, T_wait > 1). Constants after inlining. */
+static inline __attribute__((always_inline)) void parallel_body(busca_road *r, int small,
+                                                                int limited, int two_sure) {
   const busca_rules k = busca_rules_of(r);
   if (r->N > 1) busca_step_shuffle(r);
-  phase_three_all(r, &k, small);
+  phase_three_all(r, &k, small, limited, two_sure);
   deal_slowdowns(r);
   memset(r->o8_next, 0, (size_t)r->N * (size_t)r->o8_stride);
-  move_buses(r, &k, small);
+  move_buses(r, &k, small, limited);
   move_cars(r, &k, small);
 }
 
-static __attribute__((noinline)) void parallel_small(busca_road *r) { parallel_body(r, 1); }
-static __attribute__((noinline)) void parallel_any(busca_road *r) { parallel_body(r, 0); }
+/* two_sure: two lanes and p_l = 1, the lane-change rule without branches */
+#define PARALLEL_VARIANT(name, small, limited, two_sure)      \
+  static __attribute__((noinline)) void name(busca_road *r) { \
+    parallel_body(r, small, limited, two_sure);               \
+  }
+PARALLEL_VARIANT(parallel_small, 1, 0, 0)
+PARALLEL_VARIANT(parallel_small_two, 1, 0, 1)
+PARALLEL_VARIANT(parallel_small_limited, 1, 1, 0)
+PARALLEL_VARIANT(parallel_any, 0, 1, 0)
+#undef PARALLEL_VARIANT
 
 void busca_lanes_parallel(busca_road *r) {
   prepare(r);
   busca_step_spawn_map(r, row_of(r->o8, r->o8_stride, 0));
-  if (r->def.vmax <= 7) parallel_small(r);
-  else parallel_any(r);
+  int limited = r->def.capacity > 0 || r->def.dwell > 1;
+  if (r->def.vmax > 7) parallel_any(r);
+  else if (limited) parallel_small_limited(r);
+  else if (r->N == 2 && r->thr_lane == UINT64_MAX) parallel_small_two(r);
+  else parallel_small(r);
   for (int32_t l = 0; l < r->N; ++l) {
     r->stats.in_lane[l] = r->lane_count[l];
     copy_mirrors(row_of(r->o8_next, r->o8_stride, l), r->L);
@@ -361,6 +451,7 @@ void busca_lanes_parallel(busca_road *r) {
   uint8_t *swap = r->o8;
   r->o8 = r->o8_next;
   r->o8_next = swap;
+  r->vehicles_stale = BUSCA_STALE_LANES;
 }
 
 /* ---- random-sequential ------------------------------------------------------ */
@@ -373,26 +464,46 @@ void busca_lanes_sequential(busca_road *r) {
   busca_step_shuffle(r);
   for (int32_t j = 0; j < n; ++j) {
     int32_t i = r->order[j];
+    busca_lane_vehicle *veh = &r->lv[i];
     r->changed[i] = 0;
-    int32_t v = busca_accelerate_and_load(r, &k, i);
-    r->speed[i] = v;
-    row_of(r->o8, S, r->lane[i])[r->cell[i]] = (uint8_t)(v + 1);
-    if (r->kind[i] == BUSCA_CAR) {
-      int32_t dx = gap_ahead(row_of(r->o8, S, r->lane[i]), r->cell[i], k.vmax);
+    int32_t x = veh->cell, vp = veh->speed, v = busca_accelerate(vp, k.vmax);
+    veh->vprev = (uint8_t)vp;
+    if (veh->kind == BUSCA_BUS) {
+      if (veh->dwell > 0) {
+        veh->dwell--;
+        v = 0;
+      }
+      if (r->side8[x] && !busca_is_full(veh->load, k.capacity)) {
+        board(r, veh, x);
+        v = 0;
+      }
+    }
+    veh->speed = (uint8_t)v;
+    row_of(r->o8, S, veh->lane)[x] = (uint8_t)(v + 1);
+    if (veh->kind == BUSCA_CAR) {
+      int32_t dx = gap_ahead(row_of(r->o8, S, veh->lane), x, k.vmax);
       if (r->N > 1 && v > dx) lane_change(r, i, v, dx);
     }
-    int32_t l = r->lane[i], x = r->cell[i];
-    uint8_t *row = row_of(r->o8, S, l);
+    uint8_t *row = row_of(r->o8, S, veh->lane);
     int32_t lim = busca_min32(v, gap_ahead(row, x, k.vmax));
     v = lim;
-    if (r->kind[i] == BUSCA_BUS && busca_bus_brakes(&k, r->load[i]))
-      v = busca_bus_brake(&k, r->vprev[i], lim, busca_passenger_ahead(r->side8, &k, x));
+    if (veh->kind == BUSCA_BUS && busca_bus_brakes(&k, veh->load))
+      v = busca_bus_brake(&k, vp, lim, busca_passenger_ahead(r->side8, &k, x));
     if (!r->changed[i]) v = busca_slow_down(&r->slow_bits, &r->rng, v);
-    r->speed[i] = v;
-    busca_count_move(r, i, x, v);
+    veh->speed = (uint8_t)v;
+    busca_step_stats *s = &r->stats;
+    s->moved[veh->lane] += v;
+    s->in_lane[veh->lane]++;
+    if (veh->kind == BUSCA_BUS) {
+      s->moved_bus += v;
+      s->bus_crossings += x + v >= L;
+    } else {
+      s->moved_car += v;
+    }
     int32_t to = busca_advance(L, x, v);
-    r->cell[i] = to;
+    veh->cell = to;
     cell_put(row, L, x, 0);
     cell_put(row, L, to, (uint8_t)(v + 1));
   }
+  r->vehicles_stale = BUSCA_STALE_LANES;
 }

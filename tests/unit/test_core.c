@@ -603,8 +603,16 @@ static void test_kernels_agree(void) {
   busca_rng g;
   busca_rng_seed(&g, 2024, 8);
   int compared = 0;
-  for (int c = 0; c < 400; ++c) {
+  for (int c = 0; c < 520; ++c) {
     busca_road_def d = random_def(&g);
+    if (c >= 400) { /* the specialised loops: unlimited buses, p_l = 1, several lanes */
+      d.lanes = 2 + (int)busca_rng_below(&g, 3);
+      d.p_lane = 1.0;
+      d.capacity = 0;
+      d.dwell = 1;
+      d.vmax = (int[]){5, 5, 3, 7}[c % 4];
+      d.bus_fraction = (double[]){0.0, 1.0, 0.5}[c % 3] / d.lanes;
+    }
     busca_kernel kernels[8];
     int nk = kernels_for(d, kernels);
     busca_road *ref = make(d);
