@@ -9,6 +9,11 @@
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
 
+/* Without optimisation GCC's gather/scatter intrinsics are macros whose own
+ * casts trip -Wconversion in this file: not our conversions. */
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+
 #define VW 16
 #define K_LANES 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15
 #define K_LO 0, 1, 2, 3, 4, 5, 6, 7
