@@ -2,7 +2,6 @@
 #include "busca_run.h"
 
 #include <stdio.h>
-#include <stdlib.h>
 
 busca_status busca_state_apply(const busca_state *state, busca_road *road,
                                busca_diag *diag) {
@@ -72,27 +71,48 @@ busca_status busca_run_realisation(const busca_params *p, int32_t trial,
   return st;
 }
 
-busca_status busca_run_trials(const busca_params *p, int32_t trial0, int32_t k,
+/* Trials t0 .. t0+count-1 in one busca_batch: random placement, no hooks. */
+static busca_status run_batch(const busca_params *p, int32_t t0, int32_t count,
                               busca_observables *out, busca_diag *diag) {
-  busca_batch *b = busca_batch_create(&p->road, k, diag);
+  busca_batch *b = busca_batch_create(&p->road, count, diag);
   if (!b) return diag ? diag->status : BUSCA_ERR_NOMEM;
-  busca_batch_seed(b, p->seed, (uint64_t)trial0);
+  busca_batch_seed(b, p->seed, (uint64_t)t0);
   busca_status st = busca_batch_place_random(b, diag);
-  busca_measure **m = st == BUSCA_OK ? calloc((size_t)k, sizeof *m) : NULL;
-  if (st == BUSCA_OK && !m) st = busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
-  for (int32_t j = 0; st == BUSCA_OK && j < k; ++j) {
-    m[j] = busca_measure_create(busca_batch_member(b, j), p->transient, p->steps, diag);
-    if (!m[j]) st = diag ? diag->status : BUSCA_ERR_NOMEM;
+  busca_measure *m[BUSCA_RUN_BATCH_MAX] = {NULL};
+  for (int32_t k = 0; st == BUSCA_OK && k < count; ++k) {
+    m[k] = busca_measure_create(busca_batch_member(b, k), p->transient, p->steps, diag);
+    if (!m[k]) st = diag ? diag->status : BUSCA_ERR_NOMEM;
   }
   int64_t total = p->transient + p->steps;
   for (int64_t t = 1; st == BUSCA_OK && t <= total; ++t) {
     busca_batch_step(b);
-    for (int32_t j = 0; j < k; ++j) busca_measure_observe(m[j], busca_batch_member(b, j));
+    for (int32_t k = 0; k < count; ++k) busca_measure_observe(m[k], busca_batch_member(b, k));
   }
-  for (int32_t j = 0; st == BUSCA_OK && j < k; ++j)
-    busca_measure_result(m[j], busca_batch_member(b, j), &out[j]);
-  for (int32_t j = 0; m && j < k; ++j) busca_measure_destroy(m[j]);
-  free(m);
+  for (int32_t k = 0; st == BUSCA_OK && k < count; ++k)
+    busca_measure_result(m[k], busca_batch_member(b, k), &out[k]);
+  for (int32_t k = 0; k < count; ++k) busca_measure_destroy(m[k]);
   busca_batch_destroy(b);
+  return st;
+}
+
+busca_status busca_run_trials(const busca_params *p, int32_t t0, int32_t count,
+                              const busca_state *initial, const busca_run_hooks *hooks,
+                              int check_invariants, busca_observables *out, int32_t *done,
+                              busca_diag *diag) {
+  *done = 0;
+  if (count < 1 || count > BUSCA_RUN_BATCH_MAX)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad batch of %d trials: allowed is 1..%d",
+                          (int)count, BUSCA_RUN_BATCH_MAX);
+  /* trial by trial where a batch cannot serve: explicit states, checks */
+  int32_t alone = initial || check_invariants ? count : hooks ? 1 : 0;
+  for (int32_t k = 0; k < alone; ++k) {
+    busca_status st = busca_run_realisation(p, t0 + k, initial, k == 0 ? hooks : NULL,
+                                            check_invariants, &out[k], diag);
+    if (st != BUSCA_OK) return st;
+    *done = k + 1;
+  }
+  if (alone == count) return BUSCA_OK;
+  busca_status st = run_batch(p, t0 + alone, count - alone, out + alone, diag);
+  if (st == BUSCA_OK) *done = count;
   return st;
 }

@@ -64,13 +64,21 @@ busca_status busca_run_realisation(const busca_params *p, int32_t trial,
                                    int check_invariants,
                                    busca_observables *out, busca_diag *diag);
 
-/* Runs trials trial0 .. trial0 + k - 1 of resolved params `p` together (a
- * busca_batch: in SIMD lockstep where the CPU and the def allow), random
- * placement, transient + steps steps, and fills out[0 .. k-1]: the same
- * observables, bit for bit, as busca_run_realisation(p, trial0 + j) for
- * each j (tests/unit/test_core.c, trials_rows). No hooks, no initial state. */
-busca_status busca_run_trials(const busca_params *p, int32_t trial0, int32_t k,
-                              busca_observables *out, busca_diag *diag);
+/* Most trials of one task (busca_run_trials). */
+enum { BUSCA_RUN_BATCH_MAX = 64 };
+
+/* Trials t0 .. t0+count-1 of one point (count <= BUSCA_RUN_BATCH_MAX):
+ * out[k] gets trial t0+k; hooks (may be NULL) observe trial t0 only. The
+ * same numbers, bit for bit, as busca_run_realisation trial by trial
+ * (tests/unit/test_core.c, trials_rows): without an initial state or
+ * invariant checks the trials run together in a busca_batch (SIMD lockstep
+ * where the CPU and the def allow; trial t0 alone when hooks observe it).
+ * On failure *done tells how many trials finished (their out[] are valid);
+ * diag names the failing trial. */
+busca_status busca_run_trials(const busca_params *p, int32_t t0, int32_t count,
+                              const busca_state *initial, const busca_run_hooks *hooks,
+                              int check_invariants, busca_observables *out, int32_t *done,
+                              busca_diag *diag);
 
 #ifdef __cplusplus
 }

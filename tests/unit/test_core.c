@@ -719,7 +719,14 @@ static void test_batch_agree(void) {
 }
 
 /* busca_run_trials: rows identical, bit for bit, to busca_run_realisation
- * of each trial, on every vector path (and with members left over). */
+ * of each trial (the batch with members left over, or trial by trial). */
+static busca_status count_hook(void *user, const busca_road *road, busca_diag *diag) {
+  (void)road;
+  (void)diag;
+  ++*(int64_t *)user;
+  return BUSCA_OK;
+}
+
 static void test_trials_rows(void) {
   busca_rng g;
   busca_rng_seed(&g, 3, 3);
@@ -736,7 +743,9 @@ static void test_trials_rows(void) {
     CHECK_OK(busca_params_resolve(&p, &diag), &diag);
     enum { K = 19, T0 = 4 };
     busca_observables rows[K], alone;
-    CHECK_OK(busca_run_trials(&p, T0, K, rows, &diag), &diag);
+    int32_t done = -1;
+    CHECK_OK(busca_run_trials(&p, T0, K, NULL, NULL, 0, rows, &done, &diag), &diag);
+    CHECK_EQ(done, K);
     for (int j = 0; j < K; ++j) {
       CHECK_OK(busca_run_realisation(&p, T0 + j, NULL, NULL, 0, &alone, &diag), &diag);
       if (memcmp(&rows[j], &alone, sizeof alone) != 0) {
@@ -746,7 +755,22 @@ static void test_trials_rows(void) {
       }
       CHECK(memcmp(&rows[j], &alone, sizeof alone) == 0);
     }
+    /* hooks observe trial t0 (run alone), the others still in a batch */
+    int64_t calls = 0;
+    busca_run_hooks hooks = {&calls, count_hook};
+    busca_observables again[K];
+    CHECK_OK(busca_run_trials(&p, T0, K, NULL, &hooks, 0, again, &done, &diag), &diag);
+    CHECK_EQ(calls, p.transient + p.steps + 1);
+    CHECK(memcmp(again, rows, sizeof rows) == 0);
   }
+  busca_params p = busca_params_default();
+  busca_diag diag;
+  CHECK(busca_params_resolve(&p, &diag) == BUSCA_OK);
+  busca_observables one[1];
+  int32_t done = -1;
+  CHECK(busca_run_trials(&p, 0, BUSCA_RUN_BATCH_MAX + 1, NULL, NULL, 0, one, &done, &diag) ==
+        BUSCA_ERR_RANGE);
+  CHECK_EQ(done, 0);
 }
 
 static void test_determinism(void) {
