@@ -145,6 +145,19 @@ static inline void busca_count_move(busca_road *r, int32_t i, int32_t from, int3
   }
 }
 
+/* MODEL.md's lane choice for a car in a middle lane l: the neighbour with
+ * the larger headway (h_lo of lane l - 1, h_hi of l + 1), ties by a fair
+ * draw; sets *h to the chosen headway and returns the lane. */
+static inline int32_t busca_pick_lane(busca_rng *rng, int32_t l, int32_t h_lo, int32_t h_hi,
+                                      int32_t *h) {
+  if (h_lo == h_hi) {
+    *h = h_lo;
+    return (busca_rng_next(rng) >> 63) ? l + 1 : l - 1;
+  }
+  *h = h_lo > h_hi ? h_lo : h_hi;
+  return h_lo > h_hi ? l - 1 : l + 1;
+}
+
 /* Bus loading: the passenger beside bus i (at cell x) boards. */
 void busca_step_board(busca_road *r, int32_t i, int32_t x);
 

@@ -153,13 +153,7 @@ static void lane_change(busca_road *r, int32_t i, int32_t v, int32_t dx) {
   int32_t target, h;
   if (l > 0 && l + 1 < r->N) {
     int32_t h_lo = headway_true(own - S, L, x), h_hi = headway_true(own + S, L, x);
-    if (h_lo == h_hi) {
-      target = (busca_rng_next(&r->rng) >> 63) ? l + 1 : l - 1;
-      h = h_lo;
-    } else {
-      target = h_lo > h_hi ? l - 1 : l + 1;
-      h = h_lo > h_hi ? h_lo : h_hi;
-    }
+    target = busca_pick_lane(&r->rng, l, h_lo, h_hi, &h);
   } else {
     target = l > 0 ? l - 1 : l + 1;
     h = gap_ahead(row_of(r->o8, S, target), x, vmax);

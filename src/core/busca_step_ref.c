@@ -113,13 +113,7 @@ static void lane_change(busca_road *r, int32_t i) {
   if (l > 0 && l + 1 < r->N) {
     int32_t h_lo = empty_ahead(r, l - 1, x, r->L - 1);
     int32_t h_hi = empty_ahead(r, l + 1, x, r->L - 1);
-    if (h_lo == h_hi) {
-      target = (busca_rng_next(&r->rng) >> 63) ? l + 1 : l - 1;
-      h = h_lo;
-    } else {
-      target = h_lo > h_hi ? l - 1 : l + 1;
-      h = h_lo > h_hi ? h_lo : h_hi;
-    }
+    target = busca_pick_lane(&r->rng, l, h_lo, h_hi, &h);
   } else {
     target = l > 0 ? l - 1 : l + 1;
     h = headway(r, target, x);

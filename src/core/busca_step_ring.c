@@ -43,6 +43,38 @@ static inline int paper_applies(const busca_rules *k) {
   return k->vmax == 5 && k->a_dec == 2 && k->look == 10;
 }
 
+/* The specialised loops, one of each per update: name, kinds, limited,
+ * MODEL.md's constants (in the order of variant_of's answers). */
+#define RING_VARIANTS(X)                 \
+  X(limited, KINDS_MIXED, 1, 0)          \
+  X(cars, KINDS_CARS, 0, 0)              \
+  X(buses_paper, KINDS_BUSES, 0, 1)      \
+  X(mixed_paper, KINDS_MIXED, 0, 1)      \
+  X(buses, KINDS_BUSES, 0, 0)            \
+  X(mixed, KINDS_MIXED, 0, 0)
+
+/* Which specialised loop serves a road. */
+enum { V_LIMITED, V_CARS, V_BUSES_PAPER, V_MIXED_PAPER, V_BUSES, V_MIXED };
+static int variant_of(const busca_road *r, const busca_rules *k) {
+  if (k->capacity > 0 || r->def.dwell > 1) return V_LIMITED;
+  if (r->n_bus == 0) return V_CARS;
+  if (paper_applies(k)) return r->n_bus == r->n ? V_BUSES_PAPER : V_MIXED_PAPER;
+  return r->n_bus == r->n ? V_BUSES : V_MIXED;
+}
+
+/* The stream and the step's counts back into the road. */
+static void finish(busca_road *r, const busca_rng *rng, const busca_bits *bits,
+                   const ring_sums *sums) {
+  r->rng = *rng;
+  r->slow_bits = *bits;
+  busca_step_stats *s = &r->stats;
+  s->moved[0] = sums->moved_bus + sums->moved_car;
+  s->in_lane[0] = r->n;
+  s->moved_bus = sums->moved_bus;
+  s->moved_car = sums->moved_car;
+  s->bus_crossings = sums->crossings;
+}
+
 static inline void add_move(ring_sums *sums, int bus, int32_t to, int32_t L, int32_t v) {
   if (bus) {
     sums->moved_bus += v;
@@ -114,18 +146,13 @@ static inline __attribute__((always_inline)) int32_t ring_main(
   return leader_old;
 }
 
-#define RING_MAIN_VARIANT(name, kinds, limited, paper)                                   \
-  static __attribute__((noinline)) int32_t name(busca_road *r, const busca_rules *k,     \
-                                                busca_rng *rng, busca_bits *bits,        \
-                                                ring_sums *sums, int32_t early) {        \
-    return ring_main(r, k, rng, bits, sums, early, kinds, limited, paper);               \
+#define RING_MAIN_VARIANT(name, kinds, limited, paper)                                    \
+  static __attribute__((noinline)) int32_t ring_main_##name(                              \
+      busca_road *r, const busca_rules *k, busca_rng *rng, busca_bits *bits,              \
+      ring_sums *sums, int32_t early) {                                                   \
+    return ring_main(r, k, rng, bits, sums, early, kinds, limited, paper);                \
   }
-RING_MAIN_VARIANT(ring_main_buses, KINDS_BUSES, 0, 0)
-RING_MAIN_VARIANT(ring_main_cars, KINDS_CARS, 0, 0)
-RING_MAIN_VARIANT(ring_main_mixed, KINDS_MIXED, 0, 0)
-RING_MAIN_VARIANT(ring_main_limited, KINDS_MIXED, 1, 0)
-RING_MAIN_VARIANT(ring_main_buses_paper, KINDS_BUSES, 0, 1)
-RING_MAIN_VARIANT(ring_main_mixed_paper, KINDS_MIXED, 0, 1)
+RING_VARIANTS(RING_MAIN_VARIANT)
 #undef RING_MAIN_VARIANT
 
 /* The hot loop of the benchmarks. Phases 3-5 fused in one pass over the
@@ -152,32 +179,18 @@ void busca_ring_parallel(busca_road *r) {
   busca_rng rng = r->rng;
   busca_bits bits = r->slow_bits;
   ring_sums sums = {0, 0, 0};
-  int32_t leader_old;
-  if (k.capacity > 0 || r->def.dwell > 1)
-    leader_old = ring_main_limited(r, &k, &rng, &bits, &sums, early);
-  else if (r->n_bus == 0)
-    leader_old = ring_main_cars(r, &k, &rng, &bits, &sums, early);
-  else if (paper_applies(&k))
-    leader_old = r->n_bus == n ? ring_main_buses_paper(r, &k, &rng, &bits, &sums, early)
-                               : ring_main_mixed_paper(r, &k, &rng, &bits, &sums, early);
-  else if (r->n_bus == n)
-    leader_old = ring_main_buses(r, &k, &rng, &bits, &sums, early);
-  else
-    leader_old = ring_main_mixed(r, &k, &rng, &bits, &sums, early);
+#define LOOP(name, kinds, limited, paper) ring_main_##name,
+  int32_t (*const loops[])(busca_road *, const busca_rules *, busca_rng *, busca_bits *,
+                           ring_sums *, int32_t) = {RING_VARIANTS(LOOP)};
+#undef LOOP
+  int32_t leader_old = loops[variant_of(r, &k)](r, &k, &rng, &bits, &sums, early);
   const ring_arrays a = {r->cell, r->speed, r->occ};
   for (int32_t i = early - 1; i >= 0; --i) {
     int32_t x = r->cell[i];
     ring_vehicle(r, k, a, &rng, &bits, &sums, i, leader_old, 1, KINDS_MIXED, 1);
     leader_old = x;
   }
-  r->rng = rng;
-  r->slow_bits = bits;
-  busca_step_stats *s = &r->stats;
-  s->moved[0] = sums.moved_bus + sums.moved_car;
-  s->in_lane[0] = n;
-  s->moved_bus = sums.moved_bus;
-  s->moved_car = sums.moved_car;
-  s->bus_crossings = sums.crossings;
+  finish(r, &rng, &bits, &sums);
 }
 
 /* ---- random-sequential ------------------------------------------------------ */
@@ -227,26 +240,15 @@ static inline __attribute__((always_inline)) void sequential_main(busca_road *r,
     occ[x] = -1;
     occ[to] = i;
   }
-  r->rng = rng;
-  r->slow_bits = bits;
-  busca_step_stats *s = &r->stats;
-  s->moved[0] = sums.moved_bus + sums.moved_car;
-  s->in_lane[0] = n;
-  s->moved_bus = sums.moved_bus;
-  s->moved_car = sums.moved_car;
-  s->bus_crossings = sums.crossings;
+  finish(r, &rng, &bits, &sums);
 }
 
-#define SEQUENTIAL_VARIANT(name, kinds, limited, paper)                             \
-  static __attribute__((noinline)) void name(busca_road *r, const busca_rules *k) { \
-    sequential_main(r, k, kinds, limited, paper);                                   \
+#define SEQUENTIAL_VARIANT(name, kinds, limited, paper)                                   \
+  static __attribute__((noinline)) void sequential_##name(busca_road *r,                  \
+                                                          const busca_rules *k) {         \
+    sequential_main(r, k, kinds, limited, paper);                                         \
   }
-SEQUENTIAL_VARIANT(sequential_buses, KINDS_BUSES, 0, 0)
-SEQUENTIAL_VARIANT(sequential_cars, KINDS_CARS, 0, 0)
-SEQUENTIAL_VARIANT(sequential_mixed, KINDS_MIXED, 0, 0)
-SEQUENTIAL_VARIANT(sequential_limited, KINDS_MIXED, 1, 0)
-SEQUENTIAL_VARIANT(sequential_buses_paper, KINDS_BUSES, 0, 1)
-SEQUENTIAL_VARIANT(sequential_mixed_paper, KINDS_MIXED, 0, 1)
+RING_VARIANTS(SEQUENTIAL_VARIANT)
 #undef SEQUENTIAL_VARIANT
 
 void busca_ring_sequential(busca_road *r) {
@@ -254,10 +256,8 @@ void busca_ring_sequential(busca_road *r) {
   busca_step_shuffle(r);
   const busca_rules k = busca_rules_of(r);
   if (r->n == 0) return;
-  if (k.capacity > 0 || r->def.dwell > 1) sequential_limited(r, &k);
-  else if (r->n_bus == 0) sequential_cars(r, &k);
-  else if (paper_applies(&k))
-    r->n_bus == r->n ? sequential_buses_paper(r, &k) : sequential_mixed_paper(r, &k);
-  else if (r->n_bus == r->n) sequential_buses(r, &k);
-  else sequential_mixed(r, &k);
+#define LOOP(name, kinds, limited, paper) sequential_##name,
+  void (*const loops[])(busca_road *, const busca_rules *) = {RING_VARIANTS(LOOP)};
+#undef LOOP
+  loops[variant_of(r, &k)](r, &k);
 }
