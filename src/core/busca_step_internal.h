@@ -80,14 +80,10 @@ static inline uint64_t busca_load_word(const uint8_t *p) {
 static inline int32_t busca_passenger_ahead(const uint8_t *side8, const busca_rules *k,
                                             int32_t x) {
   const uint8_t *ahead = side8 + x + 1;
-  if (k->look <= 16) { /* vmax <= 8: two words, no branch: with bit 63 set
-                          a miss counts 63 zeros (odd), a hit 8 j (even) */
-    uint64_t w0 = busca_load_word(ahead) & k->mask0;
-    uint64_t w1 = busca_load_word(ahead + 8) & k->mask1;
-    int32_t c0 = __builtin_ctzll(w0 | (uint64_t)1 << 63);
-    int32_t c1 = __builtin_ctzll(w1 | (uint64_t)1 << 63);
-    int32_t p1 = c1 & 1 ? k->p_none : (c1 >> 3) + 9;
-    return c0 & 1 ? p1 : (c0 >> 3) + 1;
+  if (k->look <= 16) { /* vmax <= 8: two words, no loop */
+    uint64_t w0 = busca_load_word(ahead) & k->mask0, w1 = busca_load_word(ahead + 8) & k->mask1;
+    if (w0) return (__builtin_ctzll(w0) >> 3) + 1;
+    return w1 ? (__builtin_ctzll(w1) >> 3) + 9 : k->p_none;
   }
   for (int32_t off = 0; off < k->look; off += 8) {
     uint64_t w = busca_load_word(ahead + off);
@@ -102,16 +98,16 @@ static inline int32_t busca_passenger_ahead(const uint8_t *side8, const busca_ru
  * to the nearest passenger ahead (2 vmax + 1 for none), vp = v_prev. Case 1
  * (too fast to stop: S > p) leaves lim; case 2 brakes early but never
  * harder than a_dec; otherwise the bus stops no further than the passenger.
- * With no passenger within 2 vmax every case gives lim, and lim = 0 gives 0. */
+ * With no passenger within 2 vmax every case gives lim, and lim = 0 gives 0.
+ * Branches, not selects: the common case (no passenger near) predicts well
+ * and the select version was 10 % slower on the ring kernel. */
 static inline int32_t busca_bus_brake(const busca_rules *k, int32_t vp, int32_t lim,
                                       int32_t p) {
-  /* the three cases computed, then selected: which one applies is data-
-   * dependent and a branch on it would mispredict */
   int32_t S = k->K * vp - k->S_const; /* sum_{j=1..K} (vp - j a_dec) */
-  int32_t early = busca_min32(lim, busca_max32(vp - k->a_dec, k->a_dec));
-  int32_t stop = busca_min32(lim, p);
-  int32_t rest = (vp + k->a_dec >= p) & (p >= k->a_dec) ? early : stop;
-  return S > p ? lim : rest;
+  if (S > p) return lim;
+  if (vp + k->a_dec >= p && p >= k->a_dec)
+    return busca_min32(lim, busca_max32(vp - k->a_dec, k->a_dec));
+  return busca_min32(lim, p);
 }
 
 /* MODEL.md step 4, random slowdown: one Bernoulli(p_slow) bit per vehicle
