@@ -223,12 +223,14 @@ struct busca_csv_reader {
   size_t in_len, in_pos;
   unsigned char *chunk; /* file read buffer */
   int64_t consumed;     /* bytes taken so far */
-  int io_error;
+  int io_error; /* errno of a failed read, 0 if none */
   char name[256];
   int line;        /* line of the next byte */
   int record_line; /* line the current record starts on */
   int terminated;
   int eof_in_quotes; /* the last error was EOF inside a quoted field */
+  int sep;           /* field separator; 0 = detect on the first record */
+  int records;       /* records read so far */
   char *data;
   size_t data_len, data_cap;
   size_t *starts;
@@ -243,6 +245,7 @@ static busca_csv_reader *reader_new(const char *name, busca_diag *diag) {
   }
   snprintf(r->name, sizeof r->name, "%s", name);
   r->line = 1;
+  r->sep = ',';
   return r;
 }
 
@@ -276,6 +279,20 @@ busca_csv_reader *busca_csv_reader_open_memory(const char *data, size_t size,
   return r;
 }
 
+busca_status busca_csv_reader_set_separator(busca_csv_reader *r, char sep,
+                                            busca_diag *diag) {
+  if (sep == '"' || sep == '\n' || sep == '\r')
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "a quote or a line end cannot separate fields");
+  if (r->records > 0)
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "%s: the separator is set before the first record", r->name);
+  r->sep = (unsigned char)sep;
+  return BUSCA_OK;
+}
+
+char busca_csv_reader_separator(const busca_csv_reader *r) { return (char)r->sep; }
+
 void busca_csv_reader_close(busca_csv_reader *r) {
   if (!r) return;
   if (r->own_fp && r->fp) fclose(r->fp);
@@ -291,7 +308,7 @@ static int fill(busca_csv_reader *r) {
   if (!r->fp) return 0;
   size_t n = fread(r->chunk, 1, READ_CHUNK, r->fp);
   if (n == 0) {
-    if (ferror(r->fp)) r->io_error = 1;
+    if (ferror(r->fp)) r->io_error = errno ? errno : EIO;
     return 0;
   }
   r->in = r->chunk;
@@ -340,6 +357,13 @@ static busca_status nomem(busca_csv_reader *r, busca_diag *diag) {
                            "%s:%d: out of memory", r->name, r->line);
 }
 
+/* 1 when c ends a field. In detection mode (sep 0, first record) the first
+ * ',' or ';' outside quotes becomes the separator. */
+static int is_separator(busca_csv_reader *r, int c) {
+  if (r->sep == 0 && (c == ',' || c == ';')) r->sep = c;
+  return c == r->sep && c != EOF;
+}
+
 /* Reads a quoted field's body (opening quote consumed); returns the byte
  * after the closing quote in *next. */
 static busca_status read_quoted(busca_csv_reader *r, int *next, busca_diag *diag) {
@@ -361,11 +385,15 @@ static busca_status read_quoted(busca_csv_reader *r, int *next, busca_diag *diag
     if (!append(r, (char)c)) return nomem(r, diag);
   }
   int c = get(r);
-  if (c != ',' && c != '\n' && c != '\r' && c != EOF)
+  if (!is_separator(r, c) && c != '\n' && c != '\r' && c != EOF) {
+    char sep[8];
+    if (r->sep == '\t') snprintf(sep, sizeof sep, "a tab");
+    else snprintf(sep, sizeof sep, "'%c'", r->sep ? (char)r->sep : ',');
     return busca_diag_set_at(diag, BUSCA_ERR_PARSE, r->name, r->line,
                              "%s:%d: unexpected '%c' after a closing quote: allowed are "
-                             "',' or the end of the line",
-                             r->name, r->line, (char)c);
+                             "%s or the end of the line",
+                             r->name, r->line, (char)c, sep);
+  }
   *next = c;
   return BUSCA_OK;
 }
@@ -393,9 +421,10 @@ static busca_status read_record(busca_csv_reader *r, int *got, int *blank,
       continue;
     }
     if (c == '\r' && peek(r) == '\n') c = get(r);
-    if (c == ',' || c == '\n' || c == EOF) {
+    int sep = is_separator(r, c);
+    if (sep || c == '\n' || c == EOF) {
       if (!append(r, '\0')) return nomem(r, diag);
-      if (c != ',') break;
+      if (!sep) break;
       if (!start_field(r)) return nomem(r, diag);
     } else if (!append(r, (char)c)) {
       return nomem(r, diag);
@@ -407,6 +436,10 @@ static busca_status read_record(busca_csv_reader *r, int *got, int *blank,
     r->terminated = 1;
   }
   *blank = r->nfields == 1 && r->data[0] == '\0' && !quoted_any;
+  if (!*blank) {
+    r->records++;
+    if (r->sep == 0) r->sep = ','; /* a header of one column */
+  }
   return BUSCA_OK;
 }
 
@@ -418,7 +451,8 @@ busca_status busca_csv_reader_next(busca_csv_reader *r, int *eof, busca_diag *di
     if (st != BUSCA_OK) return st;
     if (r->io_error)
       return busca_diag_set_at(diag, BUSCA_ERR_IO, r->name, r->line,
-                               "%s:%d: read error", r->name, r->line);
+                               "%s:%d: read error: %s", r->name, r->line,
+                               strerror(r->io_error));
     if (!got) {
       r->nfields = 0;
       *eof = 1;
@@ -494,6 +528,9 @@ static int header_prefix(const busca_csv_reader *r, const char *expected, size_t
   return 1;
 }
 
+static busca_status scan_complete_rows(busca_csv_reader *r, const char *expected_header,
+                                       int64_t *rows, int64_t *offset, busca_diag *diag);
+
 busca_status busca_csv_scan_complete_rows(const char *path, const char *expected_header,
                                           int64_t *rows, int64_t *offset,
                                           busca_diag *diag) {
@@ -501,6 +538,23 @@ busca_status busca_csv_scan_complete_rows(const char *path, const char *expected
   *offset = 0;
   busca_csv_reader *r = busca_csv_reader_open(path, diag);
   if (!r) return BUSCA_ERR_IO;
+  return scan_complete_rows(r, expected_header, rows, offset, diag);
+}
+
+busca_status busca_csv_scan_complete_rows_memory(const char *data, size_t size,
+                                                 const char *name,
+                                                 const char *expected_header, int64_t *rows,
+                                                 int64_t *offset, busca_diag *diag) {
+  *rows = 0;
+  *offset = 0;
+  busca_csv_reader *r = busca_csv_reader_open_memory(data, size, name, diag);
+  if (!r) return BUSCA_ERR_NOMEM;
+  return scan_complete_rows(r, expected_header, rows, offset, diag);
+}
+
+/* The scan over an open reader, which it closes. */
+static busca_status scan_complete_rows(busca_csv_reader *r, const char *expected_header,
+                                       int64_t *rows, int64_t *offset, busca_diag *diag) {
   size_t exp_len = header_length(expected_header);
   int eof = 0;
   busca_status st = busca_csv_reader_next(r, &eof, diag);

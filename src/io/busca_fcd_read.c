@@ -2,8 +2,9 @@
  *
  * Reader invariants: libxml2 reads through read_input() (our FILE or
  * memory), so bytes consumed are known and nothing else opens the file; the
- * reader's structured error handler keeps the first error, and with
- * XML_PARSE_NOERROR | XML_PARSE_NOWARNING libxml2 prints nothing. in_timestep
+ * reader's structured error handler and, around every libxml2 call,
+ * busca_xml_errors (encoding and I/O errors) keep the first error, so
+ * libxml2 prints nothing. in_timestep
  * is 1 exactly between a non-empty <timestep> and its end tag. Once an error
  * is returned, `failed` is set and every later call fails.
  *
@@ -26,18 +27,14 @@
 #include <libxml/xmlerror.h>
 #include <libxml/xmlreader.h>
 
+#include "busca_xml_errors.h"
+
 /* Reader ------------------------------------------------------------------ */
 
 typedef struct strbuf {
   char *s;
   size_t cap;
 } strbuf;
-
-typedef struct xml_error {
-  int set;
-  long line;
-  char message[300];
-} xml_error;
 
 struct busca_fcd_reader {
   xmlTextReaderPtr xr;
@@ -54,7 +51,7 @@ struct busca_fcd_reader {
   int64_t timesteps, records;
   busca_fcd_vehicle v;
   strbuf id, type, lane;
-  xml_error err;
+  busca_xml_errors err; /* the first libxml2 error, of the reader or global */
 };
 
 static busca_status reader_fail(busca_fcd_reader *r, busca_diag *diag, busca_status st,
@@ -79,19 +76,9 @@ static busca_status reader_fail(busca_fcd_reader *r, busca_diag *diag, busca_sta
   return busca_diag_set_at(diag, st, r->name, 0, "%s: %s", r->name, msg);
 }
 
-#if LIBXML_VERSION >= 21200
-static void on_xml_error(void *user, const xmlError *e) {
-#else
-static void on_xml_error(void *user, xmlErrorPtr e) {
-#endif
+static void on_xml_error(void *user, busca_xml_error_ptr e) {
   busca_fcd_reader *r = user;
-  if (!r || r->err.set || !e || e->level < XML_ERR_ERROR) return;
-  r->err.set = 1;
-  r->err.line = e->line;
-  snprintf(r->err.message, sizeof r->err.message, "%s", e->message ? e->message : "XML error");
-  size_t n = strlen(r->err.message);
-  while (n > 0 && (r->err.message[n - 1] == '\n' || r->err.message[n - 1] == ' '))
-    r->err.message[--n] = '\0';
+  if (r) busca_xml_errors_note(&r->err, e);
 }
 
 static int read_input(void *ctx, char *buf, int len) {
@@ -128,7 +115,9 @@ static busca_fcd_reader *reader_new(const char *name, busca_diag *diag) {
 static busca_fcd_reader *reader_start(busca_fcd_reader *r, busca_diag *diag) {
   int options = XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOERROR |
                 XML_PARSE_NOWARNING | XML_PARSE_NOCDATA | XML_PARSE_COMPACT;
+  busca_xml_errors_begin(&r->err);
   r->xr = xmlReaderForIO(read_input, NULL, r, r->name, NULL, options);
+  busca_xml_errors_end(&r->err);
   if (!r->xr) {
     busca_diag_set(diag, BUSCA_ERR_NOMEM, "cannot start the XML reader for '%s'", r->name);
     busca_fcd_reader_close(r);
@@ -173,7 +162,11 @@ busca_fcd_reader *busca_fcd_reader_open_memory(const char *data, size_t size,
 
 void busca_fcd_reader_close(busca_fcd_reader *r) {
   if (!r) return;
-  if (r->xr) xmlFreeTextReader(r->xr);
+  if (r->xr) {
+    busca_xml_errors_begin(&r->err);
+    xmlFreeTextReader(r->xr);
+    busca_xml_errors_end(&r->err);
+  }
   if (r->own_fp && r->fp) fclose(r->fp);
   free(r->id.s);
   free(r->type.s);
@@ -298,12 +291,35 @@ static busca_status vehicle_attr(busca_fcd_reader *r, int k, const char *value,
   return BUSCA_OK;
 }
 
+/* personNumber="K": a whole number of passengers, 0 or more. */
+static busca_status read_load(busca_fcd_reader *r, const xmlAttr *a, busca_diag *diag) {
+  xmlChar *copy;
+  const char *text = attr_text(a, &copy);
+  char *end = NULL;
+  errno = 0;
+  long k = strtol(text, &end, 10);
+  int ok = end != text && *end == '\0' && errno == 0 && k >= 0 && k <= INT_MAX;
+  busca_status st = BUSCA_OK;
+  if (ok) r->v.load = (int)k;
+  else
+    st = reader_fail(r, diag, BUSCA_ERR_PARSE, r->line,
+                     "<vehicle> attribute personNumber=\"%.60s\": allowed is a whole number "
+                     ">= 0 (passengers on board)",
+                     text);
+  if (copy) xmlFree(copy);
+  return st;
+}
+
 static busca_status read_vehicle(busca_fcd_reader *r, const xmlNode *node, busca_diag *diag) {
   unsigned seen = 0;
   busca_status st = BUSCA_OK;
+  r->v.load = -1;
   for (const xmlAttr *a = node->properties; a && st == BUSCA_OK; a = a->next) {
     int k = attr_index((const char *)a->name);
-    if (k < 0) continue;
+    if (k < 0) {
+      if (!strcmp((const char *)a->name, "personNumber")) st = read_load(r, a, diag);
+      continue;
+    }
     xmlChar *copy;
     st = vehicle_attr(r, k, attr_text(a, &copy), diag);
     if (copy) xmlFree(copy);
@@ -405,8 +421,20 @@ static busca_status xml_failure(busca_fcd_reader *r, busca_diag *diag) {
   return reader_fail(r, diag, BUSCA_ERR_PARSE, 0, "malformed XML");
 }
 
+static busca_status next_event(busca_fcd_reader *r, busca_fcd_event *event,
+                               busca_diag *diag);
+
 busca_status busca_fcd_reader_next(busca_fcd_reader *r, busca_fcd_event *event,
                                    busca_diag *diag) {
+  busca_xml_errors_begin(&r->err);
+  busca_status st = next_event(r, event, diag);
+  busca_xml_errors_end(&r->err);
+  return st;
+}
+
+/* busca_fcd_reader_next under busca_xml_errors. */
+static busca_status next_event(busca_fcd_reader *r, busca_fcd_event *event,
+                               busca_diag *diag) {
   *event = BUSCA_FCD_END;
   if (r->failed)
     return busca_diag_set(diag, BUSCA_ERR_STATE, "%s: reader used after an error", r->name);
@@ -479,11 +507,12 @@ typedef struct analysis {
   double ts_lane[BUSCA_MAX_LANES];
   double ts_bus, ts_car;
   int64_t ts_n, ts_bus_n, ts_car_n;
+  int64_t ts_load, ts_load_n; /* personNumber of bus records giving it */
   /* totals over the window */
   int64_t timesteps;
   double first_time, last_time, gap;
   double sum_speed, sum_lane[BUSCA_MAX_LANES], sum_bus, sum_car;
-  int64_t n_records, n_bus, n_car;
+  int64_t n_records, n_bus, n_car, sum_load, n_load;
   int64_t veh_max, veh_min, bus_max, car_max;
   /* space-time: grown buffer and the caller's */
   uint8_t *grown;
@@ -528,6 +557,7 @@ static busca_status report_timestep(const analysis *a) {
   ts.speed = ts.speed_ms * a->to_cells;
   ts.speed_bus = ratio(a->ts_bus, (double)a->ts_bus_n) * a->to_cells;
   ts.speed_car = ratio(a->ts_car, (double)a->ts_car_n) * a->to_cells;
+  ts.load_bus = ratio((double)a->ts_load, (double)a->ts_load_n);
   return a->opts->on_timestep(a->opts->timestep_user, &ts, a->diag);
 }
 
@@ -542,6 +572,8 @@ static busca_status finish_timestep(analysis *a) {
   a->n_records += a->ts_n;
   a->n_bus += a->ts_bus_n;
   a->n_car += a->ts_car_n;
+  a->sum_load += a->ts_load;
+  a->n_load += a->ts_load_n;
   if (a->timesteps == 1 || a->ts_n > a->veh_max) a->veh_max = a->ts_n;
   if (a->timesteps == 1 || a->ts_n < a->veh_min) a->veh_min = a->ts_n;
   if (a->timesteps == 1 || a->ts_bus_n > a->bus_max) a->bus_max = a->ts_bus_n;
@@ -645,6 +677,7 @@ static busca_status on_timestep(analysis *a, int *stop) {
   a->ts_speed = a->ts_bus = a->ts_car = 0.0;
   memset(a->ts_lane, 0, sizeof a->ts_lane);
   a->ts_n = a->ts_bus_n = a->ts_car_n = 0;
+  a->ts_load = a->ts_load_n = 0;
   return start_rows(a);
 }
 
@@ -683,6 +716,10 @@ static busca_status on_vehicle(analysis *a) {
   if (bus) {
     a->ts_bus += v->speed;
     a->ts_bus_n++;
+    if (v->load >= 0) {
+      a->ts_load += v->load;
+      a->ts_load_n++;
+    }
   } else {
     a->ts_car += v->speed;
     a->ts_car_n++;
@@ -719,6 +756,7 @@ static void fill_result(const analysis *a, busca_fcd_result *out) {
   out->flow_veh_h_lane = a->sum_speed / T / (a->ring * a->lanes) * 3600.0;
   out->speed_ms = ratio(a->sum_speed, (double)a->n_records);
   out->speed_bus_ms = ratio(a->sum_bus, (double)a->n_bus);
+  out->load_bus = ratio((double)a->sum_load, (double)a->n_load);
   out->speed_car_ms = ratio(a->sum_car, (double)a->n_car);
   out->speed = out->speed_ms * a->to_cells;
   out->speed_bus = out->speed_bus_ms * a->to_cells;
