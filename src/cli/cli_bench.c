@@ -127,7 +127,7 @@ static void print_row(const busca_road_def *d, int trials, const char *path, int
   char name[80];
   snprintf(name, sizeof name, "%d lane%s, L=%d, f_B=%.2g, alpha=%g, rho=%g", d->lanes,
            d->lanes > 1 ? "s" : "", d->cells, d->bus_fraction, d->alpha, d->density);
-  printf("%-44s %-10s %6d %-7s %9d %9.1f %9.1f %9.1f %6zu\n", name,
+  printf("%-46s %-10s %6d %-7s %9d %9.1f %9.1f %9.1f %6zu\n", name,
          d->update == BUSCA_UPDATE_SEQUENTIAL ? "sequential" : "parallel", trials, path,
          vehicles, r.wall / 1e6, r.cpu / 1e6, kib, r.growth);
   fflush(stdout);
@@ -243,7 +243,7 @@ int cli_bench_main(int argc, char **argv) {
   if (p) return p;
   printf("busca bench: one thread, best of 3 rounds of %.2g s; CPU: %s\n", o.seconds / 3.0,
          busca_isa_name(busca_isa_detect()));
-  printf("%-44s %-10s %6s %-7s %9s %9s %9s %9s %6s\n", "case", "update", "trials", "path",
+  printf("%-46s %-10s %6s %-7s %9s %9s %9s %9s %6s\n", "case", "update", "trials", "path",
          "vehicles", "M/s wall", "M/s CPU", "KiB/real", "allocs");
   const int sizes[] = {500, 5120};
   for (int si = 0; si < 2; ++si) {
