@@ -160,86 +160,82 @@ KT vi at_most(vq c0, vq c1, const vq *u) {
   return mask_of((vq)((vl)u[0] <= (vl)c0), (vq)((vl)u[1] <= (vl)c1));
 }
 
-/* busca_geometric_draw(geo, rng, cap) for the lanes in `want` (cap >= 0);
- * the others return 0 and draw nothing. Exact integer search
- * (busca_batch_internal.h): one table read per lane and round. */
-KT vi geometric(k_streams *st, const busca_batch *b, vi want, vi cap) {
-  const int32_t B = BUSCA_GEOMETRIC_BLOCK;
-  const vq skip_at = (vq){0} + b->spawn_skip, c_mask = (vq){0} + (((uint64_t)1 << BUSCA_SLICE_C_BITS) - 1);
-  vi res = cap & want, base = (vi){0};
-  vi pending = want & (cap > 0);
-  while (k_any(pending)) {
-    vq u[2];
-    uniforms53(st, pending, u);
-    vi skip = at_most(skip_at, skip_at, u);
-    vi found = pending & ~skip;
-    if (k_any(found)) {
-      vi slice = __builtin_shufflevector(__builtin_convertvector(u[0] >> 42, vh),
-                                         __builtin_convertvector(u[1] >> 42, vh), K_LANES);
-      vq e0 = k_gather_u64(b->spawn_slices, half_of(slice, 0));
-      vq e1 = k_gather_u64(b->spawn_slices, half_of(slice, 1));
-      vi g = __builtin_shufflevector(__builtin_convertvector((e0 >> 53) & 511, vh),
-                                     __builtin_convertvector((e1 >> 53) & 511, vh), K_LANES);
-      vi count = __builtin_shufflevector(__builtin_convertvector(e0 >> 62, vh),
-                                         __builtin_convertvector(e1 >> 62, vh), K_LANES);
-      vi first = at_most(e0 & c_mask, e1 & c_mask, u) & (count > 0);
-      vi k = g - first; /* + 1 where the slice's entry is above u */
-      vi more = found & first & (count > 1);
-      while (k_any(more)) { /* rare: several entries in the slice */
-        vi above = more & at_most(k_gather_u64(b->spawn_thresholds, half_of(k, 0)),
-                                  k_gather_u64(b->spawn_thresholds, half_of(k, 1)), u);
-        k -= above;
-        more = above;
-      }
-      res = v_sel(found, v_min(base + k, cap), res);
-    }
-    base += skip & B;
-    pending &= skip & (base < cap);
+/* k of busca_geometric_draw for lanes whose uniform (u, 53 bits) falls in
+ * a block with a success: the number of pow_q entries above u, from the
+ * slice table (busca_batch_internal.h), searched on where a slice holds
+ * several entries. */
+KT vi first_success(const busca_batch *b, vi found, const vq *u) {
+  const vq c_mask = (vq){0} + (((uint64_t)1 << BUSCA_SLICE_C_BITS) - 1);
+  vi slice = __builtin_shufflevector(__builtin_convertvector(u[0] >> 42, vh),
+                                     __builtin_convertvector(u[1] >> 42, vh), K_LANES);
+  vq e0 = k_gather_u64(b->spawn_slices, half_of(slice, 0));
+  vq e1 = k_gather_u64(b->spawn_slices, half_of(slice, 1));
+  vi g = __builtin_shufflevector(__builtin_convertvector((e0 >> 53) & 511, vh),
+                                 __builtin_convertvector((e1 >> 53) & 511, vh), K_LANES);
+  vi count = __builtin_shufflevector(__builtin_convertvector(e0 >> 62, vh),
+                                     __builtin_convertvector(e1 >> 62, vh), K_LANES);
+  vi first = at_most(e0 & c_mask, e1 & c_mask, u) & (count > 0);
+  vi k = g - first; /* + 1 where the slice's entry is above u */
+  vi more = found & first & (count > 1);
+  while (k_any(more)) { /* rare: several entries in the slice */
+    vi above = more & at_most(k_gather_u64(b->spawn_thresholds, half_of(k, 0)),
+                              k_gather_u64(b->spawn_thresholds, half_of(k, 1)), u);
+    k -= above;
+    more = above;
   }
-  return res;
+  return k;
 }
 
-/* MODEL.md step 1 for lanes lane0 .. lane0 + VW - 1 (busca_step_spawn's
- * draws, lane by lane): in rounds, each lane still below its last stop
- * tries its candidate cell (no passenger there, and with `stamps` no
- * vehicle at the end of the last step) and draws the gap to its next one.
- * Booked at once; without stamps the rows withdraw the candidates that a
- * vehicle stands on (withdraw). */
+/* MODEL.md step 1 for lanes lane0 .. lane0 + VW - 1: busca_step_spawn's
+ * loop in lockstep, one uniform per lane and round as each member draws
+ * alone (the gap being drawn starts at stop `pos`, `base` is the block tried
+ * in it). A success is a candidate cell: no passenger there and, with
+ * `stamps`, no vehicle at the end of the last step; booked at once.
+ * Without stamps the rows withdraw the candidates a vehicle stands on. */
 KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stamps) {
-  const int32_t gi = (int32_t)(g - b->group), L = b->L;
+  const int32_t gi = (int32_t)(g - b->group), L = b->L, B = BUSCA_GEOMETRIC_BLOCK;
   const busca_road *r0 = b->roads[gi * 16];
   const int32_t n_stops = r0->n_stops, d = r0->def.stop_spacing;
   const uint32_t occupied = (uint32_t)r0->t - 1u;
+  const vq skip_at = (vq){0} + b->spawn_skip;
   const vi lanes = {K_LANES};
   const vi pbase = (lanes + lane0) * b->pstride, sbase = (lanes + lane0) * L;
-  const vi all = (vi){0} - 1;
   k_streams st;
   streams_load(&st, g, lane0);
-  vi next = geometric(&st, b, all, (vi){0} + n_stops);
-  vi active = next < n_stops;
+  vi pos = (vi){0}, base = (vi){0};
+  vi active = ((vi){0} + n_stops) > 0;
   while (k_any(active)) {
-    vi x = next * d;
-    vu word = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
-    vi waiting = (vi)(word & 1) != 0;
-    vi stamped = stamps ? (vi)k_gather_u32(g->stamp, sbase + x) == (vi){0} + (int32_t)occupied
-                        : (vi){0};
-    uint32_t m = k_movemask(active & ~waiting & ~stamped);
-    while (m) {
-      int j = __builtin_ctz(m);
-      m &= m - 1;
-      int32_t c = x[j], lane = lane0 + j;
-      uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
-      bits[c >> 3] = (uint8_t)(bits[c >> 3] | 1u << (c & 7));
-      int32_t y = c < BUSCA_BATCH_MIRROR ? c + L : c;
-      bits[y >> 3] = (uint8_t)(bits[y >> 3] | 1u << (y & 7));
-      busca_road *r = b->roads[gi * 16 + lane];
-      r->side[c] = r->t;
-      r->waiting++;
-      r->stats.spawned++;
+    vq u[2];
+    uniforms53(&st, active, u);
+    vi skip = at_most(skip_at, skip_at, u) & active;
+    vi hit = active & ~skip; /* a success in this block */
+    base += skip & B;
+    if (k_any(hit)) {
+      vi j = pos + base + first_success(b, hit, u); /* the candidate stop */
+      vi found = hit & (j < n_stops);
+      vi x = (j * d) & found; /* cell 0 where no candidate: a harmless read */
+      vu word = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
+      vi waiting = (vi)(word & 1) != 0;
+      vi stamped = stamps ? (vi)k_gather_u32(g->stamp, sbase + x) == (vi){0} + (int32_t)occupied
+                          : (vi){0};
+      uint32_t m = k_movemask(found & ~waiting & ~stamped);
+      while (m) {
+        int lj = __builtin_ctz(m);
+        m &= m - 1;
+        int32_t c = x[lj], lane = lane0 + lj;
+        uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
+        bits[c >> 3] = (uint8_t)(bits[c >> 3] | 1u << (c & 7));
+        int32_t y = c < BUSCA_BATCH_MIRROR ? c + L : c;
+        bits[y >> 3] = (uint8_t)(bits[y >> 3] | 1u << (y & 7));
+        busca_road *r = b->roads[gi * 16 + lane];
+        r->side[c] = r->t;
+        r->waiting++;
+        r->stats.spawned++;
+      }
+      pos = v_sel(hit, j + 1, pos); /* the next gap starts after the success */
+      base = v_sel(hit, (vi){0}, base);
     }
-    vi gap = geometric(&st, b, active, n_stops - next - 1);
-    next = v_sel(active, next + 1 + gap, next);
-    active &= next < n_stops;
+    active &= pos + base < n_stops;
   }
   streams_store(&st, g, lane0);
 }
@@ -329,8 +325,11 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
                   int64_t *moved_bus, int64_t *moved_car, int32_t *crossings, int kinds,
                   int limited) {
   /* only buses without capacity: after its boarding a bus has no waiting
-   * passenger at its own cell, so one there is a candidate to withdraw */
-  const int tentative = kinds == K_BUSES && !limited && b->def.alpha > 0.0 && b->def.alpha < 1.0;
+   * passenger at its own cell, so one there is a candidate to withdraw;
+   * without spawning (alpha = 0) nothing needs the stamps either */
+  const double alpha = b->def.alpha;
+  const int tentative = kinds == K_BUSES && !limited && alpha > 0.0 && alpha < 1.0;
+  const int stamps = alpha >= 1.0 || (alpha > 0.0 && !tentative);
   const k_rules k = *kr;
   const int32_t n = b->n, L = b->L;
   const busca_road *r0 = b->roads[(g - b->group) * 16];
@@ -419,7 +418,7 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     sum_cross -= cross & bus;
     v_store(ROW(g->cell, i), to);
     v_store(ROW(g->pb, i), pb_next);
-    if (!tentative) k_scatter_u32(g->stamp, sbase + to, t);
+    if (stamps) k_scatter_u32(g->stamp, sbase + to, t);
     leader_old = x;
     if ((i & (BUSCA_BATCH_FLUSH - 1)) == 0) {
       for (int j = 0; j < VW; ++j) {
