@@ -42,10 +42,38 @@ bad_values)
   expect_error "unknown option '--bogus'" "$B" run --bogus 1
   expect_error "needs a value" "$B" run --cells
   expect_error "parallel or sequential" "$B" run --update random
+  expect_error "ignore or brake" "$B" run --full-bus stop
+  expect_error "yes, no or only" "$B" bench --lockstep maybe
   expect_error "both alpha" "$B" run --alpha 0.1 --arrivals 2
   expect_error "arrivals" "$B" run --cells 100 --arrivals 200
   expect_error "--seconds" "$B" bench --seconds 0
   expect_error "-o" "$B" net --cells 100
+  ;;
+full_bus)
+  # a full bus brakes for passengers it cannot take: other rows, same vehicles
+  set -- --cells 300 --density 0.1 --capacity 3 --alpha 0.05 --transient 100 --steps 400
+  "$B" run "$@" --full-bus ignore >ignore.csv || fail "run --full-bus ignore"
+  "$B" run "$@" --full-bus brake >brake.csv || fail "run --full-bus brake"
+  [ "$(column ignore.csv full_bus 1)" = "ignore" ] || fail "full_bus column (ignore)"
+  [ "$(column brake.csv full_bus 1)" = "brake" ] || fail "full_bus column (brake)"
+  [ "$(column brake.csv full_buses 1)" = "$(column brake.csv buses 1)" ] || fail "buses fill up"
+  [ "$(column ignore.csv speed_bus 1)" != "$(column brake.csv speed_bus 1)" ] ||
+    fail "brake changed nothing"
+  "$B" run "$@" >default.csv || fail "run"
+  same_table default.csv ignore.csv
+  echo "ok: full_bus brake gives other rows than ignore, the default"
+  ;;
+bench_cases)
+  # figures are not checked (speed is never a test): the cases run, no allocations
+  "$B" bench --case 3 --cells 500 --seconds 0.03 --lockstep no >b.txt || fail "bench 2 lanes"
+  grep -q "2 lanes, L=500.*parallel .* lanes " b.txt || fail "2-lane parallel row: $(cat b.txt)"
+  grep -q "2 lanes, L=500.*sequential" b.txt || fail "2-lane sequential row"
+  "$B" bench --case 1 --cells 500 --seconds 0.03 --lockstep only --trials 16 >l.txt ||
+    fail "bench lockstep"
+  grep -q " 16 scalar " l.txt || fail "lockstep scalar row: $(cat l.txt)"
+  awk 'FNR > 2 && $NF != 0 { bad = 1 } END { exit bad }' b.txt l.txt ||
+    fail "allocations in the step loop"
+  echo "ok: bench cases run without allocating"
   ;;
 bad_files)
   expect_error "bad_scenario.xml:" "$B" run "$DATA/bad_scenario.xml"
