@@ -5,7 +5,7 @@
  * circle of radius R at angle 2*pi*start(i)/C; edge shapes follow the arc with
  * enough points that the outermost lane's polyline stays within SAGITTA_TOL of
  * its arc. The output file appears only by rename() of a complete network.
- * Depends on no other io file. */
+ * Depends on busca_spawn (the netconvert child) only. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "busca_net.h"
@@ -13,26 +13,23 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <libxml/xmlwriter.h>
 
-extern char **environ;
+#include "busca_spawn.h"
+
 
 #define TWO_PI 6.283185307179586476925286766559
 /* Largest distance (m) between a lane's polyline and its arc. */
 #define SAGITTA_TOL 0.02
 /* Largest turn (rad) between two consecutive shape segments: 0.2 degrees. */
 #define ANGLE_TOL (0.2 * TWO_PI / 360.0)
-/* Bytes of netconvert output kept for error messages. */
-#define OUTPUT_KEEP 4096
 
 busca_net_def busca_net_def_default(void) {
   busca_net_def def;
@@ -337,69 +334,8 @@ static void remove_temps(tmpfiles *t) {
   if (t->net[0]) unlink(t->net);
 }
 
-/* Reads the child's output until EOF, keeping the first OUTPUT_KEEP bytes. */
-static void drain(int fd, char *keep, size_t size) {
-  size_t used = 0;
-  char buf[4096];
-  for (;;) {
-    ssize_t n = read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    if (used + 1 < size) {
-      size_t take = (size_t)n;
-      if (take > size - 1 - used) take = size - 1 - used;
-      memcpy(keep + used, buf, take);
-      used += take;
-    }
-  }
-  keep[used] = '\0';
-}
-
-/* The first "Error:" line of netconvert's output (or its start). */
-static const char *error_line(char *out) {
-  char *p = strstr(out, "Error:"), *nl;
-  if (p == NULL) p = out;
-  nl = strchr(p, '\n');
-  if (nl != NULL) *nl = '\0';
-  return p;
-}
-
-static busca_status spawn_and_wait(const char *prog, char *const argv[], char *out, size_t size,
-                                   busca_diag *diag) {
-  int fds[2], rc, status = 0;
-  pid_t pid;
-  posix_spawn_file_actions_t fa;
-  if (pipe(fds) != 0) return busca_diag_set(diag, BUSCA_ERR_IO, "pipe: %s", strerror(errno));
-  (void)fcntl(fds[0], F_SETFD, FD_CLOEXEC);
-  (void)fcntl(fds[1], F_SETFD, FD_CLOEXEC);
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
-  rc = posix_spawnp(&pid, prog, &fa, NULL, argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
-  close(fds[1]);
-  if (rc != 0) {
-    close(fds[0]);
-    return busca_diag_set(diag, BUSCA_ERR_IO,
-                          "cannot run '%s': %s (is SUMO's netconvert installed?)", prog,
-                          strerror(rc));
-  }
-  drain(fds[0], out, size);
-  close(fds[0]);
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return busca_diag_set(diag, BUSCA_ERR_IO, "waitpid: %s", strerror(errno));
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return BUSCA_OK;
-  if (WIFEXITED(status))
-    return busca_diag_set(diag, BUSCA_ERR_SUMO, "%s exited with status %d: %s", prog,
-                          WEXITSTATUS(status), error_line(out));
-  return busca_diag_set(diag, BUSCA_ERR_SUMO, "%s was killed by signal %d", prog,
-                        WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
 static busca_status run_netconvert(const busca_net_def *def, const tmpfiles *t, busca_diag *diag) {
   const char *prog = def->netconvert ? def->netconvert : "netconvert";
-  char out[OUTPUT_KEEP];
   char *argv[] = {(char *)prog,   "--node-files",
                   (char *)t->nod, "--edge-files",
                   (char *)t->edg, "--output-file",
@@ -409,7 +345,7 @@ static busca_status run_netconvert(const busca_net_def *def, const tmpfiles *t, 
                   "true",         "--xml-validation",
                   "never",        "--no-warnings",
                   "true",         NULL};
-  return spawn_and_wait(prog, argv, out, sizeof out, diag);
+  return busca_spawn_run(argv, diag);
 }
 
 static busca_status write_plain(const busca_net_def *def, const char *dir, tmpfiles *t,
