@@ -170,6 +170,11 @@ static void row_observables(out *o, const busca_observables *v, int lanes) {
 }
 
 size_t busca_csv_row_format(const busca_csv_row *row, char *buf, size_t size) {
+  return busca_csv_row_format_unset(row, NULL, buf, size);
+}
+
+size_t busca_csv_row_format_unset(const busca_csv_row *row, const unsigned char *unset,
+                                  char *buf, size_t size) {
   out o = {buf, size, 0, 0};
   field_str(&o, row->model);
   field_str(&o, row->car_following);
@@ -180,7 +185,8 @@ size_t busca_csv_row_format(const busca_csv_row *row, char *buf, size_t size) {
   const busca_param_info *table = busca_params_table(&n);
   char value[128];
   for (size_t i = 0; i < n; ++i) {
-    busca_params_format(row->params, &table[i], value, sizeof value);
+    if (unset && unset[i]) value[0] = '\0';
+    else busca_params_format(row->params, &table[i], value, sizeof value);
     field_str(&o, value);
   }
   row_observables(&o, row->obs, row->params->road.lanes);

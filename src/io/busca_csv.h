@@ -59,6 +59,12 @@ size_t busca_csv_header_format(char *buf, size_t size);
  * format in parallel and write under a lock. */
 size_t busca_csv_row_format(const busca_csv_row *row, char *buf, size_t size);
 
+/* The same with some parameter columns left empty: unset has one flag per
+ * busca_params_table() entry, 1 for a parameter that does not apply to the
+ * row (e.g. cells for a SUMO scenario of the user's); NULL: none. */
+size_t busca_csv_row_format_unset(const busca_csv_row *row, const unsigned char *unset,
+                                  char *buf, size_t size);
+
 /* Writes the header line plus "\n"; BUSCA_ERR_IO on a stream error. */
 busca_status busca_csv_write_header(FILE *fp);
 
