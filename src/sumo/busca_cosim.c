@@ -19,9 +19,14 @@
 #include "busca_rng.h"
 #include "busca_road.h"
 #include "busca_sumo.h"
+#include "busca_sumocfg.h"
 
-/* Laps of a loop route; refreshed when fewer than two are left. */
+/* Laps of a loop route: at least LOOP_LAPS, and enough for a vehicle at
+ * vmax to drive the whole run (so that the kept files run in plain SUMO),
+ * up to LOOP_EDGES_MAX edges per route; refreshed when fewer than two laps
+ * are left (only runs longer than that limit need it). */
 #define LOOP_LAPS 8
+#define LOOP_EDGES_MAX 100000
 /* Vehicle body and gap (m): length 5 + minGap 0.5 = one cell. */
 #define VEH_LENGTH 5.0
 #define VEH_MIN_GAP 0.5
@@ -39,6 +44,7 @@ struct busca_cosim {
   int32_t trial;
   busca_net_def net;
   int edges, lanes, cells, k; /* k = SUMO steps per CA step */
+  int laps;                   /* laps of each loop route */
   double ring, dt, a_ms;      /* ring length m, step s, a_dec in m/s^2 */
   int window;                 /* bus look-ahead, cells */
   char net_path[4096], add_path[4096];
@@ -324,7 +330,7 @@ static void write_bus_stops(FILE *fp, const busca_cosim *c) {
 static void write_routes(FILE *fp, const busca_cosim *c) {
   for (int e = 0; e < c->edges; ++e) {
     fprintf(fp, "  <route id=\"loop%d\" edges=\"", e);
-    for (int k = 0; k <= LOOP_LAPS * c->edges; ++k)
+    for (int k = 0; k <= c->laps * c->edges; ++k)
       fprintf(fp, k ? " e%d" : "e%d", (e + k) % c->edges);
     fputs("\"/>\n", fp);
   }
@@ -358,13 +364,36 @@ static busca_status write_additional(busca_cosim *c, double tau, busca_diag *dia
   return busca_atomic_commit(a, diag);
 }
 
+/* SUMO's own stream (sigma) from (seed, trial), as a positive int. */
+int busca_cosim_sumo_seed(uint64_t seed, int32_t trial) {
+  busca_rng r;
+  busca_rng_seed(&r, seed, (uint64_t)trial);
+  return (int)(busca_rng_next(&r) >> 34);
+}
+
+static int sumo_seed(const busca_cosim *c) { return busca_cosim_sumo_seed(c->p.seed, c->trial); }
+
+/* ring.sumocfg beside the network and additional file: the same SUMO run in
+ * plain sumo / sumo-gui (without the controller's passengers and stops). */
+static busca_status write_config(const busca_cosim *c, busca_diag *diag) {
+  char path[4200], comment[256];
+  const char *net = strrchr(c->net_path, '/'), *add = strrchr(c->add_path, '/');
+  const char *adds[] = {add ? add + 1 : c->add_path};
+  snprintf(path, sizeof path, "%s/ring.sumocfg", c->def.work_dir);
+  snprintf(comment, sizeof comment,
+           "busca sumo: ring of %d cells x %d lanes, trial %d; plain SUMO runs the vehicles, "
+           "not busca's passengers and stops",
+           c->cells, c->lanes, (int)c->trial);
+  busca_sumocfg_out o = {net ? net + 1 : c->net_path, NULL, 0, adds, 1, 0,
+                         (double)(c->p.transient + c->p.steps) * BUSCA_STEP_SECONDS, c->dt, -1,
+                         sumo_seed(c), comment};
+  return busca_sumocfg_write(path, &o, diag);
+}
+
 static busca_status start_sumo(busca_cosim *c, busca_diag *diag) {
   char step[32], seed[32];
   snprintf(step, sizeof step, "%.3f", c->dt);
-  /* SUMO's own stream (sigma) from (seed, trial), as a positive int */
-  busca_rng r;
-  busca_rng_seed(&r, c->p.seed, (uint64_t)c->trial);
-  snprintf(seed, sizeof seed, "%d", (int)(busca_rng_next(&r) >> 34));
+  snprintf(seed, sizeof seed, "%d", sumo_seed(c));
   const char *opts[] = {"-n",
                         c->net_path,
                         "-a",
@@ -447,7 +476,7 @@ static busca_status setup_vehicles(busca_cosim *c, busca_diag *diag) {
   if (st == BUSCA_OK) st = check_inserted(c, diag);
   for (int32_t i = 0; st == BUSCA_OK && i < c->n; ++i) {
     c->dist_prev[i] = c->dist[i];
-    c->refresh_at[i] = (LOOP_LAPS - 2) * c->ring;
+    c->refresh_at[i] = (c->laps - 2) * c->ring;
     c->target[i] = -1;
     c->last_passed[i] = -1;
     c->stop_pos[i] = c->stop_time[i] = c->leave_time[i] = NAN;
@@ -494,6 +523,9 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
   c->window = (int)ceil(reach / BUSCA_CELL_METRES) + 1;
   if (c->window < 2 * c->p.road.vmax) c->window = 2 * c->p.road.vmax;
   if (c->window > c->cells) c->window = c->cells;
+  double run_m = vmax_ms * BUSCA_STEP_SECONDS * (double)(c->p.transient + c->p.steps);
+  double laps = ceil(run_m / c->ring) + 3, most = floor(LOOP_EDGES_MAX / (double)c->edges);
+  c->laps = (int)(laps < LOOP_LAPS ? LOOP_LAPS : laps > most ? most : laps);
   c->alpha_threshold = busca_rng_threshold(c->p.road.alpha);
   /* the passenger stream: (seed, trial) shifted off the placement stream */
   busca_rng_seed(&c->rng, c->p.seed ^ 0x5eed5eed5eed5eedull, (uint64_t)trial);
@@ -508,6 +540,7 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
     st = busca_net_write(&c->net, c->net_path, diag);
   }
   if (st == BUSCA_OK) st = write_additional(c, tau, diag);
+  if (st == BUSCA_OK) st = write_config(c, diag);
   if (st == BUSCA_OK) st = start_sumo(c, diag);
   if (st == BUSCA_OK) st = setup_vehicles(c, diag);
   if (st != BUSCA_OK) {
@@ -842,7 +875,7 @@ static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag
   return st;
 }
 
-/* Loops last LOOP_LAPS laps: give a vehicle a fresh one from its current
+/* Loops last c->laps laps: give a vehicle a fresh one from its current
  * edge when fewer than two are left (buses only while free, so no stop is
  * lost with the old route). */
 static busca_status refresh_routes(busca_cosim *c, busca_diag *diag) {
@@ -858,7 +891,7 @@ static busca_status refresh_routes(busca_cosim *c, busca_diag *diag) {
     st = busca_sumo_vehicle_set_route_id(c->handles[i], route, diag);
     if (st != BUSCA_OK) return st;
     log_command(c, BUSCA_COSIM_CMD_ROUTE, i, e, 0, 0);
-    c->refresh_at[i] = c->dist[i] + (LOOP_LAPS - 2) * c->ring;
+    c->refresh_at[i] = c->dist[i] + (c->laps - 2) * c->ring;
     c->totals.route_refreshes++;
   }
   return BUSCA_OK;

@@ -99,6 +99,10 @@ busca_status busca_cosim_check_car_following(const char *name, busca_diag *diag)
  * 0.165, 0.15, 0.11, 0.075, 0.066, 0.055, 0.05, ..., 0.001). */
 busca_status busca_cosim_check_step_length(double step_length, busca_diag *diag);
 
+/* SUMO's --seed for realisation `trial` of a scenario with seed `seed`
+ * (drawn from the stream (seed, trial), a positive int). */
+int busca_cosim_sumo_seed(uint64_t seed, int32_t trial);
+
 /* Checks every field (parameters resolved, model, step, sigma, work_dir). */
 busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag);
 
