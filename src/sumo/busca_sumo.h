@@ -144,6 +144,11 @@ busca_status busca_sumo_edge_lane_count(const char *edge_id, int *lanes,
 busca_status busca_sumo_lane_info(const char *lane_id, double *length, int *bus_allowed,
                                   busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
+/* Whether vehicles of class vclass ("passenger", "bus", ...) may use the
+ * lane. */
+busca_status busca_sumo_lane_allows(const char *lane_id, const char *vclass, int *allowed,
+                                    busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
 /* Vehicles on a lane and their mean speed (m/s) in the last step. */
 busca_status busca_sumo_lane_stats(const char *lane_id, int *vehicles, double *mean_speed,
                                    busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
@@ -229,13 +234,16 @@ busca_status busca_sumo_colliding_ids(char *buf, size_t size, int *count,
 /* ---- one vehicle ------------------------------------------------------ */
 
 /* Adds a stop with the front at pos (m) on registered edge `edge`, lane
- * `lane`, for duration s (>= 0), flags BUSCA_SUMO_STOP_*. */
+ * `lane`, for duration s (>= 0), flags BUSCA_SUMO_STOP_*. Setting a stop
+ * the vehicle already has (same place) changes its duration instead,
+ * counted from the stop's arrival, also while the vehicle stands there. */
 busca_status busca_sumo_vehicle_set_stop(int handle, int edge, double pos, int lane,
                                          double duration, int flags,
                                          busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
 /* Adds a stop at the additional file's <busStop id="stop_id"> for
- * duration s (>= 0): the vehicle stops with its front at the stop's end. */
+ * duration s (>= 0): the vehicle stops with its front at the stop's end.
+ * As above, setting it again changes the duration of that stop. */
 busca_status busca_sumo_vehicle_set_bus_stop(int handle, const char *stop_id, double duration,
                                              busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
@@ -289,6 +297,133 @@ busca_status busca_sumo_vehicle_route_index(int handle, int *index,
  * be NULL. */
 busca_status busca_sumo_vehicle_xy(int handle, double *x, double *y, double *angle,
                                    busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* ---- any scenario: network, stops, types, events ------------------------
+ * For controllers of a user's scenario (busca_netsim): edges, lanes and
+ * vehicles are addressed by the same integer indices as above. Strings
+ * returned as const char * stay valid until busca_sumo_close. */
+
+/* Registers every edge of the network (internal junction edges ":..."
+ * included) in SUMO's list order, replacing any earlier list. */
+busca_status busca_sumo_edges_register_all(busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Id of registered edge e, or NULL. */
+const char *busca_sumo_edge_id(int edge) BUSCA_SUMO_NOEXCEPT;
+
+/* Registered index of an edge id, -1 if unknown. */
+int busca_sumo_edge_find(const char *edge_id) BUSCA_SUMO_NOEXCEPT;
+
+/* Lanes that lane (edge, lane) leads to, at most cap: the lane after the
+ * junction (to_edge, to_lane) and the internal lane on the way (via_edge,
+ * via_lane; -1 when the connection has none). Arrays may be NULL when cap
+ * is 0 (then *n is the count). */
+busca_status busca_sumo_lane_links(int edge, int lane, int cap, int *to_edge, int *to_lane,
+                                   int *via_edge, int *via_lane, int *n,
+                                   busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Vehicles on lane (edge, lane) in the last step, at most cap: their
+ * handles (-1 for a vehicle never registered) and positions of the front
+ * on the lane (m); *n is the number on the lane. */
+busca_status busca_sumo_lane_vehicles(int edge, int lane, int cap, int *handles, double *pos,
+                                      int *n, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* The step length of the running simulation, s. */
+busca_status busca_sumo_delta_t(double *dt, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* The scenario's <busStop>s: their number, then each one's id, registered
+ * edge, lane index and extent (m). */
+busca_status busca_sumo_bus_stop_count(int *n, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+busca_status busca_sumo_bus_stop_get(int k, const char **id, int *edge, int *lane,
+                                     double *start_pos, double *end_pos,
+                                     busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* The vehicle types loaded so far: their number, then each one's id,
+ * vClass and maximum speed (m/s). */
+busca_status busca_sumo_vtype_count(int *n, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+busca_status busca_sumo_vtype_get(int k, const char **id, const char **vclass,
+                                  double *max_speed, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Sets a type's driver imperfection (sigma, 0..1). */
+busca_status busca_sumo_vtype_set_sigma(const char *type_id, double sigma,
+                                        busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* What happened in the last step. Departed vehicles are registered by
+ * this call (handles in SUMO's insertion order); the other lists hold
+ * registered handles only. The arrays stay valid until the next call. */
+typedef struct busca_sumo_events {
+  int departed_count;
+  const int *departed;
+  int arrived_count;
+  const int *arrived;
+  int teleport_start_count; /* vehicles that began a teleport */
+  const int *teleport_start;
+  int teleport_end_count; /* vehicles that came back */
+  const int *teleport_end;
+  int colliding; /* vehicles in collisions */
+} busca_sumo_events;
+busca_status busca_sumo_events_read(busca_sumo_events *out, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* A registered vehicle's type id, vClass, line ("" if none) and maximum
+ * speed (m/s); any output may be NULL. Strings stay valid until close. */
+busca_status busca_sumo_vehicle_info(int handle, const char **type_id, const char **vclass,
+                                     const char **line, double *max_speed,
+                                     busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* The vehicle's route as registered edge indices (at most cap; *n is its
+ * length) and its current index in it. */
+busca_status busca_sumo_vehicle_route_edges(int handle, int cap, int *edges, int *n,
+                                            busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Route indices (Vehicle::getRouteIndex; on a junction's internal lane the
+ * index of the edge before it) of handles[0..n-1] into index[h]; -1 for a
+ * vehicle not in the network. One getter per vehicle. */
+busca_status busca_sumo_read_route_index(int n, const int *handles, int *index,
+                                         busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Registered edge (-1 off the network), lane index and lane position (m)
+ * of one vehicle; outputs may be NULL. */
+busca_status busca_sumo_vehicle_where(int handle, int *edge, int *lane, double *pos,
+                                      busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Distance (m) the vehicle's front drives along its route to position pos
+ * on lane `lane` of registered edge `edge` (the first time its route gets
+ * there), NaN if its route does not get there. */
+busca_status busca_sumo_vehicle_driving_distance(int handle, int edge, double pos, int lane,
+                                                 double *distance,
+                                                 busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* A stop still ahead of (or being made by) a vehicle. */
+typedef struct busca_sumo_stop {
+  char place[128];  /* busStop id, "" for a stop at a lane position */
+  int edge, lane;   /* registered edge index (-1 if unknown), lane index */
+  double end_pos;   /* m */
+  double duration;  /* s, NaN if none */
+  double until;     /* s, NaN if none */
+  int flags;        /* SUMO's stop flags */
+} busca_sumo_stop;
+
+/* The vehicle's next stops (at most cap; *n is how many it has). */
+busca_status busca_sumo_vehicle_stops(int handle, int cap, busca_sumo_stop *stops, int *n,
+                                      busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Removes every stop ahead at a <busStop> (those of the scenario's
+ * routes); *removed (may be NULL) counts them. */
+busca_status busca_sumo_vehicle_remove_bus_stops(int handle, int *removed,
+                                                 busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Cancels the vehicle's stop at <busStop> bus_stop (or, with bus_stop
+ * NULL, its stop at lane position pos of edge `edge`): resumes it if it is
+ * stopped there, else removes that stop. A no-op if it has none there. */
+busca_status busca_sumo_vehicle_cancel_stop_at(int handle, const char *bus_stop, int edge,
+                                               double pos, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Makes the vehicle's stop at <busStop> bus_stop (or, with bus_stop NULL,
+ * at lane position pos of edge `edge`) last at least duration s from its
+ * arrival, keeping its other settings (until, flags); a no-op if it has no
+ * stop there. */
+busca_status busca_sumo_vehicle_extend_stop(int handle, const char *bus_stop, int edge,
+                                            double pos, double duration,
+                                            busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
 #ifdef __cplusplus
 }

@@ -61,6 +61,14 @@ struct Session {
   std::vector<std::string> edges;   /* edge index -> id */
   std::unordered_map<std::string, int> edge_of;
   busca_sumo_read_mode read_mode = BUSCA_SUMO_READ_GETTERS;
+  /* any-scenario queries (busca_netsim): caches, cleared at close */
+  std::vector<std::string> info_type, info_vclass, info_line; /* handle -> */
+  std::vector<char> info_known;                               /* handle -> filled */
+  std::vector<std::string> stop_ids, stop_lanes;              /* bus stops */
+  bool stops_read = false;
+  std::vector<std::string> type_ids, type_vclass;             /* vehicle types */
+  std::vector<double> type_speed;
+  std::vector<int> ev_departed, ev_arrived, ev_tp_start, ev_tp_end;
   pid_t child = -1; /* libtraci: the sumo process we started */
   bool wait_child = false; /* libtraci: a sumo-gui that stays open: wait for it */
 };
@@ -225,6 +233,20 @@ int edge_index(size_t h, const std::string &road) {
 }
 
 void forget_session() {
+  g.info_type.clear();
+  g.info_vclass.clear();
+  g.info_line.clear();
+  g.info_known.clear();
+  g.stop_ids.clear();
+  g.stop_lanes.clear();
+  g.stops_read = false;
+  g.type_ids.clear();
+  g.type_vclass.clear();
+  g.type_speed.clear();
+  g.ev_departed.clear();
+  g.ev_arrived.clear();
+  g.ev_tp_start.clear();
+  g.ev_tp_end.clear();
   g.vehicles.clear();
   g.vehicle_of.clear();
   g.edge_hint.clear();
@@ -743,6 +765,95 @@ void cancel_stop(const std::string &id) {
   if (!sumo::Vehicle::getStops(id, 1).empty()) sumo::Vehicle::replaceStop(id, 0, "");
 }
 
+
+/* ---- any scenario ------------------------------------------------------- */
+
+/* Whether a lane admits vehicles of class vclass (SUMO's allow/disallow). */
+bool lane_allows(const std::string &lane_id, const std::string &vclass) {
+  std::vector<std::string> allowed = sumo::Lane::getAllowed(lane_id);
+  std::vector<std::string> denied = sumo::Lane::getDisallowed(lane_id);
+  bool ok = allowed.empty();
+  for (const std::string &c : allowed) ok = ok || c == vclass;
+  for (const std::string &c : denied) ok = ok && c != vclass;
+  return ok;
+}
+
+/* "edge_k" -> registered edge index and k; false if not of that form. */
+bool split_lane(const std::string &lane_id, int *edge_out, int *lane_out) {
+  size_t u = lane_id.rfind('_');
+  if (u == std::string::npos || u + 1 >= lane_id.size()) return false;
+  auto it = g.edge_of.find(lane_id.substr(0, u));
+  if (it == g.edge_of.end()) return false;
+  char *end = nullptr;
+  long k = std::strtol(lane_id.c_str() + u + 1, &end, 10);
+  if (end == nullptr || *end != '\0' || k < 0) return false;
+  *edge_out = it->second;
+  *lane_out = static_cast<int>(k);
+  return true;
+}
+
+std::string lane_name(int edge_index_, int lane) {
+  if (lane < 0) throw Error{BUSCA_ERR_RANGE, "lane index " + std::to_string(lane) + " < 0"};
+  return edge(edge_index_) + "_" + std::to_string(lane);
+}
+
+int handle_of(const std::string &id) {
+  auto it = g.vehicle_of.find(id);
+  return it == g.vehicle_of.end() ? -1 : it->second;
+}
+
+double valid_or_nan(double v) { return v <= libsumo::INVALID_DOUBLE_VALUE / 2 ? NaN : v; }
+
+void read_bus_stops() {
+  if (g.stops_read) return;
+  std::vector<std::string> ids = sumo::BusStop::getIDList();
+  std::vector<std::string> lanes;
+  for (const std::string &id : ids) lanes.push_back(sumo::BusStop::getLaneID(id));
+  g.stop_ids = std::move(ids);
+  g.stop_lanes = std::move(lanes);
+  g.stops_read = true;
+}
+
+void fill_info(int h) {
+  size_t k = static_cast<size_t>(h);
+  if (g.info_known.size() <= k) {
+    g.info_known.resize(g.vehicles.size(), 0);
+    g.info_type.resize(g.vehicles.size());
+    g.info_vclass.resize(g.vehicles.size());
+    g.info_line.resize(g.vehicles.size());
+  }
+  if (g.info_known[k]) return;
+  const std::string &id = g.vehicles[k];
+  g.info_type[k] = sumo::Vehicle::getTypeID(id);
+  g.info_vclass[k] = sumo::VehicleType::getVehicleClass(g.info_type[k]);
+  g.info_line[k] = sumo::Vehicle::getLine(id);
+  g.info_known[k] = 1;
+}
+
+void to_handles(const std::vector<std::string> &ids, std::vector<int> &out, bool add) {
+  out.clear();
+  for (const std::string &id : ids) {
+    int h = add ? register_vehicle(id) : handle_of(id);
+    if (h >= 0) out.push_back(h);
+  }
+}
+
+/* Index of the vehicle's stop at bus_stop (or at edge/pos), -1 if none. */
+int find_stop(const std::vector<libsumo::TraCINextStopData> &stops, const char *bus_stop,
+              int edge_index_, double pos) {
+  for (size_t k = 0; k < stops.size(); k++) {
+    const libsumo::TraCINextStopData &d = stops[k];
+    if (bus_stop != nullptr) {
+      if (d.stoppingPlaceID == bus_stop) return static_cast<int>(k);
+      continue;
+    }
+    int e = -1, l = -1;
+    if (d.stoppingPlaceID.empty() && split_lane(d.lane, &e, &l) && e == edge_index_ &&
+        std::fabs(d.endPos - pos) < 0.1)
+      return static_cast<int>(k);
+  }
+  return -1;
+}
 } // namespace
 
 /* ======================================================================== */
@@ -843,14 +954,16 @@ busca_status busca_sumo_lane_info(const char *lane_id, double *length, int *bus_
     std::string id = require_str(lane_id, "lane id");
     double len = sumo::Lane::getLength(id);
     if (length) *length = len;
-    if (bus_allowed) {
-      std::vector<std::string> allowed = sumo::Lane::getAllowed(id);
-      std::vector<std::string> denied = sumo::Lane::getDisallowed(id);
-      bool ok = allowed.empty();
-      for (const std::string &c : allowed) ok = ok || c == "bus";
-      for (const std::string &c : denied) ok = ok && c != "bus";
-      *bus_allowed = ok ? 1 : 0;
-    }
+    if (bus_allowed) *bus_allowed = lane_allows(id, "bus") ? 1 : 0;
+  });
+}
+
+busca_status busca_sumo_lane_allows(const char *lane_id, const char *vclass, int *allowed,
+                                    busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_lane_allows", [&] {
+    require_out(allowed, "allowed");
+    require_running();
+    *allowed = lane_allows(require_str(lane_id, "lane id"), require_str(vclass, "vClass")) ? 1 : 0;
   });
 }
 
@@ -1112,6 +1225,313 @@ busca_status busca_sumo_vehicle_xy(int handle, double *x, double *y, double *ang
     if (x) *x = p.x;
     if (y) *y = p.y;
     if (angle) *angle = sumo::Vehicle::getAngle(id);
+  });
+}
+
+busca_status busca_sumo_edges_register_all(busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_edges_register_all", [&] {
+    require_running();
+    std::vector<std::string> ids = sumo::Edge::getIDList();
+    std::unordered_map<std::string, int> index;
+    for (size_t i = 0; i < ids.size(); i++) index.emplace(ids[i], static_cast<int>(i));
+    g.edges = std::move(ids);
+    g.edge_of = std::move(index);
+    for (int &hint : g.edge_hint) hint = -1;
+  });
+}
+
+const char *busca_sumo_edge_id(int e) noexcept {
+  if (e < 0 || e >= static_cast<int>(g.edges.size())) return nullptr;
+  return g.edges[static_cast<size_t>(e)].c_str();
+}
+
+int busca_sumo_edge_find(const char *edge_id) noexcept {
+  if (edge_id == nullptr) return -1;
+  try {
+    auto it = g.edge_of.find(edge_id);
+    return it == g.edge_of.end() ? -1 : it->second;
+  } catch (...) {
+    return -1;
+  }
+}
+
+busca_status busca_sumo_lane_links(int edge_index_, int lane, int cap, int *to_edge,
+                                   int *to_lane, int *via_edge, int *via_lane, int *n,
+                                   busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_lane_links", [&] {
+    require_running();
+    require_out(n, "n");
+    std::vector<libsumo::TraCIConnection> links = sumo::Lane::getLinks(lane_name(edge_index_, lane));
+    *n = static_cast<int>(links.size());
+    for (int k = 0; k < cap && k < *n; k++) {
+      const libsumo::TraCIConnection &c = links[static_cast<size_t>(k)];
+      int e = -1, l = -1, ve = -1, vl = -1;
+      split_lane(c.approachedLane, &e, &l);
+      if (!c.approachedInternal.empty()) split_lane(c.approachedInternal, &ve, &vl);
+      if (to_edge) to_edge[k] = e;
+      if (to_lane) to_lane[k] = l;
+      if (via_edge) via_edge[k] = ve;
+      if (via_lane) via_lane[k] = vl;
+    }
+  });
+}
+
+busca_status busca_sumo_lane_vehicles(int edge_index_, int lane, int cap, int *handles,
+                                      double *pos, int *n, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_lane_vehicles", [&] {
+    require_running();
+    require_out(n, "n");
+    std::vector<std::string> ids = sumo::Lane::getLastStepVehicleIDs(lane_name(edge_index_, lane));
+    *n = static_cast<int>(ids.size());
+    for (int k = 0; k < cap && k < *n; k++) {
+      const std::string &id = ids[static_cast<size_t>(k)];
+      if (handles) handles[k] = handle_of(id);
+      if (pos) pos[k] = sumo::Vehicle::getLanePosition(id);
+    }
+  });
+}
+
+busca_status busca_sumo_delta_t(double *dt, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_delta_t", [&] {
+    require_out(dt, "dt");
+    require_running();
+    *dt = sumo::Simulation::getDeltaT();
+  });
+}
+
+busca_status busca_sumo_bus_stop_count(int *n, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_bus_stop_count", [&] {
+    require_out(n, "n");
+    require_running();
+    read_bus_stops();
+    *n = static_cast<int>(g.stop_ids.size());
+  });
+}
+
+busca_status busca_sumo_bus_stop_get(int k, const char **id, int *edge_out, int *lane,
+                                     double *start_pos, double *end_pos,
+                                     busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_bus_stop_get", [&] {
+    require_running();
+    read_bus_stops();
+    if (k < 0 || k >= static_cast<int>(g.stop_ids.size()))
+      throw Error{BUSCA_ERR_RANGE, "bus stop " + std::to_string(k) + " out of range"};
+    const std::string &sid = g.stop_ids[static_cast<size_t>(k)];
+    int e = -1, l = -1;
+    if (!split_lane(g.stop_lanes[static_cast<size_t>(k)], &e, &l))
+      throw Error{BUSCA_ERR_SUMO, "bus stop '" + sid + "': lane '" +
+                                      g.stop_lanes[static_cast<size_t>(k)] +
+                                      "' is not on a registered edge"};
+    if (id) *id = sid.c_str();
+    if (edge_out) *edge_out = e;
+    if (lane) *lane = l;
+    if (start_pos) *start_pos = sumo::BusStop::getStartPos(sid);
+    if (end_pos) *end_pos = sumo::BusStop::getEndPos(sid);
+  });
+}
+
+busca_status busca_sumo_vtype_count(int *n, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vtype_count", [&] {
+    require_out(n, "n");
+    require_running();
+    std::vector<std::string> ids = sumo::VehicleType::getIDList();
+    std::vector<std::string> vclass;
+    std::vector<double> speed;
+    for (const std::string &id : ids) {
+      vclass.push_back(sumo::VehicleType::getVehicleClass(id));
+      speed.push_back(sumo::VehicleType::getMaxSpeed(id));
+    }
+    g.type_ids = std::move(ids);
+    g.type_vclass = std::move(vclass);
+    g.type_speed = std::move(speed);
+    *n = static_cast<int>(g.type_ids.size());
+  });
+}
+
+busca_status busca_sumo_vtype_get(int k, const char **id, const char **vclass, double *max_speed,
+                                  busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vtype_get", [&] {
+    require_running();
+    if (k < 0 || k >= static_cast<int>(g.type_ids.size()))
+      throw Error{BUSCA_ERR_RANGE, "vehicle type " + std::to_string(k) +
+                                       " out of range (call busca_sumo_vtype_count first)"};
+    size_t i = static_cast<size_t>(k);
+    if (id) *id = g.type_ids[i].c_str();
+    if (vclass) *vclass = g.type_vclass[i].c_str();
+    if (max_speed) *max_speed = g.type_speed[i];
+  });
+}
+
+busca_status busca_sumo_vtype_set_sigma(const char *type_id, double sigma,
+                                        busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vtype_set_sigma", [&] {
+    require_running();
+    if (!(sigma >= 0 && sigma <= 1)) throw Error{BUSCA_ERR_RANGE, "sigma must be in [0, 1]"};
+    sumo::VehicleType::setImperfection(require_str(type_id, "vehicle type id"), sigma);
+  });
+}
+
+busca_status busca_sumo_events_read(busca_sumo_events *out, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_events_read", [&] {
+    require_out(out, "events");
+    require_running();
+    to_handles(sumo::Simulation::getDepartedIDList(), g.ev_departed, true);
+    to_handles(sumo::Simulation::getArrivedIDList(), g.ev_arrived, false);
+    to_handles(sumo::Simulation::getStartingTeleportIDList(), g.ev_tp_start, false);
+    to_handles(sumo::Simulation::getEndingTeleportIDList(), g.ev_tp_end, false);
+    out->departed_count = static_cast<int>(g.ev_departed.size());
+    out->departed = g.ev_departed.data();
+    out->arrived_count = static_cast<int>(g.ev_arrived.size());
+    out->arrived = g.ev_arrived.data();
+    out->teleport_start_count = static_cast<int>(g.ev_tp_start.size());
+    out->teleport_start = g.ev_tp_start.data();
+    out->teleport_end_count = static_cast<int>(g.ev_tp_end.size());
+    out->teleport_end = g.ev_tp_end.data();
+    out->colliding = sumo::Simulation::getCollidingVehiclesNumber();
+  });
+}
+
+busca_status busca_sumo_vehicle_info(int handle, const char **type_id, const char **vclass,
+                                     const char **line, double *max_speed,
+                                     busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_info", [&] {
+    const std::string &id = vehicle(handle);
+    fill_info(handle);
+    size_t k = static_cast<size_t>(handle);
+    if (type_id) *type_id = g.info_type[k].c_str();
+    if (vclass) *vclass = g.info_vclass[k].c_str();
+    if (line) *line = g.info_line[k].c_str();
+    if (max_speed) *max_speed = sumo::Vehicle::getMaxSpeed(id);
+  });
+}
+
+busca_status busca_sumo_vehicle_route_edges(int handle, int cap, int *edges, int *n,
+                                            busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_route_edges", [&] {
+    require_out(n, "n");
+    std::vector<std::string> route = sumo::Vehicle::getRoute(vehicle(handle));
+    *n = static_cast<int>(route.size());
+    for (int k = 0; k < cap && k < *n; k++) {
+      auto it = g.edge_of.find(route[static_cast<size_t>(k)]);
+      edges[k] = it == g.edge_of.end() ? -1 : it->second;
+    }
+  });
+}
+
+busca_status busca_sumo_read_route_index(int n, const int *handles, int *index,
+                                         busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_read_route_index", [&] {
+    require_running();
+    if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
+    if (n > 0) {
+      require_out(handles, "handles");
+      require_out(index, "index");
+    }
+    for (int k = 0; k < n; k++) vehicle(handles[k]);
+    for (int k = 0; k < n; k++) {
+      size_t h = static_cast<size_t>(handles[k]);
+      try {
+        index[h] = sumo::Vehicle::getRouteIndex(g.vehicles[h]);
+      } catch (const libsumo::TraCIException &) {
+        index[h] = -1;
+      }
+    }
+  });
+}
+
+busca_status busca_sumo_vehicle_where(int handle, int *edge_out, int *lane, double *pos,
+                                      busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_where", [&] {
+    const std::string &id = vehicle(handle);
+    int e = edge_index(static_cast<size_t>(handle), sumo::Vehicle::getRoadID(id));
+    if (edge_out) *edge_out = e;
+    if (lane) *lane = e < 0 ? -1 : sumo::Vehicle::getLaneIndex(id);
+    if (pos) *pos = e < 0 ? NaN : sumo::Vehicle::getLanePosition(id);
+  });
+}
+
+busca_status busca_sumo_vehicle_driving_distance(int handle, int edge_index_, double pos,
+                                                 int lane, double *distance,
+                                                 busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_driving_distance", [&] {
+    require_out(distance, "distance");
+    const std::string &id = vehicle(handle);
+    *distance = valid_or_nan(sumo::Vehicle::getDrivingDistance(id, edge(edge_index_), pos, lane));
+  });
+}
+
+busca_status busca_sumo_vehicle_stops(int handle, int cap, busca_sumo_stop *stops, int *n,
+                                      busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_stops", [&] {
+    require_out(n, "n");
+    std::vector<libsumo::TraCINextStopData> all = sumo::Vehicle::getStops(vehicle(handle), 0);
+    *n = static_cast<int>(all.size());
+    for (int k = 0; k < cap && k < *n; k++) {
+      const libsumo::TraCINextStopData &d = all[static_cast<size_t>(k)];
+      busca_sumo_stop &o = stops[k];
+      std::snprintf(o.place, sizeof o.place, "%s", d.stoppingPlaceID.c_str());
+      o.edge = o.lane = -1;
+      split_lane(d.lane, &o.edge, &o.lane);
+      o.end_pos = d.endPos;
+      o.duration = valid_or_nan(d.duration);
+      o.until = valid_or_nan(d.until);
+      o.flags = d.stopFlags;
+    }
+  });
+}
+
+busca_status busca_sumo_vehicle_remove_bus_stops(int handle, int *removed,
+                                                 busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_remove_bus_stops", [&] {
+    const std::string &id = vehicle(handle);
+    std::vector<libsumo::TraCINextStopData> all = sumo::Vehicle::getStops(id, 0);
+    int count = 0;
+    for (size_t k = all.size(); k-- > 0;) {
+      if (!(all[k].stopFlags & libsumo::STOP_BUS_STOP)) continue;
+      if (k == 0 && (sumo::Vehicle::getStopState(id) & BUSCA_SUMO_STOPSTATE_STOPPED))
+        sumo::Vehicle::resume(id);
+      else
+        sumo::Vehicle::replaceStop(id, static_cast<int>(k), "");
+      count++;
+    }
+    if (removed) *removed = count;
+  });
+}
+
+busca_status busca_sumo_vehicle_cancel_stop_at(int handle, const char *bus_stop, int edge_index_,
+                                               double pos, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_cancel_stop_at", [&] {
+    const std::string &id = vehicle(handle);
+    std::vector<libsumo::TraCINextStopData> all = sumo::Vehicle::getStops(id, 0);
+    int k = find_stop(all, bus_stop, edge_index_, pos);
+    if (k < 0) return;
+    if (k == 0 && (sumo::Vehicle::getStopState(id) & BUSCA_SUMO_STOPSTATE_STOPPED))
+      sumo::Vehicle::resume(id);
+    else
+      sumo::Vehicle::replaceStop(id, k, "");
+  });
+}
+
+busca_status busca_sumo_vehicle_extend_stop(int handle, const char *bus_stop, int edge_index_,
+                                            double pos, double duration,
+                                            busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_extend_stop", [&] {
+    const std::string &id = vehicle(handle);
+    std::vector<libsumo::TraCINextStopData> all = sumo::Vehicle::getStops(id, 0);
+    int k = find_stop(all, bus_stop, edge_index_, pos);
+    if (k < 0) return;
+    const libsumo::TraCINextStopData &d = all[static_cast<size_t>(k)];
+    double now = valid_or_nan(d.duration);
+    if (!std::isnan(now) && now >= duration) return;
+    if (bus_stop != nullptr) {
+      sumo::Vehicle::setStop(id, d.stoppingPlaceID, d.endPos, 0, duration, d.stopFlags,
+                             d.startPos, d.until);
+    } else {
+      int e = -1, l = -1;
+      split_lane(d.lane, &e, &l);
+      sumo::Vehicle::setStop(id, edge(e), d.endPos, l, duration, d.stopFlags, d.startPos,
+                             d.until);
+    }
   });
 }
 
