@@ -279,8 +279,9 @@ static void test_long_run(void) {
   CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
 }
 
-/* Loop routes last 8 laps and are refreshed: 25 laps of a 550 m ring by
- * free-flowing vehicles, none arrives (the controller would report it). */
+/* Loop routes last the whole run: 25 laps of a 550 m ring by free-flowing
+ * vehicles with no refresh, none arrives (the controller would report it),
+ * and the work directory holds ring.sumocfg for plain SUMO. */
 static void test_routes(void) {
   busca_diag diag;
   busca_cosim_def d = small_def(100, 1, 1.65);
@@ -300,9 +301,13 @@ static void test_routes(void) {
   busca_cosim_totals_get(c, &t);
   printf("5 buses, %lld route refreshes, speed %.3f cells/step\n", (long long)t.route_refreshes,
          o.speed);
-  CHECK(o.vehicles == 5 && t.route_refreshes >= 15);
-  CHECK(o.speed * 500 > 3 * 6 * 100); /* each vehicle used more than three routes */
+  CHECK(o.vehicles == 5 && t.route_refreshes == 0);
+  CHECK(o.speed * 500 > 3 * 8 * 100); /* each vehicle drove more than 3 x 8 laps */
   CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+  char cfg[4200];
+  struct stat sb;
+  snprintf(cfg, sizeof cfg, "%s/ring.sumocfg", case_dir);
+  CHECK(stat(cfg, &sb) == 0 && sb.st_size > 0);
 }
 
 /* SUMO's own FCD of a run, analysed, gives the controller's flow and speeds
