@@ -121,7 +121,7 @@ busca_status busca_sumocfg_from_files(const char *net, const char *routes,
   return st;
 }
 
-/* ---- reading a .sumocfg --------------------------------------------------- */
+/* ---- reading a .sumocfg ------------------------------------------------------------ */
 
 typedef struct xml_error {
   int set, line;
@@ -255,7 +255,7 @@ busca_status busca_sumocfg_read(const char *path, busca_sumocfg *cfg, busca_diag
   return st;
 }
 
-/* ---- vehicle types ---------------------------------------------------------- */
+/* ---- vehicle types ----------------------------------------------------------------- */
 
 #if LIBXML_VERSION >= 21200
 static void on_reader_error(void *user, const xmlError *e) {
@@ -356,7 +356,7 @@ busca_status busca_sumocfg_vtype_models(const busca_sumocfg *cfg, busca_vtype_mo
   return st;
 }
 
-/* ---- writing ------------------------------------------------------------------ */
+/* ---- writing ----------------------------------------------------------------------- */
 
 /* An XML attribute value: &, <, > and " escaped. */
 static void put_attr(FILE *fp, const char *s) {

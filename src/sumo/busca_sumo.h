@@ -235,8 +235,9 @@ busca_status busca_sumo_colliding_ids(char *buf, size_t size, int *count,
 
 /* Adds a stop with the front at pos (m) on registered edge `edge`, lane
  * `lane`, for duration s (>= 0), flags BUSCA_SUMO_STOP_*. Setting a stop
- * the vehicle already has (same place) changes its duration instead,
- * counted from the stop's arrival, also while the vehicle stands there. */
+ * the vehicle already has (same place) changes its duration instead; while
+ * the vehicle stands there SUMO counts the new duration from now (see
+ * busca_sumo_vehicle_extend_stop). */
 busca_status busca_sumo_vehicle_set_stop(int handle, int edge, double pos, int lane,
                                          double duration, int flags,
                                          busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
@@ -418,9 +419,11 @@ busca_status busca_sumo_vehicle_cancel_stop_at(int handle, const char *bus_stop,
                                                double pos, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
 /* Makes the vehicle's stop at <busStop> bus_stop (or, with bus_stop NULL,
- * at lane position pos of edge `edge`) last at least duration s from its
- * arrival, keeping its other settings (until, flags); a no-op if it has no
- * stop there. */
+ * at lane position pos of edge `edge`), where it stands, end `duration` s
+ * after its arrival, keeping its other settings (until, flags). Never
+ * shortens it (its until, duration or an earlier extension); a no-op if it
+ * has no such stop, has not arrived, or that time has passed. (SUMO takes a
+ * duration set during a stop as the time left from now.) */
 busca_status busca_sumo_vehicle_extend_stop(int handle, const char *bus_stop, int edge,
                                             double pos, double duration,
                                             busca_diag *diag) BUSCA_SUMO_NOEXCEPT;

@@ -69,6 +69,7 @@ struct Session {
   std::vector<std::string> type_ids, type_vclass;             /* vehicle types */
   std::vector<double> type_speed;
   std::vector<int> ev_departed, ev_arrived, ev_tp_start, ev_tp_end;
+  std::unordered_map<int, std::pair<std::string, double>> stop_end; /* extended stops */
   pid_t child = -1; /* libtraci: the sumo process we started */
   bool wait_child = false; /* libtraci: a sumo-gui that stays open: wait for it */
 };
@@ -247,6 +248,7 @@ void forget_session() {
   g.ev_arrived.clear();
   g.ev_tp_start.clear();
   g.ev_tp_end.clear();
+  g.stop_end.clear();
   g.vehicles.clear();
   g.vehicle_of.clear();
   g.edge_hint.clear();
@@ -1261,7 +1263,8 @@ busca_status busca_sumo_lane_links(int edge_index_, int lane, int cap, int *to_e
   return run(diag, "busca_sumo_lane_links", [&] {
     require_running();
     require_out(n, "n");
-    std::vector<libsumo::TraCIConnection> links = sumo::Lane::getLinks(lane_name(edge_index_, lane));
+    std::vector<libsumo::TraCIConnection> links =
+        sumo::Lane::getLinks(lane_name(edge_index_, lane));
     *n = static_cast<int>(links.size());
     for (int k = 0; k < cap && k < *n; k++) {
       const libsumo::TraCIConnection &c = links[static_cast<size_t>(k)];
@@ -1521,16 +1524,26 @@ busca_status busca_sumo_vehicle_extend_stop(int handle, const char *bus_stop, in
     int k = find_stop(all, bus_stop, edge_index_, pos);
     if (k < 0) return;
     const libsumo::TraCINextStopData &d = all[static_cast<size_t>(k)];
-    double now = valid_or_nan(d.duration);
-    if (!std::isnan(now) && now >= duration) return;
+    /* SUMO takes a new duration as what is left from now on; the stop
+     * ends now + left, never earlier than it would have (its until, its
+     * duration from the arrival, or the end set here before) */
+    double arrival = valid_or_nan(d.arrival), now = sumo::Simulation::getTime();
+    if (std::isnan(arrival)) return; /* not there yet */
+    std::string key = d.stoppingPlaceID + "@" + d.lane + "@" + number(d.endPos);
+    double end = arrival + valid_or_nan(d.duration);
+    auto it = g.stop_end.find(handle);
+    if (it != g.stop_end.end() && it->second.first == key) end = it->second.second;
+    if (!std::isnan(valid_or_nan(d.until)) && d.until > end) end = d.until;
+    double want = arrival + duration, left = want - now;
+    if (!(want > end) || !(left > 0)) return;
+    g.stop_end[handle] = std::make_pair(key, want);
     if (bus_stop != nullptr) {
-      sumo::Vehicle::setStop(id, d.stoppingPlaceID, d.endPos, 0, duration, d.stopFlags,
-                             d.startPos, d.until);
+      sumo::Vehicle::setStop(id, d.stoppingPlaceID, d.endPos, 0, left, d.stopFlags, d.startPos,
+                             d.until);
     } else {
       int e = -1, l = -1;
       split_lane(d.lane, &e, &l);
-      sumo::Vehicle::setStop(id, edge(e), d.endPos, l, duration, d.stopFlags, d.startPos,
-                             d.until);
+      sumo::Vehicle::setStop(id, edge(e), d.endPos, l, left, d.stopFlags, d.startPos, d.until);
     }
   });
 }

@@ -13,3 +13,7 @@ target_link_libraries(busca_sumo_traci PUBLIC busca_sumo_bridge_traci busca_io m
 
 add_executable(bench_cosim ${CMAKE_CURRENT_SOURCE_DIR}/bench_cosim.c)
 target_link_libraries(bench_cosim PRIVATE busca_sumo)
+
+# The controller of a user's scenario (busca sumo -c), in both builds.
+target_sources(busca_sumo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/busca_netsim.c)
+target_sources(busca_sumo_traci PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/busca_netsim.c)

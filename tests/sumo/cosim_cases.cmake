@@ -29,3 +29,26 @@ add_test(NAME sumo_cli_gui_xvfb
           ${CMAKE_CURRENT_BINARY_DIR}/cosim_cli_gui_xvfb ${CMAKE_CURRENT_SOURCE_DIR}/../data/sumo)
 set_tests_properties(sumo_cli_gui_xvfb PROPERTIES
   LABELS "sumo;gui" ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# busca sumo -c (the controller of a user's scenario): the hand-made
+# network of tests/data/netsim, built by netconvert at test time into the
+# build tree (fixture netsim_net), then one ctest entry per rule.
+set(BUSCA_NETSIM_DATA ${CMAKE_CURRENT_SOURCE_DIR}/../data/netsim)
+set(BUSCA_NETSIM_NET_DIR ${CMAKE_CURRENT_BINARY_DIR}/netsim_net)
+add_test(NAME sumo_netsim_network
+  COMMAND sh -c "rm -rf '${BUSCA_NETSIM_NET_DIR}' && mkdir -p '${BUSCA_NETSIM_NET_DIR}' && netconvert -c '${BUSCA_NETSIM_DATA}/cross.netccfg' -o '${BUSCA_NETSIM_NET_DIR}/cross.net.xml' && cp '${BUSCA_NETSIM_DATA}/cross.rou.xml' '${BUSCA_NETSIM_DATA}/cross.add.xml' '${BUSCA_NETSIM_DATA}/cross.sumocfg' '${BUSCA_NETSIM_NET_DIR}/'")
+set_tests_properties(sumo_netsim_network PROPERTIES
+  LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_SETUP netsim_net TIMEOUT 120)
+
+set(BUSCA_NETSIM_CASES
+  first_bus full_bus too_late dwell dwell_cell route_end scheduled teleports lanes)
+add_executable(test_netsim ${CMAKE_CURRENT_SOURCE_DIR}/test_netsim.c)
+target_link_libraries(test_netsim PRIVATE busca_sumo busca_io)
+target_compile_definitions(test_netsim PRIVATE ${BUSCA_SUMO_TEST_DEFS}
+  BUSCA_NETSIM_NET="${BUSCA_NETSIM_NET_DIR}/cross.net.xml")
+foreach(case IN LISTS BUSCA_NETSIM_CASES)
+  add_test(NAME sumo_netsim_${case} COMMAND test_netsim ${case})
+  set_tests_properties(sumo_netsim_${case} PROPERTIES
+    LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_REQUIRED netsim_net TIMEOUT 300)
+endforeach()
+
