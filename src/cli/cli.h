@@ -67,4 +67,15 @@ int cli_plot_main(int argc, char **argv);
 int cli_sumo_main(int argc, char **argv);
 int cli_fcd_main(int argc, char **argv);
 
+/* `busca sumo -c SCENARIO.sumocfg` / `--net ...` (cli_netsim.c): whether
+ * argv asks for it, and the command. */
+int cli_netsim_wanted(int argc, char **argv);
+int cli_netsim_main(int argc, char **argv);
+
+/* From cli_sumo.c, for both modes of `busca sumo`: re-executes the command
+ * as busca-gui (the libtraci build) from this program's directory; in
+ * busca-gui, checks for a display and passes --quit-on-end to sumo-gui. */
+int cli_sumo_exec_gui(int argc, char **argv);
+int cli_sumo_gui_ready(int quit_on_end);
+
 #endif

@@ -63,6 +63,8 @@ enum { MAX_OVERRIDES = 64, EXIT_USAGE = 2, EXIT_FAILURE_RUN = 1 };
 static void usage(void) {
   printf(
       "usage: busca sumo [SCENARIO.xml] [OPTIONS]\n"
+      "       busca sumo -c SCENARIO.sumocfg [OPTIONS]   your own SUMO scenario: see\n"
+      "                                                 busca sumo -c x --help\n"
       "\n"
       "Runs realisations of a scenario in SUMO: the same ring, vehicles (placement\n"
       "from the CA's stream (seed, k)) and passenger/pickup rules as the CA, with\n"
@@ -384,7 +386,7 @@ static int parse(int argc, char **argv, sumo_opts *o) {
 
 #ifndef BUSCA_SUMO_GUI
 /* Replaces this process by busca-gui from the same directory. */
-static int exec_gui(int argc, char **argv) {
+int cli_sumo_exec_gui(int argc, char **argv) {
   char self[PATH_MAX], path[PATH_MAX + 16];
   ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
   if (n <= 0) {
@@ -413,14 +415,14 @@ static int exec_gui(int argc, char **argv) {
 
 #ifdef BUSCA_SUMO_GUI
 /* Fails fast when sumo-gui could not open a window. */
-static int gui_ready(const sumo_opts *o) {
+int cli_sumo_gui_ready(int quit_on_end) {
   const char *display = getenv("DISPLAY");
   if (!display || !display[0]) {
     cli_error(CMD, "--gui needs a display, and $DISPLAY is not set (on a headless machine: "
                    "xvfb-run -a busca sumo --gui ...)");
     return 0;
   }
-  if (o->quit_on_end) {
+  if (quit_on_end) {
     static const char *const quit[] = {"--quit-on-end", "true"};
     busca_diag diag;
     if (busca_sumo_set_extra_options(2, quit, &diag) != BUSCA_OK) {
@@ -705,16 +707,17 @@ static int run_command(const sumo_opts *o) {
 }
 
 int cli_sumo_main(int argc, char **argv) {
+  if (cli_netsim_wanted(argc, argv)) return cli_netsim_main(argc, argv); /* -c / --net */
   sumo_opts o;
   int r = parse(argc, argv, &o);
   if (r < 0) usage();
   if (r == 0 && o.gui) {
 #ifdef BUSCA_SUMO_GUI
-    if (!gui_ready(&o)) r = EXIT_USAGE;
+    if (!cli_sumo_gui_ready(o.quit_on_end)) r = EXIT_USAGE;
 #else
     if (!o.dry_run) {
       busca_scenario_free(&o.sc);
-      return exec_gui(argc, argv);
+      return cli_sumo_exec_gui(argc, argv);
     }
 #endif
   }

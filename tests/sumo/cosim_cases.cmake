@@ -52,3 +52,12 @@ foreach(case IN LISTS BUSCA_NETSIM_CASES)
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_REQUIRED netsim_net TIMEOUT 300)
 endforeach()
 
+set(BUSCA_NETSIM_CLI_CASES help ring_row cross errors adlershof)
+foreach(case IN LISTS BUSCA_NETSIM_CLI_CASES)
+  add_test(NAME sumo_netsim_cli_${case}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/netsim_cli.sh $<TARGET_FILE:busca> ${case}
+            ${CMAKE_CURRENT_BINARY_DIR}/netsim_cli_${case} ${BUSCA_NETSIM_NET_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios)
+  set_tests_properties(sumo_netsim_cli_${case} PROPERTIES
+    LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_REQUIRED netsim_net TIMEOUT 300)
+endforeach()

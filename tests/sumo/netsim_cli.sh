@@ -1,0 +1,180 @@
+#!/bin/sh
+# netsim_cli.sh BUSCA CASE WORKDIR NETDIR SCENARIOS - `busca sumo -c` cases:
+# the generated ring's kept .sumocfg gives the ring's row, the hand-made
+# scenario (NETDIR: built by the fixture sumo_netsim_network) end to end,
+# one-line errors for bad scenarios, and SUMO's Adlershof network with the
+# bus lines of scenarios/adlershof.
+set -u
+B=$1 CASE=$2 W=$3 N=$4 S=$5
+rm -rf "$W" && mkdir -p "$W" || exit 1
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+# expect_error EXIT WORD ARGS...: exit status EXIT and one stderr line with WORD
+expect_error() {
+  want=$1 word=$2
+  shift 2
+  "$B" sumo "$@" >"$W/out" 2>"$W/err"
+  rc=$?
+  [ "$rc" = "$want" ] || fail "busca sumo $*: exit $rc, wanted $want ($(cat "$W/err"))"
+  grep -q -- "$word" "$W/err" || fail "busca sumo $*: no '$word' in: $(cat "$W/err")"
+  [ "$(wc -l <"$W/err")" -eq 1 ] || fail "busca sumo $*: not one line: $(cat "$W/err")"
+}
+
+# same_row RING.csv C.csv: every column both fill is the same bytes; the
+# interpolated headways to 1e-12 (see the README: ring vs odometer coordinates)
+same_row() {
+  python3 - "$1" "$2" <<'PY'
+import csv, sys
+ring = list(csv.DictReader(open(sys.argv[1])))
+gen = list(csv.DictReader(open(sys.argv[2])))
+assert len(ring) == len(gen) > 0, (len(ring), len(gen))
+near = {"headway_mean", "headway_cv"}
+for a, b in zip(ring, gen):
+    both = [k for k in a if k in b and a[k] != "" and b[k] != ""]
+    assert len(both) >= 30, both
+    for k in both:
+        if k in near:
+            x, y = float(a[k]), float(b[k])
+            assert abs(x - y) <= 1e-12 * abs(x), (k, a[k], b[k])
+        else:
+            assert a[k] == b[k], (k, a[k], b[k])
+    empty = [k for k in a if b.get(k) == "" and a[k] != ""]
+    assert set(empty) == {"cells", "lanes", "vmax", "p_slow", "density_requested",
+                          "bus_fraction", "arrivals", "stop_spacing", "p_lane", "update"}, empty
+PY
+}
+
+case $CASE in
+help)
+  "$B" sumo --help >"$W/help" || fail "--help exit status"
+  grep -q -- "-c SCENARIO.sumocfg" "$W/help" || fail "busca sumo --help does not mention -c"
+  "$B" sumo -c x --help >"$W/help2" || fail "-c --help exit status"
+  for w in --sidewalk --waiting --rates --arrivals-per-hour --replace-stops --bus-types --lines \
+    --stops --keep-files --headway-stop "Exit status"; do
+    grep -q -- "$w" "$W/help2" || fail "-c --help does not mention $w"
+  done
+  ;;
+ring_row)
+  # d = 1: passengers anywhere (the kept scenario has no busStops: lane cells)
+  "$B" sumo --cells 150 --density 0.25 --alpha 0.05 --transient 50 --steps 200 --trials 1 \
+    --keep-files "$W/k1" -o "$W/ring1.csv" 2>"$W/err" || fail "ring run: $(cat "$W/err")"
+  [ -s "$W/k1/ring.sumocfg" ] || fail "no ring.sumocfg kept"
+  "$B" sumo -c "$W/k1/ring.sumocfg" --sidewalk lanes --alpha 0.05 --transient 50 --steps 200 \
+    -o "$W/c1.csv" 2>"$W/err" || fail "-c run: $(cat "$W/err")"
+  same_row "$W/ring1.csv" "$W/c1.csv" || fail "d = 1: -c row differs from the ring's"
+  # d = 5: the ring's busStops, one passenger each
+  "$B" sumo --cells 150 --density 0.25 --alpha 0.1 --stop-spacing 5 --dwell 2 --capacity 8 \
+    --transient 50 --steps 200 --step-length 0.55 --keep-files "$W/k5" -o "$W/ring5.csv" \
+    2>"$W/err" || fail "ring run d = 5: $(cat "$W/err")"
+  "$B" sumo -c "$W/k5/ring.sumocfg" --waiting cell --alpha 0.1 --dwell 2 --capacity 8 \
+    --transient 50 --steps 200 -o "$W/c5.csv" 2>"$W/err" || fail "-c run d = 5: $(cat "$W/err")"
+  same_row "$W/ring5.csv" "$W/c5.csv" || fail "d = 5: -c row differs from the ring's"
+  # plain SUMO runs the kept files for the whole run: no vehicle arrives
+  (cd "$W/k1" && sumo -c ring.sumocfg --duration-log.statistics --no-step-log >"$W/plain" 2>&1) ||
+    fail "plain sumo -c ring.sumocfg: $(tail -3 "$W/plain")"
+  grep -q "Running: 37" "$W/plain" || fail "plain SUMO: want 37 vehicles running at the end: $(grep -A4 Vehicles "$W/plain")"
+  ;;
+cross)
+  "$B" sumo -c "$N/cross.sumocfg" --alpha 0.05 --transient 100 --steps 400 --trials 2 \
+    --stops "$W/stops.csv" --fcd "$W/c.fcd.xml" --keep-files "$W/keep" -o "$W/c.csv" \
+    2>"$W/err" || fail "cross run: $(cat "$W/err")"
+  python3 - "$W/c.csv" "$W/stops.csv" <<'PY' || fail "cross outputs"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["trial"] for r in rows] == ["0", "1"], rows
+for r in rows:
+    assert r["model"] == "sumo" and r["car_following"] == "Krauss" and r["step_length"] == "0.55", r
+    assert r["cells"] == "" and r["alpha"] == "0.05" and r["waiting"] == "queue", r
+    assert int(r["boarded"]) > 0 and int(r["buses_departed"]) > 0 and int(r["buses_arrived"]) > 0, r
+    assert r["places"] == "3" and r["teleports"] == "0", r
+assert rows[0]["boarded"] != rows[1]["boarded"] or rows[0]["flow"] != rows[1]["flow"]
+stops = list(csv.DictReader(open(sys.argv[2])))
+assert [(s["trial"], s["stop"]) for s in stops] == [(t, x) for t in "01" for x in ("a1", "b1", "shared")], stops
+for s in stops:
+    assert s["lane"] in ("WJ_0", "SJ_0", "JE_0") and int(s["bus_passings"]) > 0, s
+    assert float(s["headway_mean"]) > 0 and s["headway_cv"] != "", s
+shared = [s for s in stops if s["stop"] == "shared"][0]
+assert int(shared["bus_passings"]) > int(stops[0]["bus_passings"]), "both lines pass shared"
+PY
+  grep -q '<fcd-export' "$W/c.fcd.xml" && grep -q '</fcd-export>' "$W/c.fcd.xml" || fail "FCD"
+  ls "$W" | grep -q 'tmp' && fail "temporary files left: $(ls "$W")"
+  [ -s "$W/keep/scenario.sumocfg" ] || fail "no scenario.sumocfg kept"
+  (cd "$W/keep" && sumo -c scenario.sumocfg --no-step-log >"$W/plain" 2>&1) ||
+    fail "plain sumo -c scenario.sumocfg: $(tail -3 "$W/plain")"
+  # per-stop rates (per hour), a reference stop for the row's headways
+  printf 'stop,rate\nshared,300\n' >"$W/rates.csv"
+  "$B" sumo -c "$N/cross.sumocfg" --alpha 0 --rates "$W/rates.csv" --headway-stop shared \
+    --transient 0 --steps 300 --stops "$W/r.csv" -o "$W/rr.csv" 2>"$W/err" ||
+    fail "rates run: $(cat "$W/err")"
+  python3 - "$W/rr.csv" "$W/r.csv" <<'PY' || fail "rates outputs"
+import csv, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+stops = {s["stop"]: s for s in csv.DictReader(open(sys.argv[2]))}
+assert row["alpha"] == "" and row["rates"].endswith("rates.csv"), row
+assert stops["a1"]["spawned"] == "0" and stops["b1"]["spawned"] == "0", stops
+assert stops["shared"]["alpha"] == "0.1375" and int(stops["shared"]["spawned"]) > 20, stops["shared"]
+assert row["bus_headways"] == stops["shared"]["headways"], (row["bus_headways"], stops["shared"])
+PY
+  ;;
+errors)
+  expect_error 1 "no_such.sumocfg" -c "$W/no_such.sumocfg"
+  printf '<configuration><input><net-file value="none.net.xml"/></input></configuration>\n' \
+    >"$W/missing_net.sumocfg"
+  expect_error 1 "net-file .*none.net.xml" -c "$W/missing_net.sumocfg"
+  printf '<routes><vType id="car" vClass="passenger"/><flow id="f" type="car" from="WJ" to="JE" begin="0" end="100" period="10"/></routes>\n' \
+    >"$W/cars.rou.xml"
+  expect_error 1 "no buses: the scenario has no vehicle type of vClass bus" \
+    --net "$N/cross.net.xml" --routes "$W/cars.rou.xml" --additional "$N/cross.add.xml" --steps 5
+  expect_error 1 "bus type 'nosuch' does not exist" -c "$N/cross.sumocfg" --bus-types nosuch \
+    --steps 5
+  printf '<additional><busStop id="left" lane="JE_1" startPos="100" endPos="120"/></additional>\n' \
+    >"$W/bad_lane.add.xml"
+  expect_error 1 "busStop left is on lane JE_1, which buses may not use" \
+    --net "$N/cross.net.xml" --routes "$N/cross.rou.xml" --additional "$W/bad_lane.add.xml" --steps 5
+  printf '<additional><busStop id="a1" lane="WJ_0" startPos="180" endPos="200"/><busStop id="north" lane="NJ_0" startPos="100" endPos="120"/></additional>\n' \
+    >"$W/unused.add.xml"
+  expect_error 1 "busStop north (lane NJ_0) is on no bus's route" \
+    --net "$N/cross.net.xml" --routes "$N/cross.rou.xml" --additional "$W/unused.add.xml" \
+    --transient 100 --steps 10 -o "$W/unused.csv"
+  [ ! -e "$W/unused.csv" ] || fail "a failed run left its CSV"
+  expect_error 1 "has no <busStop>" --net "$N/cross.net.xml" --routes "$N/cross.rou.xml" --steps 5
+  printf '<configuration><input><net-file value="%s"/><route-files value="%s"/><additional-files value="%s"/></input><time><step-length value="0.1"/></time></configuration>\n' \
+    "$N/cross.net.xml" "$N/cross.rou.xml" "$N/cross.add.xml" >"$W/step.sumocfg"
+  expect_error 1 "step length 0.1 s does not divide a CA step" -c "$W/step.sumocfg" --steps 5
+  printf 'stop,rate\nnowhere,60\n' >"$W/rates.csv"
+  expect_error 1 "arrival rates: no busStop 'nowhere'" -c "$N/cross.sumocfg" --rates "$W/rates.csv" --steps 5
+  printf 'name,rate\n' >"$W/bad_rates.csv"
+  expect_error 1 "the header must be stop,rate" -c "$N/cross.sumocfg" --rates "$W/bad_rates.csv"
+  # usage errors: exit 2
+  expect_error 2 "--density does not apply with -c" -c "$N/cross.sumocfg" --density 0.2
+  expect_error 2 "-c and --net exclude each other" -c "$N/cross.sumocfg" --net "$N/cross.net.xml"
+  expect_error 2 "--waiting queue is for busStops" -c "$N/cross.sumocfg" --sidewalk lanes --waiting queue
+  expect_error 2 "bad value 'kerb' for --sidewalk" -c "$N/cross.sumocfg" --sidewalk kerb
+  expect_error 2 "bad step length 0.1 s" -c "$N/cross.sumocfg" --step-length 0.1
+  expect_error 2 "--alpha and --arrivals-per-hour exclude" -c "$N/cross.sumocfg" --alpha 0.1 \
+    --arrivals-per-hour 60
+  expect_error 2 "unknown option '--nope'" -c "$N/cross.sumocfg" --nope
+  ;;
+adlershof)
+  # SUMO's own network of Berlin-Adlershof with busca's two bus lines, small
+  "$B" sumo -c "$S/adlershof/adlershof.sumocfg" --arrivals-per-hour 60 --transient 50 \
+    --steps 250 --stops "$W/stops.csv" -o "$W/a.csv" 2>"$W/err" || fail "adlershof: $(cat "$W/err")"
+  python3 - "$W/a.csv" "$W/stops.csv" <<'PY' || fail "adlershof outputs"
+import csv, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+assert int(row["buses_departed"]) >= 3 and int(row["vehicles"]) > 100, row
+assert int(row["boarded"]) > 10 and row["teleports"] == "0", row
+stops = list(csv.DictReader(open(sys.argv[2])))
+assert len(stops) == 10 and stops[0]["stop"] == "s01_ErnstRuskaUfer", [s["stop"] for s in stops]
+assert sum(int(s["boarded"]) for s in stops) == int(row["boarded"])
+assert all(int(s["bus_passings"]) > 0 for s in stops), [(s["stop"], s["bus_passings"]) for s in stops]
+assert {s["line"] for s in stops} == {"1", "2"}
+PY
+  ;;
+*)
+  echo "unknown case $CASE" >&2
+  exit 2
+  ;;
+esac
+[ "$fails" -eq 0 ]
