@@ -94,8 +94,9 @@ static void usage(void) {
       "                         e.g. xvfb-run -a on a headless machine). Each realisation\n"
       "                         opens a window; close it to go on\n"
       "  --quit-on-end          with --gui: close each window when its run ends\n"
-      "  --keep-files DIR       write the generated network and additional file into DIR\n"
-      "                         and keep them (default: a temporary directory, removed)\n"
+      "  --keep-files DIR       keep realisation 0's generated network, additional file\n"
+      "                         and ring.sumocfg in DIR (plain sumo -c DIR/ring.sumocfg\n"
+      "                         runs its vehicles; default: a temporary directory)\n"
       "\n"
       "outputs:\n"
       "  -o FILE                result CSV (default stdout): rows go to FILE.partial,\n"
@@ -450,8 +451,8 @@ static void remove_work_dir(const char *dir) {
   rmdir(dir);
 }
 
-static int make_work_dir(const sumo_opts *o, char *dir, size_t size) {
-  if (o->keep) {
+static int make_work_dir(const sumo_opts *o, int keep, char *dir, size_t size) {
+  if (keep) {
     snprintf(dir, size, "%s", o->keep);
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
       cli_error(CMD, "cannot create --keep-files directory '%s': %s", dir, strerror(errno));
@@ -528,6 +529,7 @@ typedef struct run_ctx {
   const sumo_opts *o;
   const busca_state *state;
   const char *dir;
+  const char *rest; /* work directory of realisations 1, ... when dir is kept */
   FILE *out;
   const char *out_name;
   int64_t start, next, total;
@@ -545,7 +547,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   def.car_following = o->car_following;
   def.step_length = o->step_length;
   def.sigma = o->sigma;
-  def.work_dir = rc->dir;
+  def.work_dir = r > 0 && rc->rest ? rc->rest : rc->dir; /* --keep-files: realisation 0 */
   def.program = o->gui ? "sumo-gui" : NULL;
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;
   prog->steps = (double)(def.params.transient + def.params.steps);
@@ -647,8 +649,8 @@ static FILE *open_output(const sumo_opts *o, const char *partial, int64_t total,
 
 /* The run proper, into `partial` (or stdout); returns the exit code. */
 static int run_grid(const sumo_opts *o, const busca_state *state, const char *dir,
-                    const char *partial) {
-  run_ctx rc = {o, state, dir, NULL, partial ? partial : "stdout", 0, 0, 0};
+                    const char *rest, const char *partial) {
+  run_ctx rc = {o, state, dir, rest, NULL, partial ? partial : "stdout", 0, 0, 0};
   rc.total = (int64_t)o->points * o->trials;
   rc.out = open_output(o, partial, rc.total, &rc.start);
   if (!rc.out) return EXIT_FAILURE_RUN;
@@ -690,19 +692,24 @@ static int run_command(const sumo_opts *o) {
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;
   }
-  char dir[PATH_MAX], partial[PATH_MAX];
+  char dir[PATH_MAX], rest[PATH_MAX], partial[PATH_MAX];
   if (o->out && snprintf(partial, sizeof partial, "%s.partial", o->out) >= (int)sizeof partial) {
     cli_error(CMD, "output path too long: '%s'", o->out);
     busca_state_free(&state);
     return EXIT_USAGE;
   }
-  if (!make_work_dir(o, dir, sizeof dir)) {
+  int more = o->keep && (int64_t)o->points * o->trials > 1;
+  if (!make_work_dir(o, o->keep != NULL, dir, sizeof dir) ||
+      (more && !make_work_dir(o, 0, rest, sizeof rest))) {
+    if (!o->keep) remove_work_dir(dir);
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;
   }
-  int rc = run_grid(o, o->state ? &state : NULL, dir, o->out ? partial : NULL);
+  int rc = run_grid(o, o->state ? &state : NULL, dir, more ? rest : NULL,
+                    o->out ? partial : NULL);
   busca_state_free(&state);
   if (!o->keep) remove_work_dir(dir);
+  if (more) remove_work_dir(rest);
   return rc;
 }
 

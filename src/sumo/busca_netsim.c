@@ -74,6 +74,7 @@ typedef struct lane_rec {
 
 typedef struct place {
   char *id;
+  char *lane_id;        /* SUMO lane id */
   int32_t lane;         /* lane slot */
   double pos;           /* where a bus front stops on the lane, m */
   int bus_stop;         /* a <busStop>: SUMO stops by its id */
@@ -281,9 +282,7 @@ static int cmp_places(const void *x, const void *y) {
   const place *b = &sort_ctx->places[*(const int32_t *)y];
   if (a->bus_stop && b->bus_stop) return natural_cmp(a->id, b->id);
   if (a->lane != b->lane) {
-    char la[512], lb[512];
-    int c = natural_cmp(lane_id_of(sort_ctx, a->lane, la, sizeof la),
-                        lane_id_of(sort_ctx, b->lane, lb, sizeof lb));
+    int c = natural_cmp(a->lane_id, b->lane_id);
     if (c) return c;
   }
   return (a->pos > b->pos) - (a->pos < b->pos);
@@ -439,8 +438,12 @@ static int32_t add_place(busca_netsim *n, const char *id, int32_t slot, double p
   int32_t i = n->n_places;
   place *p = &n->places[i];
   memset(p, 0, sizeof *p);
+  char lane_id[512];
   p->id = dup_str(id);
-  if (!p->id) {
+  p->lane_id = dup_str(lane_id_of(n, slot, lane_id, sizeof lane_id));
+  if (!p->id || !p->lane_id) {
+    free(p->id);
+    free(p->lane_id);
     n->oom = 1;
     return -1;
   }
@@ -1648,6 +1651,7 @@ busca_status busca_netsim_destroy(busca_netsim *n, busca_diag *diag) {
   for (int e = 0; n->edge_places && e < n->n_edges; ++e) free_ivec(&n->edge_places[e]);
   for (int32_t i = 0; i < n->n_places; ++i) {
     free(n->places[i].id);
+    free(n->places[i].lane_id);
     free(n->places[i].q);
   }
   for (int32_t i = 0; i < n->n_buses; ++i) {
@@ -1680,11 +1684,10 @@ busca_status busca_netsim_check_served(const busca_netsim *n, busca_diag *diag) 
   for (int32_t k = 0; k < n->n_places; ++k) {
     const place *p = &n->places[n->order[k]];
     if (!p->on_route) {
-      char lane[512];
       return busca_diag_set(diag, BUSCA_ERR_INVALID,
                             "busStop %s (lane %s) is on no bus's route: no bus of the %.0f s "
                             "run passed it",
-                            p->id, lane_id_of(n, p->lane, lane, sizeof lane),
+                            p->id, p->lane_id,
                             (double)n->step * BUSCA_STEP_SECONDS);
     }
   }
@@ -1798,10 +1801,9 @@ void busca_netsim_place_get(const busca_netsim *n, size_t i, busca_netsim_place_
   sort_waits(m);
   int32_t pi = n->order[i];
   const place *p = &n->places[pi];
-  static char lane[512];
   memset(out, 0, sizeof *out);
   out->id = p->id;
-  out->lane = lane_id_of(n, p->lane, lane, sizeof lane);
+  out->lane = p->lane_id;
   out->pos = p->pos;
   out->alpha = p->alpha;
   out->line = p->line >= 0 ? n->line_names[p->line] : "";

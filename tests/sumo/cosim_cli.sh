@@ -53,6 +53,7 @@ run_outputs)
   head -c 8 "$W/st.png" | od -c | grep -q 'P   N   G' || fail "space-time PNG"
   [ -s "$W/keep/cosim.add.xml" ] && [ -s "$W/keep/ring200_1.net.xml" ] || fail "--keep-files"
   grep -q 'carFollowModel="Krauss"' "$W/keep/cosim.add.xml" || fail "vType model"
+  grep -q 'trial 0' "$W/keep/ring.sumocfg" || fail "--keep-files keeps realisation 0's ring.sumocfg"
   # a state file: one bus, one passenger; the CA's columns, one boarding
   "$B" sumo --cells 200 --alpha 0 --transient 0 --steps 30 --state "$D/one_bus.csv" \
     -o "$W/s.csv" 2>"$W/err" || fail "state run failed: $(cat "$W/err")"
