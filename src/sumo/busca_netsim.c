@@ -797,8 +797,9 @@ static busca_status extend_visits(busca_netsim *n, bus_rec *b, int h, busca_diag
  * time interpolated within the SUMO step, in CA steps, as busca_cosim). */
 static void record_passing(busca_netsim *n, bus_rec *b, int h, const visit *v, int64_t t) {
   place *p = &n->places[v->place];
-  if (p->line < 0) {
-    p->line = b->line;
+  if (b->line >= 0 && (p->line < 0 || natural_cmp(n->line_names[b->line],
+                                                  n->line_names[p->line]) < 0)) {
+    p->line = b->line; /* the first line (natural order) serving it */
     p->seq = v->seq;
   }
   if (!in_window(n, t)) return;

@@ -174,8 +174,8 @@ typedef struct busca_netsim_place_stats {
   const char *lane;     /* SUMO lane id */
   double pos;           /* where a bus front stops, m on the lane */
   double alpha;         /* arrival probability per CA step */
-  const char *line;     /* line of the first bus that passed it ("" if none) */
-  int64_t seq;          /* its order among the places of that bus's route (0-based), -1 */
+  const char *line;     /* the first line (natural order) whose buses passed it, "" */
+  int64_t seq;          /* its order among the places of that line's route, 0-based; -1 */
   int64_t spawned, boarded, still_waiting, passed;
   double wait_mean, wait_median, wait_q1, wait_q3; /* CA steps, NaN if no boarding */
   int64_t wait_max;     /* -1 if none */

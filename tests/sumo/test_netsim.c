@@ -130,9 +130,10 @@ static busca_netsim *run(const busca_netsim_def *d, step_hook hook, void *user,
   return n;
 }
 
-static void finish(busca_netsim *n) {
+static void finish(busca_netsim *n, scenario *s) {
   busca_diag diag;
   if (n) CHECK_OK(busca_netsim_destroy(n, &diag), &diag);
+  busca_sumocfg_free(&s->cfg);
 }
 
 static void print_bus(const char *what, const busca_netsim_bus *b) {
@@ -180,7 +181,10 @@ static void test_first_bus(void) {
   d.steps = 150;
   shared_ctx ctx = {0};
   busca_netsim *n = run(&d, second_passenger, &ctx, one_at_shared);
-  if (!n) return;
+  if (!n) {
+    busca_sumocfg_free(&s.cfg);
+    return;
+  }
   busca_netsim_bus a, b;
   bus_by_id(n, "A1", &a);
   bus_by_id(n, "B1", &b);
@@ -196,7 +200,7 @@ static void test_first_bus(void) {
   busca_netsim_place_get(n, (size_t)sh, &ps);
   CHECK(ps.boarded == 2 && ps.stop_events == 2 && ps.bus_passings == 2 && ps.headways == 1);
   CHECK(strcmp(ps.line, "A") == 0);
-  finish(n);
+  finish(n, &s);
 }
 
 /* ---- a full bus passes ------------------------------------------------------------- */
@@ -219,7 +223,10 @@ static void test_full_bus(void) {
   d.capacity = 1;
   d.steps = 150;
   busca_netsim *n = run(&d, NULL, NULL, a1_and_shared);
-  if (!n) return;
+  if (!n) {
+    busca_sumocfg_free(&s.cfg);
+    return;
+  }
   busca_netsim_bus a1, a2;
   bus_by_id(n, "A1", &a1);
   bus_by_id(n, "A2", &a2);
@@ -231,7 +238,7 @@ static void test_full_bus(void) {
   busca_netsim_totals t;
   busca_netsim_totals_get(n, &t);
   CHECK(t.passed == 0 && t.stop_events == 2);
-  finish(n);
+  finish(n, &s);
 }
 
 /* ---- a bus that cannot brake in time passes ---------------------------------------- */
@@ -269,7 +276,10 @@ static void test_too_late(void) {
   d.steps = 80;
   late_ctx ctx = {NAN, NAN, 0};
   busca_netsim *n = run(&d, late_passenger, &ctx, NULL);
-  if (!n) return;
+  if (!n) {
+    busca_sumocfg_free(&s.cfg);
+    return;
+  }
   busca_netsim_bus a;
   bus_by_id(n, "A1", &a);
   print_bus("bus", &a);
@@ -281,7 +291,7 @@ static void test_too_late(void) {
   busca_netsim_place_stats ps;
   busca_netsim_place_get(n, (size_t)sh, &ps);
   CHECK(ps.passed == 1 && ps.bus_passings == 1 && ps.stop_events == 0);
-  finish(n);
+  finish(n, &s);
 }
 
 /* ---- dwell: T_wait CA steps per boarding ------------------------------------------- */
@@ -318,7 +328,10 @@ static void dwell_case(int waiting, int dwell, int boardings) {
   d.steps = 80;
   dwell_ctx ctx = {0};
   busca_netsim *n = run(&d, latecomer, &ctx, three_at_a1);
-  if (!n) return;
+  if (!n) {
+    busca_sumocfg_free(&s.cfg);
+    return;
+  }
   busca_netsim_bus a;
   bus_by_id(n, "A1", &a);
   print_bus("bus", &a);
@@ -330,7 +343,7 @@ static void dwell_case(int waiting, int dwell, int boardings) {
   busca_netsim_place_stats ps;
   busca_netsim_place_get(n, (size_t)place(n, "a1"), &ps);
   CHECK(ps.stop_events == 1 && fabs(ps.dwell_mean * 1.65 - stood) < 1e-9);
-  finish(n);
+  finish(n, &s);
 }
 
 /* A queue: three waiting, a fourth who comes during the boarding also
@@ -357,7 +370,10 @@ static void test_route_end(void) {
   d.alpha = 0.1;
   d.steps = 200; /* 330 s: every trip ends at E */
   busca_netsim *n = run(&d, NULL, NULL, NULL);
-  if (!n) return;
+  if (!n) {
+    busca_sumocfg_free(&s.cfg);
+    return;
+  }
   busca_netsim_totals t;
   busca_observables o;
   busca_netsim_totals_get(n, &t);
@@ -373,7 +389,7 @@ static void test_route_end(void) {
   CHECK(o.boarded > 0 && o.still_waiting > 0 && t.teleports == 0);
   busca_diag diag;
   CHECK_OK(busca_netsim_check_served(n, &diag), &diag);
-  finish(n);
+  finish(n, &s);
 }
 
 /* ---- the scenario's own stops ------------------------------------------------------ */
@@ -410,9 +426,12 @@ static int scheduled_case(int replace, int dwell, void (*before)(busca_netsim *)
   d.steps = 80;
   stand_ctx ctx = {0};
   busca_netsim *n = run(&d, count_standing, &ctx, before);
-  if (!n) return -1;
+  if (!n) {
+    busca_sumocfg_free(&s.cfg);
+    return -1;
+  }
   bus_by_id(n, "A1", out);
-  finish(n);
+  finish(n, &s);
   return ctx.standing;
 }
 
@@ -455,12 +474,15 @@ static void test_teleports(void) {
   d.dwell = 40;
   d.steps = 120;
   busca_netsim *n = run(&d, NULL, NULL, one_at_a1);
-  if (!n) return;
+  if (!n) {
+    busca_sumocfg_free(&s.cfg);
+    return;
+  }
   busca_netsim_totals t;
   busca_netsim_totals_get(n, &t);
   printf("%lld teleports\n", (long long)t.teleports);
   CHECK(t.teleports > 0);
-  finish(n);
+  finish(n, &s);
 }
 
 /* ---- sidewalk cells along the bus lanes -------------------------------------------- */
@@ -478,7 +500,10 @@ static void test_lanes(void) {
   d.alpha = 0.02;
   d.steps = 60;
   busca_netsim *n = run(&d, NULL, NULL, NULL);
-  if (!n) return;
+  if (!n) {
+    busca_sumocfg_free(&s.cfg);
+    return;
+  }
   busca_netsim_totals t;
   busca_observables o;
   busca_netsim_totals_get(n, &t);
@@ -492,7 +517,7 @@ static void test_lanes(void) {
   CHECK(strcmp(first.id, "JE_0@0") == 0 && first.pos == 0);
   CHECK(busca_netsim_place_find(n, "WJ_0@390.5") >= 0);
   CHECK(o.boarded > 0);
-  finish(n);
+  finish(n, &s);
 }
 
 int main(int argc, char **argv) {
