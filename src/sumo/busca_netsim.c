@@ -162,7 +162,7 @@ struct busca_netsim {
   uint8_t *kind, *state, *seen;
   int32_t *bus_of;
   double *dist, *dist_prev, *speed;
-  int *lane, *lane_prev, *ri, *ri_prev, *last_normal_lane, *last_normal_r;
+  int *lane, *lane_prev, *ri, *last_normal_lane, *last_normal_r;
   int32_t **route;
   int32_t *n_route;
   int *active;
@@ -537,7 +537,6 @@ static int ensure_handles(busca_netsim *n, int need) {
   n->lane = grow(n->lane, c, sizeof(int), &ok);
   n->lane_prev = grow(n->lane_prev, c, sizeof(int), &ok);
   n->ri = grow(n->ri, c, sizeof(int), &ok);
-  n->ri_prev = grow(n->ri_prev, c, sizeof(int), &ok);
   n->last_normal_lane = grow(n->last_normal_lane, c, sizeof(int), &ok);
   n->last_normal_r = grow(n->last_normal_r, c, sizeof(int), &ok);
   n->route = grow(n->route, c, sizeof(int32_t *), &ok);
@@ -549,7 +548,7 @@ static int ensure_handles(busca_netsim *n, int need) {
     n->seen[h] = 0;
     n->bus_of[h] = -1;
     n->dist[h] = n->dist_prev[h] = n->speed[h] = NAN;
-    n->lane[h] = n->lane_prev[h] = n->ri[h] = n->ri_prev[h] = -1;
+    n->lane[h] = n->lane_prev[h] = n->ri[h] = -1;
     n->last_normal_lane[h] = n->last_normal_r[h] = -1;
     n->route[h] = NULL;
     n->n_route[h] = 0;
@@ -753,7 +752,7 @@ static busca_status extend_visits(busca_netsim *n, bus_rec *b, int h, busca_diag
   int where_read = 0, w_edge = -1;
   double w_pos = NAN;
   int32_t len = n->n_route[h], *route = n->route[h];
-  int cur = n->ri[h];
+  int cur = -2; /* the bus's route index, read when a visit is computed */
   while (b->v_len < VISITS_MAX && st == BUSCA_OK) {
     if (b->v_len > 0 && vis_at(b, b->v_len - 1)->D - n->dist[h] > b->horizon_m) break;
     while (b->cur_r < len &&
@@ -761,7 +760,12 @@ static busca_status extend_visits(busca_netsim *n, bus_rec *b, int h, busca_diag
       b->cur_r++;
       b->cur_k = 0;
     }
-    if (b->cur_r >= len || cur < 0 || b->prev_occ[b->cur_r] >= cur) break;
+    if (b->cur_r >= len) break;
+    if (cur == -2) {
+      st = busca_sumo_read_route_index(1, &h, n->ri, diag);
+      cur = n->ri[h];
+    }
+    if (st != BUSCA_OK || cur < 0 || b->prev_occ[b->cur_r] >= cur) break;
     int32_t pi = n->edge_places[route[b->cur_r]].v[b->cur_k];
     place *p = &n->places[pi];
     visit v;
@@ -1273,46 +1277,47 @@ static busca_status leads_to(busca_netsim *n, int32_t from, int32_t to, int *yes
   return st;
 }
 
-/* A car's lane index changed (or it entered a new edge): a lane change is
- * a change of lane on one edge (not onto a junction's internal lane), or
- * onto a lane that its last normal lane does not lead to. */
+/* Route index of edge e at or after `from` (vehicles move forward along
+ * their routes), -1 if none. */
+static int route_find(const busca_netsim *n, int h, int e, int from) {
+  for (int r = from < 0 ? 0 : from; r < n->n_route[h]; ++r)
+    if (n->route[h][r] == e) return r;
+  return -1;
+}
+
+/* A car's lane index changed. It changed lanes if it is on the same edge
+ * as on its last normal lane (not on a junction's internal lane), or on a
+ * lane that the lane it came from (the route's previous edge, at the last
+ * index seen on a normal lane) does not lead to. */
 static busca_status car_lanes(busca_netsim *n, int h, int64_t t, busca_diag *diag) {
-  busca_status st = BUSCA_OK;
-  int changed = 0, moved = n->lane[h] != n->lane_prev[h];
-  int32_t *route = n->route[h];
-  if (n->ri[h] != n->ri_prev[h]) { /* entered the normal edge route[ri] */
-    if (moved && n->last_normal_r[h] >= 0 && n->ri[h] < n->n_route[h]) {
-      int32_t from = lane_slot(n, route[n->last_normal_r[h]], n->last_normal_lane[h]);
-      int32_t to = lane_slot(n, route[n->ri[h]], n->lane[h]);
-      int yes = 1;
-      if (from >= 0 && to >= 0) st = leads_to(n, from, to, &yes, diag);
-      changed = !yes;
-    }
-    n->last_normal_lane[h] = n->lane[h];
-    n->last_normal_r[h] = n->ri[h];
-  } else if (moved) {
-    int e = -1;
-    st = busca_sumo_vehicle_where(h, &e, NULL, NULL, diag);
-    if (st == BUSCA_OK && e >= 0 && !n->lanes[n->lane_base[e]].internal) {
-      changed = 1;
-      n->last_normal_lane[h] = n->lane[h];
-      n->last_normal_r[h] = n->ri[h];
-    }
+  int e = -1;
+  busca_status st = busca_sumo_vehicle_where(h, &e, NULL, NULL, diag);
+  if (st != BUSCA_OK || e < 0 || n->lanes[n->lane_base[e]].internal) return st;
+  int changed = 1, r = route_find(n, h, e, n->last_normal_r[h]);
+  if (r > 0 && r != n->last_normal_r[h]) { /* on a new edge, through a junction */
+    int32_t from = lane_slot(n, n->route[h][r - 1], n->last_normal_lane[h]);
+    int32_t to = lane_slot(n, e, n->lane[h]);
+    int yes = 0;
+    if (from >= 0 && to >= 0) st = leads_to(n, from, to, &yes, diag);
+    changed = !yes;
   }
   if (changed && in_window(n, t)) n->lane_changes++;
+  n->last_normal_lane[h] = n->lane[h];
+  if (r >= 0) n->last_normal_r[h] = r;
   return st;
 }
 
-/* Odometers, lanes and route indices of the vehicles in the network;
- * speeds over the last SUMO step (NaN in a vehicle's first one); cars'
- * lane changes. */
+/* Odometers (and lane indices when the network has several) of the
+ * vehicles in the network; speeds over the last SUMO step (NaN in a
+ * vehicle's first one); cars' lane changes. One getter per vehicle on a
+ * network of one lane index, two otherwise. */
 static busca_status read_vehicles(busca_netsim *n, int64_t t, busca_diag *diag) {
-  int missing = 0;
-  busca_status st = busca_sumo_read_subset(n->n_active, n->active, n->dist, n->lane, &missing,
-                                           diag);
-  if (st == BUSCA_OK) st = busca_sumo_read_route_index(n->n_active, n->active, n->ri, diag);
+  int missing = 0, lanes = n->lane_indices > 1;
+  busca_status st = busca_sumo_read_subset(n->n_active, n->active, n->dist,
+                                           lanes ? n->lane : NULL, &missing, diag);
   for (int j = 0; j < n->n_active && st == BUSCA_OK; ++j) {
     int h = n->active[j];
+    if (!lanes) n->lane[h] = isnan(n->dist[h]) ? -1 : 0;
     if (n->state[h] == V_TELEPORT || isnan(n->dist[h]) || n->lane[h] < 0) {
       n->speed[h] = NAN;
       continue;
@@ -1322,15 +1327,14 @@ static busca_status read_vehicles(busca_netsim *n, int64_t t, busca_diag *diag) 
       n->dist_prev[h] = n->dist[h];
       n->speed[h] = NAN;
       n->lane_prev[h] = n->last_normal_lane[h] = n->lane[h];
-      n->ri_prev[h] = n->last_normal_r[h] = n->ri[h];
+      n->last_normal_r[h] = -1; /* found on the route at its first lane change */
       continue;
     }
     n->speed[h] = (n->dist[h] - n->dist_prev[h]) / n->dt;
     n->dist_prev[h] = n->dist[h];
-    if (n->kind[h] != BUSCA_BUS && (n->lane[h] != n->lane_prev[h] || n->ri[h] != n->ri_prev[h]))
+    if (lanes && n->kind[h] != BUSCA_BUS && n->lane[h] != n->lane_prev[h])
       st = car_lanes(n, h, t, diag);
     n->lane_prev[h] = n->lane[h];
-    n->ri_prev[h] = n->ri[h];
   }
   return st;
 }
@@ -1663,7 +1667,7 @@ busca_status busca_netsim_destroy(busca_netsim *n, busca_diag *diag) {
   for (int32_t i = 0; i < n->n_line_names; ++i) free(n->line_names[i]);
   void *arrays[] = {n->lanes, n->lane_base, n->lane_count, n->edge_places, n->places, n->order,
                     n->line_names, n->kind, n->state, n->seen, n->bus_of, n->dist, n->dist_prev,
-                    n->speed, n->lane, n->lane_prev, n->ri, n->ri_prev, n->last_normal_lane,
+                    n->speed, n->lane, n->lane_prev, n->ri, n->last_normal_lane,
                     n->last_normal_r, n->route, n->n_route, n->active, n->buses, n->wait_hist,
                     n->waits, n->wait_index};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) free(arrays[i]);
