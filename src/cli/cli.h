@@ -29,6 +29,10 @@ int cli_param_flag(const char *command, int argc, char **argv, int *i, busca_par
 const char *cli_option(const char *command, int argc, char **argv, int *i, const char *name,
                        int *bad);
 
+/* Parses a finite number; reports ("bad value 'x' for NAME: allowed is a
+ * number") and returns 0 on error. */
+int cli_number(const char *command, const char *name, const char *text, double *out);
+
 /* Parses a whole decimal integer in [min, max]; reports and returns 0 on error. */
 int cli_integer(const char *command, const char *name, const char *text, int64_t min,
                 int64_t max, int64_t *out);
@@ -72,10 +76,11 @@ int cli_fcd_main(int argc, char **argv);
 int cli_netsim_wanted(int argc, char **argv);
 int cli_netsim_main(int argc, char **argv);
 
-/* From cli_sumo.c, for both modes of `busca sumo`: re-executes the command
- * as busca-gui (the libtraci build) from this program's directory; in
- * busca-gui, checks for a display and passes --quit-on-end to sumo-gui. */
-int cli_sumo_exec_gui(int argc, char **argv);
-int cli_sumo_gui_ready(int quit_on_end);
+/* From cli_sumo.c, --gui for both modes of `busca sumo`. In busca it
+ * re-executes the command as busca-gui (the libtraci build) from this
+ * program's directory and returns 1 only when that failed (*exit_code 1).
+ * In busca-gui it checks for a display and passes --quit-on-end to
+ * sumo-gui: 0 to go on, or 1 with *exit_code 2 (no display). */
+int cli_sumo_gui(int quit_on_end, int argc, char **argv, int *exit_code);
 
 #endif

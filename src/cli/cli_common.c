@@ -1,5 +1,7 @@
 /* cli_common.c - flags from the parameter table, errors, progress, signals. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -53,6 +55,18 @@ int cli_param_flag(const char *command, int argc, char **argv, int *i, busca_par
     cli_error(command, "%s", diag.message);
     return -1;
   }
+  return 1;
+}
+
+int cli_number(const char *command, const char *name, const char *text, double *out) {
+  char *end;
+  errno = 0;
+  double v = strtod(text, &end);
+  if (end == text || *end || errno || !isfinite(v)) {
+    cli_error(command, "bad value '%s' for %s: allowed is a number", text, name);
+    return 0;
+  }
+  *out = v;
   return 1;
 }
 

@@ -127,15 +127,7 @@ int cli_netsim_wanted(int argc, char **argv) {
 }
 
 static int parse_number(const char *name, const char *text, double *out) {
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  if (end == text || *end || errno || !isfinite(v)) {
-    cli_error(CMD, "bad value '%s' for %s: allowed is a number", text, name);
-    return 0;
-  }
-  *out = v;
-  return 1;
+  return cli_number(CMD, name, text, out);
 }
 
 static int parse_choice(const char *name, const char *text, const char *a, const char *b,
@@ -671,13 +663,9 @@ int cli_netsim_main(int argc, char **argv) {
   netsim_opts o;
   int r = parse(argc, argv, &o);
   if (r < 0) usage();
-  if (r == 0 && o.gui) {
-#ifdef BUSCA_SUMO_GUI
-    if (!cli_sumo_gui_ready(o.quit_on_end)) r = EXIT_USAGE;
-#else
+  if (r == 0 && o.gui && cli_sumo_gui(o.quit_on_end, argc, argv, &r)) {
     opts_free(&o);
-    return cli_sumo_exec_gui(argc, argv);
-#endif
+    return r;
   }
   if (r == 0) r = run_command(&o);
   opts_free(&o);

@@ -138,15 +138,7 @@ typedef struct sumo_opts {
 } sumo_opts;
 
 static int parse_double(const char *name, const char *text, double *out) {
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  if (end == text || *end || errno || !isfinite(v)) {
-    cli_error(CMD, "bad value '%s' for %s: allowed is a number", text, name);
-    return 0;
-  }
-  *out = v;
-  return 1;
+  return cli_number(CMD, name, text, out);
 }
 
 /* SUMO settings of the scenario's <sumo> element. */
@@ -387,7 +379,7 @@ static int parse(int argc, char **argv, sumo_opts *o) {
 
 #ifndef BUSCA_SUMO_GUI
 /* Replaces this process by busca-gui from the same directory. */
-int cli_sumo_exec_gui(int argc, char **argv) {
+static int exec_gui(int argc, char **argv) {
   char self[PATH_MAX], path[PATH_MAX + 16];
   ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
   if (n <= 0) {
@@ -416,7 +408,7 @@ int cli_sumo_exec_gui(int argc, char **argv) {
 
 #ifdef BUSCA_SUMO_GUI
 /* Fails fast when sumo-gui could not open a window. */
-int cli_sumo_gui_ready(int quit_on_end) {
+static int gui_ready(int quit_on_end) {
   const char *display = getenv("DISPLAY");
   if (!display || !display[0]) {
     cli_error(CMD, "--gui needs a display, and $DISPLAY is not set (on a headless machine: "
@@ -434,6 +426,20 @@ int cli_sumo_gui_ready(int quit_on_end) {
   return 1;
 }
 #endif
+
+int cli_sumo_gui(int quit_on_end, int argc, char **argv, int *exit_code) {
+#ifdef BUSCA_SUMO_GUI
+  (void)argc;
+  (void)argv;
+  if (gui_ready(quit_on_end)) return 0;
+  *exit_code = EXIT_USAGE;
+  return 1;
+#else
+  (void)quit_on_end;
+  *exit_code = exec_gui(argc, argv); /* returns only when it failed */
+  return 1;
+#endif
+}
 
 /* ---- work directory ------------------------------------------------------------- */
 
@@ -718,15 +724,9 @@ int cli_sumo_main(int argc, char **argv) {
   sumo_opts o;
   int r = parse(argc, argv, &o);
   if (r < 0) usage();
-  if (r == 0 && o.gui) {
-#ifdef BUSCA_SUMO_GUI
-    if (!cli_sumo_gui_ready(o.quit_on_end)) r = EXIT_USAGE;
-#else
-    if (!o.dry_run) {
-      busca_scenario_free(&o.sc);
-      return cli_sumo_exec_gui(argc, argv);
-    }
-#endif
+  if (r == 0 && o.gui && !o.dry_run && cli_sumo_gui(o.quit_on_end, argc, argv, &r)) {
+    busca_scenario_free(&o.sc);
+    return r;
   }
   if (r == 0) r = o.dry_run ? dry_run(&o) : run_command(&o);
   busca_scenario_free(&o.sc);

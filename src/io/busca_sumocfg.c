@@ -18,6 +18,7 @@
 #include <libxml/tree.h>
 #include <libxml/xmlerror.h>
 #include <libxml/xmlreader.h>
+#include <libxml/xmlwriter.h>
 
 #include "busca_atomic.h"
 #include "busca_csv.h"
@@ -121,7 +122,7 @@ busca_status busca_sumocfg_from_files(const char *net, const char *routes,
   return st;
 }
 
-/* ---- reading a .sumocfg ------------------------------------------------------------ */
+/* ---- reading a .sumocfg ---------------------------------------------------------- */
 
 typedef struct xml_error {
   int set, line;
@@ -133,8 +134,7 @@ static void on_xml_error(void *user, const xmlError *e) {
 #else
 static void on_xml_error(void *user, xmlErrorPtr e) {
 #endif
-  xmlParserCtxtPtr ctxt = user;
-  xml_error *x = ctxt ? ctxt->_private : NULL;
+  xml_error *x = user;
   if (!x || x->set || !e || e->level < XML_ERR_ERROR) return;
   x->set = 1;
   x->line = e->line;
@@ -145,6 +145,19 @@ static void on_xml_error(void *user, xmlErrorPtr e) {
 
 static const int XML_OPTIONS = XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOERROR |
                                XML_PARSE_NOWARNING | XML_PARSE_NOCDATA | XML_PARSE_COMPACT;
+
+/* A streaming reader on path whose errors go to *xe (NULL: cannot open). */
+static xmlTextReaderPtr open_reader(const char *path, xml_error *xe) {
+  memset(xe, 0, sizeof *xe);
+  xmlTextReaderPtr r = xmlReaderForFile(path, NULL, XML_OPTIONS);
+  if (r) xmlTextReaderSetStructuredErrorHandler(r, on_xml_error, xe);
+  return r;
+}
+
+static busca_status malformed(const char *path, const xml_error *xe, busca_diag *diag) {
+  return busca_diag_set_at(diag, BUSCA_ERR_PARSE, path, xe->line, "%s:%d: malformed XML: %s",
+                           path, xe->line, xe->set ? xe->message : "cannot parse");
+}
 
 static int is_option(const char *name, const char *long_name, const char *short_name) {
   return !strcmp(name, long_name) || (short_name && !strcmp(name, short_name));
@@ -164,15 +177,9 @@ static busca_status parse_time(const char *path, int line, const char *name, con
   return BUSCA_OK;
 }
 
-/* One option element of the configuration. */
-static busca_status read_option(const char *path, const char *dir, xmlNode *n,
-                                busca_sumocfg *cfg, busca_diag *diag) {
-  const char *name = (const char *)n->name;
-  xmlChar *v = xmlGetProp(n, (const xmlChar *)"value");
-  if (!v) v = xmlGetProp(n, (const xmlChar *)"v");
-  if (!v) return BUSCA_OK; /* a section, or an option without value */
-  const char *value = (const char *)v;
-  int line = (int)xmlGetLineNo(n);
+/* One option element: name and value (attribute value, or v). */
+static busca_status read_option(const char *path, const char *dir, int line, const char *name,
+                                const char *value, busca_sumocfg *cfg, busca_diag *diag) {
   busca_status st = BUSCA_OK;
   if (is_option(name, "net-file", "n")) {
     free(cfg->net);
@@ -194,18 +201,6 @@ static busca_status read_option(const char *path, const char *dir, xmlNode *n,
   } else if (is_option(name, "step-length", NULL)) {
     st = parse_time(path, line, name, value, &cfg->step_length, diag);
   }
-  xmlFree(v);
-  return st;
-}
-
-static busca_status read_options(const char *path, const char *dir, xmlNode *node,
-                                 busca_sumocfg *cfg, busca_diag *diag) {
-  busca_status st = BUSCA_OK;
-  for (xmlNode *n = node; n && st == BUSCA_OK; n = n->next) {
-    if (n->type != XML_ELEMENT_NODE) continue;
-    st = read_option(path, dir, n, cfg, diag);
-    if (st == BUSCA_OK) st = read_options(path, dir, n->children, cfg, diag);
-  }
   return st;
 }
 
@@ -221,55 +216,52 @@ static char *dir_of(const char *path) {
   return d;
 }
 
+/* Every element under the root <configuration> is an option. */
+static busca_status read_config(const char *path, xmlTextReaderPtr r, xml_error *xe,
+                                busca_sumocfg *cfg, busca_diag *diag) {
+  char *dir = dir_of(path);
+  busca_status st = BUSCA_OK;
+  int rc;
+  while (st == BUSCA_OK && (rc = xmlTextReaderRead(r)) == 1) {
+    if (xmlTextReaderNodeType(r) != XML_READER_TYPE_ELEMENT) continue;
+    const char *name = (const char *)xmlTextReaderConstLocalName(r);
+    if (xmlTextReaderDepth(r) == 0) {
+      if (strcmp(name, "configuration") != 0)
+        st = busca_diag_set(diag, BUSCA_ERR_PARSE,
+                            "%s: not a SUMO configuration (the root element is <%s>, not "
+                            "<configuration>)",
+                            path, name);
+      continue;
+    }
+    xmlChar *v = xmlTextReaderGetAttribute(r, (const xmlChar *)"value");
+    if (!v) v = xmlTextReaderGetAttribute(r, (const xmlChar *)"v");
+    if (v)
+      st = read_option(path, dir, xmlTextReaderGetParserLineNumber(r), name, (const char *)v,
+                       cfg, diag);
+    xmlFree(v);
+  }
+  free(dir);
+  if (st == BUSCA_OK && (rc < 0 || xe->set)) st = malformed(path, xe, diag);
+  return st;
+}
+
 busca_status busca_sumocfg_read(const char *path, busca_sumocfg *cfg, busca_diag *diag) {
   cfg_init(cfg);
   busca_status st = check_file(path, "SUMO configuration", diag);
   if (st != BUSCA_OK) return st;
   xml_error xe;
-  memset(&xe, 0, sizeof xe);
-  xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
-  if (!ctxt) return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
-  ctxt->_private = &xe;
-  ctxt->sax->serror = on_xml_error;
-  xmlDocPtr doc = xmlCtxtReadFile(ctxt, path, NULL, XML_OPTIONS);
-  xmlNode *root = doc ? xmlDocGetRootElement(doc) : NULL;
-  if (!doc || xe.set) {
-    st = busca_diag_set_at(diag, BUSCA_ERR_PARSE, path, xe.line, "%s:%d: malformed XML: %s",
-                           path, xe.line, xe.set ? xe.message : "cannot parse");
-  } else if (!root || strcmp((const char *)root->name, "configuration") != 0) {
-    st = busca_diag_set(diag, BUSCA_ERR_PARSE,
-                        "%s: not a SUMO configuration (the root element is <%s>, not "
-                        "<configuration>)",
-                        path, root ? (const char *)root->name : "");
-  } else {
-    char *dir = dir_of(path);
-    st = read_options(path, dir, root->children, cfg, diag);
-    free(dir);
-    if (st == BUSCA_OK && !cfg->net)
-      st = busca_diag_set(diag, BUSCA_ERR_PARSE, "%s: names no net-file", path);
-    if (st == BUSCA_OK) st = check_all(cfg, path, diag);
-  }
-  if (doc) xmlFreeDoc(doc);
-  xmlFreeParserCtxt(ctxt);
+  xmlTextReaderPtr r = open_reader(path, &xe);
+  if (!r) return busca_diag_set(diag, BUSCA_ERR_IO, "cannot read '%s'", path);
+  st = read_config(path, r, &xe, cfg, diag);
+  xmlFreeTextReader(r);
+  if (st == BUSCA_OK && !cfg->net)
+    st = busca_diag_set(diag, BUSCA_ERR_PARSE, "%s: names no net-file", path);
+  if (st == BUSCA_OK) st = check_all(cfg, path, diag);
   if (st != BUSCA_OK) busca_sumocfg_free(cfg);
   return st;
 }
 
 /* ---- vehicle types ----------------------------------------------------------------- */
-
-#if LIBXML_VERSION >= 21200
-static void on_reader_error(void *user, const xmlError *e) {
-#else
-static void on_reader_error(void *user, xmlErrorPtr e) {
-#endif
-  xml_error *x = user;
-  if (!x || x->set || !e || e->level < XML_ERR_ERROR) return;
-  x->set = 1;
-  x->line = e->line;
-  snprintf(x->message, sizeof x->message, "%s", e->message ? e->message : "XML error");
-  size_t n = strlen(x->message);
-  while (n > 0 && (x->message[n - 1] == '\n' || x->message[n - 1] == ' ')) x->message[--n] = 0;
-}
 
 void busca_vtype_models_free(busca_vtype_models *m) {
   if (!m) return;
@@ -306,10 +298,8 @@ static busca_status add_model(busca_vtype_models *m, const char *id, const char 
 /* The <vType>s of one file, streamed. */
 static busca_status scan_file(const char *path, busca_vtype_models *m, busca_diag *diag) {
   xml_error xe;
-  memset(&xe, 0, sizeof xe);
-  xmlTextReaderPtr r = xmlReaderForFile(path, NULL, XML_OPTIONS);
+  xmlTextReaderPtr r = open_reader(path, &xe);
   if (!r) return busca_diag_set(diag, BUSCA_ERR_IO, "cannot read '%s'", path);
-  xmlTextReaderSetStructuredErrorHandler(r, on_reader_error, &xe);
   busca_status st = BUSCA_OK;
   char id[256] = "", model[64] = "";
   int in_vtype = 0, vtype_depth = -1, rc;
@@ -337,9 +327,7 @@ static busca_status scan_file(const char *path, busca_vtype_models *m, busca_dia
       st = add_model(m, id, model, diag);
     }
   }
-  if (st == BUSCA_OK && (rc < 0 || xe.set))
-    st = busca_diag_set_at(diag, BUSCA_ERR_PARSE, path, xe.line, "%s:%d: malformed XML: %s",
-                           path, xe.line, xe.set ? xe.message : "cannot parse");
+  if (st == BUSCA_OK && (rc < 0 || xe.set)) st = malformed(path, &xe, diag);
   xmlFreeTextReader(r);
   return st;
 }
@@ -356,70 +344,78 @@ busca_status busca_sumocfg_vtype_models(const busca_sumocfg *cfg, busca_vtype_mo
   return st;
 }
 
-/* ---- writing ----------------------------------------------------------------------- */
+/* ---- writing ------------------------------------------------------------------------ */
 
-/* An XML attribute value: &, <, > and " escaped. */
-static void put_attr(FILE *fp, const char *s) {
-  for (; *s; ++s) {
-    switch (*s) {
-    case '&': fputs("&amp;", fp); break;
-    case '<': fputs("&lt;", fp); break;
-    case '>': fputs("&gt;", fp); break;
-    case '"': fputs("&quot;", fp); break;
-    default: fputc(*s, fp);
-    }
-  }
-}
-
-static void put_list(FILE *fp, const char *element, const char *const *items, size_t n) {
-  if (n == 0) return;
-  fprintf(fp, "    <%s value=\"", element);
+/* <name value="..."/> (a list joined by commas); nothing for n == 0. */
+static int put_value(xmlTextWriterPtr w, const char *name, const char *const *items, size_t n) {
+  if (n == 0) return 0;
+  size_t len = 1;
+  for (size_t i = 0; i < n; ++i) len += strlen(items[i]) + 1;
+  char *v = malloc(len);
+  if (!v) return 1;
+  v[0] = '\0';
   for (size_t i = 0; i < n; ++i) {
-    if (i) fputc(',', fp);
-    put_attr(fp, items[i]);
+    if (i) strcat(v, ",");
+    strcat(v, items[i]);
   }
-  fputs("\"/>\n", fp);
+  int rc = xmlTextWriterStartElement(w, BAD_CAST name) < 0;
+  rc |= xmlTextWriterWriteAttribute(w, BAD_CAST "value", BAD_CAST v) < 0;
+  rc |= xmlTextWriterEndElement(w) < 0;
+  free(v);
+  return rc;
 }
 
-static void put_time(FILE *fp, const char *element, double v) {
-  if (isnan(v)) return;
+static int put_number(xmlTextWriterPtr w, const char *name, double x) {
+  if (isnan(x)) return 0;
   char b[BUSCA_CSV_DOUBLE_MAX];
-  busca_csv_format_double(v, b);
-  fprintf(fp, "    <%s value=\"%s\"/>\n", element, b);
+  busca_csv_format_double(x, b);
+  const char *one[] = {b};
+  return put_value(w, name, one, 1);
+}
+
+static int put_section(xmlTextWriterPtr w, const char *name, int open) {
+  return (open ? xmlTextWriterStartElement(w, BAD_CAST name) : xmlTextWriterEndElement(w)) < 0;
+}
+
+static int write_xml(xmlTextWriterPtr w, const busca_sumocfg_out *cfg) {
+  int rc = xmlTextWriterSetIndent(w, 1) < 0;
+  rc |= xmlTextWriterStartDocument(w, NULL, "UTF-8", NULL) < 0;
+  if (cfg->comment) rc |= xmlTextWriterWriteFormatComment(w, " %s ", cfg->comment) < 0;
+  rc |= put_section(w, "configuration", 1) | put_section(w, "input", 1);
+  if (cfg->net) rc |= put_value(w, "net-file", &cfg->net, 1);
+  rc |= put_value(w, "route-files", cfg->routes, cfg->n_routes);
+  rc |= put_value(w, "additional-files", cfg->additional, cfg->n_additional);
+  rc |= put_section(w, "input", 0) | put_section(w, "time", 1);
+  rc |= put_number(w, "begin", cfg->begin) | put_number(w, "end", cfg->end);
+  rc |= put_number(w, "step-length", cfg->step_length) | put_section(w, "time", 0);
+  if (!isnan(cfg->time_to_teleport))
+    rc |= put_section(w, "processing", 1) |
+          put_number(w, "time-to-teleport", cfg->time_to_teleport) |
+          put_section(w, "processing", 0);
+  if (cfg->seed >= 0)
+    rc |= put_section(w, "random_number", 1) | put_number(w, "seed", (double)cfg->seed) |
+          put_section(w, "random_number", 0);
+  rc |= put_section(w, "configuration", 0);
+  rc |= xmlTextWriterEndDocument(w) < 0;
+  return rc;
 }
 
 busca_status busca_sumocfg_write(const char *path, const busca_sumocfg_out *cfg,
                                  busca_diag *diag) {
   busca_atomic *a = busca_atomic_open(path, diag);
   if (!a) return diag ? diag->status : BUSCA_ERR_IO;
-  FILE *fp = busca_atomic_file(a);
-  fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", fp);
-  if (cfg->comment) {
-    fputs("<!-- ", fp);
-    for (const char *c = cfg->comment; *c; ++c) fputc(c[0] == '-' && c[1] == '-' ? '=' : *c, fp);
-    fputs(" -->\n", fp);
+  xmlOutputBufferPtr out = xmlOutputBufferCreateFile(busca_atomic_file(a), NULL);
+  xmlTextWriterPtr w = out ? xmlNewTextWriter(out) : NULL;
+  if (!w) {
+    if (out) xmlOutputBufferClose(out);
+    busca_atomic_abort(a);
+    return busca_diag_set(diag, BUSCA_ERR_NOMEM, "cannot write '%s': out of memory", path);
   }
-  fputs("<configuration>\n  <input>\n", fp);
-  if (cfg->net) {
-    fputs("    <net-file value=\"", fp);
-    put_attr(fp, cfg->net);
-    fputs("\"/>\n", fp);
+  int rc = write_xml(w, cfg);
+  xmlFreeTextWriter(w); /* flushes into the FILE (not closed: busca_atomic owns it) */
+  if (rc) {
+    busca_atomic_abort(a);
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s'", path);
   }
-  put_list(fp, "route-files", cfg->routes, cfg->n_routes);
-  put_list(fp, "additional-files", cfg->additional, cfg->n_additional);
-  fputs("  </input>\n  <time>\n", fp);
-  put_time(fp, "begin", cfg->begin);
-  put_time(fp, "end", cfg->end);
-  put_time(fp, "step-length", cfg->step_length);
-  fputs("  </time>\n", fp);
-  if (!isnan(cfg->time_to_teleport)) {
-    fputs("  <processing>\n", fp);
-    put_time(fp, "time-to-teleport", cfg->time_to_teleport);
-    fputs("  </processing>\n", fp);
-  }
-  if (cfg->seed >= 0)
-    fprintf(fp, "  <random_number>\n    <seed value=\"%lld\"/>\n  </random_number>\n",
-            (long long)cfg->seed);
-  fputs("</configuration>\n", fp);
   return busca_atomic_commit(a, diag);
 }

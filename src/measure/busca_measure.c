@@ -103,6 +103,30 @@ static double order_statistic(const int64_t *counts, int64_t n, int64_t k) {
   return (double)(n - 1);
 }
 
+void busca_wait_stats(const int64_t *counts, int64_t n, busca_observables *o) {
+  int64_t total = 0, max = -1;
+  double sum = 0;
+  for (int64_t w = 0; w < n; ++w) {
+    total += counts[w];
+    sum += (double)w * (double)counts[w];
+    if (counts[w]) max = w;
+  }
+  o->wait_mean = total ? sum / (double)total : NAN;
+  o->wait_median = busca_histogram_quantile(counts, n, 0.5);
+  o->wait_q1 = busca_histogram_quantile(counts, n, 0.25);
+  o->wait_q3 = busca_histogram_quantile(counts, n, 0.75);
+  o->wait_max = max;
+}
+
+void busca_headway_stats(int64_t count, double sum, double sumsq, double *mean, double *cv) {
+  *mean = *cv = NAN;
+  if (count <= 0) return;
+  double m = sum / (double)count;
+  double var = sumsq / (double)count - m * m;
+  *mean = m;
+  *cv = count > 1 && m > 0 ? sqrt(var > 0 ? var : 0) / m : NAN;
+}
+
 double busca_histogram_quantile(const int64_t *counts, int64_t n, double q) {
   int64_t total = 0;
   for (int64_t k = 0; k < n; ++k) total += counts[k];

@@ -58,6 +58,16 @@ void busca_measure_result(const busca_measure *m, const busca_road *road,
  * values 0..n-1 with counts; NaN when empty. Exposed for tests. */
 double busca_histogram_quantile(const int64_t *counts, int64_t n, double q);
 
+/* The wait columns of out (wait_mean, wait_median, wait_q1, wait_q3,
+ * wait_max) from a histogram of waits 0..n-1; NaN (max -1) when empty.
+ * For the SUMO controllers, which keep such a histogram. */
+void busca_wait_stats(const int64_t *counts, int64_t n, busca_observables *out);
+
+/* Mean and coefficient of variation (sd / mean, population sd) of count
+ * headways with the given sum and sum of squares; NaN when undefined (no
+ * headway; CV also for one, or a mean of 0). */
+void busca_headway_stats(int64_t count, double sum, double sumsq, double *mean, double *cv);
+
 /* Space-time buffer: one byte per (lane, cell, step) in a step window,
  * plus the sidewalk row. Codes below. */
 enum {

@@ -977,19 +977,8 @@ void busca_cosim_spacetime_record(const busca_cosim *c, busca_spacetime *st) {
 }
 
 static void wait_stats(const busca_cosim *c, busca_observables *o) {
-  int64_t n = 0, max = -1;
-  double sum = 0;
-  for (int64_t w = 0; w < c->hist_len; ++w) {
-    n += c->wait_hist[w];
-    sum += (double)w * (double)c->wait_hist[w];
-    if (c->wait_hist[w]) max = w;
-  }
   o->boarded = c->boarded_win;
-  o->wait_mean = n ? sum / (double)n : NAN;
-  o->wait_median = busca_histogram_quantile(c->wait_hist, c->hist_len, 0.5);
-  o->wait_q1 = busca_histogram_quantile(c->wait_hist, c->hist_len, 0.25);
-  o->wait_q3 = busca_histogram_quantile(c->wait_hist, c->hist_len, 0.75);
-  o->wait_max = max;
+  busca_wait_stats(c->wait_hist, c->hist_len, o);
 }
 
 void busca_cosim_result(const busca_cosim *c, busca_observables *o) {
@@ -1013,14 +1002,8 @@ void busca_cosim_result(const busca_cosim *c, busca_observables *o) {
   o->full_buses = full;
   o->t_cap = c->t_cap;
   o->bus_headways = c->headways;
-  if (c->headways > 0) {
-    double mean = c->headway_sum / (double)c->headways;
-    double var = c->headway_sumsq / (double)c->headways - mean * mean;
-    o->headway_mean = mean;
-    o->headway_cv = c->headways > 1 && mean > 0 ? sqrt(var > 0 ? var : 0) / mean : NAN;
-  } else {
-    o->headway_mean = o->headway_cv = NAN;
-  }
+  busca_headway_stats(c->headways, c->headway_sum, c->headway_sumsq, &o->headway_mean,
+                      &o->headway_cv);
   o->lane_changes = c->lane_changes;
 }
 

@@ -1699,30 +1699,9 @@ busca_status busca_netsim_check_served(const busca_netsim *n, busca_diag *diag) 
   return BUSCA_OK;
 }
 
-static void wait_stats(const busca_netsim *n, busca_observables *o) {
-  int64_t count = 0, max = -1;
-  double sum = 0;
-  for (int64_t w = 0; w < n->hist_len; ++w) {
-    count += n->wait_hist[w];
-    sum += (double)w * (double)n->wait_hist[w];
-    if (n->wait_hist[w]) max = w;
-  }
-  o->boarded = n->boarded_win;
-  o->wait_mean = count ? sum / (double)count : NAN;
-  o->wait_median = busca_histogram_quantile(n->wait_hist, n->hist_len, 0.5);
-  o->wait_q1 = busca_histogram_quantile(n->wait_hist, n->hist_len, 0.25);
-  o->wait_q3 = busca_histogram_quantile(n->wait_hist, n->hist_len, 0.75);
-  o->wait_max = max;
-}
-
 static void headway_stats(const place *p, int64_t *count, double *mean, double *cv) {
   *count = p->headways;
-  *mean = *cv = NAN;
-  if (p->headways <= 0) return;
-  double m = p->hw_sum / (double)p->headways;
-  double var = p->hw_sq / (double)p->headways - m * m;
-  *mean = m;
-  *cv = p->headways > 1 && m > 0 ? sqrt(var > 0 ? var : 0) / m : NAN;
+  busca_headway_stats(p->headways, p->hw_sum, p->hw_sq, mean, cv);
 }
 
 void busca_netsim_result(const busca_netsim *n, busca_observables *o, int *lanes) {
@@ -1739,7 +1718,8 @@ void busca_netsim_result(const busca_netsim *n, busca_observables *o, int *lanes
   o->speed = o->density > 0 ? o->flow / o->density : NAN;
   o->speed_bus = n->bus_substeps ? n->bus_speed_sum / (double)n->bus_substeps : NAN;
   o->speed_car = n->car_substeps ? n->car_speed_sum / (double)n->car_substeps : NAN;
-  wait_stats(n, o);
+  o->boarded = n->boarded_win;
+  busca_wait_stats(n->wait_hist, n->hist_len, o);
   o->spawned = n->spawned_win;
   int64_t still = 0, full = 0;
   for (int32_t i = 0; i < n->n_places; ++i) still += waiting(n, &n->places[i]);

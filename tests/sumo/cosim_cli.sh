@@ -3,20 +3,7 @@
 # Each case checks exit codes, one-line error messages and output files.
 set -u
 B=$1 CASE=$2 W=$3 D=$4
-rm -rf "$W" && mkdir -p "$W" || exit 1
-fails=0
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
-
-# expect_error EXIT WORD ARGS...: exit status EXIT and one stderr line with WORD
-expect_error() {
-  want=$1 word=$2
-  shift 2
-  "$B" sumo "$@" >"$W/out" 2>"$W/err"
-  rc=$?
-  [ "$rc" = "$want" ] || fail "busca sumo $*: exit $rc, wanted $want"
-  grep -q -- "$word" "$W/err" || fail "busca sumo $*: no '$word' in: $(cat "$W/err")"
-  [ "$(wc -l <"$W/err")" -eq 1 ] || fail "busca sumo $*: not one line: $(cat "$W/err")"
-}
+. "$(dirname "$0")/sumo_cli_lib.sh"
 
 case $CASE in
 help)

@@ -6,20 +6,7 @@
 # bus lines of scenarios/adlershof.
 set -u
 B=$1 CASE=$2 W=$3 N=$4 S=$5
-rm -rf "$W" && mkdir -p "$W" || exit 1
-fails=0
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
-
-# expect_error EXIT WORD ARGS...: exit status EXIT and one stderr line with WORD
-expect_error() {
-  want=$1 word=$2
-  shift 2
-  "$B" sumo "$@" >"$W/out" 2>"$W/err"
-  rc=$?
-  [ "$rc" = "$want" ] || fail "busca sumo $*: exit $rc, wanted $want ($(cat "$W/err"))"
-  grep -q -- "$word" "$W/err" || fail "busca sumo $*: no '$word' in: $(cat "$W/err")"
-  [ "$(wc -l <"$W/err")" -eq 1 ] || fail "busca sumo $*: not one line: $(cat "$W/err")"
-}
+. "$(dirname "$0")/sumo_cli_lib.sh"
 
 # same_row RING.csv C.csv: every column both fill is the same bytes; the
 # interpolated headways to 1e-12 (see the README: ring vs odometer coordinates)

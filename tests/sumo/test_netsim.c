@@ -26,6 +26,14 @@
 
 static char case_dir[2048];
 
+/* A bus of line A (W -> J -> E) or B (S -> J -> E) leaving at `depart` s. */
+#define BUS_A(id, depart)                                                                     \
+  "  <vehicle id=\"" id "\" type=\"bus\" depart=\"" depart "\" line=\"A\" departSpeed=\"max\">" \
+  "<route edges=\"WJ JE\"/></vehicle>\n"
+#define BUS_B(id, depart)                                                                     \
+  "  <vehicle id=\"" id "\" type=\"bus\" depart=\"" depart "\" line=\"B\" departSpeed=\"max\">" \
+  "<route edges=\"SJ JE\"/></vehicle>\n"
+
 static const char *const BUS_TYPE =
     "  <vType id=\"bus\" vClass=\"bus\" length=\"12\" minGap=\"1\" accel=\"1.2\" decel=\"4.0\" "
     "maxSpeed=\"13.89\" sigma=\"0\"/>\n"
@@ -110,14 +118,16 @@ static int bus_by_id(const busca_netsim *n, const char *id, busca_netsim_bus *ou
 
 typedef busca_status (*step_hook)(busca_netsim *n, void *user);
 
-/* Runs the def's steps, calling hook after each CA step. */
-static busca_netsim *run(const busca_netsim_def *d, step_hook hook, void *user,
+/* Runs the def's steps, calling hook after each CA step; NULL (and the
+ * scenario freed) if SUMO did not start. */
+static busca_netsim *run(scenario *s, const busca_netsim_def *d, step_hook hook, void *user,
                          void (*before)(busca_netsim *)) {
   busca_diag diag;
   busca_netsim *n = busca_netsim_create(d, 0, &diag);
   CHECK(n != NULL);
   if (!n) {
     fprintf(stderr, "create: %s\n", diag.message);
+    busca_sumocfg_free(&s->cfg);
     return NULL;
   }
   if (before) before(n);
@@ -171,20 +181,15 @@ static void test_first_bus(void) {
   /* both leave at t = 0, 400 m before J; east-west has green first, so A1
    * comes to "shared" first and B1 (from the south, red until 33 s) second */
   if (!scenario_make(&s,
-                     "  <vehicle id=\"A1\" type=\"bus\" depart=\"0\" line=\"A\" "
-                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n"
-                     "  <vehicle id=\"B1\" type=\"bus\" depart=\"0\" line=\"B\" "
-                     "departSpeed=\"max\"><route edges=\"SJ JE\"/></vehicle>\n",
+                     BUS_A("A1", "0")
+                     BUS_B("B1", "0"),
                      NULL))
     return;
   busca_netsim_def d = def_for(&s);
   d.steps = 150;
   shared_ctx ctx = {0};
-  busca_netsim *n = run(&d, second_passenger, &ctx, one_at_shared);
-  if (!n) {
-    busca_sumocfg_free(&s.cfg);
-    return;
-  }
+  busca_netsim *n = run(&s, &d, second_passenger, &ctx, one_at_shared);
+  if (!n) return;
   busca_netsim_bus a, b;
   bus_by_id(n, "A1", &a);
   bus_by_id(n, "B1", &b);
@@ -213,20 +218,15 @@ static void a1_and_shared(busca_netsim *n) {
 static void test_full_bus(void) {
   scenario s;
   if (!scenario_make(&s,
-                     "  <vehicle id=\"A1\" type=\"bus\" depart=\"0\" line=\"A\" "
-                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n"
-                     "  <vehicle id=\"A2\" type=\"bus\" depart=\"40\" line=\"A\" "
-                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n",
+                     BUS_A("A1", "0")
+                     BUS_A("A2", "40"),
                      NULL))
     return;
   busca_netsim_def d = def_for(&s);
   d.capacity = 1;
   d.steps = 150;
-  busca_netsim *n = run(&d, NULL, NULL, a1_and_shared);
-  if (!n) {
-    busca_sumocfg_free(&s.cfg);
-    return;
-  }
+  busca_netsim *n = run(&s, &d, NULL, NULL, a1_and_shared);
+  if (!n) return;
   busca_netsim_bus a1, a2;
   bus_by_id(n, "A1", &a1);
   bus_by_id(n, "A2", &a2);
@@ -267,19 +267,15 @@ static busca_status late_passenger(busca_netsim *n, void *user) {
 static void test_too_late(void) {
   scenario s;
   if (!scenario_make(&s,
-                     "  <vehicle id=\"A1\" type=\"bus\" depart=\"0\" line=\"A\" "
-                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n",
+                     BUS_A("A1", "0"),
                      NULL))
     return;
   busca_netsim_def d = def_for(&s);
   d.a_dec = 1; /* 2.02 m/s^2: a braking distance of 48 m at 13.89 m/s */
   d.steps = 80;
   late_ctx ctx = {NAN, NAN, 0};
-  busca_netsim *n = run(&d, late_passenger, &ctx, NULL);
-  if (!n) {
-    busca_sumocfg_free(&s.cfg);
-    return;
-  }
+  busca_netsim *n = run(&s, &d, late_passenger, &ctx, NULL);
+  if (!n) return;
   busca_netsim_bus a;
   bus_by_id(n, "A1", &a);
   print_bus("bus", &a);
@@ -318,8 +314,7 @@ static busca_status latecomer(busca_netsim *n, void *user) {
 static void dwell_case(int waiting, int dwell, int boardings) {
   scenario s;
   if (!scenario_make(&s,
-                     "  <vehicle id=\"A1\" type=\"bus\" depart=\"0\" line=\"A\" "
-                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n",
+                     BUS_A("A1", "0"),
                      NULL))
     return;
   busca_netsim_def d = def_for(&s);
@@ -327,11 +322,8 @@ static void dwell_case(int waiting, int dwell, int boardings) {
   d.dwell = dwell;
   d.steps = 80;
   dwell_ctx ctx = {0};
-  busca_netsim *n = run(&d, latecomer, &ctx, three_at_a1);
-  if (!n) {
-    busca_sumocfg_free(&s.cfg);
-    return;
-  }
+  busca_netsim *n = run(&s, &d, latecomer, &ctx, three_at_a1);
+  if (!n) return;
   busca_netsim_bus a;
   bus_by_id(n, "A1", &a);
   print_bus("bus", &a);
@@ -358,10 +350,8 @@ static void test_dwell_cell(void) { dwell_case(BUSCA_NETSIM_CELL, 3, 1); }
 static void test_route_end(void) {
   scenario s;
   if (!scenario_make(&s,
-                     "  <vehicle id=\"A1\" type=\"bus\" depart=\"0\" line=\"A\" "
-                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n"
-                     "  <vehicle id=\"B1\" type=\"bus\" depart=\"10\" line=\"B\" "
-                     "departSpeed=\"max\"><route edges=\"SJ JE\"/></vehicle>\n"
+                     BUS_A("A1", "0")
+                     BUS_B("B1", "10")
                      "  <flow id=\"cars\" type=\"car\" from=\"WJ\" to=\"JE\" begin=\"0\" "
                      "end=\"60\" period=\"6\"/>\n",
                      NULL))
@@ -369,11 +359,8 @@ static void test_route_end(void) {
   busca_netsim_def d = def_for(&s);
   d.alpha = 0.1;
   d.steps = 200; /* 330 s: every trip ends at E */
-  busca_netsim *n = run(&d, NULL, NULL, NULL);
-  if (!n) {
-    busca_sumocfg_free(&s.cfg);
-    return;
-  }
+  busca_netsim *n = run(&s, &d, NULL, NULL, NULL);
+  if (!n) return;
   busca_netsim_totals t;
   busca_observables o;
   busca_netsim_totals_get(n, &t);
@@ -425,11 +412,8 @@ static int scheduled_case(int replace, int dwell, void (*before)(busca_netsim *)
   d.dwell = dwell;
   d.steps = 80;
   stand_ctx ctx = {0};
-  busca_netsim *n = run(&d, count_standing, &ctx, before);
-  if (!n) {
-    busca_sumocfg_free(&s.cfg);
-    return -1;
-  }
+  busca_netsim *n = run(&s, &d, count_standing, &ctx, before);
+  if (!n) return -1;
   bus_by_id(n, "A1", out);
   finish(n, &s);
   return ctx.standing;
@@ -464,8 +448,7 @@ static void test_teleports(void) {
   /* a bus standing 40 CA steps (66 s) at a1 on the one-lane WJ; the cars
    * behind it wait longer than the scenario's time-to-teleport of 20 s */
   if (!scenario_make(&s,
-                     "  <vehicle id=\"A1\" type=\"bus\" depart=\"0\" line=\"A\" "
-                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n"
+                     BUS_A("A1", "0")
                      "  <flow id=\"cars\" type=\"car\" from=\"WJ\" to=\"JE\" begin=\"2\" "
                      "end=\"40\" period=\"4\"/>\n",
                      "<processing><time-to-teleport value=\"20\"/></processing>"))
@@ -473,11 +456,8 @@ static void test_teleports(void) {
   busca_netsim_def d = def_for(&s);
   d.dwell = 40;
   d.steps = 120;
-  busca_netsim *n = run(&d, NULL, NULL, one_at_a1);
-  if (!n) {
-    busca_sumocfg_free(&s.cfg);
-    return;
-  }
+  busca_netsim *n = run(&s, &d, NULL, NULL, one_at_a1);
+  if (!n) return;
   busca_netsim_totals t;
   busca_netsim_totals_get(n, &t);
   printf("%lld teleports\n", (long long)t.teleports);
@@ -490,8 +470,7 @@ static void test_teleports(void) {
 static void test_lanes(void) {
   scenario s;
   if (!scenario_make(&s,
-                     "  <vehicle id=\"A1\" type=\"bus\" depart=\"0\" line=\"A\" "
-                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n",
+                     BUS_A("A1", "0"),
                      NULL))
     return;
   busca_netsim_def d = def_for(&s);
@@ -499,11 +478,8 @@ static void test_lanes(void) {
   d.waiting = BUSCA_NETSIM_CELL;
   d.alpha = 0.02;
   d.steps = 60;
-  busca_netsim *n = run(&d, NULL, NULL, NULL);
-  if (!n) {
-    busca_sumocfg_free(&s.cfg);
-    return;
-  }
+  busca_netsim *n = run(&s, &d, NULL, NULL, NULL);
+  if (!n) return;
   busca_netsim_totals t;
   busca_observables o;
   busca_netsim_totals_get(n, &t);
