@@ -61,3 +61,11 @@ foreach(case IN LISTS BUSCA_NETSIM_CLI_CASES)
   set_tests_properties(sumo_netsim_cli_${case} PROPERTIES
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_REQUIRED netsim_net TIMEOUT 300)
 endforeach()
+add_test(NAME sumo_netsim_cli_gui_xvfb
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/netsim_cli.sh $<TARGET_FILE:busca> gui_xvfb
+          ${CMAKE_CURRENT_BINARY_DIR}/netsim_cli_gui_xvfb ${BUSCA_NETSIM_NET_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/../../scenarios)
+set_tests_properties(sumo_netsim_cli_gui_xvfb PROPERTIES
+  LABELS "sumo;gui" ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_REQUIRED netsim_net TIMEOUT 300
+  SKIP_RETURN_CODE 77)
+

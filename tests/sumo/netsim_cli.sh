@@ -159,6 +159,15 @@ assert all(int(s["bus_passings"]) > 0 for s in stops), [(s["stop"], s["bus_passi
 assert {s["line"] for s in stops} == {"1", "2"}
 PY
   ;;
+gui_xvfb)
+  # the same scenario in sumo-gui (libtraci, under a virtual display) gives the libsumo row
+  command -v xvfb-run >/dev/null 2>&1 || { echo "SKIP: no xvfb-run (apt-get install xvfb xauth)"; exit 77; }
+  xvfb-run -a "$B" sumo --gui --quit-on-end -c "$N/cross.sumocfg" --alpha 0.05 --transient 0 \
+    --steps 60 -o "$W/gui.csv" 2>"$W/err" || fail "gui run: $(cat "$W/err")"
+  "$B" sumo -c "$N/cross.sumocfg" --alpha 0.05 --transient 0 --steps 60 -o "$W/lib.csv" \
+    2>"$W/err" || fail "libsumo run: $(cat "$W/err")"
+  cmp -s "$W/gui.csv" "$W/lib.csv" || fail "sumo-gui row differs: $(diff "$W/gui.csv" "$W/lib.csv")"
+  ;;
 *)
   echo "unknown case $CASE" >&2
   exit 2
