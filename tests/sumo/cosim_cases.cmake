@@ -68,4 +68,3 @@ add_test(NAME sumo_netsim_cli_gui_xvfb
 set_tests_properties(sumo_netsim_cli_gui_xvfb PROPERTIES
   LABELS "sumo;gui" ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_REQUIRED netsim_net TIMEOUT 300
   SKIP_RETURN_CODE 77)
-
