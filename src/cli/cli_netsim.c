@@ -583,7 +583,7 @@ static busca_status keep_files(const netsim_opts *o, const busca_netsim_def *d, 
 
 typedef struct outputs {
   busca_atomic *rows, *stops;
-  char fcd_tmp[PATH_MAX];
+  char fcd_dir[PATH_MAX], fcd_tmp[PATH_MAX + 16]; /* SUMO writes the FCD here */
 } outputs;
 
 static busca_status open_outputs(const netsim_opts *o, outputs *out, busca_diag *diag) {
@@ -595,7 +595,18 @@ static busca_status open_outputs(const netsim_opts *o, outputs *out, busca_diag 
     if (!out->stops) return diag->status;
     fprintf(busca_atomic_file(out->stops), "%s\n", stop_columns);
   }
-  if (o->fcd) snprintf(out->fcd_tmp, sizeof out->fcd_tmp, "%s.tmp.%ld", o->fcd, (long)getpid());
+  if (o->fcd) {
+    const char *tmp = getenv("TMPDIR");
+    snprintf(out->fcd_dir, sizeof out->fcd_dir, "%s/busca-netsim.XXXXXX",
+             tmp && tmp[0] ? tmp : "/tmp");
+    if (!mkdtemp(out->fcd_dir)) {
+      busca_status st = busca_diag_set(diag, BUSCA_ERR_IO, "cannot create a temporary directory "
+                                       "'%s': %s", out->fcd_dir, strerror(errno));
+      out->fcd_dir[0] = '\0';
+      return st;
+    }
+    snprintf(out->fcd_tmp, sizeof out->fcd_tmp, "%s/fcd.xml", out->fcd_dir);
+  }
   return write_header(busca_atomic_file(out->rows)) ? BUSCA_OK
                                                    : busca_diag_set(diag, BUSCA_ERR_IO,
                                                                     "cannot write the header");
@@ -603,10 +614,11 @@ static busca_status open_outputs(const netsim_opts *o, outputs *out, busca_diag 
 
 static busca_status close_outputs(const netsim_opts *o, outputs *out, busca_status st,
                                   busca_diag *diag) {
-  if (st == BUSCA_OK && o->fcd && rename(out->fcd_tmp, o->fcd) != 0)
-    st = busca_diag_set(diag, BUSCA_ERR_IO, "cannot rename '%s' to '%s': %s", out->fcd_tmp,
-                        o->fcd, strerror(errno));
+  /* SUMO's FCD delivered by the output rules (renamed, or copied into a
+   * device or FIFO) */
+  if (st == BUSCA_OK && o->fcd) st = busca_atomic_install(out->fcd_tmp, o->fcd, diag);
   if (out->fcd_tmp[0]) unlink(out->fcd_tmp);
+  if (out->fcd_dir[0]) rmdir(out->fcd_dir);
   if (st == BUSCA_OK && out->stops) st = busca_atomic_commit(out->stops, diag);
   else busca_atomic_abort(out->stops);
   if (st == BUSCA_OK) return busca_atomic_commit(out->rows, diag);

@@ -1,6 +1,7 @@
 /* busca_fcd.c - writing CA runs as SUMO FCD (see busca_fcd.h). */
 #include "busca_fcd.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,8 +60,10 @@ static busca_status write_vehicle(busca_fcd_writer *w, FILE *fp, const busca_veh
   double speed = (double)v->speed[i] * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS;
   int n = fprintf(fp,
                   "        <vehicle id=\"%s%d\" x=\"%.2f\" y=\"%.2f\" angle=\"%.2f\" "
-                  "type=\"%s\" speed=\"%.2f\" pos=\"%.2f\" lane=\"%s\" slope=\"0.00\"/>\n",
+                  "type=\"%s\" speed=\"%.2f\" pos=\"%.2f\" lane=\"%s\" slope=\"0.00\"",
                   kind, v->id[i], x, y, angle, kind, speed, pos, lane);
+  if (n >= 0 && v->kind[i] == BUSCA_BUS) n = fprintf(fp, " personNumber=\"%d\"", v->load[i]);
+  if (n >= 0) n = fputs("/>\n", fp);
   w->records++;
   return n < 0 ? BUSCA_ERR_IO : BUSCA_OK;
 }
@@ -87,7 +90,9 @@ static busca_status fcd_hook(void *user, const busca_road *road, busca_diag *dia
     if (w->by_id[k] >= 0) st = write_vehicle(w, fp, &v, w->by_id[k]);
   if (st == BUSCA_OK && fputs("    </timestep>\n", fp) < 0) st = BUSCA_ERR_IO;
   if (st != BUSCA_OK)
-    return busca_diag_set(diag, st, "cannot write FCD to '%s'", busca_atomic_path(w->file));
+    return busca_diag_set(diag, st, "cannot write '%s': %s", busca_atomic_path(w->file),
+                          strerror(busca_atomic_errno(w->file) ? busca_atomic_errno(w->file)
+                                                                : EIO));
   return BUSCA_OK;
 }
 

@@ -22,6 +22,7 @@
 
 #include "busca_atomic.h"
 #include "busca_csv.h"
+#include "busca_xml_errors.h"
 
 static char *dup_str(const char *s) {
   size_t n = strlen(s) + 1;
@@ -124,39 +125,35 @@ busca_status busca_sumocfg_from_files(const char *net, const char *routes,
 
 /* ---- reading a .sumocfg ---------------------------------------------------------- */
 
-typedef struct xml_error {
-  int set, line;
-  char message[300];
-} xml_error;
+typedef busca_xml_errors xml_error;
 
-#if LIBXML_VERSION >= 21200
-static void on_xml_error(void *user, const xmlError *e) {
-#else
-static void on_xml_error(void *user, xmlErrorPtr e) {
-#endif
-  xml_error *x = user;
-  if (!x || x->set || !e || e->level < XML_ERR_ERROR) return;
-  x->set = 1;
-  x->line = e->line;
-  snprintf(x->message, sizeof x->message, "%s", e->message ? e->message : "XML error");
-  size_t n = strlen(x->message);
-  while (n > 0 && (x->message[n - 1] == '\n' || x->message[n - 1] == ' ')) x->message[--n] = 0;
+static void on_xml_error(void *user, busca_xml_error_ptr e) {
+  if (user) busca_xml_errors_note(user, e);
 }
 
 static const int XML_OPTIONS = XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOERROR |
                                XML_PARSE_NOWARNING | XML_PARSE_NOCDATA | XML_PARSE_COMPACT;
 
-/* A streaming reader on path whose errors go to *xe (NULL: cannot open). */
+/* A streaming reader on path whose errors go to *xe (NULL: cannot open);
+ * its libxml2 calls run between busca_xml_errors_begin and _end. */
 static xmlTextReaderPtr open_reader(const char *path, xml_error *xe) {
-  memset(xe, 0, sizeof *xe);
+  busca_xml_errors_clear(xe);
+  busca_xml_errors_begin(xe);
   xmlTextReaderPtr r = xmlReaderForFile(path, NULL, XML_OPTIONS);
   if (r) xmlTextReaderSetStructuredErrorHandler(r, on_xml_error, xe);
+  else busca_xml_errors_end(xe);
   return r;
 }
 
+static void close_reader(xmlTextReaderPtr r, xml_error *xe) {
+  xmlFreeTextReader(r);
+  busca_xml_errors_end(xe);
+}
+
 static busca_status malformed(const char *path, const xml_error *xe, busca_diag *diag) {
-  return busca_diag_set_at(diag, BUSCA_ERR_PARSE, path, xe->line, "%s:%d: malformed XML: %s",
-                           path, xe->line, xe->set ? xe->message : "cannot parse");
+  int line = (int)xe->line;
+  return busca_diag_set_at(diag, BUSCA_ERR_PARSE, path, line, "%s:%d: malformed XML: %s", path,
+                           line, xe->set ? xe->message : "cannot parse");
 }
 
 static int is_option(const char *name, const char *long_name, const char *short_name) {
@@ -253,7 +250,7 @@ busca_status busca_sumocfg_read(const char *path, busca_sumocfg *cfg, busca_diag
   xmlTextReaderPtr r = open_reader(path, &xe);
   if (!r) return busca_diag_set(diag, BUSCA_ERR_IO, "cannot read '%s'", path);
   st = read_config(path, r, &xe, cfg, diag);
-  xmlFreeTextReader(r);
+  close_reader(r, &xe);
   if (st == BUSCA_OK && !cfg->net)
     st = busca_diag_set(diag, BUSCA_ERR_PARSE, "%s: names no net-file", path);
   if (st == BUSCA_OK) st = check_all(cfg, path, diag);
@@ -328,7 +325,7 @@ static busca_status scan_file(const char *path, busca_vtype_models *m, busca_dia
     }
   }
   if (st == BUSCA_OK && (rc < 0 || xe.set)) st = malformed(path, &xe, diag);
-  xmlFreeTextReader(r);
+  close_reader(r, &xe);
   return st;
 }
 
@@ -411,11 +408,16 @@ busca_status busca_sumocfg_write(const char *path, const busca_sumocfg_out *cfg,
     busca_atomic_abort(a);
     return busca_diag_set(diag, BUSCA_ERR_NOMEM, "cannot write '%s': out of memory", path);
   }
+  busca_xml_errors xe;
+  busca_xml_errors_clear(&xe);
+  busca_xml_errors_begin(&xe);
   int rc = write_xml(w, cfg);
   xmlFreeTextWriter(w); /* flushes into the FILE (not closed: busca_atomic owns it) */
+  busca_xml_errors_end(&xe);
   if (rc) {
     busca_atomic_abort(a);
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s'", path);
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s'%s%s", path, xe.set ? ": " : "",
+                          xe.set ? xe.message : "");
   }
   return busca_atomic_commit(a, diag);
 }

@@ -655,6 +655,15 @@ static busca_status route_places(busca_netsim *n, bus_rec *b, busca_diag *diag) 
   return BUSCA_OK;
 }
 
+/* With FCD output: a bus's load as SUMO's personNumber parameter (SUMO
+ * writes it through --fcd-output.params), as busca_cosim does. */
+static busca_status report_load(busca_netsim *n, const bus_rec *b, busca_diag *diag) {
+  if (!n->def.fcd_output) return BUSCA_OK;
+  char load[16];
+  snprintf(load, sizeof load, "%d", b->load);
+  return busca_sumo_vehicle_set_parameter(b->handle, "personNumber", load, diag);
+}
+
 static busca_status add_bus(busca_netsim *n, int h, const char *line, double vmax,
                             busca_diag *diag) {
   if (n->n_buses == n->cap_buses) {
@@ -679,6 +688,7 @@ static busca_status add_bus(busca_netsim *n, int h, const char *line, double vma
   n->totals.buses_departed++;
   busca_status st = route_places(n, b, diag);
   if (st == BUSCA_OK) st = read_schedule(n, b, diag);
+  if (st == BUSCA_OK) st = report_load(n, b, diag);
   if (st == BUSCA_OK && !n->def.bus_lane_changes)
     st = busca_sumo_vehicle_set_lane_change_mode(h, 0, diag);
   return st;
@@ -1076,7 +1086,7 @@ static void board(busca_netsim *n, bus_rec *b, place *p, int64_t t) {
 /* The bus stands at its target: the first boarding; it stays T_wait CA
  * steps per boarding. A cell's claim ends here (its one passenger is on
  * board); a queue's when the bus leaves. */
-static void arrive_at(busca_netsim *n, int32_t i, int64_t t) {
+static busca_status arrive_at(busca_netsim *n, int32_t i, int64_t t, busca_diag *diag) {
   bus_rec *b = &n->buses[i];
   place *p = &n->places[b->target.place];
   b->boardings_here = 0;
@@ -1090,6 +1100,7 @@ static void arrive_at(busca_netsim *n, int32_t i, int64_t t) {
   b->stand_step = t;
   b->leave_time = NAN;
   b->next_slot = t + n->def.dwell;
+  return b->boardings_here ? report_load(n, b, diag) : BUSCA_OK;
 }
 
 /* Leaving a place: its claim ends, the stop event is counted. */
@@ -1138,9 +1149,8 @@ static busca_status scheduled_stand(busca_netsim *n, int32_t i, int64_t t, int *
     b->target = *v;
     b->own_stop = 0;
     p->claimed = i;
-    arrive_at(n, i, t);
     *done = 1;
-    return BUSCA_OK;
+    return arrive_at(n, i, t, diag);
   }
   return BUSCA_OK;
 }
@@ -1166,7 +1176,7 @@ static busca_status bus_substep(busca_netsim *n, int32_t i, int64_t t, busca_dia
   st = at_target(n, b, &stopped, diag);
   if (st != BUSCA_OK) return st;
   if (stopped) {
-    arrive_at(n, i, t);
+    st = arrive_at(n, i, t, diag);
   } else if (n->dist[h] - b->target.D > BUSCA_CELL_METRES) {
     /* drove past its place without stopping: give the passengers back */
     place *p = &n->places[b->target.place];
@@ -1194,10 +1204,13 @@ static busca_status board_due(busca_netsim *n, int64_t t, busca_diag *diag) {
     if (p->claimed >= 0 && p->claimed != i) continue;
     p->claimed = i;
     board(n, b, p, t);
+    st = report_load(n, b, diag);
     b->next_slot = t + n->def.dwell;
     double duration = (double)b->boardings_here * n->def.dwell * BUSCA_STEP_SECONDS + n->dt;
-    st = busca_sumo_vehicle_extend_stop(b->handle, p->bus_stop ? p->id : NULL,
-                                        b->target.stop_edge, b->target.stop_pos, duration, diag);
+    if (st == BUSCA_OK)
+      st = busca_sumo_vehicle_extend_stop(b->handle, p->bus_stop ? p->id : NULL,
+                                          b->target.stop_edge, b->target.stop_pos, duration,
+                                          diag);
   }
   return st;
 }
@@ -1482,7 +1495,10 @@ static busca_status make_args(const busca_netsim_def *def, int32_t trial, int ou
   if (!outputs) return BUSCA_OK;
   args_add(a, "--no-step-log", "true");
   args_add(a, "--no-warnings", "true");
-  if (def->fcd_output) args_add(a, "--fcd-output", def->fcd_output);
+  if (def->fcd_output) {
+    args_add(a, "--fcd-output", def->fcd_output);
+    args_add(a, "--fcd-output.params", "personNumber");
+  }
   if (def->program && strstr(def->program, "gui")) args_add(a, "--start", "true");
   return BUSCA_OK;
 }

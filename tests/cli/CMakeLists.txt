@@ -10,19 +10,46 @@ foreach(case IN LISTS BUSCA_CLI_CASES)
   set_tests_properties(cli_${case} PROPERTIES LABELS cli)
 endforeach()
 
-# busca plot: averaged series, SVG contents, filters, errors.
-foreach(case IN ITEMS help table_means missing_values filters sweep_svg errors no_partial_output)
+# busca plot: averaged series, SVG contents, filters, separators, errors.
+foreach(case IN ITEMS help table_means stored_tables missing_values filters separator sweep_svg
+                      errors no_partial_output)
   add_test(NAME plot_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})
   set_tests_properties(plot_${case} PROPERTIES LABELS cli)
 endforeach()
 
+# busca analyze: crossover and fit on synthetic CSVs with known answers,
+# errors, the paper's alpha* from stored rows, and a small real sweep.
+foreach(case IN ITEMS help crossover fit errors paper_rho04 real_sweep)
+  add_test(NAME analyze_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analyze_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(analyze_${case} PROPERTIES LABELS "cli;analysis")
+endforeach()
+
 # busca run --fcd and busca fcd: round trip, errors, SUMO's schema (skipped, 77,
 # without xmllint from libxml2-utils).
-foreach(case IN ITEMS help roundtrip bad_values truncated schema)
+foreach(case IN ITEMS help roundtrip bad_values truncated schema loads)
   add_test(NAME fcd_cli_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fcd_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})
   set_tests_properties(fcd_cli_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endforeach()
+
+# Outputs that never harm: FIFOs, private device nodes, symlinks, dangling
+# links, stdout, full disks, two sweeps on one output (77 = skipped: not root).
+foreach(case IN ITEMS fifo device symlink dangling stdout full two_sweeps)
+  add_test(NAME outputs_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(outputs_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endforeach()
+
+# libxml2's messages as one-line diagnostics: broken encodings.
+foreach(case IN ITEMS scenario fcd)
+  add_test(NAME xml_errors_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/xml_errors_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(xml_errors_${case} PROPERTIES LABELS cli)
 endforeach()

@@ -85,6 +85,7 @@ shared = [s for s in stops if s["stop"] == "shared"][0]
 assert int(shared["bus_passings"]) > int(stops[0]["bus_passings"]), "both lines pass shared"
 PY
   grep -q '<fcd-export' "$W/c.fcd.xml" && grep -q '</fcd-export>' "$W/c.fcd.xml" || fail "FCD"
+  grep -q 'personNumber="[1-9]' "$W/c.fcd.xml" || fail "FCD: no bus with a load (personNumber)"
   ls "$W" | grep -q 'tmp' && fail "temporary files left: $(ls "$W")"
   [ -s "$W/keep/scenario.sumocfg" ] || fail "no scenario.sumocfg kept"
   (cd "$W/keep" && sumo -c scenario.sumocfg --no-step-log >"$W/plain" 2>&1) ||

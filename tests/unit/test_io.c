@@ -8,8 +8,11 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <libxml/globals.h>
+#include <libxml/xmlerror.h>
 #include <math.h>
 #include <png.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -463,10 +466,75 @@ static void test_atomic_abort(void) {
   CHECK(busca_atomic_open("atomic_no_such_dir/x.csv", &d) == NULL);
   CHECK(d.status == BUSCA_ERR_IO);
   CHECK_HAS(d.message, "atomic_no_such_dir/x.csv");
-  /* "-" is stdout: commit only flushes. */
+  /* "-" is stdout (its own stream over descriptor 1): commit only flushes. */
   a = busca_atomic_open("-", &d);
-  CHECK(a && busca_atomic_file(a) == stdout);
+  CHECK(a && busca_atomic_file(a) != NULL);
   CHECK(busca_atomic_commit(a, &d) == BUSCA_OK);
+}
+
+/* libxml2 messages ------------------------------------------------------------ */
+
+typedef struct encoding_job {
+  const char *data, *want;
+  int ok;
+} encoding_job;
+
+/* Parses a broken-encoding scenario many times; ok when every message is
+ * this job's own. */
+static void *parse_broken(void *user) {
+  encoding_job *j = user;
+  j->ok = 1;
+  for (int i = 0; i < 200; ++i) {
+    busca_scenario sc;
+    busca_diag d;
+    busca_diag_clear(&d);
+    if (busca_scenario_parse(j->data, strlen(j->data), "enc.xml", &sc, &d) != BUSCA_ERR_PARSE ||
+        !strstr(d.message, j->want) || strchr(d.message, '\n'))
+      j->ok = 0;
+    busca_scenario_free(&sc);
+  }
+  return NULL;
+}
+
+static int marker_calls;
+static void marker_handler(void *ctx, const char *msg, ...) {
+  (void)ctx;
+  (void)msg;
+  marker_calls++;
+}
+
+/* Broken encodings give one diagnostic and nothing on stderr, in two
+ * threads at once; the caller's own libxml2 handler is put back. */
+static void test_scenario_encoding(void) {
+  const char *iso =
+      "<?xml version=\"1.0\" encoding=\"ISO-2022-JP\"?>\n<busca-scenario seed=\"1\">"
+      "<!-- \x1b$B\xff\xfe\x80 --></busca-scenario>\n";
+  const char *euc = "<?xml version=\"1.0\" encoding=\"EUC-JP\"?>\n<busca-scenario seed=\"1\">"
+                    "<!-- \x8f\xff\xff --></busca-scenario>\n";
+  fflush(stderr);
+  int saved = dup(STDERR_FILENO);
+  int fd = open("scenario_encoding.err", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  CHECK(saved >= 0 && fd >= 0 && dup2(fd, STDERR_FILENO) == STDERR_FILENO);
+  close(fd);
+  int marker = 0;
+  xmlSetGenericErrorFunc(&marker, marker_handler);
+  encoding_job jobs[2] = {{iso, "bytes 0xFF 0xFE 0x80", 0}, {euc, "bytes 0x8F 0xFF 0xFF", 0}};
+  pthread_t t[2];
+  for (int k = 0; k < 2; ++k) CHECK(pthread_create(&t[k], NULL, parse_broken, &jobs[k]) == 0);
+  for (int k = 0; k < 2; ++k) pthread_join(t[k], NULL);
+  parse_broken(&jobs[0]); /* and on this thread */
+  int restored = xmlGenericErrorContext == (void *)&marker && marker_calls == 0;
+  xmlSetGenericErrorFunc(NULL, NULL);
+  fflush(stderr);
+  dup2(saved, STDERR_FILENO);
+  close(saved);
+  CHECK(jobs[0].ok && jobs[1].ok);
+  CHECK(restored);
+  size_t n = 0;
+  char *err = slurp("scenario_encoding.err", &n);
+  CHECK_EQ(n, 0);
+  if (n) fprintf(stderr, "stderr: %s\n", err);
+  free(err);
 }
 
 /* State files --------------------------------------------------------------- */
@@ -1237,6 +1305,62 @@ static void bench(void) {
   printf("result rows: 100000 in %.3f s\n", now() - t0);
 }
 
+/* Separators: ';' set or detected from the header line (SUMO's xml2csv.py
+ * writes ';'); quoted fields keep either character; a header of one column
+ * falls back to ','. */
+static void test_csv_separator(void) {
+  busca_diag d;
+  busca_diag_clear(&d);
+  int eof = 0;
+  const char *semi = "timestep_time;vehicle_id;note\n0.00;bus0;\"a;b,c\"\n1.65;car1,x;\n";
+  busca_csv_reader *r = busca_csv_reader_open_memory(semi, strlen(semi), "semi.csv", &d);
+  CHECK_OK(busca_csv_reader_set_separator(r, 0, &d), &d);
+  CHECK(busca_csv_reader_separator(r) == 0);
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK(busca_csv_reader_separator(r) == ';');
+  CHECK_EQ(busca_csv_reader_field_count(r), 3);
+  CHECK_STR(busca_csv_reader_field(r, 1), "vehicle_id");
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK_STR(busca_csv_reader_field(r, 2), "a;b,c");
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK_EQ(busca_csv_reader_field_count(r), 3);
+  CHECK_STR(busca_csv_reader_field(r, 1), "car1,x");
+  CHECK(busca_csv_reader_set_separator(r, ',', &d) == BUSCA_ERR_INVALID);
+  busca_csv_reader_close(r);
+
+  /* a quoted header field with ';' inside: the first ',' outside decides */
+  const char *comma = "\"a;b\",c;d\n1,2\n";
+  r = busca_csv_reader_open_memory(comma, strlen(comma), "comma.csv", &d);
+  CHECK_OK(busca_csv_reader_set_separator(r, 0, &d), &d);
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK(busca_csv_reader_separator(r) == ',');
+  CHECK_STR(busca_csv_reader_field(r, 0), "a;b");
+  CHECK_STR(busca_csv_reader_field(r, 1), "c;d");
+  busca_csv_reader_close(r);
+
+  /* one column: ',' from then on, so a later ';' is data */
+  const char *one = "\n\nspeed\n1;2\n";
+  r = busca_csv_reader_open_memory(one, strlen(one), "one.csv", &d);
+  CHECK_OK(busca_csv_reader_set_separator(r, 0, &d), &d);
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK(busca_csv_reader_separator(r) == ',');
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK_EQ(busca_csv_reader_field_count(r), 1);
+  CHECK_STR(busca_csv_reader_field(r, 0), "1;2");
+  busca_csv_reader_close(r);
+
+  /* an explicit tab; a quote is refused; the closing-quote error names it */
+  const char *tab = "a\tb\n\"x\"y\t2\n";
+  r = busca_csv_reader_open_memory(tab, strlen(tab), "tab.csv", &d);
+  CHECK(busca_csv_reader_set_separator(r, '"', &d) == BUSCA_ERR_INVALID);
+  CHECK_OK(busca_csv_reader_set_separator(r, '\t', &d), &d);
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  CHECK_STR(busca_csv_reader_field(r, 1), "b");
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_ERR_PARSE);
+  CHECK_HAS(d.message, "tab.csv:2: unexpected 'y' after a closing quote: allowed are a tab");
+  busca_csv_reader_close(r);
+}
+
 /* Driver ---------------------------------------------------------------------------- */
 
 static const check_case cases[] = {
@@ -1244,6 +1368,7 @@ static const check_case cases[] = {
     {"csv_roundtrip", test_csv_roundtrip},
     {"csv_double", test_csv_double},
     {"csv_reader", test_csv_reader},
+    {"csv_separator", test_csv_separator},
     {"csv_scan", test_csv_scan},
     {"csv_text", test_csv_text},
     {"atomic_commit", test_atomic_commit},
@@ -1257,6 +1382,7 @@ static const check_case cases[] = {
     {"scenario_bad_value", test_scenario_bad_value},
     {"scenario_malformed", test_scenario_malformed},
     {"scenario_point", test_scenario_point},
+    {"scenario_encoding", test_scenario_encoding},
     {"png_write", test_png_write},
     {"png_downsample", test_png_downsample},
     {"trajectory_writer", test_trajectory_writer},
