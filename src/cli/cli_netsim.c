@@ -93,13 +93,17 @@ static void usage(void) {
       "                         spawned,boarded,still_waiting,passed,wait_mean,wait_median,\n"
       "                         wait_q1,wait_q3,wait_max,bus_passings,headways,headway_mean,\n"
       "                         headway_cv,stop_events,dwell_mean\n"
-      "  --fcd FILE             SUMO's --fcd-output of realisation 0\n"
+      "  --fcd FILE             SUMO's --fcd-output of realisation 0 (buses with\n"
+      "                         personNumber, their passengers on board)\n"
       "  --keep-files DIR       DIR/scenario.sumocfg: realisation 0's SUMO run for plain\n"
       "                         sumo / sumo-gui (without busca's passengers and stops)\n"
       "  -h, --help             this help\n"
       "\n"
+      "Outputs appear whole when every realisation is done (a file is replaced by a\n"
+      "rename, links are followed, devices and FIFOs are written directly); a failed\n"
+      "or interrupted run writes none.\n"
       "Exit status: 0 done, 1 run-time failure (a bad scenario, SUMO error, I/O), 2 bad\n"
-      "command line, 130/143 interrupted (no output is written).\n");
+      "command line, 130/143 interrupted (SIGINT/SIGTERM).\n");
 }
 
 typedef struct netsim_opts {
