@@ -53,7 +53,7 @@ foreach(case IN LISTS BUSCA_NETSIM_CASES)
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_REQUIRED netsim_net TIMEOUT 300)
 endforeach()
 
-set(BUSCA_NETSIM_CLI_CASES help ring_row cross errors adlershof)
+set(BUSCA_NETSIM_CLI_CASES help ring_row cross errors adlershof interrupt)
 foreach(case IN LISTS BUSCA_NETSIM_CLI_CASES)
   add_test(NAME sumo_netsim_cli_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/netsim_cli.sh $<TARGET_FILE:busca> ${case}

@@ -160,6 +160,25 @@ assert all(int(s["bus_passings"]) > 0 for s in stops), [(s["stop"], s["bus_passi
 assert {s["line"] for s in stops} == {"1", "2"}
 PY
   ;;
+interrupt)
+  # SIGINT or SIGTERM: exit 128 + signal, no output at all (not even a partial one)
+  for sig in INT TERM; do
+    "$B" sumo -c "$N/cross.sumocfg" --transient 0 --steps 100000 -o "$W/i.csv" \
+      --stops "$W/i-stops.csv" --fcd "$W/i.fcd.xml" 2>"$W/err" &
+    pid=$!
+    n=0
+    while [ ! -s "$W/err" ] && [ $n -lt 20 ]; do sleep 0.2; n=$((n + 1)); done
+    sleep 1
+    kill -$sig $pid
+    wait $pid
+    rc=$?
+    want=130
+    [ $sig = TERM ] && want=143
+    [ "$rc" = $want ] || fail "SIG$sig: exit $rc, wanted $want"
+    grep -q "interrupted: no output written" "$W/err" || fail "SIG$sig: $(cat "$W/err")"
+    ls "$W" | grep -q '^i\|^busca-' && fail "SIG$sig left files: $(ls "$W")"
+  done
+  ;;
 gui_xvfb)
   # the same scenario in sumo-gui (libtraci, under a virtual display) gives the libsumo row
   command -v xvfb-run >/dev/null 2>&1 || { echo "SKIP: no xvfb-run (apt-get install xvfb xauth)"; exit 77; }

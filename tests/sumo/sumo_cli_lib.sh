@@ -1,8 +1,9 @@
 # sumo_cli_lib.sh - what the `busca sumo` shell tests share (cosim_cli.sh,
 # netsim_cli.sh). Sourced after setting B (busca) and W (the case's work
-# directory, made afresh here). A failed check prints "FAIL: ..." and
-# counts; the script ends with [ "$fails" -eq 0 ].
+# directory, made afresh here, also TMPDIR). A failed check prints
+# "FAIL: ..." and counts; the script ends with [ "$fails" -eq 0 ].
 rm -rf "$W" && mkdir -p "$W" || exit 1
+export TMPDIR="$W" # busca's work and temporary directories stay in the case's directory
 fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 
