@@ -64,6 +64,8 @@ enum { MAX_OVERRIDES = 64, EXIT_USAGE = 2, EXIT_FAILURE_RUN = 1 };
 static void usage(void) {
   printf(
       "usage: busca sumo [SCENARIO.xml] [OPTIONS]\n"
+      "       busca sumo -c SCENARIO.sumocfg [OPTIONS]   your own SUMO scenario: see\n"
+      "                                                 busca sumo -c x --help\n"
       "\n"
       "Runs realisations of a scenario in SUMO: the same ring, vehicles (placement\n"
       "from the CA's stream (seed, k)) and passenger/pickup rules as the CA, with\n"
@@ -93,8 +95,9 @@ static void usage(void) {
       "                         e.g. xvfb-run -a on a headless machine). Each realisation\n"
       "                         opens a window; close it to go on\n"
       "  --quit-on-end          with --gui: close each window when its run ends\n"
-      "  --keep-files DIR       write the generated network and additional file into DIR\n"
-      "                         and keep them (default: a temporary directory, removed)\n"
+      "  --keep-files DIR       keep realisation 0's generated network, additional file\n"
+      "                         and ring.sumocfg in DIR (plain sumo -c DIR/ring.sumocfg\n"
+      "                         runs its vehicles; default: a temporary directory)\n"
       "\n"
       "outputs:\n"
       "  -o FILE                result CSV (default stdout): rows go to FILE.partial,\n"
@@ -138,15 +141,7 @@ typedef struct sumo_opts {
 } sumo_opts;
 
 static int parse_double(const char *name, const char *text, double *out) {
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  if (end == text || *end || errno || !isfinite(v)) {
-    cli_error(CMD, "bad value '%s' for %s: allowed is a number", text, name);
-    return 0;
-  }
-  *out = v;
-  return 1;
+  return cli_number(CMD, name, text, out);
 }
 
 /* SUMO settings of the scenario's <sumo> element. */
@@ -416,14 +411,14 @@ static int exec_gui(int argc, char **argv) {
 
 #ifdef BUSCA_SUMO_GUI
 /* Fails fast when sumo-gui could not open a window. */
-static int gui_ready(const sumo_opts *o) {
+static int gui_ready(int quit_on_end) {
   const char *display = getenv("DISPLAY");
   if (!display || !display[0]) {
     cli_error(CMD, "--gui needs a display, and $DISPLAY is not set (on a headless machine: "
                    "xvfb-run -a busca sumo --gui ...)");
     return 0;
   }
-  if (o->quit_on_end) {
+  if (quit_on_end) {
     static const char *const quit[] = {"--quit-on-end", "true"};
     busca_diag diag;
     if (busca_sumo_set_extra_options(2, quit, &diag) != BUSCA_OK) {
@@ -434,6 +429,20 @@ static int gui_ready(const sumo_opts *o) {
   return 1;
 }
 #endif
+
+int cli_sumo_gui(int quit_on_end, int argc, char **argv, int *exit_code) {
+#ifdef BUSCA_SUMO_GUI
+  (void)argc;
+  (void)argv;
+  if (gui_ready(quit_on_end)) return 0;
+  *exit_code = EXIT_USAGE;
+  return 1;
+#else
+  (void)quit_on_end;
+  *exit_code = exec_gui(argc, argv); /* returns only when it failed */
+  return 1;
+#endif
+}
 
 /* ---- work directory ------------------------------------------------------------- */
 
@@ -451,8 +460,8 @@ static void remove_work_dir(const char *dir) {
   rmdir(dir);
 }
 
-static int make_work_dir(const sumo_opts *o, char *dir, size_t size) {
-  if (o->keep) {
+static int make_work_dir(const sumo_opts *o, int keep, char *dir, size_t size) {
+  if (keep) {
     snprintf(dir, size, "%s", o->keep);
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
       cli_error(CMD, "cannot create --keep-files directory '%s': %s", dir, strerror(errno));
@@ -530,6 +539,7 @@ typedef struct run_ctx {
   const sumo_opts *o;
   const busca_state *state;
   const char *dir;
+  const char *rest; /* work directory of realisations 1, ... when dir is kept */
   FILE *out;
   const char *out_name;
   int64_t start, next, total;
@@ -547,7 +557,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   def.car_following = o->car_following;
   def.step_length = o->step_length;
   def.sigma = o->sigma;
-  def.work_dir = rc->dir;
+  def.work_dir = r > 0 && rc->rest ? rc->rest : rc->dir; /* --keep-files: realisation 0 */
   def.program = o->gui ? "sumo-gui" : NULL;
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;
   prog->steps = (double)(def.params.transient + def.params.steps);
@@ -656,9 +666,9 @@ static FILE *open_output(const sumo_opts *o, busca_resume *res, int64_t total,
 
 /* The run proper, into -o FILE (res) or stdout; returns the exit code. */
 static int run_grid(const sumo_opts *o, const busca_state *state, const char *dir,
-                    busca_resume *res) {
+                    const char *rest, busca_resume *res) {
   const char *partial = res ? busca_resume_partial(res) : NULL;
-  run_ctx rc = {o, state, dir, NULL, partial ? partial : res ? o->out : "stdout", 0, 0, 0};
+  run_ctx rc = {o, state, dir, rest, NULL, partial ? partial : res ? o->out : "stdout", 0, 0, 0};
   rc.total = (int64_t)o->points * o->trials;
   rc.out = open_output(o, res, rc.total, &rc.start);
   if (!rc.out) {
@@ -703,37 +713,36 @@ static int run_command(const sumo_opts *o) {
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;
   }
-  char dir[PATH_MAX];
+  char dir[PATH_MAX], rest[PATH_MAX];
   busca_resume *res = o->out ? busca_resume_begin(o->out, &diag) : NULL;
   if (o->out && !res) {
     cli_error(CMD, "%s", diag.message);
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;
   }
-  if (!make_work_dir(o, dir, sizeof dir)) {
+  int more = o->keep && (int64_t)o->points * o->trials > 1;
+  if (!make_work_dir(o, o->keep != NULL, dir, sizeof dir) ||
+      (more && !make_work_dir(o, 0, rest, sizeof rest))) {
+    if (!o->keep) remove_work_dir(dir);
     busca_resume_end(res);
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;
   }
-  int rc = run_grid(o, o->state ? &state : NULL, dir, res);
+  int rc = run_grid(o, o->state ? &state : NULL, dir, more ? rest : NULL, res);
   busca_state_free(&state);
   if (!o->keep) remove_work_dir(dir);
+  if (more) remove_work_dir(rest);
   return rc;
 }
 
 int cli_sumo_main(int argc, char **argv) {
+  if (cli_netsim_wanted(argc, argv)) return cli_netsim_main(argc, argv); /* -c / --net */
   sumo_opts o;
   int r = parse(argc, argv, &o);
   if (r < 0) usage();
-  if (r == 0 && o.gui) {
-#ifdef BUSCA_SUMO_GUI
-    if (!gui_ready(&o)) r = EXIT_USAGE;
-#else
-    if (!o.dry_run) {
-      busca_scenario_free(&o.sc);
-      return exec_gui(argc, argv);
-    }
-#endif
+  if (r == 0 && o.gui && !o.dry_run && cli_sumo_gui(o.quit_on_end, argc, argv, &r)) {
+    busca_scenario_free(&o.sc);
+    return r;
   }
   if (r == 0) r = o.dry_run ? dry_run(&o) : run_command(&o);
   busca_scenario_free(&o.sc);
