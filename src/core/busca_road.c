@@ -109,6 +109,37 @@ static void *xcalloc(size_t n, size_t size, int *failed) {
   return p;
 }
 
+/* The lanes kernel's structures: at create with several lanes, when forced
+ * on one lane (never in a step). 0 on no memory. */
+static int lanes_alloc(busca_road *r) {
+  if (r->o8) return 1;
+  int failed = 0;
+  size_t cap = (size_t)r->cap;
+  r->o8_stride = r->L + 2 * BUSCA_O8_MIRROR;
+  /* + 8: a window read past the last row stays inside */
+  r->o8 = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
+  r->o8_next = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
+  r->by_kind = xcalloc(cap, sizeof(int32_t), &failed);
+  r->lv = xcalloc(cap, sizeof *r->lv, &failed);
+  r->slow_rev = xcalloc(cap + 8, 1, &failed);
+  r->slow_stream = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
+  r->o8_stale = r->kinds_stale = 1;
+  r->lv_valid = 0;
+  if (failed) {
+    free(r->o8);
+    free(r->o8_next);
+    free(r->by_kind);
+    free(r->lv);
+    free(r->slow_rev);
+    free(r->slow_stream);
+    r->o8 = r->o8_next = r->slow_rev = NULL;
+    r->by_kind = NULL;
+    r->lv = NULL;
+    r->slow_stream = NULL;
+  }
+  return !failed;
+}
+
 busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   busca_status st = busca_road_def_validate(def, diag);
   if (st != BUSCA_OK) return NULL;
@@ -139,16 +170,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->side = xcalloc((size_t)r->L, sizeof(int64_t), &failed);
   r->side8 = xcalloc((size_t)r->L + BUSCA_SIDE_PAD, 1, &failed);
   r->waits = xcalloc((size_t)r->L, sizeof(int32_t), &failed);
-  if (r->L >= BUSCA_LANES_MIN_CELLS) {
-    r->o8_stride = r->L + 2 * BUSCA_O8_MIRROR;
-    /* + 8: a window read past the last row stays inside */
-    r->o8 = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
-    r->o8_next = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
-    r->by_kind = xcalloc(cap, sizeof(int32_t), &failed);
-    r->lv = xcalloc(cap, sizeof *r->lv, &failed);
-    r->slow_rev = xcalloc(cap + 8, 1, &failed);
-    r->slow_stream = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
-  }
+  if (r->N > 1 && r->L >= BUSCA_LANES_MIN_CELLS && !lanes_alloc(r)) failed = 1;
   if (failed) {
     busca_road_destroy(r);
     busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory creating a road of %d x %d cells",
@@ -399,6 +421,8 @@ busca_status busca_road_force_kernel(busca_road *r, busca_kernel k, busca_diag *
     return busca_diag_set(diag, BUSCA_ERR_UNSUPPORTED,
                           "kernel %d does not apply to a road of %d x %d cells", (int)k, r->N,
                           r->L);
+  if (k == BUSCA_KERNEL_LANES && !lanes_alloc(r))
+    return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory for the lanes kernel");
   r->forced = k;
   return BUSCA_OK;
 }

@@ -42,7 +42,8 @@ struct busca_road {
 
   int32_t *waits; /* waits of this step's boardings (at most n_bus) */
 
-  uint8_t *o8, *o8_next; /* occupancy byte maps (NULL when L < 32), and the
+  uint8_t *o8, *o8_next; /* occupancy byte maps (allocated with several lanes
+                            and L >= 32, or when LANES is forced), and the
                             parallel update's maps for the next step */
   int32_t o8_stride;      /* bytes per lane row, L + 2 M */
   int o8_stale;           /* o8 and lane_count must be rebuilt */
@@ -53,7 +54,7 @@ struct busca_road {
   int vehicles_stale;        /* the vehicle arrays are stale: STALE_BATCH (the
                                 batch's vector state holds them) or STALE_LANES
                                 (the lanes kernel's records do) */
-  struct busca_lane_vehicle *lv; /* the lanes kernel's records (L >= 32) */
+  struct busca_lane_vehicle *lv; /* the lanes kernel's records (with o8) */
   int lv_valid;                  /* lv holds the vehicles' state */
   int32_t lane_count[BUSCA_MAX_LANES]; /* vehicles per lane (lanes kernel) */
   int32_t *by_kind;       /* vehicle indices, buses first, then cars */
