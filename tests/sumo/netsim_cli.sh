@@ -28,7 +28,8 @@ for a, b in zip(ring, gen):
             assert a[k] == b[k], (k, a[k], b[k])
     empty = [k for k in a if b.get(k) == "" and a[k] != ""]
     assert set(empty) == {"cells", "lanes", "vmax", "p_slow", "density_requested",
-                          "bus_fraction", "arrivals", "stop_spacing", "p_lane", "update"}, empty
+                          "bus_fraction", "arrivals", "stop_spacing", "p_lane", "update",
+                          "full_bus"}, empty
 PY
 }
 
