@@ -656,10 +656,8 @@ static int run_command(netsim_opts *o) {
   if (st == BUSCA_OK) {
     ri.rows = busca_atomic_file(out.rows);
     ri.stops = out.stops ? busca_atomic_file(out.stops) : NULL;
-    cli_signals_catch();
     for (int32_t k = 0; k < o->params.trials && st == BUSCA_OK; ++k)
       st = run_trial(&ri, &d, k, o->fcd ? out.fcd_tmp : NULL, &diag);
-    cli_signals_restore();
     if (st != BUSCA_OK && cli_stop_signal) st = BUSCA_ERR_INTERRUPTED;
     st = close_outputs(o, &out, st, &diag);
   }
@@ -683,7 +681,13 @@ int cli_netsim_main(int argc, char **argv) {
     opts_free(&o);
     return r;
   }
-  if (r == 0) r = run_command(&o);
+  if (r == 0) {
+    /* caught from the start: a signal during the set-up (reading the
+     * scenario, SUMO's start) stops the run at its first step */
+    cli_signals_catch();
+    r = run_command(&o);
+    cli_signals_restore();
+  }
   opts_free(&o);
   return r < 0 ? 0 : r;
 }
