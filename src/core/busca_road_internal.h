@@ -1,7 +1,9 @@
 /* busca_road_internal.h - the road's layout, for the core's own files.
  *
  * Hot data is struct-of-arrays over vehicle indices 0..n-1; `occ` maps
- * (lane, cell) to a vehicle index or -1 and is kept exact between steps;
+ * (lane, cell) to a vehicle index or -1 and is exact between steps unless
+ * `occ_stale` (the lanes kernel does not keep it: busca_road_sync_occ
+ * rebuilds it for the views, the checks and the other kernels);
  * the sidewalk is an array of appearance steps (-1 empty) mirrored by a
  * byte map for the bounded passenger look-ahead, whose first `look` cells
  * are repeated past its end so that a look-ahead never wraps. On single-lane roads the
@@ -14,6 +16,14 @@
 #include "busca_road.h"
 
 enum { BUSCA_SIDE_PAD = 80 }; /* side8 bytes past L: mirror + word reads */
+
+/* Occupancy byte maps of the lanes kernel (busca_step_lanes.c), one row of
+ * L + 2 M bytes per lane, cell c at byte M + c (0 = empty, else the speed
+ * of the vehicle there + 1, exact in the own cells only), with cells
+ * L-M .. L-1 repeated before cell 0 and cells 0 .. M-1 after cell L-1, so
+ * that the M cells ahead of or behind any cell are contiguous: headways are
+ * one unaligned 64-bit read and a count of zeros. Needs L >= M. */
+enum { BUSCA_O8_MIRROR = 32, BUSCA_LANES_MIN_CELLS = 32 };
 
 struct busca_road {
   busca_road_def def;
@@ -32,6 +42,26 @@ struct busca_road {
 
   int32_t *waits; /* waits of this step's boardings (at most n_bus) */
 
+  uint8_t *o8, *o8_next; /* occupancy byte maps (allocated with several lanes
+                            and L >= 32, or when LANES is forced), and the
+                            parallel update's maps for the next step */
+  int32_t o8_stride;      /* bytes per lane row, L + 2 M */
+  int o8_stale;           /* o8 and lane_count must be rebuilt */
+  int occ_stale;          /* occ must be rebuilt (busca_road_sync_occ) */
+
+  struct busca_batch *batch; /* the batch the road is a member of, or NULL */
+  int32_t member;            /* its index there */
+  int vehicles_stale;        /* the vehicle arrays are stale: STALE_BATCH (the
+                                batch's vector state holds them) or STALE_LANES
+                                (the lanes kernel's records do) */
+  struct busca_lane_vehicle *lv; /* the lanes kernel's records (with o8) */
+  int lv_valid;                  /* lv holds the vehicles' state */
+  int32_t lane_count[BUSCA_MAX_LANES]; /* vehicles per lane (lanes kernel) */
+  int32_t *by_kind;       /* vehicle indices, buses first, then cars */
+  uint8_t *slow_rev;      /* this step's slowdown bits by reverse index */
+  uint64_t *slow_stream;  /* the bits drawn for them */
+  int kinds_stale;        /* by_kind must be rebuilt */
+
   busca_rng rng;
   busca_bits slow_bits; /* random slowdown draws, Bernoulli(p_slow) */
   int64_t t;
@@ -46,9 +76,31 @@ struct busca_road {
   int32_t full_buses, waiting;
   int64_t total_spawned, total_boarded, initial_passengers;
   int order_dirty;   /* vehicles added since the last ring-order sort */
-  int force_general; /* testing: general kernel on single-lane roads */
+  busca_kernel forced; /* testing: AUTO, or the kernel every step uses */
   busca_step_stats stats;
 };
+
+/* Rebuilds occ from the vehicles when the lanes kernel left it stale. The
+ * const views call it too (a cache; roads are never const objects). */
+void busca_road_sync_occ(struct busca_road *r);
+
+/* The lanes kernel's hot state of one vehicle, 16 bytes: one cache line
+ * per random access in the shuffled pass (busca_step_lanes.c). */
+typedef struct busca_lane_vehicle {
+  int32_t cell, load, dwell;
+  uint8_t speed, vprev, lane, kind;
+} busca_lane_vehicle;
+
+enum { BUSCA_STALE_BATCH = 1, BUSCA_STALE_LANES = 2 };
+
+/* Bring the vehicle arrays up to date from a batch's vector state
+ * (busca_batch.c) or the lanes kernel's records (busca_step_lanes.c). */
+void busca_batch_sync_member(struct busca_batch *b, int32_t member);
+void busca_lanes_sync_out(struct busca_road *r);
+static inline void busca_road_sync_vehicles(struct busca_road *r) {
+  if (r->vehicles_stale == BUSCA_STALE_BATCH) busca_batch_sync_member(r->batch, r->member);
+  else if (r->vehicles_stale == BUSCA_STALE_LANES) busca_lanes_sync_out(r);
+}
 
 /* Sets the sidewalk byte map at cell x (and its mirror). */
 static inline void busca_side8_set(struct busca_road *r, int32_t x, uint8_t on) {

@@ -75,9 +75,8 @@ void busca_measure_observe(busca_measure *m, const busca_road *road) {
   const busca_road_def *def = busca_road_def_of(road);
   int64_t t = s->step;
   if (t <= 0) return;
-  busca_vehicles veh = busca_road_vehicles(road);
-  if (m->t_cap < 0 && def->capacity > 0 && veh.n_bus > 0 && s->full_buses == veh.n_bus)
-    m->t_cap = t;
+  int32_t n_bus = busca_road_bus_count(road); /* no view: batch members stay in vectors */
+  if (m->t_cap < 0 && def->capacity > 0 && n_bus > 0 && s->full_buses == n_bus) m->t_cap = t;
   if (t <= m->transient || t > m->transient + m->steps) return;
   for (int l = 0; l < m->lanes; ++l) m->moved[l] += s->moved[l];
   m->moved_bus += s->moved_bus;
@@ -101,6 +100,30 @@ static double order_statistic(const int64_t *counts, int64_t n, int64_t k) {
     if (seen > k) return (double)v;
   }
   return (double)(n - 1);
+}
+
+void busca_wait_stats(const int64_t *counts, int64_t n, busca_observables *o) {
+  int64_t total = 0, max = -1;
+  double sum = 0;
+  for (int64_t w = 0; w < n; ++w) {
+    total += counts[w];
+    sum += (double)w * (double)counts[w];
+    if (counts[w]) max = w;
+  }
+  o->wait_mean = total ? sum / (double)total : NAN;
+  o->wait_median = busca_histogram_quantile(counts, n, 0.5);
+  o->wait_q1 = busca_histogram_quantile(counts, n, 0.25);
+  o->wait_q3 = busca_histogram_quantile(counts, n, 0.75);
+  o->wait_max = max;
+}
+
+void busca_headway_stats(int64_t count, double sum, double sumsq, double *mean, double *cv) {
+  *mean = *cv = NAN;
+  if (count <= 0) return;
+  double m = sum / (double)count;
+  double var = sumsq / (double)count - m * m;
+  *mean = m;
+  *cv = count > 1 && m > 0 ? sqrt(var > 0 ? var : 0) / m : NAN;
 }
 
 double busca_histogram_quantile(const int64_t *counts, int64_t n, double q) {

@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "busca_batch.h"
 #include "busca_measure.h"
 #include "busca_params.h"
 #include "busca_road.h"
@@ -62,6 +63,22 @@ busca_status busca_run_realisation(const busca_params *p, int32_t trial,
                                    const busca_run_hooks *hooks,
                                    int check_invariants,
                                    busca_observables *out, busca_diag *diag);
+
+/* Most trials of one task (busca_run_trials). */
+enum { BUSCA_RUN_BATCH_MAX = 64 };
+
+/* Trials t0 .. t0+count-1 of one point (count <= BUSCA_RUN_BATCH_MAX):
+ * out[k] gets trial t0+k; hooks (may be NULL) observe trial t0 only. The
+ * same numbers, bit for bit, as busca_run_realisation trial by trial
+ * (tests/unit/test_core.c, trials_rows): without an initial state or
+ * invariant checks the trials run together in a busca_batch (SIMD lockstep
+ * where the CPU and the def allow; trial t0 alone when hooks observe it).
+ * On failure *done tells how many trials finished (their out[] are valid);
+ * diag names the failing trial. */
+busca_status busca_run_trials(const busca_params *p, int32_t t0, int32_t count,
+                              const busca_state *initial, const busca_run_hooks *hooks,
+                              int check_invariants, busca_observables *out, int32_t *done,
+                              busca_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_batch.h"
 #include "busca_measure.h"
 #include "busca_params.h"
 #include "busca_rng.h"
@@ -190,6 +191,76 @@ static void test_capacity(void) {
   CHECK_EQ(busca_road_last_step(r)->full_buses, 1);
   CHECK_EQ(cell_of(r, 0), 17);
   busca_road_destroy(r);
+}
+
+static void expect_param_error(const char *key, const char *value, const char *needle);
+
+/* Every kernel that applies to a def (the reference first). */
+enum { KERNEL_LAST = BUSCA_KERNEL_LANES };
+static int kernels_for(busca_road_def d, busca_kernel *out) {
+  busca_road *r = make(d);
+  int n = 0;
+  for (int k = BUSCA_KERNEL_REFERENCE; k <= KERNEL_LAST; ++k)
+    if (busca_road_force_kernel(r, (busca_kernel)k, NULL) == BUSCA_OK) out[n++] = (busca_kernel)k;
+  busca_road_destroy(r);
+  return n;
+}
+
+/* full_bus: a bus of capacity 1 boards at 11, then meets a passenger at
+ * 13. ignore (MODEL.md): it treats the sidewalk as empty and accelerates
+ * past; brake (the authors' code): from 12 (v_prev 1, p = 1 < a_dec) it
+ * stops beside the passenger, at 13, but never boards. Both updates, one
+ * and two lanes, every kernel. */
+static void full_bus_case(busca_full_bus full_bus, busca_update update, int lanes,
+                          const int *speeds, const int *cells, int steps) {
+  busca_road_def d = quiet_def(60, lanes);
+  d.capacity = 1;
+  d.full_bus = full_bus;
+  d.update = update;
+  busca_kernel kernels[8];
+  int nk = kernels_for(d, kernels);
+  for (int k = 0; k < nk; ++k) {
+    busca_road *r = make(d);
+    CHECK(busca_road_force_kernel(r, kernels[k], NULL) == BUSCA_OK);
+    add(r, BUSCA_BUS, 0, 10, 0);
+    add_passenger(r, 11);
+    add_passenger(r, 13);
+    for (int t = 0; t < steps; ++t) {
+      busca_road_step(r);
+      if (speed_of(r, 0) != speeds[t] || cell_of(r, 0) != cells[t])
+        fprintf(stderr, "  full_bus %d update %d lanes %d kernel %d step %d: v %d x %d\n",
+                (int)full_bus, (int)update, lanes, (int)kernels[k], t + 1, speed_of(r, 0),
+                cell_of(r, 0));
+      CHECK_EQ(speed_of(r, 0), speeds[t]);
+      CHECK_EQ(cell_of(r, 0), cells[t]);
+    }
+    CHECK_EQ(busca_road_total_boarded(r), 1);
+    CHECK_EQ(busca_road_sidewalk(r)[13], 0); /* still waiting */
+    CHECK_EQ(busca_road_last_step(r)->full_buses, 1);
+    busca_road_destroy(r);
+  }
+}
+
+static void test_full_bus(void) {
+  const int ignore_v[] = {1, 0, 1, 2, 3, 4}, ignore_x[] = {11, 11, 12, 14, 17, 21};
+  const int brake_v[] = {1, 0, 1, 1, 2, 3}, brake_x[] = {11, 11, 12, 13, 15, 18};
+  for (int lanes = 1; lanes <= 2; ++lanes)
+    for (int u = 0; u < 2; ++u) {
+      full_bus_case(BUSCA_FULL_BUS_IGNORE, (busca_update)u, lanes, ignore_v, ignore_x, 6);
+      full_bus_case(BUSCA_FULL_BUS_BRAKE, (busca_update)u, lanes, brake_v, brake_x, 6);
+    }
+  /* the default is MODEL.md's; the parameter table reads and writes it */
+  CHECK_EQ(busca_road_def_default().full_bus, BUSCA_FULL_BUS_IGNORE);
+  busca_params p = busca_params_default();
+  busca_diag diag;
+  char buf[32];
+  busca_params_format(&p, busca_params_find("full_bus"), buf, sizeof buf);
+  CHECK_STR(buf, "ignore");
+  CHECK_OK(busca_params_set(&p, "--full-bus", "brake", &diag), &diag);
+  CHECK_EQ(p.road.full_bus, BUSCA_FULL_BUS_BRAKE);
+  busca_params_format(&p, busca_params_find("full_bus"), buf, sizeof buf);
+  CHECK_STR(buf, "brake");
+  expect_param_error("full_bus", "stop", "ignore or brake");
 }
 
 static void test_dwell(void) {
@@ -445,56 +516,261 @@ static void test_invariants(void) {
   }
 }
 
+/* Same vehicles (index by index), sidewalk and step counts; waits of a
+ * step compared as multisets (their order within a step is unspecified).
+ * Prints the first difference. */
+static int cmp_int32(const void *a, const void *b) {
+  int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+  return (x > y) - (x < y);
+}
+
+static int same_stats(const busca_step_stats *a, const busca_step_stats *b) {
+  if (a->step != b->step || a->moved_bus != b->moved_bus || a->moved_car != b->moved_car ||
+      a->spawned != b->spawned || a->boarded != b->boarded ||
+      a->bus_crossings != b->bus_crossings || a->full_buses != b->full_buses ||
+      a->waiting != b->waiting || a->lane_changes != b->lane_changes)
+    return 0;
+  for (int l = 0; l < BUSCA_MAX_LANES; ++l)
+    if (a->moved[l] != b->moved[l] || a->in_lane[l] != b->in_lane[l]) return 0;
+  static int32_t wa[1 << 16], wb[1 << 16];
+  if (a->boarded > (1 << 16)) return 0;
+  memcpy(wa, a->waits, (size_t)a->boarded * sizeof *wa);
+  memcpy(wb, b->waits, (size_t)b->boarded * sizeof *wb);
+  qsort(wa, (size_t)a->boarded, sizeof *wa, cmp_int32);
+  qsort(wb, (size_t)b->boarded, sizeof *wb, cmp_int32);
+  return memcmp(wa, wb, (size_t)a->boarded * sizeof *wa) == 0;
+}
+
 static int same_roads(const busca_road *a, const busca_road *b) {
   busca_vehicles va = busca_road_vehicles(a), vb = busca_road_vehicles(b);
-  if (va.n != vb.n) return 0;
+  if (va.n != vb.n || va.n_bus != vb.n_bus) return 0;
   for (int32_t i = 0; i < va.n; ++i)
-    if (va.cell[i] != vb.cell[i] || va.speed[i] != vb.speed[i] || va.id[i] != vb.id[i] ||
-        va.load[i] != vb.load[i])
+    if (va.id[i] != vb.id[i] || va.kind[i] != vb.kind[i] || va.lane[i] != vb.lane[i] ||
+        va.cell[i] != vb.cell[i] || va.speed[i] != vb.speed[i] || va.load[i] != vb.load[i] ||
+        va.dwell[i] != vb.dwell[i]) {
+      fprintf(stderr, "  vehicle %d: lane %d/%d cell %d/%d speed %d/%d load %d/%d\n", i,
+              va.lane[i], vb.lane[i], va.cell[i], vb.cell[i], va.speed[i], vb.speed[i],
+              va.load[i], vb.load[i]);
       return 0;
+    }
   const int64_t *sa = busca_road_sidewalk(a), *sb = busca_road_sidewalk(b);
   for (int32_t x = 0; x < busca_road_def_of(a)->cells; ++x)
-    if (sa[x] != sb[x]) return 0;
+    if (sa[x] != sb[x]) {
+      fprintf(stderr, "  sidewalk cell %d: %lld/%lld\n", x, (long long)sa[x], (long long)sb[x]);
+      return 0;
+    }
+  if (!same_stats(busca_road_last_step(a), busca_road_last_step(b))) {
+    fprintf(stderr, "  step counts differ\n");
+    return 0;
+  }
   return 1;
 }
 
+/* A random def over every rule parameter (lanes, f_B, alpha, d, c, T_wait,
+ * p_l, a_dec, vmax, full_bus, update, p_slow, density, L). */
+static busca_road_def random_def(busca_rng *g) {
+  busca_road_def d = busca_road_def_default();
+  d.lanes = 1 + (int)busca_rng_below(g, 4);
+  d.cells = 32 + (int)busca_rng_below(g, busca_rng_below(g, 2) ? 120 : 600);
+  d.vmax = (int[]){5, 5, 5, 1, 2, 3, 7, 9, 12}[busca_rng_below(g, 9)];
+  d.a_dec = 1 + (int)busca_rng_below(g, 3);
+  d.p_slow = (double[]){0.1, 0.0, 0.5, 1.0}[busca_rng_below(g, 4)];
+  d.density = 0.02 + 0.9 * busca_rng_uniform(g);
+  double fb = (double[]){1.0, 0.0, 0.5, -1.0}[busca_rng_below(g, 4)];
+  d.bus_fraction = (fb < 0 ? busca_rng_uniform(g) : fb) / d.lanes;
+  d.alpha = (double[]){0.0, 1.0, 0.01, 0.1, 0.3, 0.001}[busca_rng_below(g, 6)];
+  d.stop_spacing = busca_rng_below(g, 2) ? 1 : 1 + (int)busca_rng_below(g, 5);
+  d.capacity = busca_rng_below(g, 2) ? 0 : 1 + (int)busca_rng_below(g, 10);
+  d.dwell = 1 + (int)busca_rng_below(g, 3);
+  d.p_lane = (double[]){1.0, 0.5, 0.0}[busca_rng_below(g, 3)];
+  d.update = (busca_update)busca_rng_below(g, 2);
+  d.full_bus = (busca_full_bus)busca_rng_below(g, 2);
+  return d;
+}
+
+static void describe(const busca_road_def *d) {
+  fprintf(stderr,
+          "  L=%d N=%d vmax=%d a_dec=%d p_slow=%g rho=%g f_B=%g alpha=%g d=%d c=%d "
+          "T_wait=%d p_l=%g update=%d full_bus=%d\n",
+          d->cells, d->lanes, d->vmax, d->a_dec, d->p_slow, d->density, d->bus_fraction,
+          d->alpha, d->stop_spacing, d->capacity, d->dwell, d->p_lane, (int)d->update,
+          (int)d->full_bus);
+}
+
+/* Every kernel against the reference: the same trajectories, sidewalk and
+ * step counts, step by step, for many random defs (and the invariants). */
 static void test_kernels_agree(void) {
-  for (int k = 0; k < 28; ++k) {
-    busca_road_def d = busca_road_def_default();
-    d.cells = 300;
-    d.density = 0.05 + 0.06 * (k % 16);
-    d.bus_fraction = (k % 4) / 3.0;
-    d.alpha = k % 3 == 0 ? 0.3 : 0.01;
-    d.stop_spacing = 1 + k % 3;
-    d.capacity = k % 5 == 0 ? 3 : 0;
-    d.dwell = 1 + k % 2;
-    d.update = (busca_update)(k % 2);
-    if (k >= 16) { /* the ring kernel's specialised loops: parallel, T_wait = 1, c = inf,
-                      all buses or mixed, with MODEL.md's vmax = 5, a_dec = 2 and others */
-      d.update = BUSCA_UPDATE_PARALLEL;
-      d.dwell = 1;
+  busca_rng g;
+  busca_rng_seed(&g, 2024, 8);
+  int compared = 0;
+  for (int c = 0; c < 520; ++c) {
+    busca_road_def d = random_def(&g);
+    if (c >= 400) { /* the specialised loops: unlimited buses, p_l = 1, several lanes */
+      d.lanes = 2 + (int)busca_rng_below(&g, 3);
+      d.p_lane = 1.0;
       d.capacity = 0;
-      d.bus_fraction = k % 2 ? 1.0 : 0.5;
-      d.vmax = (int32_t[]){5, 5, 3, 7, 5, 9}[(k - 16) % 6];
-      d.a_dec = (int32_t[]){2, 2, 1, 2, 1, 3}[(k - 16) % 6];
+      d.dwell = 1;
+      d.vmax = (int[]){5, 5, 3, 7}[c % 4];
+      d.bus_fraction = (double[]){0.0, 1.0, 0.5}[c % 3] / d.lanes;
     }
-    busca_road *a = make(d), *b = make(d);
-    busca_road_seed(a, 99, (uint64_t)k);
-    busca_road_seed(b, 99, (uint64_t)k);
-    busca_road_force_general_kernel(b, 1);
-    CHECK(busca_road_place_random(a, NULL) == BUSCA_OK);
-    CHECK(busca_road_place_random(b, NULL) == BUSCA_OK);
-    int agree = 1;
-    for (int t = 0; t < 400 && agree; ++t) {
-      busca_road_step(a);
-      busca_road_step(b);
-      agree = same_roads(a, b);
+    busca_kernel kernels[8];
+    int nk = kernels_for(d, kernels);
+    busca_road *ref = make(d);
+    CHECK(busca_road_force_kernel(ref, BUSCA_KERNEL_REFERENCE, NULL) == BUSCA_OK);
+    busca_road_seed(ref, 99, (uint64_t)c);
+    CHECK(busca_road_place_random(ref, NULL) == BUSCA_OK);
+    for (int k = 1; k < nk; ++k) {
+      busca_road *a = make(d);
+      CHECK(busca_road_force_kernel(a, kernels[k], NULL) == BUSCA_OK);
+      busca_road_seed(a, 99, (uint64_t)c);
+      CHECK(busca_road_place_random(a, NULL) == BUSCA_OK);
+      busca_road_seed(ref, 99, (uint64_t)c);
+      CHECK(busca_road_place_random(ref, NULL) == BUSCA_OK);
+      int agree = 1, t;
+      busca_diag diag;
+      for (t = 0; t < 300 && agree; ++t) {
+        busca_road_step(ref);
+        busca_road_step(a);
+        agree = same_roads(ref, a) && busca_road_check(a, &diag) == BUSCA_OK;
+      }
+      if (!agree) {
+        fprintf(stderr, "  case %d, kernel %d differs from the reference at step %d\n", c,
+                (int)kernels[k], t);
+        describe(&d);
+      }
+      CHECK(agree);
+      compared++;
+      busca_road_destroy(a);
     }
-    if (!agree) fprintf(stderr, "  case %d: kernels disagree\n", k);
-    CHECK(agree);
-    busca_road_destroy(a);
-    busca_road_destroy(b);
+    busca_road_destroy(ref);
   }
+  CHECK(compared >= 400);
+}
+
+/* A random def that the batch's vector kernel covers (one lane, parallel
+ * update, vmax <= 12), with every other rule parameter drawn. */
+static busca_road_def random_lockstep_def(busca_rng *g) {
+  busca_road_def d = random_def(g);
+  d.lanes = 1;
+  d.update = BUSCA_UPDATE_PARALLEL;
+  d.bus_fraction = (double[]){1.0, 1.0, 0.0, 0.5, -1.0}[busca_rng_below(g, 5)];
+  if (d.bus_fraction < 0) d.bus_fraction = busca_rng_uniform(g);
+  if (d.vmax > 12) d.vmax = 12;
+  if (d.cells <= 2 * d.vmax) d.cells = 2 * d.vmax + 1 + (int)busca_rng_below(g, 50);
+  return d;
+}
+
+/* Members of a batch against roads stepped alone with the same streams, on
+ * every path the CPU offers (scalar, AVX2, AVX-512: forced through the
+ * testing hook, so a CPU without AVX-512 is covered too), for batch sizes
+ * with full groups and members left over, and defs outside the vector
+ * kernel (several lanes, sequential) that take the scalar path. */
+static void test_batch_agree(void) {
+  busca_rng g;
+  busca_rng_seed(&g, 77, 1);
+  const int32_t sizes[] = {16, 17, 35, 3};
+  busca_isa best = busca_isa_detect();
+  int vector_cases = 0;
+  int cases = getenv("BUSCA_TEST_CASES") ? atoi(getenv("BUSCA_TEST_CASES")) : 90;
+  for (int c = 0; c < cases; ++c) {
+    busca_road_def d = c % 10 == 9 ? random_def(&g) : random_lockstep_def(&g);
+    int32_t K = sizes[c % 4];
+    for (int isa = BUSCA_ISA_SCALAR; isa <= (int)best; ++isa) {
+      busca_diag diag;
+      busca_batch *b = busca_batch_create(&d, K, &diag);
+      CHECK(b != NULL);
+      if (!b) continue;
+      CHECK_OK(busca_batch_force_isa(b, (busca_isa)isa, &diag), &diag);
+      vector_cases += busca_batch_isa(b) != BUSCA_ISA_SCALAR;
+      busca_batch_seed(b, 5, 100);
+      CHECK_OK(busca_batch_place_random(b, &diag), &diag);
+      busca_road **alone = calloc((size_t)K, sizeof *alone);
+      for (int32_t k = 0; k < K; ++k) {
+        alone[k] = make(d);
+        busca_road_seed(alone[k], 5, 100 + (uint64_t)k);
+        CHECK(busca_road_place_random(alone[k], NULL) == BUSCA_OK);
+      }
+      int agree = 1, t;
+      for (t = 0; t < 160 && agree; ++t) {
+        busca_batch_step(b);
+        for (int32_t k = 0; k < K; ++k) {
+          busca_road_step(alone[k]);
+          /* every 7th step through the views (sync), else the counts only */
+          int same = t % 7 == 3 ? same_roads(busca_batch_member(b, k), alone[k])
+                                : same_stats(busca_batch_last_step(b, k),
+                                             busca_road_last_step(alone[k]));
+          if (!same) {
+            fprintf(stderr, "  case %d (%s, K=%d): member %d differs at step %d\n", c,
+                    busca_isa_name((busca_isa)isa), K, k, t + 1);
+            describe(&d);
+            agree = 0;
+            break;
+          }
+        }
+      }
+      for (int32_t k = 0; agree && k < K; ++k) agree = same_roads(busca_batch_member(b, k), alone[k]);
+      CHECK(agree);
+      for (int32_t k = 0; k < K; ++k) busca_road_destroy(alone[k]);
+      free(alone);
+      busca_batch_destroy(b);
+    }
+  }
+  if (best != BUSCA_ISA_SCALAR) CHECK(vector_cases >= 60);
+}
+
+/* busca_run_trials: rows identical, bit for bit, to busca_run_realisation
+ * of each trial (the batch with members left over, or trial by trial). */
+static busca_status count_hook(void *user, const busca_road *road, busca_diag *diag) {
+  (void)road;
+  (void)diag;
+  ++*(int64_t *)user;
+  return BUSCA_OK;
+}
+
+static void test_trials_rows(void) {
+  busca_rng g;
+  busca_rng_seed(&g, 3, 3);
+  for (int c = 0; c < 12; ++c) {
+    busca_params p = busca_params_default();
+    p.road = c % 4 == 3 ? random_def(&g) : random_lockstep_def(&g);
+    p.road.cells = 60 + (int)busca_rng_below(&g, 400);
+    if (p.road.cells <= 2 * p.road.vmax) p.road.cells = 2 * p.road.vmax + 1;
+    if (p.road.bus_fraction * p.road.lanes > 1) p.road.bus_fraction = 1.0 / p.road.lanes;
+    p.transient = 50;
+    p.steps = 150;
+    p.seed = 11 + (uint64_t)c;
+    busca_diag diag;
+    CHECK_OK(busca_params_resolve(&p, &diag), &diag);
+    enum { K = 19, T0 = 4 };
+    busca_observables rows[K], alone;
+    int32_t done = -1;
+    CHECK_OK(busca_run_trials(&p, T0, K, NULL, NULL, 0, rows, &done, &diag), &diag);
+    CHECK_EQ(done, K);
+    for (int j = 0; j < K; ++j) {
+      CHECK_OK(busca_run_realisation(&p, T0 + j, NULL, NULL, 0, &alone, &diag), &diag);
+      if (memcmp(&rows[j], &alone, sizeof alone) != 0) {
+        fprintf(stderr, "  case %d trial %d: row differs (flow %.17g / %.17g)\n", c, T0 + j,
+                rows[j].flow, alone.flow);
+        describe(&p.road);
+      }
+      CHECK(memcmp(&rows[j], &alone, sizeof alone) == 0);
+    }
+    /* hooks observe trial t0 (run alone), the others still in a batch */
+    int64_t calls = 0;
+    busca_run_hooks hooks = {&calls, count_hook};
+    busca_observables again[K];
+    CHECK_OK(busca_run_trials(&p, T0, K, NULL, &hooks, 0, again, &done, &diag), &diag);
+    CHECK_EQ(calls, p.transient + p.steps + 1);
+    CHECK(memcmp(again, rows, sizeof rows) == 0);
+  }
+  busca_params p = busca_params_default();
+  busca_diag diag;
+  CHECK(busca_params_resolve(&p, &diag) == BUSCA_OK);
+  busca_observables one[1];
+  int32_t done = -1;
+  CHECK(busca_run_trials(&p, 0, BUSCA_RUN_BATCH_MAX + 1, NULL, NULL, 0, one, &done, &diag) ==
+        BUSCA_ERR_RANGE);
+  CHECK_EQ(done, 0);
 }
 
 static void test_determinism(void) {
@@ -720,6 +996,7 @@ static const check_case cases[] = {
     {"bus_case_brake_early", test_bus_case_brake_early},
     {"bus_case_otherwise", test_bus_case_otherwise},
     {"capacity", test_capacity},
+    {"full_bus", test_full_bus},
     {"dwell", test_dwell},
     {"lane_change_no_slowdown", test_lane_change_and_no_slowdown},
     {"lane_change_safety", test_lane_change_safety},
@@ -731,6 +1008,8 @@ static const check_case cases[] = {
     {"bus_stop_go_limit", test_bus_stop_go_limit},
     {"invariants", test_invariants},
     {"kernels_agree", test_kernels_agree},
+    {"batch_agree", test_batch_agree},
+    {"trials_rows", test_trials_rows},
     {"determinism", test_determinism},
     {"floor_guard", test_floor_guard},
     {"bad_parameters", test_bad_parameters},
