@@ -164,12 +164,16 @@ PY
 interrupt)
   # SIGINT or SIGTERM: exit 128 + signal, no output at all (not even a partial one)
   for sig in INT TERM; do
-    "$B" sumo -c "$N/cross.sumocfg" --transient 0 --steps 100000 -o "$W/i.csv" \
+    # long enough never to end by itself (the scenario's vehicles are gone
+    # after ~2000 steps; an empty network then steps fast, so many steps)
+    "$B" sumo -c "$N/cross.sumocfg" --transient 0 --steps 100000000 -o "$W/i.csv" \
       --stops "$W/i-stops.csv" --fcd "$W/i.fcd.xml" 2>"$W/err" &
     pid=$!
+    # signal once the run holds its outputs (created after the handlers are
+    # installed), not after a guessed delay
     n=0
-    while [ ! -s "$W/err" ] && [ $n -lt 20 ]; do sleep 0.2; n=$((n + 1)); done
-    sleep 1
+    while ! ls "$W" | grep -q '^i\.csv\.tmp\.' && [ $n -lt 600 ]; do sleep 0.1; n=$((n + 1)); done
+    [ $n -lt 600 ] || fail "SIG$sig: the run never opened its output"
     kill -$sig $pid
     wait $pid
     rc=$?
