@@ -44,7 +44,7 @@ foreach(case IN ITEMS fifo device symlink dangling stdout full two_sweeps)
   add_test(NAME outputs_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/outputs_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})
-  set_tests_properties(outputs_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  set_tests_properties(outputs_${case} PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
 
 # libxml2's messages as one-line diagnostics: broken encodings.

@@ -27,7 +27,9 @@ is_char() {
 # read_fifo NAME OUT: a background reader copying FIFO NAME into OUT.
 read_fifo() {
   mkfifo "$1" || fail "mkfifo $1"
-  cat "$1" >"$2" &
+  # bounded: a busca that fails before opening the FIFO would leave the
+  # reader (and the wait after it) blocked for ever
+  timeout 120 cat "$1" >"$2" &
 }
 
 case $case_name in
