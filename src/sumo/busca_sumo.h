@@ -434,6 +434,38 @@ busca_status busca_sumo_vehicle_extend_stop(int handle, const char *bus_stop, in
                                             double pos, double duration,
                                             busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
+/* ---- SUMO's own persons (busca_ptsim) -------------------------------------
+ * Persons of SUMO's public transport: they wait at a <busStop>, board a
+ * vehicle of their line that stops there (vType boardingDuration each, up
+ * to its personCapacity) and ride it to a destination busStop. */
+
+/* Adds a person now (inserted at the next step) waiting at <busStop>
+ * stop_id for a vehicle of `lines`, riding to <busStop> destination_stop:
+ * Person::add at the stop's middle, a waiting stage at the stop, a driving
+ * stage to the destination. */
+busca_status busca_sumo_person_add(const char *person_id, const char *stop_id, const char *lines,
+                                   const char *destination_stop,
+                                   busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Persons waiting at a busStop (BusStop::getPersonCount). */
+busca_status busca_sumo_bus_stop_person_count(const char *stop_id, int *n,
+                                              busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Their ids (at most cap into ids; *n is their number); the strings stay
+ * valid until the next call. */
+busca_status busca_sumo_bus_stop_person_ids(const char *stop_id, int cap, const char **ids, int *n,
+                                            busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* The ids of the persons on board of a vehicle (at most cap into ids; *n
+ * is their number); the strings stay valid until the next call. */
+busca_status busca_sumo_vehicle_person_ids(int handle, int cap, const char **ids, int *n,
+                                           busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
+/* Persons on board of handles[0..n-1] into persons[h] (-1 for a vehicle not
+ * in the simulation). One getter per vehicle. */
+busca_status busca_sumo_read_person_number(int n, const int *handles, int *persons,
+                                           busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
 #ifdef __cplusplus
 }
 #endif

@@ -1557,4 +1557,81 @@ busca_status busca_sumo_vehicle_extend_stop(int handle, const char *bus_stop, in
   });
 }
 
+/* ---- SUMO's own persons (busca_ptsim) ------------------------------------ */
+
+busca_status busca_sumo_person_add(const char *person_id, const char *stop_id, const char *lines,
+                                   const char *destination_stop,
+                                   busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_person_add", [&] {
+    require_running();
+    std::string id = require_str(person_id, "person id");
+    std::string stop = require_str(stop_id, "bus stop id");
+    std::string line = require_str(lines, "lines");
+    std::string dest = require_str(destination_stop, "destination stop");
+    std::string lane = sumo::BusStop::getLaneID(stop);
+    std::string edge_id = lane.substr(0, lane.rfind('_'));
+    double pos = 0.5 * (sumo::BusStop::getStartPos(stop) + sumo::BusStop::getEndPos(stop));
+    std::string dest_lane = sumo::BusStop::getLaneID(dest);
+    sumo::Person::add(id, edge_id, pos, libsumo::DEPARTFLAG_NOW);
+    sumo::Person::appendWaitingStage(id, 0, "waiting", stop);
+    sumo::Person::appendDrivingStage(id, dest_lane.substr(0, dest_lane.rfind('_')), line, dest);
+  });
+}
+
+busca_status busca_sumo_bus_stop_person_count(const char *stop_id, int *n,
+                                              busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_bus_stop_person_count", [&] {
+    require_running();
+    require_out(n, "n");
+    *n = sumo::BusStop::getPersonCount(require_str(stop_id, "bus stop id"));
+  });
+}
+
+busca_status busca_sumo_bus_stop_person_ids(const char *stop_id, int cap, const char **ids, int *n,
+                                            busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_bus_stop_person_ids", [&] {
+    require_running();
+    require_out(n, "n");
+    if (cap > 0) require_out(ids, "ids");
+    static std::vector<std::string> keep; /* valid until the next call */
+    keep = sumo::BusStop::getPersonIDs(require_str(stop_id, "bus stop id"));
+    *n = static_cast<int>(keep.size());
+    for (int k = 0; k < cap && k < *n; k++) ids[k] = keep[static_cast<size_t>(k)].c_str();
+  });
+}
+
+busca_status busca_sumo_vehicle_person_ids(int handle, int cap, const char **ids, int *n,
+                                           busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_person_ids", [&] {
+    const std::string &id = vehicle(handle);
+    require_out(n, "n");
+    if (cap > 0) require_out(ids, "ids");
+    static std::vector<std::string> keep; /* valid until the next call */
+    keep = sumo::Vehicle::getPersonIDList(id);
+    *n = static_cast<int>(keep.size());
+    for (int k = 0; k < cap && k < *n; k++) ids[k] = keep[static_cast<size_t>(k)].c_str();
+  });
+}
+
+busca_status busca_sumo_read_person_number(int n, const int *handles, int *persons,
+                                           busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_read_person_number", [&] {
+    require_running();
+    if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
+    if (n > 0) {
+      require_out(handles, "handles");
+      require_out(persons, "persons");
+    }
+    for (int k = 0; k < n; k++) vehicle(handles[k]);
+    for (int k = 0; k < n; k++) {
+      size_t h = static_cast<size_t>(handles[k]);
+      try {
+        persons[h] = sumo::Vehicle::getPersonNumber(g.vehicles[h]);
+      } catch (const libsumo::TraCIException &) {
+        persons[h] = -1;
+      }
+    }
+  });
+}
+
 } // extern "C"
