@@ -43,6 +43,7 @@ busca_net_def busca_net_def_default(void) {
   def.vmax = 16.67;
   def.lane_width = 3.2;
   def.netconvert = NULL;
+  def.nowhere = 0;
   return def;
 }
 
@@ -228,6 +229,13 @@ static int write_nodes(const busca_net_def *def, const char *path) {
   rc |= xmlTextWriterStartDocument(w, NULL, "UTF-8", NULL) < 0;
   rc |= xmlTextWriterStartElement(w, BAD_CAST "nodes") < 0;
   for (i = 0; i < e && rc == 0; i++) rc |= write_node(w, def, i) != 0;
+  for (i = 0; def->nowhere && i < 2 && rc == 0; i++) { /* beside the ring's centre */
+    rc |= xmlTextWriterStartElement(w, BAD_CAST "node") < 0;
+    rc |= xmlTextWriterWriteFormatAttribute(w, BAD_CAST "id", "nowhere%d", i) < 0;
+    rc |= xmlTextWriterWriteFormatAttribute(w, BAD_CAST "x", "%d", 10 * i) < 0;
+    rc |= xmlTextWriterWriteAttribute(w, BAD_CAST "y", BAD_CAST "0") < 0;
+    rc |= xmlTextWriterEndElement(w) < 0;
+  }
   rc |= xmlTextWriterEndDocument(w) < 0;
   xmlFreeTextWriter(w);
   return rc ? -1 : 0;
@@ -290,6 +298,14 @@ static int write_edges(const busca_net_def *def, const char *path) {
   rc |= xmlTextWriterStartDocument(w, NULL, "UTF-8", NULL) < 0;
   rc |= xmlTextWriterStartElement(w, BAD_CAST "edges") < 0;
   for (i = 0; i < e && rc == 0; i++) rc |= write_edge(w, def, i, e) != 0;
+  if (def->nowhere && rc == 0) {
+    rc |= xmlTextWriterStartElement(w, BAD_CAST "edge") < 0;
+    rc |= xmlTextWriterWriteAttribute(w, BAD_CAST "id", BAD_CAST "nowhere") < 0;
+    rc |= xmlTextWriterWriteAttribute(w, BAD_CAST "from", BAD_CAST "nowhere0") < 0;
+    rc |= xmlTextWriterWriteAttribute(w, BAD_CAST "to", BAD_CAST "nowhere1") < 0;
+    rc |= xmlTextWriterWriteAttribute(w, BAD_CAST "numLanes", BAD_CAST "1") < 0;
+    rc |= xmlTextWriterEndElement(w) < 0;
+  }
   rc |= xmlTextWriterEndDocument(w) < 0;
   xmlFreeTextWriter(w);
   return rc ? -1 : 0;

@@ -42,9 +42,12 @@ typedef struct busca_net_def {
   double vmax;            /* lane speed limit written to the network, m/s */
   double lane_width;      /* metres */
   const char *netconvert; /* program busca_net_write runs; NULL = "netconvert" */
+  int nowhere;            /* 1: also an edge "nowhere" (one lane, 10 m) apart from
+                             the ring, joined to nothing: where SUMO persons
+                             ride to who never alight (busca_ptsim) */
 } busca_net_def;
 
-/* Defaults: L = 500, N = 1, automatic edges, 5.5 m cells, vmax 16.67 m/s,
+/* Defaults: L = 500, N = 1, automatic edges, 5.5 m cells, vmax 16.67 m/s, no "nowhere",
  * lane width 3.2 m (SUMO's default), "netconvert" from PATH. */
 busca_net_def busca_net_def_default(void);
 
