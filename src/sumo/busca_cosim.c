@@ -16,6 +16,7 @@
 
 #include "busca_atomic.h"
 #include "busca_net.h"
+#include "busca_ptsim.h"
 #include "busca_rng.h"
 #include "busca_road.h"
 #include "busca_sumo.h"
@@ -53,6 +54,7 @@ struct busca_cosim {
   int32_t n, n_bus;
   int32_t *id;
   uint8_t *kind;
+  uint8_t *kind_bus; /* 1 for a bus (busca_ptsim) */
   int *handles, *lane, *lane_prev;
   double *s0, *dist, *dist_prev, *s, *speed, *refresh_at;
   /* buses (indexed by vehicle; unused for cars) */
@@ -79,6 +81,7 @@ struct busca_cosim {
   int64_t headways;
   double last_crossing, headway_sum, headway_sumsq;
   busca_cosim_totals totals;
+  busca_ptsim *pt;    /* pickup = sumo: SUMO's persons and stops */
   size_t replay_next; /* next command of def.replay */
   int log_failed;     /* def.record could not grow */
 };
@@ -146,6 +149,12 @@ busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag)
   if (def->params.road.lanes > BUSCA_MAX_LANES)
     return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad lanes %d: allowed is 1..%d",
                           def->params.road.lanes, BUSCA_MAX_LANES);
+  if (!busca_pickup_name(def->pickup))
+    return busca_diag_set(diag, BUSCA_ERR_INVALID, "bad pickup %d: allowed are busca, sumo",
+                          def->pickup);
+  if (def->pickup == BUSCA_PICKUP_SUMO)
+    return busca_ptsim_check(def->params.road.cells, def->params.road.stop_spacing,
+                             def->params.road.vmax, diag);
   return BUSCA_OK;
 }
 
@@ -199,6 +208,7 @@ static busca_status alloc_arrays(busca_cosim *c, busca_diag *diag) {
   int ok = 1;
   c->id = xcalloc(n, sizeof *c->id, &ok);
   c->kind = xcalloc(n, 1, &ok);
+  c->kind_bus = xcalloc(n, 1, &ok);
   c->handles = xcalloc(n, sizeof(int), &ok);
   c->lane = xcalloc(n, sizeof(int), &ok);
   c->lane_prev = xcalloc(n, sizeof(int), &ok);
@@ -244,6 +254,7 @@ static busca_status initial_state(busca_cosim *c, const busca_state *initial, bu
       int32_t i = j;
       c->id[i] = v.id[j];
       c->kind[i] = v.kind[j];
+      c->kind_bus[i] = v.kind[j] == BUSCA_BUS;
       c->lane[i] = c->lane_prev[i] = v.lane[j];
       c->s0[i] = c->s[i] = cell_pos(v.cell[j]);
       c->speed[i] = v.speed[j] * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS;
@@ -311,9 +322,11 @@ static void write_vtype(FILE *fp, const busca_cosim *c, const char *id, const ch
   fprintf(fp,
           "  <vType id=\"%s\" vClass=\"%s\" length=\"%.17g\" minGap=\"%.17g\" maxSpeed=\"%.17g\" "
           "accel=\"%.17g\" decel=\"%.17g\" tau=\"%.17g\" sigma=\"%.17g\" speedFactor=\"1\" "
-          "speedDev=\"0\" carFollowModel=\"%s\" color=\"%s\"/>\n",
+          "speedDev=\"0\" carFollowModel=\"%s\" color=\"%s\"",
           id, vclass, VEH_LENGTH, VEH_MIN_GAP, vmax, accel, c->a_ms, tau, c->def.sigma,
           c->def.car_following, color);
+  if (c->pt && !strcmp(id, "bus")) busca_ptsim_write_vtype_attributes(c->pt, fp);
+  fputs("/>\n", fp);
 }
 
 static void write_bus_stops(FILE *fp, const busca_cosim *c) {
@@ -344,13 +357,17 @@ static void write_vehicles(FILE *fp, const busca_cosim *c) {
     double pos;
     int e = place_on_edge(c, c->s0[i], &pos);
     int load = c->def.fcd_output && c->kind[i] == BUSCA_BUS;
+    int pt = c->pt && c->kind[i] == BUSCA_BUS;
     fprintf(fp,
             "  <vehicle id=\"%s\" type=\"%s\" route=\"loop%d\" depart=\"0\" departLane=\"%d\" "
-            "departPos=\"%.17g\" departSpeed=\"%.17g\" insertionChecks=\"none\"%s\n",
+            "departPos=\"%.17g\" departSpeed=\"%.17g\" insertionChecks=\"none\"",
             veh_name(c, i, name, sizeof name), c->kind[i] == BUSCA_BUS ? "bus" : "car", e,
-            c->lane[i], pos, c->speed[i], load ? ">" : "/>");
-    if (load)
-      fprintf(fp, "    <param key=\"personNumber\" value=\"%d\"/>\n  </vehicle>\n", c->load[i]);
+            c->lane[i], pos, c->speed[i]);
+    if (pt) busca_ptsim_write_bus_line(fp);
+    fputs(load || pt ? ">\n" : "/>\n", fp);
+    if (load) fprintf(fp, "    <param key=\"personNumber\" value=\"%d\"/>\n", c->load[i]);
+    if (pt) busca_ptsim_write_bus_stops(c->pt, c->s0[i], fp);
+    if (load || pt) fputs("  </vehicle>\n", fp);
   }
 }
 
@@ -364,6 +381,7 @@ static busca_status write_additional(busca_cosim *c, double tau, busca_diag *dia
   write_vtype(fp, c, "bus", "bus", "red", tau);
   write_bus_stops(fp, c);
   write_routes(fp, c);
+  if (c->pt) busca_ptsim_write_routes(c->pt, fp);
   write_vehicles(fp, c);
   fputs("</additional>\n", fp);
   return busca_atomic_commit(a, diag);
@@ -456,6 +474,11 @@ static busca_status register_all(busca_cosim *c, busca_diag *diag) {
   return st;
 }
 
+static busca_ptsim_buses pt_buses(busca_cosim *c) {
+  busca_ptsim_buses b = {c->n, c->kind_bus, c->handles, c->s0, c->dist, c->load};
+  return b;
+}
+
 /* After SUMO's first step: every vehicle inserted, none pending. */
 static busca_status check_inserted(busca_cosim *c, busca_diag *diag) {
   int pending = 0, missing = 0;
@@ -481,6 +504,10 @@ static busca_status setup_vehicles(busca_cosim *c, busca_diag *diag) {
   c->substeps = 1;
   c->time = 0;
   if (st == BUSCA_OK) st = check_inserted(c, diag);
+  if (st == BUSCA_OK && c->pt) {
+    busca_ptsim_buses b = pt_buses(c);
+    st = busca_ptsim_start(c->pt, &b, diag);
+  }
   for (int32_t i = 0; st == BUSCA_OK && i < c->n; ++i) {
     c->dist_prev[i] = c->dist[i];
     c->refresh_at[i] = (c->laps - 2) * c->ring;
@@ -493,6 +520,21 @@ static busca_status setup_vehicles(busca_cosim *c, busca_diag *diag) {
       st = busca_sumo_vehicle_set_lane_change_mode(c->handles[i], 0, diag);
   }
   return st;
+}
+
+/* pickup = sumo: SUMO's persons and stops; a state file's waiting
+ * passengers have no place in it. */
+static busca_status create_ptsim(busca_cosim *c, busca_diag *diag) {
+  for (int x = 0; x < c->cells; ++x)
+    if (c->appeared[x] >= 0)
+      return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                            "pickup=sumo starts with no waiting passengers (the state has one "
+                            "at cell %d)", x);
+  busca_ptsim_def d = {&c->net,           c->p.road.stop_spacing, c->p.road.vmax,
+                       c->p.road.a_dec,   c->p.road.capacity,     c->p.road.dwell,
+                       c->p.transient + c->p.steps};
+  c->pt = busca_ptsim_create(&d, diag);
+  return c->pt ? BUSCA_OK : (diag ? diag->status : BUSCA_ERR_NOMEM);
 }
 
 /* Initial passengers (a state file's) are not spawns of the run. */
@@ -521,7 +563,10 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
   c->net = busca_net_def_default();
   c->net.cells = c->cells;
   c->net.lanes = c->lanes;
-  c->net.edges = def->edges;
+  c->net.nowhere = def->pickup == BUSCA_PICKUP_SUMO;
+  c->net.edges = def->pickup == BUSCA_PICKUP_SUMO
+                    ? busca_ptsim_edge_count(c->cells, c->p.road.vmax, def->edges)
+                    : def->edges;
   c->net.vmax = c->p.road.vmax * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS + 0.01;
   c->edges = busca_net_edge_count(&c->net);
   c->ring = busca_net_ring_length(&c->net);
@@ -541,6 +586,7 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
   snprintf(c->add_path, sizeof c->add_path, "%s/cosim.add.xml", def->work_dir);
   double tau = c->dt > 1.0 ? c->dt : 1.0;
   st = initial_state(c, initial, diag);
+  if (st == BUSCA_OK && def->pickup == BUSCA_PICKUP_SUMO) st = create_ptsim(c, diag);
   if (st == BUSCA_OK) {
     order_buses(c);
     depart_speeds(c, tau);
@@ -563,7 +609,8 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
 busca_status busca_cosim_destroy(busca_cosim *c, busca_diag *diag) {
   if (!c) return BUSCA_OK;
   busca_status st = c->running ? busca_sumo_close(diag) : BUSCA_OK;
-  void *arrays[] = {c->id,         c->kind,      c->handles,   c->lane,      c->lane_prev,
+  busca_ptsim_destroy(c->pt);
+  void *arrays[] = {c->kind_bus,   c->id,         c->kind,      c->handles,   c->lane,      c->lane_prev,
                     c->s0,         c->dist,      c->dist_prev, c->s,         c->speed,
                     c->refresh_at, c->load,      c->target,    c->bus_order, c->bus_rank,    c->phase,     c->boarded,
                     c->passed,     c->last_passed, c->stop_pos, c->stop_time, c->leave_time,
@@ -583,6 +630,18 @@ static int in_window(const busca_cosim *c, int64_t t) {
  * every stop cell (always drawn, so the stream does not depend on the
  * traffic); a passenger appears where the cell is empty and no lane-0
  * vehicle has it as its nearest cell. */
+static busca_status spawn_ptsim(busca_cosim *c, int64_t t, busca_diag *diag) {
+  int d = c->p.road.stop_spacing;
+  busca_status st = BUSCA_OK;
+  for (int x = 0; x < c->cells && st == BUSCA_OK; x += d) {
+    if (!busca_rng_bernoulli(&c->rng, c->alpha_threshold)) continue;
+    st = busca_ptsim_arrive(c->pt, x / d, t, diag);
+    c->totals.spawned++;
+    if (in_window(c, t)) c->spawned_win++;
+  }
+  return st;
+}
+
 static void spawn(busca_cosim *c, int64_t t) {
   memset(c->occupied, 0, (size_t)c->cells);
   for (int32_t i = 0; i < c->n; ++i)
@@ -891,12 +950,47 @@ static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag
   return st;
 }
 
+/* pickup = sumo: SUMO's boardings of this SUMO step, recorded as the
+ * controller's are (loads come from SUMO). */
+static busca_status ptsim_substep(busca_cosim *c, int64_t t, busca_diag *diag) {
+  const int32_t *waits = NULL;
+  int32_t m = 0;
+  busca_ptsim_buses b = pt_buses(c);
+  int64_t loaded = 0;
+  for (int32_t i = 0; i < c->n; ++i) loaded += c->kind_bus[i] ? c->load[i] : 0;
+  busca_status st = busca_ptsim_substep(c->pt, &b, t, &waits, &m, diag);
+  for (int32_t k = 0; st == BUSCA_OK && k < m; ++k) {
+    int64_t wait = waits[k];
+    if (in_window(c, t)) {
+      c->boarded_win++;
+      c->wait_hist[wait < c->hist_len ? wait : c->hist_len - 1]++;
+    }
+    c->totals.boarded++;
+  }
+  int64_t now = 0;
+  for (int32_t i = 0; st == BUSCA_OK && i < c->n; ++i) {
+    if (!c->kind_bus[i]) continue;
+    now += c->load[i];
+    if (c->load[i] != (int)c->boarded[i]) {
+      c->boarded[i] = c->load[i];
+      st = report_load(c, i, diag);
+    }
+  }
+  if (st == BUSCA_OK && now - loaded != m)
+    return busca_diag_set(diag, BUSCA_ERR_STATE,
+                          "SUMO's buses took %lld persons on board at t=%.2f s, but %d left "
+                          "the stops' queues",
+                          (long long)(now - loaded), c->time, (int)m);
+  return st;
+}
+
 /* Loops last c->laps laps: give a vehicle a fresh one from its current
  * edge when fewer than two are left (buses only while free, so no stop is
  * lost with the old route). */
 static busca_status refresh_routes(busca_cosim *c, busca_diag *diag) {
   for (int32_t i = 0; i < c->n; ++i) {
     if (c->dist[i] < c->refresh_at[i]) continue;
+    if (c->pt && c->kind[i] == BUSCA_BUS) continue; /* routes pt<f> (busca_ptsim) */
     if (c->kind[i] == BUSCA_BUS && c->phase[i] != BUSCA_COSIM_FREE) continue;
     int e = -1;
     char route[32];
@@ -924,7 +1018,8 @@ static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
   if (st == BUSCA_OK) st = read_vehicles(c, t, diag);
   if (st != BUSCA_OK) return st;
   measure_substep(c, t);
-  for (int32_t i = 0; i < c->n && st == BUSCA_OK; ++i)
+  if (c->pt) st = ptsim_substep(c, t, diag);
+  for (int32_t i = 0; i < c->n && st == BUSCA_OK && !c->pt; ++i)
     if (c->kind[i] == BUSCA_BUS) st = bus_substep(c, i, t, diag);
   if (st == BUSCA_OK) st = refresh_routes(c, diag);
   if (st == BUSCA_OK && c->log_failed)
@@ -934,8 +1029,9 @@ static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
 
 busca_status busca_cosim_step(busca_cosim *c, busca_diag *diag) {
   int64_t t = c->step + 1;
-  if (c->def.control) spawn(c, t);
   busca_status st = BUSCA_OK;
+  if (c->def.control && c->pt) st = spawn_ptsim(c, t, diag);
+  else if (c->def.control) spawn(c, t);
   for (int j = 0; j < c->k && st == BUSCA_OK; ++j) st = substep(c, t, diag);
   if (st != BUSCA_OK) return st;
   c->step = t;
@@ -950,6 +1046,8 @@ busca_status busca_cosim_step(busca_cosim *c, busca_diag *diag) {
 /* ---- views ------------------------------------------------------------------------ */
 
 int64_t busca_cosim_time(const busca_cosim *c) { return c->step; }
+
+struct busca_ptsim *busca_cosim_ptsim(busca_cosim *c) { return c->pt; }
 
 busca_status busca_cosim_odometers(const busca_cosim *c, double *out, busca_diag *diag) {
   int missing = 0;
@@ -989,6 +1087,9 @@ void busca_cosim_spacetime_record(const busca_cosim *c, busca_spacetime *st) {
     road[(size_t)c->lane[i] * L + (size_t)nearest_cell(c, c->s[i])] =
         c->kind[i] == BUSCA_BUS ? BUSCA_ST_BUS : BUSCA_ST_CAR;
   for (size_t x = 0; x < L; ++x) side[x] = c->appeared[x] >= 0 ? BUSCA_ST_PASSENGER : 0;
+  for (int x = 0; c->pt && x < c->cells; x += c->p.road.stop_spacing)
+    if (busca_ptsim_stop_waiting(c->pt, x / c->p.road.stop_spacing) > 0)
+      side[x] = BUSCA_ST_PASSENGER;
   if (row + 1 > st->recorded) st->recorded = row + 1;
 }
 
@@ -1013,6 +1114,7 @@ void busca_cosim_result(const busca_cosim *c, busca_observables *o) {
   o->spawned = c->spawned_win;
   int64_t waiting = 0, full = 0;
   for (int x = 0; x < c->cells; ++x) waiting += c->appeared[x] >= 0;
+  if (c->pt) waiting = busca_ptsim_waiting(c->pt);
   for (int32_t i = 0; i < c->n; ++i) full += c->kind[i] == BUSCA_BUS && bus_full(c, i);
   o->still_waiting = waiting;
   o->full_buses = full;

@@ -24,7 +24,11 @@
  * vehicles) are written into the caller's work_dir. Only one co-simulation
  * can exist at a time (one SUMO session per process). Nothing is printed:
  * errors come back as a status and a one-line diag ("vehicle bus3 teleported
- * at t=99.00 s", "unknown car-following model 'Foo': allowed are ..."). */
+ * at t=99.00 s", "unknown car-following model 'Foo': allowed are ...").
+ *
+ * With pickup = sumo (busca_ptsim.h) the passengers are SUMO's persons and
+ * SUMO's buses pick them up at onDemand stops; the ring, the vehicles, the
+ * passenger stream and the measurement stay the same. */
 #ifndef BUSCA_COSIM_H
 #define BUSCA_COSIM_H
 
@@ -81,6 +85,9 @@ typedef struct busca_cosim_def {
   int edges;                 /* ring edges; 0 = busca_net's automatic count */
   busca_cosim_log *record;   /* controller: append every command issued (or NULL) */
   const busca_cosim_log *replay; /* control = 0: issue these commands (or NULL) */
+  int pickup;                /* busca_pickup (busca_ptsim.h): BUSCA_PICKUP_BUSCA, the
+                                controller above (default), or BUSCA_PICKUP_SUMO,
+                                SUMO's own persons and onDemand stops (d >= 2) */
 } busca_cosim_def;
 
 /* Defaults above, params = busca_params_default() (resolve before use),
@@ -182,6 +189,10 @@ double busca_cosim_sim_time(const busca_cosim *c);
 /* Records CA step time's state into st if it falls in st's window: a
  * vehicle in its nearest cell and lane, waiting passengers. */
 void busca_cosim_spacetime_record(const busca_cosim *c, busca_spacetime *st);
+
+/* pickup = sumo: the SUMO persons' side (busca_ptsim.h), NULL for pickup
+ * = busca. */
+struct busca_ptsim *busca_cosim_ptsim(busca_cosim *c);
 
 /* Called after set-up (CA step 0) and after every CA step. */
 typedef struct busca_cosim_hooks {

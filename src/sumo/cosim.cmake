@@ -17,3 +17,7 @@ target_link_libraries(bench_cosim PRIVATE busca_sumo)
 # The controller of a user's scenario (busca sumo -c), in both builds.
 target_sources(busca_sumo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/busca_netsim.c)
 target_sources(busca_sumo_traci PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/busca_netsim.c)
+
+# pickup = sumo: SUMO's own persons and onDemand stops on the ring (busca_cosim).
+target_sources(busca_sumo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/busca_ptsim.c)
+target_sources(busca_sumo_traci PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/busca_ptsim.c)

@@ -69,3 +69,15 @@ add_test(NAME sumo_netsim_cli_gui_xvfb
 set_tests_properties(sumo_netsim_cli_gui_xvfb PROPERTIES
   LABELS "sumo;gui" ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" FIXTURES_REQUIRED netsim_net TIMEOUT 300
   SKIP_RETURN_CODE 77)
+
+# pickup = sumo: SUMO's own persons and onDemand stops (busca_ptsim).
+set(BUSCA_PTSIM_CASES wait queue capacity too_close no_passengers reproducible same_problem on_demand
+    errors)
+add_executable(test_ptsim ${CMAKE_CURRENT_SOURCE_DIR}/test_ptsim.c)
+target_link_libraries(test_ptsim PRIVATE busca_sumo busca_io)
+target_compile_definitions(test_ptsim PRIVATE ${BUSCA_SUMO_TEST_DEFS})
+foreach(case IN LISTS BUSCA_PTSIM_CASES)
+  add_test(NAME sumo_ptsim_${case} COMMAND test_ptsim ${case})
+  set_tests_properties(sumo_ptsim_${case} PROPERTIES
+    LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300)
+endforeach()
