@@ -856,6 +856,26 @@ int find_stop(const std::vector<libsumo::TraCINextStopData> &stops, const char *
   }
   return -1;
 }
+/* One int getter per listed vehicle into out[handle]; -1 for a vehicle
+ * not in the simulation (every handle checked first). */
+template <class G> void read_each(int n, const int *handles, int *out, const char *name, G get) {
+  require_running();
+  if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
+  if (n > 0) {
+    require_out(handles, "handles");
+    require_out(out, name);
+  }
+  for (int k = 0; k < n; k++) vehicle(handles[k]);
+  for (int k = 0; k < n; k++) {
+    size_t h = static_cast<size_t>(handles[k]);
+    try {
+      out[h] = get(g.vehicles[h]);
+    } catch (const libsumo::TraCIException &) {
+      out[h] = -1;
+    }
+  }
+}
+
 } // namespace
 
 /* ======================================================================== */
@@ -1433,21 +1453,8 @@ busca_status busca_sumo_vehicle_route_edges(int handle, int cap, int *edges, int
 busca_status busca_sumo_read_route_index(int n, const int *handles, int *index,
                                          busca_diag *diag) noexcept {
   return run(diag, "busca_sumo_read_route_index", [&] {
-    require_running();
-    if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
-    if (n > 0) {
-      require_out(handles, "handles");
-      require_out(index, "index");
-    }
-    for (int k = 0; k < n; k++) vehicle(handles[k]);
-    for (int k = 0; k < n; k++) {
-      size_t h = static_cast<size_t>(handles[k]);
-      try {
-        index[h] = sumo::Vehicle::getRouteIndex(g.vehicles[h]);
-      } catch (const libsumo::TraCIException &) {
-        index[h] = -1;
-      }
-    }
+    read_each(n, handles, index, "index",
+              [](const std::string &id) { return sumo::Vehicle::getRouteIndex(id); });
   });
 }
 
@@ -1616,21 +1623,8 @@ busca_status busca_sumo_vehicle_person_ids(int handle, int cap, const char **ids
 busca_status busca_sumo_read_person_number(int n, const int *handles, int *persons,
                                            busca_diag *diag) noexcept {
   return run(diag, "busca_sumo_read_person_number", [&] {
-    require_running();
-    if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
-    if (n > 0) {
-      require_out(handles, "handles");
-      require_out(persons, "persons");
-    }
-    for (int k = 0; k < n; k++) vehicle(handles[k]);
-    for (int k = 0; k < n; k++) {
-      size_t h = static_cast<size_t>(handles[k]);
-      try {
-        persons[h] = sumo::Vehicle::getPersonNumber(g.vehicles[h]);
-      } catch (const libsumo::TraCIException &) {
-        persons[h] = -1;
-      }
-    }
+    read_each(n, handles, persons, "persons",
+              [](const std::string &id) { return sumo::Vehicle::getPersonNumber(id); });
   });
 }
 
