@@ -1,12 +1,13 @@
-/* cli_plot.c - `busca plot`: line plots (SVG) from busca's tidy result CSV.
+/* cli_plot.c - `busca plot`: line plots (SVG, PDF, PNG) from busca's tidy
+ * result CSV; how they are drawn is cli_figure's.
  *
  * Pipeline: read every input CSV into one table (src/analysis: columns
  * looked up by name in each file's header, rows filtered by --where, empty
  * x or y skipped), group it into series by the --by columns, each series
  * either averaged per x value (the default: mean and standard error over
  * trials) or one point per row (--raw), sorted by x. Only then is anything
- * written, so a bad column or value never leaves an output behind; the SVG
- * and the --table CSV are both written through a temporary file and a
+ * written, so a bad column or value never leaves an output behind; the
+ * figure and the --table CSV are both written through a temporary file and a
  * rename. Series are sorted by their key values, numbers numerically before
  * strings. */
 #include <math.h>
@@ -19,6 +20,7 @@
 #include "busca_plot.h"
 #include "busca_series.h"
 #include "cli.h"
+#include "cli_figure.h"
 #include "cli_table.h"
 
 static const char *const CMD = "plot";
@@ -32,6 +34,7 @@ typedef struct plot_opts {
   int n_dashed;
   int raw, no_errors, table;
   busca_plot_def def;
+  cli_figure_opts fig;
 } plot_opts;
 
 /* One aggregated series, ready to plot or print. */
@@ -45,7 +48,7 @@ typedef struct agg_series {
 
 static void usage(void) {
   printf(
-      "usage: busca plot CSV [CSV...] -x COLUMN -y COLUMN [options] -o FILE.svg\n"
+      "usage: busca plot CSV [CSV...] -x COLUMN -y COLUMN [options] -o FILE.svg|.pdf|.png\n"
       "       busca plot CSV [CSV...] -x COLUMN -y COLUMN [options] --table [-o FILE.csv]\n"
       "\n"
       "Draws line plots from busca's result CSV (the files `busca run` and\n"
@@ -58,7 +61,7 @@ static void usage(void) {
       "\n"
       "  -x COLUMN          x values (numeric column)\n"
       "  -y COLUMN          y values (numeric column)\n"
-      "  --by COLUMN        one series per distinct value, legend \"COLUMN=value\";\n"
+      "  --by COLUMN        one series per distinct value (legend: see below);\n"
       "                     repeat for one series per combination (up to %d)\n"
       "  --where COL=VALUE  keep only rows with COL equal to VALUE; numbers match\n"
       "                     when within 1e-5 relative (six significant digits are\n"
@@ -77,35 +80,28 @@ static void usage(void) {
       "                     repeatable\n"
       "  --logx, --logy     log10 axes (points <= 0 are not drawn)\n"
       "  --xlabel TEXT, --ylabel TEXT, --title TEXT\n"
-      "                     axis labels (default: the column names) and title\n"
+      "                     axis labels and title\n"
       "  --xmin X, --xmax X, --ymin Y, --ymax Y\n"
       "                     axis limits (default: from the data)\n"
       "  --width W, --height H\n"
-      "                     size in pixels (default 720 x 480; at least 200 x 150)\n"
+      "                     size (default 720 x 480; at least 200 x 150)\n"
       "  --table            print the plotted points as CSV instead of drawing:\n"
       "                     the --by columns, X, Y (the mean), Y_se (its standard\n"
       "                     error, empty when n = 1 or --raw) and n (rows averaged)\n"
-      "  -o FILE            output (SVG; the CSV with --table, default stdout);\n"
-      "                     written whole or not at all, \"-\" is stdout\n"
+      "  -o FILE            output (a figure; the CSV with --table, default stdout);\n"
+      "                     written whole or not at all, \"-\" is stdout\n",
+      MAX_BY);
+  cli_figure_usage();
+  printf(
       "\n"
       "examples:\n"
-      "  busca plot fd.csv -x density -y flow --by alpha --where bus_fraction=1 -o fd.svg\n"
-      "  busca plot sva.csv -x alpha -y speed --by density_requested --logx -o sva.svg\n"
+      "  busca plot fd.csv -x density -y flow --by alpha --where bus_fraction=1 -o fd.pdf\n"
+      "  busca plot sva.csv -x alpha -y speed --by density_requested --logx -o sva.png\n"
       "\n"
       "Exit status: 0 success, 1 an input that cannot be read or does not hold what\n"
       "is needed (a value that is not a number, no rows left after the filters) or\n"
       "an output that cannot be written, 2 a bad command line (unknown option, bad\n"
-      "value, a column the inputs do not have), 128 + N when stopped by signal N.\n",
-      MAX_BY);
-}
-
-/* Small helpers ------------------------------------------------------------ */
-
-static char *copy_string(const char *s) {
-  size_t n = strlen(s) + 1;
-  char *c = malloc(n);
-  if (c) memcpy(c, s, n);
-  return c;
+      "value, a column the inputs do not have), 128 + N when stopped by signal N.\n");
 }
 
 /* Command line ------------------------------------------------------------- */
@@ -122,7 +118,7 @@ static int parse_limit(const char *opt, const char *text, double *out) {
 
 static int parse_size(const char *opt, const char *text, int64_t min, int *out) {
   int64_t v;
-  if (!cli_integer(CMD, opt, text, min, 100000, &v)) return 0;
+  if (!cli_integer(CMD, opt, text, min, 20000, &v)) return 0;
   *out = (int)v;
   return 1;
 }
@@ -135,6 +131,8 @@ static int parse_valued(int argc, char **argv, int *i, plot_opts *o) {
                                       "-o",       "--output"};
   int shared = cli_table_option(CMD, argc, argv, i, &o->data);
   if (shared) return shared;
+  int fig = cli_figure_option(CMD, argc, argv, i, &o->fig, &o->def);
+  if (fig) return fig;
   for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k) {
     int bad = 0;
     const char *v = cli_option(CMD, argc, argv, i, names[k], &bad);
@@ -202,9 +200,11 @@ static int check_opts(plot_opts *o) {
   const cli_table_opts *data = &o->data;
   if (!cli_table_check_xy(CMD, data, o->x, o->y)) return 0;
   if (!o->out && !o->table) {
-    cli_error(CMD, "no output file: give -o FILE.svg (or --table for CSV)");
+    cli_error(CMD, "no output file: give -o FILE.svg, FILE.pdf or FILE.png (or --table for CSV)");
     return 0;
   }
+  if (!cli_figure_check(CMD, &o->fig, &o->def, o->table ? NULL : o->out, data->by, data->n_by))
+    return 0;
   if (o->n_dashed > 0 && data->n_by == 0) {
     cli_error(CMD, "--dashed '%s' needs --by: it picks series by their --by value",
               o->dashed[0].value);
@@ -242,21 +242,8 @@ static int parse(int argc, char **argv, plot_opts *o) {
 
 /* Reading and aggregation (src/analysis) --------------------------------- */
 
-static char *series_label(const plot_opts *o, const busca_series *se) {
-  char buf[1024];
-  size_t used = 0;
-  buf[0] = '\0';
-  for (int k = 0; k < o->data.n_by && used < sizeof buf; ++k) {
-    double v;
-    const char *s = se->keys[k];
-    if (busca_value_parse(s, &v))
-      used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s=%.6g", k ? ", " : "",
-                               o->data.by[k], v);
-    else
-      used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s=%s", k ? ", " : "",
-                               o->data.by[k], s);
-  }
-  return copy_string(buf);
+static char *series_label(plot_opts *o, const busca_series *se) {
+  return cli_figure_label(&o->fig, o->data.by, se->keys, o->data.n_by);
 }
 
 static int series_dashed(const plot_opts *o, const busca_series *se) {
@@ -299,7 +286,7 @@ static void agg_free(agg_series *a, size_t n) {
 }
 
 /* The series of the set, in its (key) order. */
-static agg_series *aggregate(const plot_opts *o, const busca_series_set *set) {
+static agg_series *aggregate(plot_opts *o, const busca_series_set *set) {
   agg_series *a = calloc(set->count ? set->count : 1, sizeof *a);
   int ok = a != NULL;
   for (size_t k = 0; ok && k < set->count; ++k) {
@@ -373,7 +360,9 @@ static int write_table(const plot_opts *o, const busca_series_set *set, const ag
   return 1;
 }
 
+/* 1 written, 0 failed, -1 a --label that matches no series. */
 static int write_svg(const plot_opts *o, const agg_series *a, size_t n) {
+  if (!cli_figure_labels_used(CMD, &o->fig)) return -1;
   busca_plot_series *s = calloc(n ? n : 1, sizeof *s);
   if (!s) {
     cli_error(CMD, "out of memory");
@@ -388,10 +377,10 @@ static int write_svg(const plot_opts *o, const agg_series *a, size_t n) {
     s[k].dashed = a[k].dashed;
   }
   busca_plot_def def = o->def;
-  if (!def.x_label) def.x_label = o->x;
-  if (!def.y_label) def.y_label = o->y;
+  if (!def.x_label) def.x_label = cli_figure_axis_label(o->x);
+  if (!def.y_label) def.y_label = cli_figure_axis_label(o->y);
   busca_diag diag;
-  busca_status st = busca_plot_svg_write(o->out, &def, s, n, &diag);
+  busca_status st = busca_plot_write(o->out, &def, s, n, &diag);
   free(s);
   if (st != BUSCA_OK) {
     cli_error(CMD, "%s", diag.message);
@@ -417,7 +406,11 @@ int cli_plot_main(int argc, char **argv) {
   int ok = cli_table_series(CMD, &o.data, &req, &t, &set, &rc);
   if (ok && !check_dashed_used(&o, &set)) rc = 2, ok = 0;
   agg_series *a = ok ? aggregate(&o, &set) : NULL;
-  if (a) rc = (o.table ? write_table(&o, &set, a) : write_svg(&o, a, set.count)) ? 0 : 1;
+  if (a && o.table) rc = write_table(&o, &set, a) ? 0 : 1;
+  if (a && !o.table) {
+    int w = write_svg(&o, a, set.count);
+    rc = w > 0 ? 0 : w < 0 ? 2 : 1;
+  }
   agg_free(a, set.count);
   busca_series_set_free(&set);
   busca_table_destroy(t);

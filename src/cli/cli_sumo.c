@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_spacetime.h"
 
 #ifndef BUSCA_HAVE_SUMO
 
@@ -44,7 +45,6 @@ int cli_sumo_main(int argc, char **argv) {
 #include "busca_atomic.h"
 #include "busca_cosim.h"
 #include "busca_csv.h"
-#include "busca_png.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
@@ -112,9 +112,9 @@ static void usage(void) {
       "                         (cell k has its front at 5.5 k m; lanes from 1; one point)\n"
       "  --fcd FILE             SUMO's own --fcd-output of realisation 0 (buses with\n"
       "                         personNumber, their passengers on board)\n"
-      "  --spacetime FILE.png   space-time diagram of realisation 0 (a vehicle in its\n"
-      "                         nearest cell, once per CA step)\n"
-      "  -h, --help             this help\n"
+      "  -h, --help             this help\n");
+  cli_spacetime_usage("realisation 0 (a vehicle in its nearest cell, once per CA step)");
+  printf(
       "\n"
       "Progress (realisations done, ETA) is shown on stderr when it is a terminal.\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the current realisation, keeps\n"
@@ -134,7 +134,8 @@ typedef struct sumo_opts {
   busca_params first; /* point 0, resolved */
   size_t points;
   int32_t trials;
-  const char *scenario, *state, *out, *fcd, *spacetime, *keep;
+  const char *scenario, *state, *out, *fcd, *keep;
+  cli_spacetime spacetime;
   const char *car_following;
   double step_length, sigma;
   int gui, quit_on_end, resume, dry_run;
@@ -179,14 +180,15 @@ static int load_scenario(sumo_opts *o) {
   return sumo_settings(o);
 }
 
-static const char *const value_options[] = {"-o",     "--state",         "--fcd",
-                                            "--spacetime", "--keep-files", "--car-following",
-                                            "--step-length", "--sigma"};
+static const char *const value_options[] = {"-o",         "--state",         "--fcd",
+                                            "--keep-files", "--car-following", "--step-length",
+                                            "--sigma"};
 static const char *const flag_options[] = {"--gui", "--quit-on-end", "--resume", "--dry-run",
                                            "-n"};
 
 static int takes_value(const char *arg) {
   if (strchr(arg, '=')) return 0;
+  if (cli_spacetime_takes_value(arg)) return 1;
   for (size_t k = 0; k < sizeof value_options / sizeof value_options[0]; ++k)
     if (!strcmp(arg, value_options[k])) return 1;
   const busca_param_info *info = busca_params_find(arg);
@@ -201,8 +203,9 @@ static int is_flag_option(const char *arg) {
 
 /* 1 if argv[*i] was one of our options (*bad set on a bad value). */
 static int parse_option(int argc, char **argv, int *i, sumo_opts *o, int *bad) {
-  const char **files[] = {&o->out, &o->state, &o->fcd, &o->spacetime, &o->keep,
-                          &o->car_following};
+  int r = cli_spacetime_option(CMD, argc, argv, i, &o->spacetime);
+  if (r) return r < 0 ? (*bad = 1) : 1;
+  const char **files[] = {&o->out, &o->state, &o->fcd, &o->keep, &o->car_following};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k) {
     const char *v = cli_option(CMD, argc, argv, i, value_options[k], bad);
     if (*bad) return 1;
@@ -352,6 +355,7 @@ static int scan_args(int argc, char **argv, sumo_opts *o) {
 static int parse(int argc, char **argv, sumo_opts *o) {
   busca_cosim_def def = busca_cosim_def_default();
   memset(o, 0, sizeof *o);
+  cli_spacetime_init(&o->spacetime);
   o->car_following = def.car_following;
   o->step_length = def.step_length;
   o->sigma = def.sigma;
@@ -375,6 +379,7 @@ static int parse(int argc, char **argv, sumo_opts *o) {
     return EXIT_USAGE;
   }
   if (o->out && !strcmp(o->out, "-")) o->out = NULL;
+  if (!cli_spacetime_check(CMD, &o->spacetime)) return EXIT_USAGE;
   return check_sumo_values(o) && check_points(o) ? 0 : EXIT_USAGE;
 }
 
@@ -478,6 +483,36 @@ static int make_work_dir(const sumo_opts *o, int keep, char *dir, size_t size) {
   return 1;
 }
 
+/* ---- SUMO_HOME ---------------------------------------------------------------------- */
+
+#ifndef BUSCA_SUMO_HOME
+#define BUSCA_SUMO_HOME "/usr/share/sumo"
+#endif
+
+/* Where SUMO_HOME came from, for --dry-run: "" = the environment. */
+static const char *sumo_home_origin = "";
+
+/* SUMO reads $SUMO_HOME/data/xsd to validate an XML file that names its
+ * schema (without it: "unable to resolve host/address 'sumo.dlr.de'"), and
+ * sumo-gui and SUMO's Python tools need it too; Debian's package does not
+ * set it. When it is unset or empty, busca sets it, for SUMO in this process
+ * and its sumo-gui child, to the SUMO it was built with (BUSCA_SUMO_HOME,
+ * from CMake's SUMO package) or /usr/share/sumo, whichever has data/xsd. */
+static void find_sumo_home(void) {
+  const char *home = getenv("SUMO_HOME");
+  if (home && *home) return;
+  static const char *const candidates[] = {BUSCA_SUMO_HOME, "/usr/share/sumo"};
+  for (size_t k = 0; k < sizeof candidates / sizeof candidates[0]; ++k) {
+    char xsd[PATH_MAX];
+    snprintf(xsd, sizeof xsd, "%s/data/xsd", candidates[k]);
+    if (access(xsd, R_OK) == 0 && setenv("SUMO_HOME", candidates[k], 1) == 0) {
+      sumo_home_origin = " (set by busca: the environment had none)";
+      return;
+    }
+  }
+  sumo_home_origin = " (unset, and no SUMO data found: SUMO cannot validate XML files)";
+}
+
 /* ---- --dry-run ------------------------------------------------------------------- */
 
 static int dry_run(const sumo_opts *o) {
@@ -496,6 +531,8 @@ static int dry_run(const sumo_opts *o) {
          o->scenario ? o->scenario : "busca sumo", o->points, (int)o->trials,
          (long long)o->points * o->trials, sumo_steps, updates, seconds < 10 ? 1 : 0, seconds,
          o->gui ? "sumo-gui over TraCI is slower" : "libsumo");
+  const char *home = getenv("SUMO_HOME");
+  printf("SUMO_HOME=%s%s\n", home ? home : "", sumo_home_origin);
   return fflush(stdout) == 0 ? 0 : EXIT_FAILURE_RUN;
 }
 
@@ -528,9 +565,11 @@ static busca_status finish_first(const sumo_opts *o, first_outputs *f, busca_dia
     f->fcd_tmp[0] = '\0';
     if (st != BUSCA_OK) return st;
   }
-  if (o->spacetime) {
-    busca_png_opts opts = busca_png_opts_default();
-    return busca_png_write_spacetime(o->spacetime, f->st, &opts, diag);
+  if (o->spacetime.path) {
+    char title[256], prefix[96];
+    snprintf(prefix, sizeof prefix, "SUMO %s, %g s steps", o->car_following, o->step_length);
+    cli_spacetime_title(prefix, &o->first.road, title, sizeof title);
+    return cli_spacetime_write(&o->spacetime, f->st, title, 1, diag);
   }
   return BUSCA_OK;
 }
@@ -589,7 +628,7 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
     else if (busca_atomic_check(o->fcd, diag) != BUSCA_OK)
       st = diag->status;
   }
-  if (rc->start == 0 && o->spacetime) {
+  if (rc->start == 0 && o->spacetime.path) {
     f.st = busca_spacetime_create(o->first.road.cells, o->first.road.lanes, 0,
                                   o->first.transient + o->first.steps + 1, diag);
     if (!f.st) st = diag->status;
@@ -657,7 +696,7 @@ static FILE *open_output(const sumo_opts *o, busca_resume *res, int64_t total,
   if (plan.start > 0)
     cli_error(CMD, "resuming %s after %lld of %lld realisations%s", partial,
               (long long)plan.start, (long long)total,
-              o->fcd || o->spacetime ? " (--fcd and --spacetime are of realisation 0: not "
+              o->fcd || o->spacetime.path ? " (--fcd and --spacetime are of realisation 0: not "
                                        "written again)" : "");
   *start = plan.start;
   return fp;
@@ -738,6 +777,7 @@ static int run_command(const sumo_opts *o) {
 int cli_sumo_main(int argc, char **argv) {
   if (cli_netsim_wanted(argc, argv)) return cli_netsim_main(argc, argv); /* -c / --net */
   sumo_opts o;
+  find_sumo_home();
   int r = parse(argc, argv, &o);
   if (r < 0) usage();
   if (r == 0 && o.gui && !o.dry_run && cli_sumo_gui(o.quit_on_end, argc, argv, &r)) {

@@ -107,14 +107,33 @@ static inline uint32_t busca_rng_below(busca_rng *rng, uint32_t n) {
 enum { BUSCA_GEOMETRIC_BLOCK = 256, BUSCA_GEOMETRIC_GUIDE = 512 };
 typedef struct busca_geometric {
   double pow_q[BUSCA_GEOMETRIC_BLOCK]; /* (1 - p)^(k + 1), decreasing */
-  /* guide[j] = entries >= (j + 1) / GUIDE: all above any u in that slice */
-  uint16_t guide[BUSCA_GEOMETRIC_GUIDE];
+  /* guide[j] = entries >= (j + 1) / GUIDE: all above any u in that slice;
+   * two spare entries: vector code reads it 32 bits at a time */
+  uint16_t guide[BUSCA_GEOMETRIC_GUIDE + 2];
 } busca_geometric;
 
 void busca_geometric_init(busca_geometric *g, double p);
 
-/* One geometric draw, capped at cap. */
-int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng, int64_t cap);
+/* One geometric draw, capped at cap. A uniform u decides a block: the
+ * first success is trial k of the block iff q^(k+1) <= u < q^k; none in
+ * the block iff u < q^B. Past that test k < B, so the table is never read
+ * past its end; the first two steps of the search take no branch (the
+ * guide leaves at most one or two entries to pass for alpha >= 0.005). */
+static inline int64_t busca_geometric_draw(const busca_geometric *g, busca_rng *rng,
+                                           int64_t cap) {
+  const int64_t B = BUSCA_GEOMETRIC_BLOCK;
+  for (int64_t base = 0; base < cap; base += B) {
+    double u = busca_rng_uniform(rng);
+    if (u < g->pow_q[B - 1]) continue;
+    /* k = number of entries > u: at least those >= the slice's upper end */
+    int64_t k = g->guide[(int)(u * BUSCA_GEOMETRIC_GUIDE)];
+    k += g->pow_q[k] > u;
+    k += g->pow_q[k] > u;
+    while (g->pow_q[k] > u) ++k;
+    return base + k < cap ? base + k : cap;
+  }
+  return cap;
+}
 
 #ifdef __cplusplus
 }

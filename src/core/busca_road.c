@@ -24,6 +24,7 @@ busca_road_def busca_road_def_default(void) {
   d.dwell = 1;
   d.p_lane = 1.0;
   d.update = BUSCA_UPDATE_PARALLEL;
+  d.full_bus = BUSCA_FULL_BUS_IGNORE;
   return d;
 }
 
@@ -95,6 +96,10 @@ busca_status busca_road_def_validate(const busca_road_def *d, busca_diag *diag) 
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
                           "bad update scheme %d: allowed is parallel or sequential",
                           (int)d->update);
+  if (d->full_bus != BUSCA_FULL_BUS_IGNORE && d->full_bus != BUSCA_FULL_BUS_BRAKE)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad full_bus behaviour %d: allowed is ignore or brake",
+                          (int)d->full_bus);
   return BUSCA_OK;
 }
 
@@ -102,6 +107,37 @@ static void *xcalloc(size_t n, size_t size, int *failed) {
   void *p = calloc(n ? n : 1, size);
   if (!p) *failed = 1;
   return p;
+}
+
+/* The lanes kernel's structures: at create with several lanes, when forced
+ * on one lane (never in a step). 0 on no memory. */
+static int lanes_alloc(busca_road *r) {
+  if (r->o8) return 1;
+  int failed = 0;
+  size_t cap = (size_t)r->cap;
+  r->o8_stride = r->L + 2 * BUSCA_O8_MIRROR;
+  /* + 8: a window read past the last row stays inside */
+  r->o8 = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
+  r->o8_next = xcalloc((size_t)r->N * (size_t)r->o8_stride + 8, 1, &failed);
+  r->by_kind = xcalloc(cap, sizeof(int32_t), &failed);
+  r->lv = xcalloc(cap, sizeof *r->lv, &failed);
+  r->slow_rev = xcalloc(cap + 8, 1, &failed);
+  r->slow_stream = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
+  r->o8_stale = r->kinds_stale = 1;
+  r->lv_valid = 0;
+  if (failed) {
+    free(r->o8);
+    free(r->o8_next);
+    free(r->by_kind);
+    free(r->lv);
+    free(r->slow_rev);
+    free(r->slow_stream);
+    r->o8 = r->o8_next = r->slow_rev = NULL;
+    r->by_kind = NULL;
+    r->lv = NULL;
+    r->slow_stream = NULL;
+  }
+  return !failed;
 }
 
 busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
@@ -134,6 +170,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->side = xcalloc((size_t)r->L, sizeof(int64_t), &failed);
   r->side8 = xcalloc((size_t)r->L + BUSCA_SIDE_PAD, 1, &failed);
   r->waits = xcalloc((size_t)r->L, sizeof(int32_t), &failed);
+  if (r->N > 1 && r->L >= BUSCA_LANES_MIN_CELLS && !lanes_alloc(r)) failed = 1;
   if (failed) {
     busca_road_destroy(r);
     busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory creating a road of %d x %d cells",
@@ -172,6 +209,12 @@ void busca_road_destroy(busca_road *r) {
   free(r->side);
   free(r->side8);
   free(r->waits);
+  free(r->o8);
+  free(r->o8_next);
+  free(r->by_kind);
+  free(r->lv);
+  free(r->slow_rev);
+  free(r->slow_stream);
   free(r);
 }
 
@@ -181,18 +224,30 @@ void busca_road_seed(busca_road *r, uint64_t seed, uint64_t stream) {
 }
 
 void busca_road_clear(busca_road *r) {
+  busca_road_sync_vehicles(r); /* a batch group or the lanes records let go */
   r->n = r->n_bus = 0;
+  r->lv_valid = 0;
   r->next_id = 0;
   r->t = 0;
   for (int32_t i = 0; i < r->cap; ++i) r->occ[i] = -1;
+  r->occ_stale = 0;
   for (int32_t x = 0; x < r->L; ++x) r->side[x] = -1;
   memset(r->side8, 0, (size_t)r->L + BUSCA_SIDE_PAD);
   r->full_buses = r->waiting = 0;
   r->total_spawned = r->total_boarded = r->initial_passengers = 0;
   r->order_dirty = 0;
+  r->o8_stale = r->kinds_stale = 1;
   const int32_t *waits = r->stats.waits;
   memset(&r->stats, 0, sizeof r->stats);
   r->stats.waits = waits;
+}
+
+void busca_road_sync_occ(busca_road *r) {
+  busca_road_sync_vehicles(r);
+  if (!r->occ_stale) return;
+  for (int32_t c = 0; c < r->cap; ++c) r->occ[c] = -1;
+  for (int32_t i = 0; i < r->n; ++i) r->occ[r->lane[i] * r->L + r->cell[i]] = i;
+  r->occ_stale = 0;
 }
 
 static int bus_full(const busca_road *r, int32_t i) {
@@ -216,6 +271,8 @@ static void push_vehicle(busca_road *r, busca_kind kind, int32_t lane, int32_t c
   r->occ[lane * r->L + cell] = i;
   if (kind == BUSCA_BUS) r->n_bus++;
   r->order_dirty = 1;
+  r->o8_stale = r->kinds_stale = 1;
+  r->lv_valid = 0;
 }
 
 /* Draws k distinct entries of a[0..m-1] into a[0..k-1] (partial Fisher-Yates). */
@@ -278,6 +335,7 @@ busca_status busca_road_add_vehicle(busca_road *r, busca_kind kind, int lane, in
     return busca_diag_set(diag, BUSCA_ERR_STATE,
                           "bus in lane %d: buses must stay in lane 1, beside the sidewalk",
                           lane + 1);
+  busca_road_sync_occ(r);
   if (r->occ[lane * r->L + cell] >= 0)
     return busca_diag_set(diag, BUSCA_ERR_STATE,
                           "two vehicles in lane %d cell %d: a cell holds at most one",
@@ -315,6 +373,7 @@ const busca_road_def *busca_road_def_of(const busca_road *r) { return &r->def; }
 int64_t busca_road_time(const busca_road *r) { return r->t; }
 
 busca_vehicles busca_road_vehicles(const busca_road *r) {
+  busca_road_sync_vehicles((busca_road *)r);
   busca_vehicles v;
   v.n = r->n;
   v.n_bus = r->n_bus;
@@ -330,6 +389,7 @@ busca_vehicles busca_road_vehicles(const busca_road *r) {
 
 int32_t busca_road_vehicle_at(const busca_road *r, int lane, int cell) {
   if (lane < 0 || lane >= r->N || cell < 0 || cell >= r->L) return -1;
+  busca_road_sync_occ((busca_road *)r);
   return r->occ[lane * r->L + cell];
 }
 
@@ -337,14 +397,45 @@ const int64_t *busca_road_sidewalk(const busca_road *r) { return r->side; }
 
 const busca_step_stats *busca_road_last_step(const busca_road *r) { return &r->stats; }
 
+int32_t busca_road_bus_count(const busca_road *r) { return r->n_bus; }
+
 int64_t busca_road_total_spawned(const busca_road *r) { return r->total_spawned; }
 
 int64_t busca_road_total_boarded(const busca_road *r) { return r->total_boarded; }
 
-void busca_road_force_general_kernel(busca_road *r, int on) { r->force_general = on != 0; }
+static int kernel_applies(const busca_road *r, busca_kernel k) {
+  switch (k) {
+    case BUSCA_KERNEL_AUTO:
+    case BUSCA_KERNEL_REFERENCE:
+      return 1;
+    case BUSCA_KERNEL_RING:
+      return r->N == 1;
+    case BUSCA_KERNEL_LANES:
+      return r->L >= BUSCA_LANES_MIN_CELLS;
+  }
+  return 0;
+}
+
+busca_status busca_road_force_kernel(busca_road *r, busca_kernel k, busca_diag *diag) {
+  if (!kernel_applies(r, k))
+    return busca_diag_set(diag, BUSCA_ERR_UNSUPPORTED,
+                          "kernel %d does not apply to a road of %d x %d cells", (int)k, r->N,
+                          r->L);
+  if (k == BUSCA_KERNEL_LANES && !lanes_alloc(r))
+    return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory for the lanes kernel");
+  r->forced = k;
+  return BUSCA_OK;
+}
+
+busca_kernel busca_road_kernel(const busca_road *r) {
+  if (r->forced != BUSCA_KERNEL_AUTO) return r->forced;
+  if (r->N == 1) return BUSCA_KERNEL_RING;
+  return r->L >= BUSCA_LANES_MIN_CELLS ? BUSCA_KERNEL_LANES : BUSCA_KERNEL_REFERENCE;
+}
 
 static busca_status check_vehicles(const busca_road *r, busca_diag *diag) {
   int32_t buses = 0, full = 0;
+  busca_road_sync_occ((busca_road *)r);
   for (int32_t i = 0; i < r->n; ++i) {
     int32_t l = r->lane[i], x = r->cell[i];
     if (l < 0 || l >= r->N || x < 0 || x >= r->L)

@@ -2,7 +2,7 @@
 # line errors, no half-written outputs, determinism, stored answers).
 set(BUSCA_CLI_CASES
   help default_run scenario_run bad_values bad_files no_partial_output
-  determinism state_run outputs sweep_threads regression)
+  determinism state_run outputs spacetime sweep_threads regression full_bus bench_cases)
 foreach(case IN LISTS BUSCA_CLI_CASES)
   add_test(NAME cli_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:busca>
@@ -10,9 +10,10 @@ foreach(case IN LISTS BUSCA_CLI_CASES)
   set_tests_properties(cli_${case} PROPERTIES LABELS cli)
 endforeach()
 
-# busca plot: averaged series, SVG contents, filters, separators, errors.
-foreach(case IN ITEMS help table_means stored_tables missing_values filters separator sweep_svg
-                      errors no_partial_output)
+# busca plot: averaged series, figures (SVG, PDF, PNG), legends, filters,
+# separators, errors.
+foreach(case IN ITEMS help table_means stored_tables missing_values filters separator figures
+                      legend errors no_partial_output)
   add_test(NAME plot_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})

@@ -42,10 +42,38 @@ bad_values)
   expect_error "unknown option '--bogus'" "$B" run --bogus 1
   expect_error "needs a value" "$B" run --cells
   expect_error "parallel or sequential" "$B" run --update random
+  expect_error "ignore or brake" "$B" run --full-bus stop
+  expect_error "yes, no or only" "$B" bench --lockstep maybe
   expect_error "both alpha" "$B" run --alpha 0.1 --arrivals 2
   expect_error "arrivals" "$B" run --cells 100 --arrivals 200
   expect_error "--seconds" "$B" bench --seconds 0
   expect_error "-o" "$B" net --cells 100
+  ;;
+full_bus)
+  # a full bus brakes for passengers it cannot take: other rows, same vehicles
+  set -- --cells 300 --density 0.1 --capacity 3 --alpha 0.05 --transient 100 --steps 400
+  "$B" run "$@" --full-bus ignore >ignore.csv || fail "run --full-bus ignore"
+  "$B" run "$@" --full-bus brake >brake.csv || fail "run --full-bus brake"
+  [ "$(column ignore.csv full_bus 1)" = "ignore" ] || fail "full_bus column (ignore)"
+  [ "$(column brake.csv full_bus 1)" = "brake" ] || fail "full_bus column (brake)"
+  [ "$(column brake.csv full_buses 1)" = "$(column brake.csv buses 1)" ] || fail "buses fill up"
+  [ "$(column ignore.csv speed_bus 1)" != "$(column brake.csv speed_bus 1)" ] ||
+    fail "brake changed nothing"
+  "$B" run "$@" >default.csv || fail "run"
+  same_table default.csv ignore.csv
+  echo "ok: full_bus brake gives other rows than ignore, the default"
+  ;;
+bench_cases)
+  # figures are not checked (speed is never a test): the cases run, no allocations
+  "$B" bench --case 3 --cells 500 --seconds 0.03 --lockstep no >b.txt || fail "bench 2 lanes"
+  grep -q "2 lanes, L=500.*parallel .* lanes " b.txt || fail "2-lane parallel row: $(cat b.txt)"
+  grep -q "2 lanes, L=500.*sequential" b.txt || fail "2-lane sequential row"
+  "$B" bench --case 1 --cells 500 --seconds 0.03 --lockstep only --trials 16 >l.txt ||
+    fail "bench lockstep"
+  grep -q " 16 scalar " l.txt || fail "lockstep scalar row: $(cat l.txt)"
+  awk 'FNR > 2 && $NF != 0 { bad = 1 } END { exit bad }' b.txt l.txt ||
+    fail "allocations in the step loop"
+  echo "ok: bench cases run without allocating"
   ;;
 bad_files)
   expect_error "bad_scenario.xml:" "$B" run "$DATA/bad_scenario.xml"
@@ -102,6 +130,37 @@ outputs)
   grep -q "<fcd-export" f.xml && tail -1 f.xml | grep -q "</fcd-export>" || fail "FCD document"
   [ "$(grep -c "<timestep" f.xml)" -eq 51 ] || fail "FCD timesteps"
   echo "ok: trajectories, time series, PNG and FCD written whole"
+  ;;
+spacetime)
+  # the figure in three formats from the extension; the exact raw image; the
+  # bin size; bad values are one-line usage errors that write nothing
+  R="--lanes 2 --bus-fraction 0.5 --density 0.3 --alpha 0.1 --capacity 5 --transient 0 --steps 60"
+  "$B" run $R --spacetime st.svg --spacetime-bin mean -o /dev/null || fail "svg"
+  "$B" run $R --spacetime st.pdf --spacetime-scale 2x3 -o /dev/null || fail "pdf"
+  "$B" run $R --spacetime st.png -o /dev/null || fail "png"
+  "$B" run $R --spacetime raw.png --spacetime-scale raw -o /dev/null || fail "raw"
+  is_figure svg st.svg
+  is_figure pdf st.pdf
+  is_figure png st.png
+  is_figure png raw.png
+  # raw: 2 x 500 cells + a 4-pixel gap wide, steps 0..60 tall
+  [ "$(png_size raw.png)" = "1004 61" ] || fail "raw.png is not 1004 x 61: $(png_size raw.png)"
+  grep -q '^<title>CA: L = 500, N = 2, ρ = 0.3, f_B = 0.5, α = 0.1, c = 5</title>$' st.svg ||
+    fail "title: $(grep '<title>' st.svg)"
+  grep -q '^key: full bus$' st.svg || fail "no full bus in the key (capacity 5)"
+  grep -q '^bins: 1 cell × 1 step = 1 × 8 pixels$' st.svg || fail "bins: $(grep bins: st.svg)"
+  EXPECT_RC=2
+  expect_error "bad value '0x2' for --spacetime-scale: allowed are auto, raw, C or CxS" \
+    "$B" run $R --spacetime e.png --spacetime-scale 0x2
+  expect_error "bad value 'max' for --spacetime-bin: allowed are auto, priority, mean" \
+    "$B" run $R --spacetime e.png --spacetime-bin max
+  expect_error "cannot tell the format of --spacetime 'e.jpg': allowed extensions are .png, .svg, .pdf" \
+    "$B" run $R --spacetime e.jpg
+  expect_error "--spacetime-scale raw writes a PNG: 'e.svg' is not a .png" \
+    "$B" run $R --spacetime e.svg --spacetime-scale raw
+  [ ! -e e.png ] && [ ! -e e.svg ] || fail "a failed run left a diagram"
+  "$B" run --help | grep -q -- "--spacetime-scale" || fail "--help lacks --spacetime-scale"
+  echo "ok: space-time figures (SVG, PDF, PNG), raw exact PNG, bins, errors"
   ;;
 sweep_threads)
   "$B" sweep "$DATA/small_sweep.xml" --threads 1 -o s1.csv || fail "sweep 1 thread"

@@ -23,6 +23,10 @@ bad_values)
   expect_error 2 "density" --density 2
   expect_error 2 "unknown <sumo> attribute 'car_follow'" "$D/bad_sumo_attr.xml"
   expect_error 1 "no_such_state.csv" --state "$W/no_such_state.csv"
+  # W99 collides at SUMO steps of 1.65 s: the error says that a shorter step avoids it
+  W99="--cells 300 --density 0.2 --alpha 0.05 --transient 300 --steps 300 --car-following W99"
+  expect_error 1 "collided at t=6.60 s: W99 collides at --step-length 1.65; a shorter step avoids it (0.825 or less" $W99
+  "$B" sumo $W99 --step-length 0.825 -o "$W/w99.csv" 2>"$W/err" || fail "W99 at 0.825 s: $(cat "$W/err")"
   expect_error 1 "$W/no/dir" --cells 100 --steps 2 --transient 0 -o "$W/no/dir/out.csv"
   [ ! -e "$W/no/dir/out.csv" ] || fail "a failed run left its CSV"
   ;;
@@ -89,6 +93,11 @@ PY
   grep -q '4 points x 2 trials = 8 realisations, 800 SUMO steps' "$W/dry" || fail "dry: $(cat "$W/dry")"
   grep -q 'about [0-9.]* s on one core' "$W/dry" || fail "dry estimate: $(cat "$W/dry")"
   [ ! -e "$W/dry.csv" ] && [ ! -e "$W/dry.csv.partial" ] || fail "--dry-run wrote output"
+  grep -q "^SUMO_HOME=$SUMO_HOME\$" "$W/dry" || fail "dry: SUMO_HOME of the environment: $(cat "$W/dry")"
+  # Debian's package sets no SUMO_HOME: busca finds it (SUMO validates schemas with it)
+  env -u SUMO_HOME "$B" sumo "$D/grid.xml" --dry-run >"$W/dry" 2>"$W/err" || fail "dry run"
+  grep -q '^SUMO_HOME=/usr/share/sumo (set by busca: the environment had none)$' "$W/dry" ||
+    fail "dry: SUMO_HOME found: $(cat "$W/dry")"
   # stdout: the same table
   "$B" sumo "$D/grid.xml" >"$W/stdout.csv" 2>"$W/err" || fail "grid to stdout"
   cmp -s "$W/stdout.csv" "$W/g.csv" || fail "stdout table differs from -o"
