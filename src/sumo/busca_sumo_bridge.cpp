@@ -856,6 +856,26 @@ int find_stop(const std::vector<libsumo::TraCINextStopData> &stops, const char *
   }
   return -1;
 }
+/* One int getter per listed vehicle into out[handle]; -1 for a vehicle
+ * not in the simulation (every handle checked first). */
+template <class G> void read_each(int n, const int *handles, int *out, const char *name, G get) {
+  require_running();
+  if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
+  if (n > 0) {
+    require_out(handles, "handles");
+    require_out(out, name);
+  }
+  for (int k = 0; k < n; k++) vehicle(handles[k]);
+  for (int k = 0; k < n; k++) {
+    size_t h = static_cast<size_t>(handles[k]);
+    try {
+      out[h] = get(g.vehicles[h]);
+    } catch (const libsumo::TraCIException &) {
+      out[h] = -1;
+    }
+  }
+}
+
 } // namespace
 
 /* ======================================================================== */
@@ -1433,21 +1453,8 @@ busca_status busca_sumo_vehicle_route_edges(int handle, int cap, int *edges, int
 busca_status busca_sumo_read_route_index(int n, const int *handles, int *index,
                                          busca_diag *diag) noexcept {
   return run(diag, "busca_sumo_read_route_index", [&] {
-    require_running();
-    if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
-    if (n > 0) {
-      require_out(handles, "handles");
-      require_out(index, "index");
-    }
-    for (int k = 0; k < n; k++) vehicle(handles[k]);
-    for (int k = 0; k < n; k++) {
-      size_t h = static_cast<size_t>(handles[k]);
-      try {
-        index[h] = sumo::Vehicle::getRouteIndex(g.vehicles[h]);
-      } catch (const libsumo::TraCIException &) {
-        index[h] = -1;
-      }
-    }
+    read_each(n, handles, index, "index",
+              [](const std::string &id) { return sumo::Vehicle::getRouteIndex(id); });
   });
 }
 
@@ -1554,6 +1561,70 @@ busca_status busca_sumo_vehicle_extend_stop(int handle, const char *bus_stop, in
       split_lane(d.lane, &e, &l);
       sumo::Vehicle::setStop(id, edge(e), d.endPos, l, left, d.stopFlags, d.startPos, d.until);
     }
+  });
+}
+
+/* ---- SUMO's own persons (busca_ptsim) ------------------------------------ */
+
+busca_status busca_sumo_person_add(const char *person_id, const char *stop_id, const char *lines,
+                                   const char *destination_stop,
+                                   busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_person_add", [&] {
+    require_running();
+    std::string id = require_str(person_id, "person id");
+    std::string stop = require_str(stop_id, "bus stop id");
+    std::string line = require_str(lines, "lines");
+    std::string dest = require_str(destination_stop, "destination stop");
+    std::string lane = sumo::BusStop::getLaneID(stop);
+    std::string edge_id = lane.substr(0, lane.rfind('_'));
+    double pos = 0.5 * (sumo::BusStop::getStartPos(stop) + sumo::BusStop::getEndPos(stop));
+    std::string dest_lane = sumo::BusStop::getLaneID(dest);
+    sumo::Person::add(id, edge_id, pos, libsumo::DEPARTFLAG_NOW);
+    sumo::Person::appendWaitingStage(id, 0, "waiting", stop);
+    sumo::Person::appendDrivingStage(id, dest_lane.substr(0, dest_lane.rfind('_')), line, dest);
+  });
+}
+
+busca_status busca_sumo_bus_stop_person_count(const char *stop_id, int *n,
+                                              busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_bus_stop_person_count", [&] {
+    require_running();
+    require_out(n, "n");
+    *n = sumo::BusStop::getPersonCount(require_str(stop_id, "bus stop id"));
+  });
+}
+
+busca_status busca_sumo_bus_stop_person_ids(const char *stop_id, int cap, const char **ids, int *n,
+                                            busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_bus_stop_person_ids", [&] {
+    require_running();
+    require_out(n, "n");
+    if (cap > 0) require_out(ids, "ids");
+    static std::vector<std::string> keep; /* valid until the next call */
+    keep = sumo::BusStop::getPersonIDs(require_str(stop_id, "bus stop id"));
+    *n = static_cast<int>(keep.size());
+    for (int k = 0; k < cap && k < *n; k++) ids[k] = keep[static_cast<size_t>(k)].c_str();
+  });
+}
+
+busca_status busca_sumo_vehicle_person_ids(int handle, int cap, const char **ids, int *n,
+                                           busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_vehicle_person_ids", [&] {
+    const std::string &id = vehicle(handle);
+    require_out(n, "n");
+    if (cap > 0) require_out(ids, "ids");
+    static std::vector<std::string> keep; /* valid until the next call */
+    keep = sumo::Vehicle::getPersonIDList(id);
+    *n = static_cast<int>(keep.size());
+    for (int k = 0; k < cap && k < *n; k++) ids[k] = keep[static_cast<size_t>(k)].c_str();
+  });
+}
+
+busca_status busca_sumo_read_person_number(int n, const int *handles, int *persons,
+                                           busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_read_person_number", [&] {
+    read_each(n, handles, persons, "persons",
+              [](const std::string &id) { return sumo::Vehicle::getPersonNumber(id); });
   });
 }
 
