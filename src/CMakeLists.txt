@@ -8,4 +8,6 @@ add_subdirectory(plot)
 if(BUSCA_WITH_SUMO)
   add_subdirectory(sumo)
 endif()
+# The MPI executor (optional OpenMPI).
+include(${CMAKE_CURRENT_SOURCE_DIR}/experiment/mpi.cmake)
 add_subdirectory(cli)
