@@ -71,6 +71,7 @@ int cli_plot_main(int argc, char **argv);
 int cli_analyze_main(int argc, char **argv);
 int cli_sumo_main(int argc, char **argv);
 int cli_fcd_main(int argc, char **argv);
+int cli_merge_main(int argc, char **argv);
 
 /* `busca sumo -c SCENARIO.sumocfg` / `--net ...` (cli_netsim.c): whether
  * argv asks for it, and the command. */

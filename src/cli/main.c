@@ -14,6 +14,7 @@ static const char usage[] =
     "commands:\n"
     "  run      one scenario: realisations of the CA, a CSV row each\n"
     "  sweep    a parameter grid from a scenario file, on all cores\n"
+    "  merge    the shard files of a sweep (sweep --shard I/N) into its CSV\n"
     "  bench    speed and memory figures of the CA core\n"
     "  net      generate a SUMO ring network\n"
     "  plot     line plots (SVG, PDF, PNG) from result CSVs, averaged over trials\n"
@@ -36,6 +37,7 @@ static int dispatch(int argc, char **argv) {
   }
   if (!strcmp(cmd, "run")) return cli_run_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "sweep")) return cli_sweep_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "merge")) return cli_merge_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "bench")) return cli_bench_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "plot")) return cli_plot_main(argc - 1, argv + 1);
@@ -45,7 +47,7 @@ static int dispatch(int argc, char **argv) {
 #endif
   if (!strcmp(cmd, "fcd")) return cli_fcd_main(argc - 1, argv + 1);
   fprintf(stderr,
-          "busca: unknown command '%s': allowed are run, sweep, bench, net, plot, analyze, sumo, fcd\n",
+          "busca: unknown command '%s': allowed are run, sweep, merge, bench, net, plot, analyze, sumo, fcd\n",
           cmd);
   return 2;
 }

@@ -57,7 +57,7 @@ endforeach()
 
 # Beyond one machine (issue 6.4): resume after kill -9 at random moments,
 # shards + busca merge, busca sweep under mpirun (77 = skipped: no MPI).
-set(BUSCA_DIST_CASES sigkill)
+set(BUSCA_DIST_CASES merge merge_errors sigkill)
 foreach(case IN LISTS BUSCA_DIST_CASES)
   add_test(NAME dist_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/dist_test.sh ${case} $<TARGET_FILE:busca>
