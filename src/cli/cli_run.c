@@ -45,6 +45,10 @@ static void usage(void) {
       "  --from S --to S        step window of the per-step outputs (default: whole run)\n"
       "                         (per-step outputs describe the first realisation)\n"
       "  --check                verify the invariants after every step (slow)\n"
+      "  --lockstep yes|no      yes (default): trials run 16 at a time in SIMD lockstep\n"
+      "                         where the CPU and the scenario allow (one lane, parallel\n"
+      "                         update, no --state or --check); no: one at a time.\n"
+      "                         The rows are the same bytes.\n"
       "  -h, --help             this help\n"
       "\n"
       "A file output is replaced whole when the run succeeds (a symlink's target,\n"
@@ -57,6 +61,7 @@ typedef struct run_opts {
   cli_spacetime spacetime;
   int64_t from, to;
   int check;
+  int no_lockstep; /* --lockstep no */
 } run_opts;
 
 /* Applies a scenario file (no sweeps allowed) to o->params. */
@@ -106,6 +111,16 @@ static int parse_output_option(int argc, char **argv, int *i, run_opts *o, int *
   v = cli_option(CMD, argc, argv, i, "--to", bad);
   if (v) return cli_integer(CMD, "--to", v, 0, INT64_MAX, &o->to) ? 1 : (*bad = 1);
   if (*bad) return 1;
+  v = cli_option(CMD, argc, argv, i, "--lockstep", bad);
+  if (v) {
+    if (strcmp(v, "yes") && strcmp(v, "no")) {
+      cli_error(CMD, "bad value '%s' for --lockstep: allowed is yes or no", v);
+      return *bad = 1;
+    }
+    o->no_lockstep = !strcmp(v, "no");
+    return 1;
+  }
+  if (*bad) return 1;
   if (!strcmp(argv[*i], "--check")) {
     o->check = 1;
     return 1;
@@ -116,7 +131,7 @@ static int parse_output_option(int argc, char **argv, int *i, run_opts *o, int *
 /* Options other than parameter flags that take a value. */
 static int takes_value(const char *arg) {
   static const char *const names[] = {"-o",    "--state", "--trajectory", "--timeseries",
-                                      "--fcd", "--from",  "--to"};
+                                      "--fcd", "--from",  "--to",         "--lockstep"};
   if (strchr(arg, '=')) return 0;
   if (cli_spacetime_takes_value(arg)) return 1;
   for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k)
@@ -254,6 +269,31 @@ static busca_status outputs_finish(const run_opts *o, run_outputs *out, busca_di
   return st;
 }
 
+static busca_status write_row(busca_atomic *csv, const busca_params *p, int32_t trial,
+                              const busca_observables *obs, busca_diag *diag) {
+  busca_csv_row row = {"ca", "nasch", 1.65, 0, trial, p, obs};
+  busca_status st = busca_csv_write_row(busca_atomic_file(csv), &row);
+  if (st != BUSCA_OK)
+    busca_diag_set(diag, st, "cannot write the result CSV '%s': %s", busca_atomic_path(csv),
+                   strerror(busca_atomic_errno(csv) ? busca_atomic_errno(csv) : EIO));
+  return st;
+}
+
+/* Trials t .. t+count-1 without hooks (busca_run_trials: in lockstep where
+ * it applies), their rows written in order. */
+static busca_status run_block(const run_opts *o, const busca_state *state, int32_t t,
+                              int32_t count, busca_atomic *csv, busca_diag *diag) {
+  busca_observables obs[BUSCA_BATCH_WIDTH];
+  int32_t done = 0;
+  busca_status st = busca_run_trials(&o->params, t, count, state, NULL, o->check, obs, &done,
+                                     diag);
+  for (int32_t k = 0; k < done; ++k) {
+    busca_status w = write_row(csv, &o->params, t + k, &obs[k], diag);
+    if (w != BUSCA_OK) return w;
+  }
+  return st;
+}
+
 static busca_status run_trials(const run_opts *o, const busca_state *state, busca_atomic *csv,
                                busca_diag *diag) {
   const busca_params *p = &o->params;
@@ -261,30 +301,38 @@ static busca_status run_trials(const run_opts *o, const busca_state *state, busc
   memset(&out, 0, sizeof out);
   busca_status st = outputs_open(o, &out, diag);
   cli_progress_init(&out.progress);
-  out.step_total = (double)(p->transient + p->steps) * p->trials;
+  double per_trial = (double)(p->transient + p->steps);
+  out.step_total = per_trial * p->trials;
   busca_run_hooks progress = {&out, progress_hook};
-  FILE *fp = busca_atomic_file(csv);
-  if (st == BUSCA_OK) st = busca_csv_write_header(fp);
-  for (int32_t trial = 0; trial < p->trials && st == BUSCA_OK; ++trial) {
+  if (st == BUSCA_OK) st = busca_csv_write_header(busca_atomic_file(csv));
+  /* trial by trial with per-step hooks (outputs of trial 0, progress)
+   * unless lockstep may serve: then trial 0 alone only when observed, the
+   * others in blocks (progress after each block) */
+  int lockstep = !o->no_lockstep && !state && !o->check;
+  int observed = out.list.count > 0 || out.progress.enabled;
+  for (int32_t trial = 0; trial < p->trials && st == BUSCA_OK;) {
+    if (lockstep && (trial > 0 || !observed)) {
+      int32_t count = p->trials - trial;
+      if (count > BUSCA_BATCH_WIDTH) count = BUSCA_BATCH_WIDTH;
+      st = run_block(o, state, trial, count, csv, diag);
+      trial += count;
+      cli_progress_update(&out.progress, "busca run: steps", per_trial * trial, out.step_total);
+      continue;
+    }
     busca_hook_list list = trial == 0 ? out.list : (busca_hook_list){0};
     if (out.progress.enabled) busca_hook_list_add(&list, progress, diag);
     busca_run_hooks hooks = busca_hook_list_hooks(&list);
     busca_observables obs;
-    out.step_base = (double)(p->transient + p->steps) * trial;
+    out.step_base = per_trial * trial;
     st = busca_run_realisation(p, trial, state, &hooks, o->check, &obs, diag);
     if (st == BUSCA_OK && trial == 0) st = outputs_finish(o, &out, diag);
-    if (st != BUSCA_OK) break;
-    busca_csv_row row = {"ca", "nasch", 1.65, 0, trial, p, &obs};
-    st = busca_csv_write_row(fp, &row);
-    if (st != BUSCA_OK)
-      busca_diag_set(diag, st, "cannot write the result CSV '%s': %s", busca_atomic_path(csv),
-                     strerror(busca_atomic_errno(csv) ? busca_atomic_errno(csv) : EIO));
+    if (st == BUSCA_OK) st = write_row(csv, p, trial, &obs, diag);
+    trial++;
   }
   cli_progress_done(&out.progress);
   outputs_abort(&out);
   return st;
 }
-
 
 int cli_run_main(int argc, char **argv) {
   run_opts o;

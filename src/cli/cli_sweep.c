@@ -33,6 +33,7 @@ typedef struct options {
   const char *scenario;
   const char *output; /* NULL or "-" = stdout */
   int threads;        /* 0 = online CPUs */
+  int no_lockstep;    /* --lockstep no: one realisation at a time */
   int resume, quiet, help, dry_run;
 } options;
 
@@ -68,7 +69,7 @@ static void usage(FILE *fp) {
   const busca_param_info *t = busca_params_table(&n);
   fprintf(fp,
           "usage: busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet]\n"
-          "                            [--dry-run]\n"
+          "                            [--dry-run] [--lockstep yes|no]\n"
           "\n"
           "Runs every grid point x trial of a scenario file and writes one CSV row\n"
           "per realisation, in realisation order (r = point * trials + trial): the\n"
@@ -86,6 +87,10 @@ static void usage(FILE *fp) {
           "                     mismatch an error instead of starting afresh)\n"
           "  -q, --quiet        no progress line and no summary on stderr\n"
           "  -n, --dry-run      check the scenario, print its size and cost, run nothing\n"
+          "      --lockstep yes|no  yes (default): a thread runs up to 16 trials of a\n"
+          "                     point together, in SIMD lockstep where the CPU and the\n"
+          "                     point allow (one lane, parallel update); no: one\n"
+          "                     realisation at a time. The rows are the same bytes.\n"
           "  -h, --help         this text\n"
           "\n"
           "Progress is shown on stderr when it is a terminal. Ctrl-C (SIGINT) or\n"
@@ -173,6 +178,14 @@ static int parse_args(int argc, char **argv, options *o) {
       o->output = v;
     } else if ((v = option_value(argc, argv, &i, "--threads", "-j", &matched)) || matched) {
       if (!v || !parse_threads(v, &o->threads)) return 0;
+    } else if ((v = option_value(argc, argv, &i, "--lockstep", "--lockstep", &matched)) ||
+               matched) {
+      if (!v) return 0;
+      if (strcmp(v, "yes") && strcmp(v, "no")) {
+        report("bad value '%s' for --lockstep: allowed is yes or no", v);
+        return 0;
+      }
+      o->no_lockstep = !strcmp(v, "no");
     } else {
       report("unknown option '%s' (see busca sweep --help)", a);
       return 0;
@@ -353,6 +366,7 @@ static busca_status run(cli *c, const options *o, int64_t start, busca_sweep_sum
   def.trials = c->sc->base.trials;
   def.start = start;
   def.threads = o->threads;
+  def.lockstep = !o->no_lockstep;
   def.user = c;
   def.fill_params = fill;
   def.on_result = on_result;

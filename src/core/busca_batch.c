@@ -352,6 +352,10 @@ busca_status busca_batch_place_random(busca_batch *b, busca_diag *diag) {
   return BUSCA_OK;
 }
 
+busca_isa busca_batch_isa_of_def(const busca_road_def *def) {
+  return vector_covers(def) ? busca_isa_detect() : BUSCA_ISA_SCALAR;
+}
+
 busca_isa busca_batch_isa(const busca_batch *b) {
   if (!b->vector_ok) return BUSCA_ISA_SCALAR;
   return b->forced >= 0 ? (busca_isa)b->forced : b->detected;

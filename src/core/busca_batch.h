@@ -22,6 +22,10 @@ extern "C" {
 
 typedef struct busca_batch busca_batch;
 
+/* Members per vector group: a batch advances full groups of this many in
+ * vector registers, the members left over one by one. */
+enum { BUSCA_BATCH_WIDTH = 16 };
+
 /* A batch of `members` (>= 1) empty roads of one def; NULL on an invalid
  * def or no memory (diag says which). */
 busca_batch *busca_batch_create(const busca_road_def *def, int32_t members,
@@ -58,6 +62,11 @@ typedef enum busca_isa {
 /* The best this CPU runs (and its OS enables). */
 busca_isa busca_isa_detect(void);
 const char *busca_isa_name(busca_isa isa);
+
+/* The path a batch of `def` takes on this CPU: the detected ISA when the
+ * vector kernel covers the def, else SCALAR (a batch then gains nothing
+ * over its members stepped one after another). */
+busca_isa busca_batch_isa_of_def(const busca_road_def *def);
 
 /* Testing hook: the path the following steps take. BUSCA_ERR_UNSUPPORTED
  * (no change) when the CPU lacks it. Results never depend on it. */

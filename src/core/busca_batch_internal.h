@@ -26,8 +26,8 @@
 #include "busca_batch.h"
 #include "busca_road_internal.h"
 
+/* BUSCA_BATCH_WIDTH (busca_batch.h): 32-bit lanes of 512 bits */
 enum {
-  BUSCA_BATCH_WIDTH = 16,   /* members per vector group (32-bit lanes of 512 bits) */
   BUSCA_BATCH_VMAX = 12,    /* look-ahead 2 vmax <= 24 bits: one 32-bit window */
   BUSCA_BATCH_MIRROR = 32,  /* pbits: cells repeated past L */
   BUSCA_BATCH_FLUSH = 4096, /* rows between 32-bit sum flushes (4096 * 31 < 2^31) */

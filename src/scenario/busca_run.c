@@ -95,6 +95,20 @@ static busca_status run_batch(const busca_params *p, int32_t t0, int32_t count,
   return st;
 }
 
+/* Trials t0 .. t0+count-1 one by one (out[k] gets trial t0+k). */
+static busca_status run_alone(const busca_params *p, int32_t t0, int32_t count,
+                              const busca_state *initial, const busca_run_hooks *hooks,
+                              int check_invariants, busca_observables *out, int32_t *done,
+                              busca_diag *diag) {
+  for (int32_t k = 0; k < count; ++k) {
+    busca_status st = busca_run_realisation(p, t0 + k, initial, k == 0 ? hooks : NULL,
+                                            check_invariants, &out[k], diag);
+    if (st != BUSCA_OK) return st;
+    *done += 1;
+  }
+  return BUSCA_OK;
+}
+
 busca_status busca_run_trials(const busca_params *p, int32_t t0, int32_t count,
                               const busca_state *initial, const busca_run_hooks *hooks,
                               int check_invariants, busca_observables *out, int32_t *done,
@@ -103,16 +117,20 @@ busca_status busca_run_trials(const busca_params *p, int32_t t0, int32_t count,
   if (count < 1 || count > BUSCA_RUN_BATCH_MAX)
     return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad batch of %d trials: allowed is 1..%d",
                           (int)count, BUSCA_RUN_BATCH_MAX);
-  /* trial by trial where a batch cannot serve: explicit states, checks */
+  /* trial by trial where a batch cannot serve (explicit states, checks,
+   * hooks on the first trial) or gains nothing (no vector path: members
+   * stepped in turn would only share the cache among them) */
   int32_t alone = initial || check_invariants ? count : hooks ? 1 : 0;
-  for (int32_t k = 0; k < alone; ++k) {
-    busca_status st = busca_run_realisation(p, t0 + k, initial, k == 0 ? hooks : NULL,
-                                            check_invariants, &out[k], diag);
+  busca_status st = run_alone(p, t0, alone, initial, hooks, check_invariants, out, done, diag);
+  if (st != BUSCA_OK || alone == count) return st;
+  int32_t rest = count - alone, vec = 0;
+  if (busca_batch_isa_of_def(&p->road) != BUSCA_ISA_SCALAR)
+    vec = rest / BUSCA_BATCH_WIDTH * BUSCA_BATCH_WIDTH;
+  if (vec > 0) {
+    st = run_batch(p, t0 + alone, vec, out + alone, diag);
     if (st != BUSCA_OK) return st;
-    *done = k + 1;
+    *done += vec;
   }
-  if (alone == count) return BUSCA_OK;
-  busca_status st = run_batch(p, t0 + alone, count - alone, out + alone, diag);
-  if (st == BUSCA_OK) *done = count;
-  return st;
+  return run_alone(p, t0 + alone + vec, rest - vec, NULL, NULL, 0, out + alone + vec, done,
+                   diag);
 }

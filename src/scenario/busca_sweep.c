@@ -1,19 +1,21 @@
 /* busca_sweep.c - realisations on worker threads, results in index order.
  *
  * Invariants (all under `lock` unless noted):
- * - `claim` (atomic) is the next realisation index a worker may take; each
- *   index is taken by exactly one worker.
+ * - `claim` (atomic) is the next realisation index a worker may take; a
+ *   worker takes a block [i, e) of one point's trials by advancing it from
+ *   i to e (compare-and-swap), so each index is taken by exactly one worker.
  * - `delivered` is the next index to hand to on_result; every index below it
  *   has been delivered, in order, by the calling thread only.
- * - A worker computes index i only while i < delivered + window, so slot
- *   i % window is free; it posts the result there and sets `ready`.
+ * - A worker computes a block [i, e) only while e <= delivered + window, so
+ *   the slots j % window of its indices are free; it posts the results
+ *   there and sets `ready`.
  * - `fail_index` is the lowest failed index (INT64_MAX when none); nothing
  *   at or past it is delivered. `stop` (cancel or a failed on_result) makes
  *   workers abandon realisations they have not started.
  * - Only the calling thread reads the cancel flag (after each delivery and
  *   at least every POLL_SECONDS) and turns it into `stop`.
- * Each realisation allocates (inside busca_run_realisation); the sweep
- * allocates only its slots and threads, once. */
+ * Each block allocates (inside busca_run_trials); the sweep allocates only
+ * its slots and threads, once. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "busca_sweep.h"
@@ -28,7 +30,7 @@
 
 #include "busca_run.h"
 
-enum { WINDOW_PER_THREAD = 8 };
+enum { WINDOW_PER_THREAD = 8, BLOCK = BUSCA_BATCH_WIDTH };
 #define POLL_SECONDS 0.1 /* cancel flag polling while waiting */
 
 typedef struct slot {
@@ -60,6 +62,7 @@ busca_sweep_def busca_sweep_def_default(void) {
   busca_sweep_def def;
   memset(&def, 0, sizeof def);
   def.trials = 1;
+  def.lockstep = 1;
   def.progress_interval = 0.25;
   return def;
 }
@@ -92,68 +95,98 @@ static void record_failure(sweep *s, int64_t i, busca_status st,
   pthread_cond_signal(&s->main_cv);
 }
 
-/* Parameters and observables of realisation i, outside any lock. */
-static busca_status compute(sweep *s, int64_t i, slot *out, busca_diag *d) {
+/* The end of the block that starts at realisation i: the next multiple of
+ * BLOCK trials of i's point, the point's last trial or the sweep's end. */
+static int64_t block_end(const sweep *s, int64_t i) {
+  if (!s->def->lockstep) return i + 1;
+  int64_t trials = s->def->trials, first = i - i % trials;
+  int64_t e = first + (i % trials / BLOCK + 1) * BLOCK;
+  if (e > first + trials) e = first + trials;
+  return e < s->end ? e : s->end;
+}
+
+/* Takes the next block [*i, *e); 0 when none is left. */
+static int claim_block(sweep *s, int64_t *i, int64_t *e) {
+  long long c = atomic_load(&s->claim);
+  do {
+    if (c >= s->end) return 0;
+    *e = block_end(s, (int64_t)c);
+  } while (!atomic_compare_exchange_weak(&s->claim, &c, (long long)*e));
+  *i = (int64_t)c;
+  return 1;
+}
+
+/* Names realisation i in a failure's message. */
+static void name_failure(const sweep *s, int64_t i, busca_status st, busca_diag *d) {
+  char msg[sizeof d->message];
+  memcpy(msg, d->message, sizeof msg);
+  if (d->status == BUSCA_OK) {
+    d->status = st;
+    snprintf(msg, sizeof msg, "%s", busca_status_str(st));
+  }
+  snprintf(d->message, sizeof d->message, "point %lld trial %d: %.*s",
+           (long long)(i / s->def->trials), (int)(i % s->def->trials), 400, msg);
+}
+
+/* Parameters and observables of the block [i, e) of one point, outside
+ * any lock; *done results are valid (all on success, those before the
+ * failing realisation i + *done otherwise). */
+static busca_status compute(sweep *s, int64_t i, int64_t e, slot *out, int32_t *done,
+                            busca_diag *d) {
   const busca_sweep_def *def = s->def;
   int64_t point = i / def->trials;
-  int32_t trial = (int32_t)(i % def->trials);
+  int32_t trial = (int32_t)(i % def->trials), count = (int32_t)(e - i);
+  *done = 0;
   busca_params p = busca_params_default();
   pthread_mutex_lock(&s->fill_lock);
   busca_status st = def->fill_params(def->user, point, &p, d);
   pthread_mutex_unlock(&s->fill_lock);
   if (st == BUSCA_OK) st = busca_params_resolve(&p, d);
-  if (st == BUSCA_OK)
-    st = busca_run_realisation(&p, trial, NULL, NULL, 0, &out->obs, d);
-  if (st != BUSCA_OK) {
-    char msg[sizeof d->message];
-    memcpy(msg, d->message, sizeof msg);
-    if (d->status == BUSCA_OK) {
-      d->status = st;
-      snprintf(msg, sizeof msg, "%s", busca_status_str(st));
-    }
-    snprintf(d->message, sizeof d->message, "point %lld trial %d: %.*s",
-             (long long)point, (int)trial, 400, msg);
-    return st;
+  busca_observables obs[BLOCK];
+  if (st == BUSCA_OK) st = busca_run_trials(&p, trial, count, NULL, NULL, 0, obs, done, d);
+  for (int32_t k = 0; k < *done; ++k) {
+    out[k].params = p;
+    out[k].obs = obs[k];
   }
-  out->params = p;
-  return BUSCA_OK;
+  if (st != BUSCA_OK) name_failure(s, i + *done, st, d);
+  return st;
 }
 
-/* Waits until realisation i may be computed; 0 if it must be abandoned. */
-static int wait_for_slot(sweep *s, int64_t i) {
+/* Waits until the block [i, e) may be computed; 0 if it must be abandoned. */
+static int wait_for_slot(sweep *s, int64_t i, int64_t e) {
   pthread_mutex_lock(&s->lock);
-  while (!s->stop && i < s->fail_index && i >= s->delivered + s->window)
+  while (!s->stop && i < s->fail_index && e > s->delivered + s->window)
     pthread_cond_wait(&s->worker_cv, &s->lock);
   int go = !s->stop && i < s->fail_index;
   pthread_mutex_unlock(&s->lock);
   return go;
 }
 
-static void post(sweep *s, int64_t i, const slot *res, busca_status st,
+/* Posts the `done` results of the block at i, then its failure if any. */
+static void post(sweep *s, int64_t i, const slot *res, int32_t done, busca_status st,
                  const busca_diag *d) {
   pthread_mutex_lock(&s->lock);
-  if (st == BUSCA_OK) {
-    slot *dst = &s->slots[i % s->window];
-    *dst = *res;
+  for (int32_t k = 0; k < done; ++k) {
+    slot *dst = &s->slots[(i + k) % s->window];
+    *dst = res[k];
     dst->ready = 1;
-    pthread_cond_signal(&s->main_cv);
-  } else {
-    record_failure(s, i, st, d);
   }
+  if (done > 0) pthread_cond_signal(&s->main_cv);
+  if (st != BUSCA_OK) record_failure(s, i + done, st, d);
   pthread_mutex_unlock(&s->lock);
 }
 
 static void *worker(void *arg) {
   sweep *s = arg;
-  slot res;
+  slot res[BLOCK];
   busca_diag d;
-  for (;;) {
-    int64_t i = (int64_t)atomic_fetch_add(&s->claim, 1);
-    if (i >= s->end || !wait_for_slot(s, i)) break;
+  int64_t i, e;
+  while (claim_block(s, &i, &e) && wait_for_slot(s, i, e)) {
     busca_diag_clear(&d);
-    memset(&res, 0, sizeof res);
-    busca_status st = compute(s, i, &res, &d);
-    post(s, i, &res, st, &d);
+    memset(res, 0, sizeof res);
+    int32_t done = 0;
+    busca_status st = compute(s, i, e, res, &done, &d);
+    post(s, i, res, done, st, &d);
     if (st != BUSCA_OK) break;
   }
   pthread_mutex_lock(&s->lock);
@@ -274,7 +307,8 @@ static busca_status sweep_init(sweep *s, const busca_sweep_def *def, int k,
   atomic_init(&s->claim, (long long)def->start);
   s->delivered = def->start;
   s->fail_index = INT64_MAX;
-  s->window = (int64_t)k * WINDOW_PER_THREAD;
+  /* room for every thread's block and as many again (blocks finish out of order) */
+  s->window = (int64_t)k * (def->lockstep ? 2 * BLOCK : WINDOW_PER_THREAD);
   s->slots = calloc((size_t)s->window, sizeof *s->slots);
   if (!s->slots) return busca_diag_set(diag, BUSCA_ERR_NOMEM, "sweep: out of memory");
   pthread_condattr_t ca;

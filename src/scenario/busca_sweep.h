@@ -2,8 +2,11 @@
  *
  * A sweep is `points` grid points x `trials` trials; realisation
  * r = point * trials + trial. Worker threads take realisations in index
- * order from a shared counter and run busca_run_realisation(params, trial,
- * ...); a reorder buffer hands the results to `on_result` strictly in
+ * order from a shared counter, a block of consecutive trials of one point
+ * at a time (up to BUSCA_BATCH_WIDTH, never across points), and run them
+ * with busca_run_trials (in SIMD lockstep where it applies; the same rows,
+ * bit for bit, as busca_run_realisation trial by trial, which `lockstep`
+ * = 0 asks for); a reorder buffer hands the results to `on_result` strictly in
  * realisation order, from the thread that called busca_sweep_run, so any
  * output built from them is byte-identical for every thread count.
  *
@@ -49,6 +52,8 @@ typedef struct busca_sweep_def {
   int32_t trials;   /* trials per point (>= 1) */
   int64_t start;    /* first realisation to run, 0..points*trials */
   int threads;      /* worker threads; 0 = online CPUs */
+  int lockstep;     /* 1 (default): blocks of trials in busca_run_trials;
+                       0: one realisation at a time (the same rows) */
   void *user;       /* passed to every callback */
   busca_sweep_fill_fn fill_params;       /* required */
   busca_sweep_result_fn on_result;       /* required */
@@ -67,7 +72,8 @@ typedef struct busca_sweep_summary {
   double elapsed;    /* seconds */
 } busca_sweep_summary;
 
-/* Defaults: no points, 1 trial, start 0, all CPUs, interval 0.25 s. */
+/* Defaults: no points, 1 trial, start 0, all CPUs, lockstep, interval
+ * 0.25 s. */
 busca_sweep_def busca_sweep_def_default(void);
 
 /* Number of online CPUs (at least 1). */

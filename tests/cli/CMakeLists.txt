@@ -2,7 +2,8 @@
 # line errors, no half-written outputs, determinism, stored answers).
 set(BUSCA_CLI_CASES
   help default_run scenario_run bad_values bad_files no_partial_output
-  determinism state_run outputs spacetime sweep_threads regression full_bus bench_cases)
+  determinism state_run outputs spacetime sweep_threads regression full_bus bench_cases
+  lockstep)
 foreach(case IN LISTS BUSCA_CLI_CASES)
   add_test(NAME cli_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:busca>

@@ -177,6 +177,33 @@ sweep_threads)
   [ -n "$got" ] && [ "$want" = "$got" ] || fail "sweep row differs from busca run: $got / $want"
   echo "ok: sweep identical on 1 and 2 threads; rows reproducible with busca run"
   ;;
+lockstep)
+  # trials in SIMD lockstep (blocks of 16) give the rows of trials run one by one
+  set -- --cells 300 --density 0.25 --alpha 0.05 --transient 100 --steps 300 --trials 35
+  "$B" run "$@" --lockstep no -o no.csv || fail "run --lockstep no"
+  "$B" run "$@" -o yes.csv || fail "run (lockstep)"
+  cmp -s no.csv yes.csv || fail "busca run: lockstep rows differ from one by one"
+  "$B" run "$@" --trajectory t.csv -o obs.csv || fail "run with trial 0 observed"
+  cmp -s no.csv obs.csv || fail "busca run: rows differ when trial 0 is observed"
+  expect_error "yes or no" "$B" run --lockstep maybe
+  cat >grid.xml <<EOF
+<busca-scenario name="lockstep" seed="3" trials="20">
+  <param key="cells" value="200"/>
+  <param key="transient" value="50"/>
+  <param key="steps" value="200"/>
+  <param key="bus_fraction" value="0.5"/>
+  <sweep key="density" values="0.1 0.4"/>
+  <sweep key="lanes" values="1 2"/>
+</busca-scenario>
+EOF
+  "$B" sweep grid.xml --threads 1 --lockstep no -q -o s0.csv || fail "sweep --lockstep no"
+  for j in 1 2 3; do
+    "$B" sweep grid.xml --threads $j -q -o s$j.csv || fail "sweep $j threads"
+    cmp -s s0.csv s$j.csv || fail "sweep on $j threads in lockstep differs from one by one"
+  done
+  expect_error "yes or no" "$B" sweep grid.xml --lockstep maybe
+  echo "ok: lockstep rows equal one-by-one rows (run and sweep, 1-3 threads)"
+  ;;
 regression)
   "$B" run "$DATA/regression.xml" -o now.csv || fail "run"
   same_table now.csv "$DATA/regression.csv" 1e-9

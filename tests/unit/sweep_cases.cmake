@@ -1,7 +1,7 @@
 # Sweeps (busca_sweep) and the `busca sweep` command (cli_sweep_main).
 # Included from tests/CMakeLists.txt; one ctest entry per case.
 set(BUSCA_SWEEP_CASES
-    threads direct resume cancel error result_error progress limits
+    threads direct lockstep resume cancel error result_error progress limits
     cli_output cli_resume cli_interrupt cli_bad_path cli_bad_args cli_help)
 # the command's source is compiled in: the cases run `busca sweep` in process
 add_executable(test_sweep ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_sweep.c

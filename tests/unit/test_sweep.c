@@ -227,6 +227,92 @@ static int case_direct(void) {
   return 0;
 }
 
+/* Lockstep: a grid with more trials than a block (single-lane points the
+ * vector kernel covers, and points it does not) gives the same results
+ * with blocks of trials (busca_run_trials) as one realisation at a time,
+ * on 1, 2 and 3 threads and from a start inside a block. */
+enum { LS_POINTS = 4, LS_TRIALS = 37 };
+
+static busca_status fill_lockstep(void *user, int64_t point, busca_params *p,
+                                  busca_diag *diag) {
+  (void)user;
+  (void)diag;
+  p->road.cells = 150 + 30 * (int)point;
+  p->road.density = 0.15 + 0.1 * (double)point;
+  p->road.alpha = 0.03;
+  if (point == 1) {
+    p->road.capacity = 4;
+    p->road.dwell = 2;
+  } else if (point == 2) {
+    p->road.lanes = 2;
+    p->road.bus_fraction = 0.5;
+  } else if (point == 3) {
+    p->road.update = BUSCA_UPDATE_SEQUENTIAL;
+  }
+  p->transient = 40;
+  p->steps = 120;
+  p->trials = LS_TRIALS;
+  p->seed = 5;
+  return BUSCA_OK;
+}
+
+static busca_status result_lockstep(void *user, int64_t point, int32_t trial,
+                                    const busca_params *p, const busca_observables *o,
+                                    busca_diag *diag) {
+  (void)diag;
+  collect *c = user;
+  char line[1024];
+  int64_t r = point * LS_TRIALS + trial;
+  if (r != c->count + c->last_point) c->ordered = 0; /* last_point: the start */
+  serialise(line, sizeof line, point, trial, p, o);
+  append(c, line);
+  c->count++;
+  return BUSCA_OK;
+}
+
+static busca_status run_lockstep(collect *c, int threads, int lockstep, int64_t start) {
+  collect_init(c);
+  c->last_point = start;
+  busca_sweep_def def = busca_sweep_def_default();
+  def.points = LS_POINTS;
+  def.trials = LS_TRIALS;
+  def.threads = threads;
+  def.lockstep = lockstep;
+  def.start = start;
+  def.fill_params = fill_lockstep;
+  def.on_result = result_lockstep;
+  def.user = c;
+  busca_diag d;
+  busca_status st = busca_sweep_run(&def, NULL, &d);
+  if (st != BUSCA_OK) fprintf(stderr, "  sweep: %s\n", d.message);
+  return st;
+}
+
+static int case_lockstep(void) {
+  collect ref;
+  CHECK(run_lockstep(&ref, 1, 0, 0) == BUSCA_OK);
+  CHECK(ref.ordered && ref.count == LS_POINTS * LS_TRIALS);
+  for (int threads = 1; threads <= 3; threads++) {
+    for (int lockstep = 0; lockstep <= 1; lockstep++) {
+      collect c;
+      CHECK(run_lockstep(&c, threads, lockstep, 0) == BUSCA_OK);
+      CHECK(c.ordered && c.count == ref.count);
+      CHECK(c.len == ref.len && memcmp(c.buf, ref.buf, c.len) == 0);
+      free(c.buf);
+    }
+    /* from realisation 20 (trial 20 of point 0, inside a block) */
+    collect c;
+    CHECK(run_lockstep(&c, threads, 1, 20) == BUSCA_OK);
+    CHECK(c.ordered && c.count == ref.count - 20);
+    const char *tail = ref.buf;
+    for (int k = 0; k < 20; k++) tail = strchr(tail, '\n') + 1;
+    CHECK(c.len == ref.len - (size_t)(tail - ref.buf) && memcmp(c.buf, tail, c.len) == 0);
+    free(c.buf);
+  }
+  free(ref.buf);
+  return 0;
+}
+
 /* Interrupt after k results, resume from the summary's `next`: the two
  * parts concatenated equal an uninterrupted run, for several k and threads. */
 static int case_resume(void) {
@@ -888,6 +974,7 @@ typedef struct test_case {
 static const test_case cases[] = {
     {"threads", case_threads},
     {"direct", case_direct},
+    {"lockstep", case_lockstep},
     {"resume", case_resume},
     {"cancel", case_cancel},
     {"error", case_error},
