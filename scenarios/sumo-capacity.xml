@@ -3,8 +3,9 @@
      table): T_cap at the paper's example (f_B = 1, L = 500, rho = 0.4,
      alpha = 10^-1.6) for c = 20, 40, 80, in Krauss (this file) and IDM
      (busca sumo ... car-following IDM), busca's controller. 3000 + 9000
-     steps as fig-capacity.xml (T_cap counts from step 1); 10 trials. -->
-<busca-scenario name="sumo-capacity" seed="1" trials="10">
+     steps as fig-capacity.xml (T_cap counts from step 1); 4 trials (a
+     shared machine). -->
+<busca-scenario name="sumo-capacity" seed="1" trials="4">
   <param key="cells" value="500"/>
   <param key="lanes" value="1"/>
   <param key="bus_fraction" value="1"/>

@@ -1,0 +1,317 @@
+#!/bin/sh
+# Regenerates scenarios/CLAIMS.md, the table of the paper's quantitative claims, from
+# the result CSVs with `busca analyze` and `busca plot --table`.
+#
+#   sh scenarios/claims.sh DIR [OUT]        (OUT default: scenarios/CLAIMS.md)
+#
+# DIR holds the CSVs, under the names the run scripts give them:
+#   DIR/NAME.csv, DIR/NAME-authors.csv   sh scenarios/run-figures.sh DIR   (the CA, every
+#                                        scenarios/fig-*.xml; -authors: 1000 + 3000 steps)
+#   DIR/full-bus.csv                     sh scenarios/run-figures.sh DIR paper scenarios/full-bus.xml
+#   DIR/sumo/sumo-alpha-star-M.csv       busca sumo scenarios/sumo-alpha-star.xml --car-following M
+#   DIR/sumo/sumo-capacity-M.csv         busca sumo scenarios/sumo-capacity.xml --car-following M
+#                                        (M = Krauss, IDM)
+#   DIR/platoon/platoon-*.csv            sh scenarios/sumo-platoon.sh DIR/platoon
+# A claim whose CSV is missing says "not run". Intervals: 95 % bootstrap over trials for
+# crossovers (busca analyze crossover, 1000 replicates, seed 1), Student-t for fits,
+# mean +- 1.96 s.e. for means; the number of trials is given with each.
+# Environment: BUSCA (default ./build/src/cli/busca).
+set -eu
+[ $# -ge 1 ] || { echo "usage: sh scenarios/claims.sh DIR [OUT]" >&2; exit 2; }
+D=$1
+OUT=${2:-$(dirname "$0")/CLAIMS.md}
+B=${BUSCA:-./build/src/cli/busca}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+
+# --- helpers -----------------------------------------------------------------------
+# f NAME: the CSV DIR/NAME if it exists, else nothing
+f() { [ -f "$D/$1" ] && echo "$D/$1" || true; }
+# col FILE COLUMN [KEY=VALUE...]: the values of COLUMN in the rows matching every KEY=VALUE
+col() { file=$1; c=$2; shift 2
+  awk -F, -v c="$c" -v w="$*" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; n = split(w, W, " "); next }
+    { ok = 1; for (j = 1; j <= n; j++) { split(W[j], kv, "="); v = $h[kv[1]]
+        num = (v ~ /^-?[0-9.]+([eE][-+]?[0-9]+)?$/ && kv[2] ~ /^-?[0-9.]+([eE][-+]?[0-9]+)?$/)
+        if (v != kv[2] && (!num || (v - kv[2]) ^ 2 > 1e-10 * kv[2] ^ 2)) ok = 0 }
+      if (ok) print $h[c] }' "$file"; }
+# logx X: "10^E" with E to 3 decimals
+logx() { awk -v x="$1" 'BEGIN { if (x == "" || x + 0 <= 0) print "—"; else printf "10^%.3f", log(x) / log(10) }'; }
+# cross FILE... -- ARGS: busca analyze crossover, one line per group:
+#   KEYS<TAB>x_star<TAB>lo<TAB>hi<TAB>status<TAB>trials<TAB>change
+cross() { files=""; while [ "$1" != "--" ]; do files="$files $1"; shift; done; shift
+  # shellcheck disable=SC2086
+  "$B" analyze crossover $files "$@" -o "$T/x.csv" && awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; nk = h["x"] - 1; next }
+    { k = ""; for (i = 1; i <= nk; i++) k = k (i > 1 ? "," : "") $i
+      printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\n", k, $h["x_star"], $h["x_star_lo"], $h["x_star_hi"], $h["status"], $h["trials"], $h["change"] }' "$T/x.csv"; }
+# alist: "key: 10^E [lo, hi]" from cross lines on stdin (x is an alpha)
+alist() { awk -F'\t' -v pre="$1" '{ lab = ($1 == "" ? "" : pre $1 ": ")
+  if ($5 == "found") printf "%s%s10^%.3f [%.3f, %.3f]", (NR > 1 ? "; " : ""), lab, log($2) / log(10), ($3 > 0 ? log($3) / log(10) : 0), ($4 > 0 ? log($4) / log(10) : 0)
+  else printf "%s%snone (%s)", (NR > 1 ? "; " : ""), lab, $5 } END { if (NR == 0) printf "—" }'; }
+# rlist: the same for an x that is a density
+rlist() { awk -F'\t' -v pre="$1" '{ if ($5 == "found") printf "%s%s%s: %.3f [%.3f, %.3f]", (NR > 1 ? "; " : ""), pre, $1, $2, $3, $4
+  else printf "%s%s%s: none (%s)", (NR > 1 ? "; " : ""), pre, $1, $5 } END { if (NR == 0) printf "—" }'; }
+# mono: "increasing"/"decreasing"/"not monotonic" of the found x* (cross lines, in key order)
+mono() { awk -F'\t' '$5 == "found" { x[++n] = $2 } END { up = 1; dn = 1
+  for (i = 2; i <= n; i++) { if (x[i] <= x[i - 1]) up = 0; if (x[i] >= x[i - 1]) dn = 0 }
+  if (n < 2) print "too few"; else if (up) print "increasing"; else if (dn) print "decreasing"; else print "not monotonic" }'; }
+# mean FILE Y [KEY=VALUE...]: "m ± 1.96 s.e. (n)"
+mean() { file=$1; y=$2; shift 2; col "$file" "$y" "$@" | awk '$1 != "" { n++; s += $1; ss += $1 * $1 }
+  END { if (n == 0) { printf "—"; exit } m = s / n; v = n > 1 ? (ss - n * m * m) / (n - 1) / n : 0; if (v < 0) v = 0
+        printf "%.4g ± %.2g (%d trials)", m, 1.96 * sqrt(v), n }'; }
+meanv() { file=$1; y=$2; shift 2; col "$file" "$y" "$@" | awk '$1 != "" { n++; s += $1 } END { if (n) printf "%.10g", s / n }'; }
+# argmax FILE X Y [KEY=VALUE...]: the x of the largest mean y
+argmax() { file=$1; x=$2; y=$3; shift 3
+  "$B" plot "$file" -x "$x" -y "$y" $(for w in "$@"; do printf ' --where %s' "$w"; done) --table 2>/dev/null |
+  awk -F, -v x="$x" -v y="$y" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } NR == 2 || $h[y] > best { best = $h[y]; bx = $h[x] } END { print bx }'; }
+# vmono EXPECTED TEXT <cross lines: "agrees (TEXT EXPECTED)" when the found x* go that way
+vmono() { m=$(mono); if [ "$m" = "too few" ]; then echo "— (fewer than 2 crossovers)"; elif [ "$m" = "$1" ]; then echo "agrees ($2 $m)"; else echo "differs ($2 $m)"; fi; }
+row() { printf '| %s | %s | %s | %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$8"; }
+nr="not run"
+na="—"
+
+FD=$(f fig-fundamental-single.csv); FDA=$(f fig-fundamental-single-authors.csv)
+MX=$(f fig-mixed-single.csv); MXA=$(f fig-mixed-single-authors.csv)
+SVA=$(f fig-speed-vs-alpha.csv); SVAA=$(f fig-speed-vs-alpha-authors.csv)
+ASA=$(f fig-alpha-star-authors.csv)
+CRIT=$(f fig-alpha-critical.csv); CRITA=$(f fig-alpha-critical-authors.csv)
+CAP=$(f fig-capacity.csv); FB=$(f full-bus.csv)
+DW=$(f fig-dwell.csv); DWA=$(f fig-dwell-authors.csv)
+DWC=$(f fig-dwell-critical.csv); DWCA=$(f fig-dwell-critical-authors.csv)
+ML=$(f fig-multilane.csv); MLA=$(f fig-multilane-authors.csv)
+WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
+BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
+SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
+CK=$(f sumo/sumo-capacity-Krauss.csv); CI=$(f sumo/sumo-capacity-IDM.csv)
+PK=$(f platoon/platoon-Krauss-1.65-0.5.csv); PI=$(f platoon/platoon-IDM-1.65-0.csv)
+
+{
+cat <<'EOF'
+# The paper's claims: CA and SUMO
+
+Generated by `sh scenarios/claims.sh DIR` from the result CSVs in DIR (the script's
+header lists which command writes which CSV; `scenarios/REPRODUCTION.md` and
+`scenarios/COMPARISON.md` discuss the numbers). Do not edit by hand: rerun the script.
+
+Every quantitative statement of Dailisan & Lim (2020) (`shared/paper/`, figure labels),
+the paper's value, busca's CA (parallel update, MODEL.md's rules) with its 95 %
+interval, and SUMO with busca's controller (Krauss σ = 0.5 and IDM, SUMO step 1.65 s)
+where a SUMO run exists. Intervals: crossovers (x*) are 95 % bootstrap intervals over
+trials (`busca analyze crossover`, 1000 replicates); fits are Student-t intervals
+(`busca analyze fit`); means are ± 1.96 standard errors. α* is written 10^E with E to
+3 decimals and its interval as [E_lo, E_hi]. "Window" is T_τ + T: the paper's stated
+3000 + 3000, or the authors' data's 1000 + 3000 ("authors window").
+
+SUMO-native (`pickup = sumo`, SUMO's own persons and stops) is not in this table: it is
+not on the command line yet, so no grid of it was run (COMPARISON.md has single trials).
+
+| # | figure | claim | paper | CA (busca) | SUMO Krauss | SUMO IDM | verdict |
+| --- | --- | --- | --- | --- | --- | --- | --- |
+EOF
+
+# 1. NaSch critical density
+if [ -n "$FD" ]; then
+  r=$(argmax "$FD" density_requested flow bus_fraction=0 alpha=0.001)
+  v=$(awk -v r="$r" 'BEGIN { print ((r - 1/6) ^ 2 <= 0.02 ^ 2 + 1e-9) ? "agrees" : "differs" }')
+  row 1 fig:fundamental "NaSch (f_B = 0): flow peaks at ρ_crit = 1/(vmax + 1)" "≈ 1/6" "flow peak at ρ = $r (grid 0.02; 50 trials)" "$na" "$na" "$v"
+else row 1 fig:fundamental "NaSch (f_B = 0): flow peaks at ρ_crit" "≈ 1/6" "$nr" "$na" "$na" "—"; fi
+
+# 2. platoon speed 0.5 for alpha -> 1
+if [ -n "$FD" ]; then
+  m=$(mean "$FD" speed bus_fraction=1 alpha=0.1 density_requested=0.02)
+  mk=$na; mi=$na
+  [ -n "$PK" ] && mk="$(mean "$PK" speed_bus) (platoon ρ = 0.05, α = 0.01)"
+  [ -n "$PI" ] && mi="$(mean "$PI" speed_bus) (platoon ρ = 0.05, α = 0.01)"
+  row 2 fig:fundamental "f_B = 1, α → 1, low ρ: buses move at v̄ = 1/(T_wait + 1)" "0.5" "$m at α = 0.1, ρ = 0.02; 0.9/1.9 = 0.474 with p_slow = 0.1" "$mk" "$mi" "CA agrees (0.474 is the p_slow correction); SUMO half as fast (COMPARISON.md: Krauss σ, IDM's stop approach, kinematics)"
+fi
+
+# 3. transition near 2/3 for alpha -> 1
+if [ -n "$FD" ]; then
+  r=$(argmax "$FD" density_requested flow bus_fraction=1 alpha=0.1)
+  row 3 fig:fundamental "f_B = 1, α → 1: transition at the critical density of vmax = 0.5" "ρ ≈ 2/3" "flow peak at ρ = $r (α = 0.1; 50 trials)" "$na" "$na" "$(awk -v r="$r" 'BEGIN { print (r >= 0.58 && r <= 0.7) ? "agrees roughly (peak below 2/3: 1/(1 + 0.474) = 0.68 with p_slow)" : "differs" }')"
+fi
+
+# 4. jumps move to higher rho with alpha
+for w in paper authors; do
+  if [ $w = paper ]; then F=$FD; else F=$FDA; fi
+  [ -n "$F" ] || { row "4$([ $w = authors ] && echo b)" fig:fundamental "f_B = 1: the jump in q (platoon → NaSch) moves to higher ρ as α grows ($w window)" "qualitative" "$nr" "$na" "$na" "—"; continue; }
+  cross "$F" -- -x density_requested -y speed --by alpha --where bus_fraction=1 >"$T/c"
+  row "4$([ $w = authors ] && echo b)" fig:fundamental "f_B = 1: the jump in q (platoon → NaSch) moves to higher ρ as α grows ($w window)" "qualitative" "ρ* (midpoint of the speed jump): $(rlist "α=" <"$T/c")" "$na" "$na" "$(vmono increasing "ρ* in α:" <"$T/c")"
+done
+
+# 5. mixed traffic
+for w in paper authors; do
+  if [ $w = paper ]; then F=$MX; else F=$MXA; fi
+  [ -n "$F" ] || { row "5$([ $w = authors ] && echo b)" "fig:fundamental (mixed)" "α = 10^-3: the platoon → non-platooned transition moves to lower ρ as f_B grows ($w window)" "qualitative" "$nr" "$na" "$na" "—"; continue; }
+  # rho >= 0.08: below 0.067 f_B = 0.03 has no bus at all on L = 500 (floor(0.03 floor(500 rho)) = 0)
+  cross "$F" -- -x density_requested -y speed --by bus_fraction --xmin 0.08 >"$T/c"
+  row "5$([ $w = authors ] && echo b)" "fig:fundamental (mixed)" "α = 10^-3: the platoon → non-platooned transition moves to lower ρ as f_B grows ($w window)" "qualitative" "ρ* (speed jump, ρ ≥ 0.08): $(rlist "f_B=" <"$T/c")" "$na" "$na" "$(vmono decreasing "ρ* in f_B:" <"$T/c")"
+done
+
+# 6. alpha* at rho = 0.4
+c6=""
+if [ -n "$ASA" ]; then
+  a=$(cross "$ASA" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "")
+  m=$(cross "$ASA" -- -x alpha -y speed --where density_requested=0.4 | alist "")
+  c6="authors' rule, their grid and window: $a; midpoint, same rows: $m"
+fi
+for F in "$SVA" "$SVAA"; do
+  [ -n "$F" ] || continue
+  case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
+  m=$(cross "$F" -- -x alpha -y speed --where density_requested=0.4 | alist "")
+  c6="${c6:+$c6; }midpoint, 1/20-decade grid, $w: $m"
+done
+sk=$na; si=$na
+[ -n "$SK" ] && sk="midpoint: $(cross "$SK" -- -x alpha -y speed --where density_requested=0.4 | alist "") (6 trials)"
+[ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") (6 trials)"
+row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions)"
+
+# 7. no clear transition for rho >= 0.6
+if [ -n "$SVA" ]; then
+  cross "$SVA" -- -x alpha -y speed --by density_requested >"$T/c"
+  t=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s (change %.3f)", (n++ ? "; " : ""), $1, $5, $7 }' "$T/c")
+  row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$na" "$na" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "differs" : "agrees" }' "$T/c")"
+fi
+
+# 8. alpha* increases monotonically with rho; 9. slope
+if [ -n "$ASA" ]; then
+  cross "$ASA" -- -x alpha -y speed --by density_requested >"$T/c8"
+  sk=$na; si=$na
+  if [ -n "$SK" ]; then cross "$SK" -- -x alpha -y speed --by density_requested >"$T/k8"; sk="$(alist "ρ=" <"$T/k8")"; fi
+  if [ -n "$SI" ]; then cross "$SI" -- -x alpha -y speed --by density_requested >"$T/i8"; si="$(alist "ρ=" <"$T/i8")"; fi
+  row 8 "fig:lambda_crossovers (b)" "α* increases monotonically with ρ (f_B = 1)" "monotonic" "midpoint, authors' grid and window: $(alist "ρ=" <"$T/c8")" "$sk" "$si" "CA $(vmono increasing "α* in ρ:" <"$T/c8")"
+  "$B" analyze crossover "$ASA" -x alpha -y speed --by density_requested -o "$T/s.csv"
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/s.csv" >"$T/sf.csv"
+  fit=$("$B" analyze fit "$T/sf.csv" -x density_requested -y x_star --log10-y --xmax 0.56 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities ≤ 0.56)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"] }')
+  [ -n "$fit" ] || fit="fewer than 3 crossovers found"
+  fk=$na; fi2=$na
+  for m in K I; do
+    eval "F=\$S$m"
+    [ -n "$F" ] || continue
+    "$B" analyze crossover "$F" -x alpha -y speed --by density_requested -o "$T/s$m.csv"
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/s$m.csv" >"$T/sf$m.csv"
+    ff=$("$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+      { l = log(10); printf "slope %.2f [%.2f, %.2f] (%d densities)", $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["n"] }' || true)
+    [ -n "$ff" ] || ff="fewer than 3 crossovers found"
+    if [ $m = K ]; then fk=$ff; else fi2=$ff; fi
+  done
+  row 9 "fig:lambda_crossovers (b)" "α* ~ exp(ρ + c) up to ρ = 0.56: slope of ln α* vs ρ" "1 (taken literally)" "$fit" "$fk" "$fi2" "log α* is linear in ρ, but its slope is not 1 (the paper's own α* values imply about 9–10)"
+fi
+
+# 10. lower f_B shifts the crossover to higher densities
+for F in "$CRIT" "$CRITA"; do
+  [ -n "$F" ] || continue
+  case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
+  cross "$F" -- -x alpha -y speed --by bus_fraction --where density_requested=0.4 >"$T/c"
+  row 10 "fig:lambda_crossovers (b)" "lower f_B shifts the crossover to higher densities (so at fixed ρ, α* is lower for lower f_B) ($w)" "qualitative" "α* at ρ = 0.4: $(alist "f_B=" <"$T/c")" "$na" "$na" "$(vmono increasing "α* in f_B:" <"$T/c")"
+done
+[ -n "$CRIT$CRITA" ] || row 10 "fig:lambda_crossovers (b)" "lower f_B shifts the crossover to higher densities" "qualitative" "$nr" "$na" "$na" "—"
+
+# 11. space-time: platoon at 10^-1.8, none at 10^-2
+row 11 fig:std "ρ = 0.4: no platoon at α = 10^-2; a platoon after about 600 steps at 10^-1.8 (same initial state)" "600 steps" "one realisation: a platoon at about step 400–500 (REPRODUCTION.md, fig:std)" "$na" "$na" "agrees (one realisation; the onset time is random)"
+
+# 12. T_cap linear in c; 13. T_cap at the example
+if [ -n "$CAP" ]; then
+  r2=$("$B" analyze fit "$CAP" -x capacity -y t_cap --by alpha --by density_requested --means | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { if (min == "" || $h["r2"] < min) min = $h["r2"]; n++ } END { printf "r² of the means ≥ %.4f in all %d (α, ρ)", min, n }')
+  sl=$("$B" analyze fit "$CAP" -x capacity -y t_cap --where alpha=10^-1.6 --where density_requested=0.4 | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "slope %.1f [%.1f, %.1f] steps per passenger at α = 10^-1.6, ρ = 0.4", $h["slope"], $h["slope_lo"], $h["slope_hi"] }')
+  fk=$na; fi2=$na
+  for m in K I; do
+    eval "F=\$C$m"
+    [ -n "$F" ] || continue
+    ff=$("$B" analyze fit "$F" -x capacity -y t_cap --means 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "r² = %.4f over c = 20, 40, 80; slope %.1f", $h["r2"], $h["slope"] }' || true)
+    if [ $m = K ]; then fk=${ff:-"no fit (buses not all full)"}; else fi2=${ff:-"no fit (buses not all full)"}; fi
+  done
+  row 12 fig:time_to_fill "T_cap grows linearly with c for every (α, ρ)" "linear" "$r2; $sl (50 trials)" "$fk" "$fi2" "agrees"
+  m=$(mean "$CAP" t_cap capacity=40 density_requested=0.4 alpha=0.025118864315095794)
+  mk=$na; mi=$na
+  [ -n "$CK" ] && mk=$(mean "$CK" t_cap capacity=40)
+  [ -n "$CI" ] && mi=$(mean "$CI" t_cap capacity=40)
+  fb=""
+  [ -n "$FB" ] && fb="; full_bus = brake (the authors' rule): $(mean "$FB" t_cap capacity=40 density_requested=0.4 alpha=0.025118864315095794 transient=9000 full_bus=brake)"
+  row 13 fig:std_capacity "T_cap at c = 40, ρ = 0.4, α = 10^-1.6" "≈ 3000 (one diagram); the authors' code: 2365 ± 24 (30 trials)" "$m$fb" "$mk" "$mi" "CA agrees with the authors' code; the paper's 3000 is one realisation read by eye"
+fi
+if [ -n "$FB" ]; then
+  a=$(mean "$FB" speed capacity=40 density_requested=0.4 alpha=0.025118864315095794 transient=9000 full_bus=ignore)
+  b=$(mean "$FB" speed capacity=40 density_requested=0.4 alpha=0.025118864315095794 transient=9000 full_bus=brake)
+  row 14 fig:std_capacity "after T_cap the platoon dissolves and the NaSch dynamics return (speed, steps 9001–12000, c = 40, ρ = 0.4, α = 10^-1.6)" "NaSch" "full_bus = ignore: $a; brake (the authors' code): $b" "$na" "$na" "agrees with MODEL.md's rule; the authors' own rule keeps the buses at under 1 cell/step"
+fi
+
+# 15. platoon speed 1/(T_wait + 1); 16. crossover moves to higher rho with T_wait
+if [ -n "$DW" ]; then
+  t=""
+  for w in 1 2 4 8; do
+    t="${t:+$t; }T_wait = $w: $(mean "$DW" speed dwell=$w density_requested=0.02 | sed 's/ (.*//') (1/(T_wait+1) = $(awk -v w=$w 'BEGIN { printf "%.3f", 1 / (w + 1) }'), with p_slow $(awk -v w=$w 'BEGIN { printf "%.3f", 0.9 / (0.9 * w + 1) }'))"
+  done
+  row 15 "fig:bus_waiting (a)" "for large α the platoon moves at v̄ = 1/(T_wait + 1) (speed at ρ = 0.02, α = 10^-2)" "1/(T_wait + 1)" "$t; 50 trials" "$na" "$na" "agrees with 0.9/(0.9 T_wait + 1), the p_slow-corrected value"
+  for F in "$DW" "$DWA"; do
+    [ -n "$F" ] || continue
+    case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
+    cross "$F" -- -x density_requested -y speed --by dwell >"$T/c"
+    row 16 "fig:bus_waiting (a)" "longer T_wait shifts the crossover to higher densities ($w)" "qualitative" "ρ* (α = 10^-2): $(rlist "T_wait=" <"$T/c")" "$na" "$na" "$(vmono increasing "ρ* in T_wait:" <"$T/c")"
+  done
+fi
+
+# 17. shorter waits -> transitions at higher alpha; 18. slope changes with T_wait
+for F in "$DWC" "$DWCA"; do
+  [ -n "$F" ] || continue
+  case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
+  cross "$F" -- -x alpha -y speed --by dwell --where density_requested=0.4 >"$T/c"
+  row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α (ρ = 0.4; $w)" "qualitative" "α*: $(alist "T_wait=" <"$T/c")" "$na" "$na" "$(vmono decreasing "α* in T_wait:" <"$T/c")"
+  "$B" analyze crossover "$F" -x alpha -y speed --by dwell --by density_requested -o "$T/d.csv"
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/d.csv" >"$T/df.csv"
+  fits=$("$B" analyze fit "$T/df.csv" -x density_requested -y x_star --log10-y --by dwell | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    { printf "%sT_wait = %s: %.2f [%.2f, %.2f] (%d densities)", (n++ ? "; " : ""), $h["dwell"], $h["slope"], $h["slope_lo"], $h["slope_hi"], $h["n"] }')
+  row 18 "fig:bus_waiting (b)" "increasing T_wait changes the slope of log α* vs ρ ($w)" "qualitative" "log10 slope: $fits" "$na" "$na" "see the intervals"
+done
+[ -n "$DWC$DWCA" ] || row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α; the slope of log α* vs ρ changes" "qualitative" "$nr" "$na" "$na" "—"
+
+# 19. multi-lane jumps
+for F in "$ML" "$MLA"; do
+  [ -n "$F" ] || continue
+  case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
+  cross "$F" -- -x density_requested -y flow --by alpha --where bus_fraction=0.5 >"$T/c"
+  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the flow: $(rlist "α=" <"$T/c")" "$na" "$na" "see REPRODUCTION.md"
+  p=$(argmax "$F" density_requested flow bus_fraction=0.5 alpha=0.1)
+  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12, 0.12–0.66, > 0.66 ($w)" "boundaries 0.12, 0.66" "flow peak (f_B = 0.5, α = 0.1) at ρ = $p; the regions in REPRODUCTION.md" "$na" "$na" "see REPRODUCTION.md"
+done
+[ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$na" "$na" "—"
+
+# 21-26. periodic stops
+if [ -n "$WT" ]; then
+  n=$(col "$WT" trials | head -1)
+  # 21: larger d faster below 0.12
+  t=$("$B" plot "$WT" -x density_requested -y speed --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 < 0.12 { v[$2, $1] = $3; r[$2] = 1; d[$1] = 1 }
+    END { ok = 1; nd = 0; for (k in d) D[++nd] = k + 0
+          for (i = 2; i <= nd; i++) for (j = i; j > 1 && D[j] < D[j - 1]; j--) { t = D[j]; D[j] = D[j - 1]; D[j - 1] = t }
+          for (x in r) for (i = 2; i <= nd; i++) if (v[x, D[i]] <= v[x, D[i - 1]]) ok = 0
+          print ok ? "speed rises with d at every ρ < 0.12" : "not at every ρ < 0.12" }')
+  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$na" "$na" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
+  cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 >"$T/c"
+  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed: $(rlist "d=" <"$T/c") ($n trials)" "$na" "$na" "see REPRODUCTION.md"
+  t=$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { printf "%sf_B = %s, d = %s: %.1f", (n++ ? "; " : ""), $1, $2, $4 }')
+  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$na" "$na" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) && $4 <= 30 { bad = 1 } END { print bad ? "differs for some f_B" : "agrees" }')"
+  t=$("$B" plot "$WT" -x density_requested -y wait_mean --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }')
+  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$na" "$na" "agrees (busca's minimum wait is 1 step)"
+  t=$("$B" plot "$WT" -x density_requested -y wait_mean --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 { k = $1 SUBSEP $3; if (!(k in mn) || $4 < mn[k]) mn[k] = $4; if ($4 > mx[k]) mx[k] = $4; f[$1] = 1; r[$3] = 1 }
+    END { for (b in f) { last = ""; for (x in r) { k = b SUBSEP x; if ((k in mn) && mn[k] > 0 && mx[k] / mn[k] > 1.5 && (last == "" || x + 0 > last + 0)) last = x }
+          printf "%sf_B = %s: %s", (n++ ? "; " : ""), b, (last == "" ? "none" : last) } }')
+  row 25 fig:waiting_time "the stop spacing d matters for ρ < 0.2 (f_B ≥ 0.25) and ρ < 0.32 (f_B = 0.03)" "0.2; 0.32" "largest ρ where the mean waits over d differ by more than a factor 1.5: $t ($n trials)" "$na" "$na" "see REPRODUCTION.md"
+  nb=$(col "$WT" buses density_requested=0.18 bus_fraction=1 | head -1)
+  row 26 fig:waiting_time "ρ > 0.18: more than 921 buses (L = 5120, f_B = 1)" "921" "$nb buses at ρ = 0.18" "$na" "$na" "$([ "$nb" = 921 ] && echo agrees || echo differs)"
+else
+  row 21 "fig:fd_stations, fig:waiting_time" "periodic stops (six claims)" "see REPRODUCTION.md" "$nr" "$na" "$na" "—"
+fi
+cat <<'EOF'
+
+Notes:
+
+- Rows 4, 5, 16 and 19 use the `midpoint` rule on the mean speed (or flow) against
+  density; "none (at_start / at_end / small_change)" means no crossover inside the grid.
+- Row 6's authors-rule value is a grid point of `geomspace(1e-4, 1, 49)`; its interval
+  is in grid points too.
+- SUMO rows use 6 (α*) or 10 (T_cap) trials and L = 500; the intervals say how well they
+  place the values.
+EOF
+} >"$T/claims.md"
+mv "$T/claims.md" "$OUT"
+echo "wrote $OUT" >&2

@@ -1,0 +1,82 @@
+#!/bin/sh
+# Draws the full-scale figures of scenarios/REPRODUCTION.md from the CSVs of
+# scenarios/run-figures.sh (DIR/NAME.csv: Table 1's window 3000 + 3000;
+# DIR/NAME-authors.csv: the authors' 1000 + 3000), with busca plot and busca analyze.
+#
+#   sh scenarios/figures.sh DIR [FIGDIR]       (FIGDIR default: scenarios/figures)
+#
+# One figure per paper figure and window: FIGDIR/full-NAME.svg and
+# FIGDIR/full-NAME-authors.svg. A figure whose CSV is missing is skipped (and said so).
+# Environment: BUSCA (default ./build/src/cli/busca).
+set -eu
+[ $# -ge 1 ] || { echo "usage: sh scenarios/figures.sh DIR [FIGDIR]" >&2; exit 2; }
+D=$1
+G=${2:-$(dirname "$0")/figures}
+B=${BUSCA:-./build/src/cli/busca}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+mkdir -p "$G"
+skip() { echo "figures.sh: $1 missing, skipped" >&2; }
+for w in "" -authors; do
+  case $w in "") win="3000 + 3000" ;; *) win="1000 + 3000" ;; esac
+  fd=$D/fig-fundamental-single$w.csv
+  if [ -f "$fd" ]; then
+    # f_B = 0 once (its three alpha values are copies of one curve)
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next }
+      $h["bus_fraction"] != 0 || $h["alpha"] == 0.001' "$fd" >"$T/fd.csv"
+    "$B" plot "$T/fd.csv" -x density_requested -y flow --by bus_fraction --by alpha --dashed bus_fraction=0 \
+      --title "fig:fundamental, one lane, L = 500, $win steps (50 trials)" -o "$G/full-fundamental$w.svg"
+  else skip "$fd"; fi
+  mx=$D/fig-mixed-single$w.csv
+  if [ -f "$mx" ]; then
+    "$B" plot "$mx" -x density_requested -y flow --by bus_fraction \
+      --title "fig:fundamental (mixed), α = 10^{-3}, L = 500, $win steps (50 trials)" -o "$G/full-mixed$w.svg"
+  else skip "$mx"; fi
+  sva=$D/fig-speed-vs-alpha$w.csv
+  if [ -f "$sva" ]; then
+    "$B" plot "$sva" -x alpha -y speed --by density_requested --logx \
+      --title "fig:lambda_crossovers (a), f_{B} = 1, L = 500, $win steps (50 trials)" -o "$G/full-speed-vs-alpha$w.svg"
+  else skip "$sva"; fi
+  crit=$D/fig-alpha-critical$w.csv
+  if [ -f "$crit" ]; then
+    "$B" analyze crossover "$crit" -x alpha -y speed --by bus_fraction --by density_requested -o "$T/s.csv"
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/s.csv" >"$T/sf.csv"
+    "$B" plot "$T/sf.csv" -x density_requested -y x_star --by bus_fraction --logy --raw \
+      --ylabel "α* (midpoint of the speed drop)" \
+      --title "fig:lambda_crossovers (b), L = 500, $win steps (50 trials)" -o "$G/full-alpha-critical$w.svg"
+  else skip "$crit"; fi
+  dw=$D/fig-dwell$w.csv
+  if [ -f "$dw" ]; then
+    "$B" plot "$dw" -x density_requested -y speed --by dwell \
+      --title "fig:bus_waiting (a), f_{B} = 1, α = 10^{-2}, L = 500, $win steps (50 trials)" -o "$G/full-bus-waiting-a$w.svg"
+  else skip "$dw"; fi
+  dwc=$D/fig-dwell-critical$w.csv
+  if [ -f "$dwc" ]; then
+    "$B" analyze crossover "$dwc" -x alpha -y speed --by dwell --by density_requested -o "$T/d.csv"
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/d.csv" >"$T/df.csv"
+    "$B" plot "$T/df.csv" -x density_requested -y x_star --by dwell --logy --raw \
+      --ylabel "α* (midpoint of the speed drop)" \
+      --title "fig:bus_waiting (b), f_{B} = 1, L = 500, $win steps (50 trials)" -o "$G/full-bus-waiting-b$w.svg"
+  else skip "$dwc"; fi
+  ml=$D/fig-multilane$w.csv
+  if [ -f "$ml" ]; then
+    "$B" plot "$ml" -x density_requested -y flow --by bus_fraction --by alpha --dashed bus_fraction=0 \
+      --title "fig:fd_multi_alpha, two lanes, f_{B} = 0.5, L = 500, $win steps (50 trials)" -o "$G/full-multilane$w.svg"
+  else skip "$ml"; fi
+done
+asa=$D/fig-alpha-star-authors.csv
+if [ -f "$asa" ]; then
+  "$B" plot "$asa" -x alpha -y speed --by density_requested --logx --no-errors \
+    --title "fig:lambda_crossovers (a) on the authors' grid, f_{B} = 1, L = 500, 1000 + 3000 steps (50 trials)" \
+    -o "$G/full-alpha-star-authors.svg"
+  "$B" analyze crossover "$asa" -x alpha -y speed --by density_requested -o "$T/a.csv"
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/a.csv" >"$T/af.csv"
+  "$B" plot "$T/af.csv" -x density_requested -y x_star --logy --raw --ylabel "α* (midpoint of the speed drop)" \
+    --title "fig:lambda_crossovers (b) on the authors' grid, f_{B} = 1, 1000 + 3000 steps (50 trials)" \
+    -o "$G/full-alpha-star-vs-rho-authors.svg"
+else skip "$asa"; fi
+cap=$D/fig-capacity.csv
+if [ -f "$cap" ]; then
+  "$B" plot "$cap" -x capacity -y t_cap --by alpha --by density_requested \
+    --title "fig:time_to_fill, f_{B} = 1, L = 500 (50 trials)" -o "$G/full-time-to-fill.svg"
+else skip "$cap"; fi
