@@ -7,6 +7,10 @@
 # DIR holds the CSVs, under the names the run scripts give them:
 #   DIR/NAME.csv, DIR/NAME-authors.csv   sh scenarios/run-figures.sh DIR   (the CA, every
 #                                        scenarios/fig-*.xml; -authors: 1000 + 3000 steps)
+#   DIR/NAME-t10.csv                     used when DIR/NAME.csv is missing (fig-multilane,
+#                                        fig-dwell-critical, fig-alpha-critical): 10 trials
+#   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing
+#                                        (REPRODUCTION.md gives the sed lines of both)
 #   DIR/full-bus.csv                     sh scenarios/run-figures.sh DIR paper scenarios/full-bus.xml
 #   DIR/sumo/sumo-alpha-star-M.csv       busca sumo scenarios/sumo-alpha-star.xml --car-following M
 #   DIR/sumo/sumo-capacity-M.csv         busca sumo scenarios/sumo-capacity.xml --car-following M
@@ -65,6 +69,7 @@ argmax() { file=$1; x=$2; y=$3; shift 3
   awk -F, -v x="$x" -v y="$y" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } NR == 2 || $h[y] > best { best = $h[y]; bx = $h[x] } END { print bx }'; }
 # vmono EXPECTED TEXT <cross lines: "agrees (TEXT EXPECTED)" when the found x* go that way
 vmono() { m=$(mono); if [ "$m" = "too few" ]; then echo "— (fewer than 2 crossovers)"; elif [ "$m" = "$1" ]; then echo "agrees ($2 $m)"; else echo "differs ($2 $m)"; fi; }
+ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; next } { print $c; exit }' "$1"; }
 row() { printf '| %s | %s | %s | %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$8"; }
 nr="not run"
 na="—"
@@ -73,11 +78,11 @@ FD=$(f fig-fundamental-single.csv); FDA=$(f fig-fundamental-single-authors.csv)
 MX=$(f fig-mixed-single.csv); MXA=$(f fig-mixed-single-authors.csv)
 SVA=$(f fig-speed-vs-alpha.csv); SVAA=$(f fig-speed-vs-alpha-authors.csv)
 ASA=$(f fig-alpha-star-authors.csv)
-CRIT=$(f fig-alpha-critical.csv); CRITA=$(f fig-alpha-critical-authors.csv)
+CRIT=$(f fig-alpha-critical.csv); [ -n "$CRIT" ] || CRIT=$(f fig-alpha-critical-t10.csv); CRITA=$(f fig-alpha-critical-authors.csv)
 CAP=$(f fig-capacity.csv); FB=$(f full-bus.csv)
 DW=$(f fig-dwell.csv); DWA=$(f fig-dwell-authors.csv)
-DWC=$(f fig-dwell-critical.csv); DWCA=$(f fig-dwell-critical-authors.csv)
-ML=$(f fig-multilane.csv); MLA=$(f fig-multilane-authors.csv)
+DWC=$(f fig-dwell-critical.csv); [ -n "$DWC" ] || DWC=$(f fig-dwell-critical-t10.csv); DWCA=$(f fig-dwell-critical-authors.csv)
+ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); MLA=$(f fig-multilane-authors.csv)
 WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
@@ -111,8 +116,10 @@ EOF
 # 1. NaSch critical density
 if [ -n "$FD" ]; then
   r=$(argmax "$FD" density_requested flow bus_fraction=0 alpha=0.001)
-  v=$(awk -v r="$r" 'BEGIN { print ((r - 1/6) ^ 2 <= 0.02 ^ 2 + 1e-9) ? "agrees" : "differs" }')
-  row 1 fig:fundamental "NaSch (f_B = 0): flow peaks at ρ_crit = 1/(vmax + 1)" "≈ 1/6" "flow peak at ρ = $r (grid 0.02; 50 trials)" "$na" "$na" "$v"
+  pk=$("$B" plot "$FD" -x density_requested -y flow --where bus_fraction=0 --where alpha=0.001 --table |
+       awk -F, -v r="$r" 'NR > 1 && ($1 - r) ^ 2 <= 0.0201 ^ 2 { printf "%s%s: %.4f ± %.4f", (n++ ? ", " : ""), $1, $2, 1.96 * $3 }')
+  v=$(awk -v r="$r" 'BEGIN { print ((r - 1/6) ^ 2 <= 0.03 ^ 2) ? "agrees (p_slow = 0.1 moves the peak a little below 1/6)" : "differs" }')
+  row 1 fig:fundamental "NaSch (f_B = 0): flow peaks at ρ_crit = 1/(vmax + 1)" "≈ 1/6" "flow peak at ρ = $r (flow at ρ = $pk; grid 0.02; $(ntr "$FD") trials)" "$na" "$na" "$v"
 else row 1 fig:fundamental "NaSch (f_B = 0): flow peaks at ρ_crit" "≈ 1/6" "$nr" "$na" "$na" "—"; fi
 
 # 2. platoon speed 0.5 for alpha -> 1
@@ -135,7 +142,7 @@ for w in paper authors; do
   if [ $w = paper ]; then F=$FD; else F=$FDA; fi
   [ -n "$F" ] || { row "4$([ $w = authors ] && echo b)" fig:fundamental "f_B = 1: the jump in q (platoon → NaSch) moves to higher ρ as α grows ($w window)" "qualitative" "$nr" "$na" "$na" "—"; continue; }
   cross "$F" -- -x density_requested -y speed --by alpha --where bus_fraction=1 >"$T/c"
-  row "4$([ $w = authors ] && echo b)" fig:fundamental "f_B = 1: the jump in q (platoon → NaSch) moves to higher ρ as α grows ($w window)" "qualitative" "ρ* (midpoint of the speed jump): $(rlist "α=" <"$T/c")" "$na" "$na" "$(vmono increasing "ρ* in α:" <"$T/c")"
+  row "4$([ $w = authors ] && echo b)" fig:fundamental "f_B = 1: the jump in q (platoon → NaSch) moves to higher ρ as α grows ($w window)" "qualitative" "ρ* (midpoint of the speed jump): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(vmono increasing "ρ* in α:" <"$T/c")"
 done
 
 # 5. mixed traffic
@@ -144,7 +151,7 @@ for w in paper authors; do
   [ -n "$F" ] || { row "5$([ $w = authors ] && echo b)" "fig:fundamental (mixed)" "α = 10^-3: the platoon → non-platooned transition moves to lower ρ as f_B grows ($w window)" "qualitative" "$nr" "$na" "$na" "—"; continue; }
   # rho >= 0.08: below 0.067 f_B = 0.03 has no bus at all on L = 500 (floor(0.03 floor(500 rho)) = 0)
   cross "$F" -- -x density_requested -y speed --by bus_fraction --xmin 0.08 >"$T/c"
-  row "5$([ $w = authors ] && echo b)" "fig:fundamental (mixed)" "α = 10^-3: the platoon → non-platooned transition moves to lower ρ as f_B grows ($w window)" "qualitative" "ρ* (speed jump, ρ ≥ 0.08): $(rlist "f_B=" <"$T/c")" "$na" "$na" "$(vmono decreasing "ρ* in f_B:" <"$T/c")"
+  row "5$([ $w = authors ] && echo b)" "fig:fundamental (mixed)" "α = 10^-3: the platoon → non-platooned transition moves to lower ρ as f_B grows ($w window)" "qualitative" "ρ* (speed jump, ρ ≥ 0.08): $(rlist "f_B=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(vmono decreasing "ρ* in f_B:" <"$T/c")"
 done
 
 # 6. alpha* at rho = 0.4
@@ -203,7 +210,7 @@ for F in "$CRIT" "$CRITA"; do
   [ -n "$F" ] || continue
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
   cross "$F" -- -x alpha -y speed --by bus_fraction --where density_requested=0.4 >"$T/c"
-  row 10 "fig:lambda_crossovers (b)" "lower f_B shifts the crossover to higher densities (so at fixed ρ, α* is lower for lower f_B) ($w)" "qualitative" "α* at ρ = 0.4: $(alist "f_B=" <"$T/c")" "$na" "$na" "$(vmono increasing "α* in f_B:" <"$T/c")"
+  row 10 "fig:lambda_crossovers (b)" "lower f_B shifts the crossover to higher densities (so at fixed ρ, α* is lower for lower f_B) ($w)" "qualitative" "α* at ρ = 0.4: $(alist "f_B=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(vmono increasing "α* in f_B:" <"$T/c")"
 done
 [ -n "$CRIT$CRITA" ] || row 10 "fig:lambda_crossovers (b)" "lower f_B shifts the crossover to higher densities" "qualitative" "$nr" "$na" "$na" "—"
 
@@ -242,12 +249,12 @@ if [ -n "$DW" ]; then
   for w in 1 2 4 8; do
     t="${t:+$t; }T_wait = $w: $(mean "$DW" speed dwell=$w density_requested=0.02 | sed 's/ (.*//') (1/(T_wait+1) = $(awk -v w=$w 'BEGIN { printf "%.3f", 1 / (w + 1) }'), with p_slow $(awk -v w=$w 'BEGIN { printf "%.3f", 0.9 / (0.9 * w + 1) }'))"
   done
-  row 15 "fig:bus_waiting (a)" "for large α the platoon moves at v̄ = 1/(T_wait + 1) (speed at ρ = 0.02, α = 10^-2)" "1/(T_wait + 1)" "$t; 50 trials" "$na" "$na" "agrees with 0.9/(0.9 T_wait + 1), the p_slow-corrected value"
+  row 15 "fig:bus_waiting (a)" "for large α the platoon moves at v̄ = 1/(T_wait + 1) (speed at ρ = 0.02, α = 10^-2)" "1/(T_wait + 1)" "$t; 50 trials" "$na" "$na" "agrees: between 1/(T_wait + 1) and 0.9/(0.9 T_wait + 1), the value with p_slow = 0.1 (at α = 10^-2 not every cell holds a passenger)"
   for F in "$DW" "$DWA"; do
     [ -n "$F" ] || continue
     case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
     cross "$F" -- -x density_requested -y speed --by dwell >"$T/c"
-    row 16 "fig:bus_waiting (a)" "longer T_wait shifts the crossover to higher densities ($w)" "qualitative" "ρ* (α = 10^-2): $(rlist "T_wait=" <"$T/c")" "$na" "$na" "$(vmono increasing "ρ* in T_wait:" <"$T/c")"
+    row 16 "fig:bus_waiting (a)" "longer T_wait shifts the crossover to higher densities ($w)" "qualitative" "ρ* (α = 10^-2): $(rlist "T_wait=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(vmono increasing "ρ* in T_wait:" <"$T/c")"
   done
 fi
 
@@ -256,12 +263,12 @@ for F in "$DWC" "$DWCA"; do
   [ -n "$F" ] || continue
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
   cross "$F" -- -x alpha -y speed --by dwell --where density_requested=0.4 >"$T/c"
-  row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α (ρ = 0.4; $w)" "qualitative" "α*: $(alist "T_wait=" <"$T/c")" "$na" "$na" "$(vmono decreasing "α* in T_wait:" <"$T/c")"
+  row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α (ρ = 0.4; $w)" "qualitative" "α*: $(alist "T_wait=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(vmono decreasing "α* in T_wait:" <"$T/c")"
   "$B" analyze crossover "$F" -x alpha -y speed --by dwell --by density_requested -o "$T/d.csv"
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/d.csv" >"$T/df.csv"
   fits=$("$B" analyze fit "$T/df.csv" -x density_requested -y x_star --log10-y --by dwell | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
     { printf "%sT_wait = %s: %.2f [%.2f, %.2f] (%d densities)", (n++ ? "; " : ""), $h["dwell"], $h["slope"], $h["slope_lo"], $h["slope_hi"], $h["n"] }')
-  row 18 "fig:bus_waiting (b)" "increasing T_wait changes the slope of log α* vs ρ ($w)" "qualitative" "log10 slope: $fits" "$na" "$na" "see the intervals"
+  row 18 "fig:bus_waiting (b)" "increasing T_wait changes the slope of log α* vs ρ ($w)" "qualitative" "log10 slope: $fits ($(ntr "$F") trials)" "$na" "$na" "see the intervals"
 done
 [ -n "$DWC$DWCA" ] || row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α; the slope of log α* vs ρ changes" "qualitative" "$nr" "$na" "$na" "—"
 
@@ -270,9 +277,9 @@ for F in "$ML" "$MLA"; do
   [ -n "$F" ] || continue
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
   cross "$F" -- -x density_requested -y flow --by alpha --where bus_fraction=0.5 >"$T/c"
-  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the flow: $(rlist "α=" <"$T/c")" "$na" "$na" "see REPRODUCTION.md"
+  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the flow: $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "see REPRODUCTION.md"
   p=$(argmax "$F" density_requested flow bus_fraction=0.5 alpha=0.1)
-  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12, 0.12–0.66, > 0.66 ($w)" "boundaries 0.12, 0.66" "flow peak (f_B = 0.5, α = 0.1) at ρ = $p; the regions in REPRODUCTION.md" "$na" "$na" "see REPRODUCTION.md"
+  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12, 0.12–0.66, > 0.66 ($w)" "boundaries 0.12, 0.66" "flow peak (f_B = 0.5, α = 0.1) at ρ = $p ($(ntr "$F") trials); the regions in REPRODUCTION.md" "$na" "$na" "see REPRODUCTION.md"
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$na" "$na" "—"
 

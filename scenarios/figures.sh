@@ -16,6 +16,7 @@ B=${BUSCA:-./build/src/cli/busca}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 mkdir -p "$G"
+ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; next } { print $c; exit }' "$1"; }
 skip() { echo "figures.sh: $1 missing, skipped" >&2; }
 for w in "" -authors; do
   case $w in "") win="3000 + 3000" ;; *) win="1000 + 3000" ;; esac
@@ -25,58 +26,61 @@ for w in "" -authors; do
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next }
       $h["bus_fraction"] != 0 || $h["alpha"] == 0.001' "$fd" >"$T/fd.csv"
     "$B" plot "$T/fd.csv" -x density_requested -y flow --by bus_fraction --by alpha --dashed bus_fraction=0 \
-      --title "fig:fundamental, one lane, L = 500, $win steps (50 trials)" -o "$G/full-fundamental$w.svg"
+      --title "fig:fundamental, one lane, L = 500, $win steps ($(ntr "$fd") trials)" -o "$G/full-fundamental$w.svg"
   else skip "$fd"; fi
   mx=$D/fig-mixed-single$w.csv
   if [ -f "$mx" ]; then
     "$B" plot "$mx" -x density_requested -y flow --by bus_fraction \
-      --title "fig:fundamental (mixed), α = 10^{-3}, L = 500, $win steps (50 trials)" -o "$G/full-mixed$w.svg"
+      --title "fig:fundamental (mixed), α = 10^{-3}, L = 500, $win steps ($(ntr "$mx") trials)" -o "$G/full-mixed$w.svg"
   else skip "$mx"; fi
   sva=$D/fig-speed-vs-alpha$w.csv
   if [ -f "$sva" ]; then
     "$B" plot "$sva" -x alpha -y speed --by density_requested --logx \
-      --title "fig:lambda_crossovers (a), f_{B} = 1, L = 500, $win steps (50 trials)" -o "$G/full-speed-vs-alpha$w.svg"
+      --title "fig:lambda_crossovers (a), f_{B} = 1, L = 500, $win steps ($(ntr "$sva") trials)" -o "$G/full-speed-vs-alpha$w.svg"
   else skip "$sva"; fi
   crit=$D/fig-alpha-critical$w.csv
+  [ -f "$crit" ] || [ -n "$w" ] || crit=$D/fig-alpha-critical-t10.csv   # the 10-trial run
   if [ -f "$crit" ]; then
     "$B" analyze crossover "$crit" -x alpha -y speed --by bus_fraction --by density_requested -o "$T/s.csv"
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/s.csv" >"$T/sf.csv"
     "$B" plot "$T/sf.csv" -x density_requested -y x_star --by bus_fraction --logy --raw \
       --ylabel "α* (midpoint of the speed drop)" \
-      --title "fig:lambda_crossovers (b), L = 500, $win steps (50 trials)" -o "$G/full-alpha-critical$w.svg"
+      --title "fig:lambda_crossovers (b), L = 500, $win steps ($(ntr "$crit") trials)" -o "$G/full-alpha-critical$w.svg"
   else skip "$crit"; fi
   dw=$D/fig-dwell$w.csv
   if [ -f "$dw" ]; then
     "$B" plot "$dw" -x density_requested -y speed --by dwell \
-      --title "fig:bus_waiting (a), f_{B} = 1, α = 10^{-2}, L = 500, $win steps (50 trials)" -o "$G/full-bus-waiting-a$w.svg"
+      --title "fig:bus_waiting (a), f_{B} = 1, α = 10^{-2}, L = 500, $win steps ($(ntr "$dw") trials)" -o "$G/full-bus-waiting-a$w.svg"
   else skip "$dw"; fi
   dwc=$D/fig-dwell-critical$w.csv
+  [ -f "$dwc" ] || [ -n "$w" ] || dwc=$D/fig-dwell-critical-t10.csv   # the 10-trial run
   if [ -f "$dwc" ]; then
     "$B" analyze crossover "$dwc" -x alpha -y speed --by dwell --by density_requested -o "$T/d.csv"
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/d.csv" >"$T/df.csv"
     "$B" plot "$T/df.csv" -x density_requested -y x_star --by dwell --logy --raw \
       --ylabel "α* (midpoint of the speed drop)" \
-      --title "fig:bus_waiting (b), f_{B} = 1, L = 500, $win steps (50 trials)" -o "$G/full-bus-waiting-b$w.svg"
+      --title "fig:bus_waiting (b), f_{B} = 1, L = 500, $win steps ($(ntr "$dwc") trials)" -o "$G/full-bus-waiting-b$w.svg"
   else skip "$dwc"; fi
   ml=$D/fig-multilane$w.csv
+  [ -f "$ml" ] || [ -n "$w" ] || ml=$D/fig-multilane-t10.csv   # the 10-trial run
   if [ -f "$ml" ]; then
     "$B" plot "$ml" -x density_requested -y flow --by bus_fraction --by alpha --dashed bus_fraction=0 \
-      --title "fig:fd_multi_alpha, two lanes, f_{B} = 0.5, L = 500, $win steps (50 trials)" -o "$G/full-multilane$w.svg"
+      --title "fig:fd_multi_alpha, two lanes, f_{B} = 0.5, L = 500, $win steps ($(ntr "$ml") trials)" -o "$G/full-multilane$w.svg"
   else skip "$ml"; fi
 done
 asa=$D/fig-alpha-star-authors.csv
 if [ -f "$asa" ]; then
   "$B" plot "$asa" -x alpha -y speed --by density_requested --logx --no-errors \
-    --title "fig:lambda_crossovers (a) on the authors' grid, f_{B} = 1, L = 500, 1000 + 3000 steps (50 trials)" \
+    --title "fig:lambda_crossovers (a) on the authors' grid, f_{B} = 1, L = 500, 1000 + 3000 steps ($(ntr "$asa") trials)" \
     -o "$G/full-alpha-star-authors.svg"
   "$B" analyze crossover "$asa" -x alpha -y speed --by density_requested -o "$T/a.csv"
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/a.csv" >"$T/af.csv"
   "$B" plot "$T/af.csv" -x density_requested -y x_star --logy --raw --ylabel "α* (midpoint of the speed drop)" \
-    --title "fig:lambda_crossovers (b) on the authors' grid, f_{B} = 1, 1000 + 3000 steps (50 trials)" \
+    --title "fig:lambda_crossovers (b) on the authors' grid, f_{B} = 1, 1000 + 3000 steps ($(ntr "$asa") trials)" \
     -o "$G/full-alpha-star-vs-rho-authors.svg"
 else skip "$asa"; fi
 cap=$D/fig-capacity.csv
 if [ -f "$cap" ]; then
   "$B" plot "$cap" -x capacity -y t_cap --by alpha --by density_requested \
-    --title "fig:time_to_fill, f_{B} = 1, L = 500 (50 trials)" -o "$G/full-time-to-fill.svg"
+    --title "fig:time_to_fill, f_{B} = 1, L = 500 ($(ntr "$cap") trials)" -o "$G/full-time-to-fill.svg"
 else skip "$cap"; fi
