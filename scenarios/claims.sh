@@ -273,14 +273,16 @@ for F in "$DWC" "$DWCA"; do
 done
 [ -n "$DWC$DWCA" ] || row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α; the slope of log α* vs ρ changes" "qualitative" "$nr" "$na" "$na" "—"
 
-# 19. multi-lane jumps
+# 19. multi-lane jumps; 20. the three regions at alpha = 0.1
 for F in "$ML" "$MLA"; do
   [ -n "$F" ] || continue
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
-  cross "$F" -- -x density_requested -y flow --by alpha --where bus_fraction=0.5 >"$T/c"
-  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the flow: $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "see REPRODUCTION.md"
-  p=$(argmax "$F" density_requested flow bus_fraction=0.5 alpha=0.1)
-  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12, 0.12–0.66, > 0.66 ($w)" "boundaries 0.12, 0.66" "flow peak (f_B = 0.5, α = 0.1) at ρ = $p ($(ntr "$F") trials); the regions in REPRODUCTION.md" "$na" "$na" "see REPRODUCTION.md"
+  cross "$F" -- -x density_requested -y speed_bus --by alpha --where bus_fraction=0.5 >"$T/c"
+  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the buses' speed jump (platoon → traffic): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(awk -F'\t' '$1 == 0.001 && $5 == "found" { a = 1 } $1 == 0.01 && $5 == "found" { b = 1 } END { print (a && b) ? "agrees (jumps at 10^-3 and 10^-2)" : "differs" }' "$T/c")"
+  r=$("$B" plot "$F" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
+  l2=$(argmax "$F" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
+  bs=$("$B" plot "$F" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
+  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$na" "$na" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (f_B = 0.5 is ours)"
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$na" "$na" "—"
 
