@@ -8,7 +8,8 @@
 #   DIR/NAME.csv, DIR/NAME-authors.csv   sh scenarios/run-figures.sh DIR   (the CA, every
 #                                        scenarios/fig-*.xml; -authors: 1000 + 3000 steps)
 #   DIR/NAME-t10.csv                     used when DIR/NAME.csv is missing (fig-multilane,
-#                                        fig-dwell-critical, fig-alpha-critical): 10 trials
+#                                        fig-dwell-critical, fig-alpha-critical): 10 trials;
+#                                        fig-multilane-bus-t10.csv: its f_B = 0.5 rows only
 #   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing
 #                                        (REPRODUCTION.md gives the sed lines of both)
 #   DIR/full-bus.csv                     sh scenarios/run-figures.sh DIR paper scenarios/full-bus.xml
@@ -61,7 +62,7 @@ mono() { awk -F'\t' '$5 == "found" { x[++n] = $2 } END { up = 1; dn = 1
 # mean FILE Y [KEY=VALUE...]: "m ± 1.96 s.e. (n)"
 mean() { file=$1; y=$2; shift 2; col "$file" "$y" "$@" | awk '$1 != "" { n++; s += $1; ss += $1 * $1 }
   END { if (n == 0) { printf "—"; exit } m = s / n; v = n > 1 ? (ss - n * m * m) / (n - 1) / n : 0; if (v < 0) v = 0
-        printf "%.4g ± %.2g (%d trials)", m, 1.96 * sqrt(v), n }'; }
+        h = 1.96 * sqrt(v); printf (h >= 10 ? "%.4g ± %.0f (%d trials)" : "%.4g ± %.2g (%d trials)"), m, h, n }'; }
 meanv() { file=$1; y=$2; shift 2; col "$file" "$y" "$@" | awk '$1 != "" { n++; s += $1 } END { if (n) printf "%.10g", s / n }'; }
 # argmax FILE X Y [KEY=VALUE...]: the x of the largest mean y
 argmax() { file=$1; x=$2; y=$3; shift 3
@@ -82,7 +83,7 @@ CRIT=$(f fig-alpha-critical.csv); [ -n "$CRIT" ] || CRIT=$(f fig-alpha-critical-
 CAP=$(f fig-capacity.csv); FB=$(f full-bus.csv)
 DW=$(f fig-dwell.csv); DWA=$(f fig-dwell-authors.csv)
 DWC=$(f fig-dwell-critical.csv); [ -n "$DWC" ] || DWC=$(f fig-dwell-critical-t10.csv); DWCA=$(f fig-dwell-critical-authors.csv)
-ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); MLA=$(f fig-multilane-authors.csv)
+ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus-t10.csv); MLA=$(f fig-multilane-authors.csv)
 WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
@@ -168,9 +169,9 @@ for F in "$SVA" "$SVAA"; do
   c6="${c6:+$c6; }midpoint, 1/20-decade grid, $w: $m"
 done
 sk=$na; si=$na
-[ -n "$SK" ] && sk="midpoint: $(cross "$SK" -- -x alpha -y speed --where density_requested=0.4 | alist "") (6 trials)"
-[ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") (6 trials)"
-row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions)"
+[ -n "$SK" ] && sk="midpoint: $(cross "$SK" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SK") trials)"
+[ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SI") trials)"
+row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (its platoon is slower; COMPARISON.md)"
 
 # 7. no clear transition for rho >= 0.6
 if [ -n "$SVA" ]; then
@@ -226,7 +227,7 @@ if [ -n "$CAP" ]; then
     eval "F=\$C$m"
     [ -n "$F" ] || continue
     ff=$("$B" analyze fit "$F" -x capacity -y t_cap --means 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "r² = %.4f over c = 20, 40, 80; slope %.1f", $h["r2"], $h["slope"] }' || true)
-    if [ $m = K ]; then fk=${ff:-"no fit (buses not all full)"}; else fi2=${ff:-"no fit (buses not all full)"}; fi
+    if [ $m = K ]; then fk=${ff:-"no fit (fewer than 3 capacities)"}; else fi2=${ff:-"no fit (fewer than 3 capacities)"}; fi
   done
   row 12 fig:time_to_fill "T_cap grows linearly with c for every (α, ρ)" "linear" "$r2; $sl (50 trials)" "$fk" "$fi2" "agrees"
   m=$(mean "$CAP" t_cap capacity=40 density_requested=0.4 alpha=0.025118864315095794)
@@ -269,7 +270,10 @@ for F in "$DWC" "$DWCA"; do
   fits=$("$B" analyze fit "$T/df.csv" -x density_requested -y x_star --log10-y --by dwell 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
     { printf "%sT_wait = %s: %.2f [%.2f, %.2f] (%d densities)", (n++ ? "; " : ""), $h["dwell"], $h["slope"], $h["slope_lo"], $h["slope_hi"], $h["n"] }')
   [ -n "$fits" ] || fits="fewer than 3 crossovers per T_wait"
-  row 18 "fig:bus_waiting (b)" "increasing T_wait changes the slope of log α* vs ρ ($w)" "qualitative" "log10 slope: $fits ($(ntr "$F") trials)" "$na" "$na" "see the intervals"
+  v18=$("$B" analyze fit "$T/df.csv" -x density_requested -y x_star --log10-y --by dwell 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    { n++; if (n == 1) { lo1 = $h["slope_lo"]; hi1 = $h["slope_hi"] } lo = $h["slope_lo"]; hi = $h["slope_hi"] }
+    END { if (n < 2) print "—"; else if (lo > hi1 || hi < lo1) print "agrees (the slopes at the smallest and largest T_wait differ beyond their intervals)"; else print "not resolved (the intervals overlap)" }' || true)
+  row 18 "fig:bus_waiting (b)" "increasing T_wait changes the slope of log α* vs ρ ($w)" "qualitative" "log10 slope: $fits ($(ntr "$F") trials)" "$na" "$na" "${v18:-—}"
 done
 [ -n "$DWC$DWCA" ] || row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α; the slope of log α* vs ρ changes" "qualitative" "$nr" "$na" "$na" "—"
 

@@ -63,8 +63,13 @@ for w in "" -authors; do
   else skip "$dwc"; fi
   ml=$D/fig-multilane$w.csv
   [ -f "$ml" ] || [ -n "$w" ] || ml=$D/fig-multilane-t10.csv   # the 10-trial run
+  mlf=$ml
+  if [ ! -f "$ml" ] && [ -z "$w" ] && [ -f "$D/fig-multilane-bus-t10.csv" ] && [ -f "$D/fig-multilane-nasch-t10.csv" ]; then
+    ml=$D/fig-multilane-bus-t10.csv; mlf="$ml $D/fig-multilane-nasch-t10.csv"   # f_B = 0.5, and one f_B = 0 curve
+  fi
   if [ -f "$ml" ]; then
-    "$B" plot "$ml" -x density_requested -y flow --by bus_fraction --by alpha --dashed bus_fraction=0 \
+    # shellcheck disable=SC2086
+    "$B" plot $mlf -x density_requested -y flow --by bus_fraction --by alpha --dashed bus_fraction=0 \
       --title "fig:fd_multi_alpha, two lanes, f_{B} = 0.5, L = 500, $win steps ($(ntr "$ml") trials)" -o "$G/full-multilane$w.svg"
   else skip "$ml"; fi
 done
@@ -93,10 +98,12 @@ if [ -f "$wt" ] && [ -f "$bl" ]; then
     "$B" plot "$wt" "$bl" -x density_requested -y speed --where bus_fraction=$fb --where bus_fraction=0 \
       --by bus_fraction --by stop_spacing --dashed bus_fraction=0 --label bus_fraction=0="NaSch (no buses)" \
       --label bus_fraction=$fb= \
-      --title "fig:fd_stations, f_{B} = $fb, L = 5120, A = 2 ($(ntr "$wt") trials)" -o "$G/full-fd-stations-fB$fb.svg"
+      --title "fig:fd_stations, f_{B} = $fb, L = 5120, A = 2 ($(ntr "$wt") trials)" -o "$G/full-fd-stations-fB$fb.svg" ||
+      echo "figures.sh: no rows for f_B = $fb in $wt, skipped" >&2
   done
   for fb in 1 0.5 0.25 0.03; do
     "$B" plot "$wt" -x density_requested -y wait_mean_min --where bus_fraction=$fb --by stop_spacing --logy \
-      --title "fig:waiting_time, f_{B} = $fb, L = 5120, A = 2 ($(ntr "$wt") trials)" -o "$G/full-waiting-time-fB$fb.svg"
+      --title "fig:waiting_time, f_{B} = $fb, L = 5120, A = 2 ($(ntr "$wt") trials)" -o "$G/full-waiting-time-fB$fb.svg" ||
+      echo "figures.sh: no rows for f_B = $fb in $wt, skipped" >&2
   done
 else skip "$wt or $bl"; fi
