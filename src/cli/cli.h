@@ -5,6 +5,7 @@
 #define BUSCA_CLI_H
 
 #include <signal.h>
+#include <stdio.h>
 #include <stdint.h>
 
 #include "busca_params.h"
@@ -36,6 +37,18 @@ int cli_number(const char *command, const char *name, const char *text, double *
 /* Parses a whole decimal integer in [min, max]; reports and returns 0 on error. */
 int cli_integer(const char *command, const char *name, const char *text, int64_t min,
                 int64_t max, int64_t *out);
+
+/* An unknown option of `command` ("run", "sweep", "bench", "net", "plot",
+ * "analyze", "sumo", "sumo -c", "fcd"): "busca run: unknown option
+ * '--densty': did you mean --density? (see busca run --help)". The
+ * suggestion is the command's option (or parameter flag) nearest to what was
+ * typed (edit distance over the name without "=value", '_' read as '-'),
+ * when it is near and unique; cli_suggest_flag returns it (NULL: none). */
+void cli_unknown_option(const char *command, const char *arg);
+const char *cli_suggest_flag(const char *command, const char *arg);
+
+/* Prints the exit status convention shared by every command, for --help. */
+void cli_print_exit_status(FILE *fp);
 
 /* Prints every parameter flag with its help and default, for --help. */
 void cli_print_param_flags(void);

@@ -264,7 +264,9 @@ static int parse(int argc, char **argv, analyze_opts *o) {
     if (r < 0) return 0;
     if (r > 0) continue;
     if (arg[0] == '-' && arg[1] != '\0') {
-      cli_error(CMD, "unknown option '%s' for %s (see busca analyze --help)", arg, sub);
+      const char *hint = cli_suggest_flag(CMD, arg);
+      cli_error(CMD, "unknown option '%s' for %s%s%s%s (see busca analyze --help)", arg, sub,
+                hint ? ": did you mean " : "", hint ? hint : "", hint ? "?" : "");
       return 0;
     }
     if (!cli_table_input(CMD, arg, &o->data)) return 0;

@@ -15,6 +15,7 @@
 #include <time.h>
 
 #include "busca_batch.h"
+#include "busca_number.h"
 #include "busca_road.h"
 #include "cli.h"
 
@@ -194,9 +195,7 @@ static int parse(int argc, char **argv, bench_opts *o) {
     const char *v;
     int64_t n;
     if ((v = cli_option(CMD, argc, argv, &i, "--seconds", &bad))) {
-      char *end;
-      o->seconds = strtod(v, &end);
-      if (*end || !(o->seconds > 0 && o->seconds <= 600)) {
+      if (!busca_number_parse(v, &o->seconds) || !(o->seconds > 0 && o->seconds <= 600)) {
         cli_error(CMD, "bad value '%s' for --seconds: allowed is a number in (0, 600]", v);
         return 2;
       }
@@ -225,7 +224,7 @@ static int parse(int argc, char **argv, bench_opts *o) {
         return 2;
       }
     } else {
-      if (!bad) cli_error(CMD, "unknown option '%s' (see busca bench --help)", argv[i]);
+      if (!bad) cli_unknown_option(CMD, argv[i]);
       return 2;
     }
     if (bad) return 2;

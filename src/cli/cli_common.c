@@ -10,6 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "busca_number.h"
 #include "cli.h"
 
 void cli_error(const char *command, const char *fmt, ...) {
@@ -59,11 +60,10 @@ int cli_param_flag(const char *command, int argc, char **argv, int *i, busca_par
 }
 
 int cli_number(const char *command, const char *name, const char *text, double *out) {
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  if (end == text || *end || errno || !isfinite(v)) {
-    cli_error(command, "bad value '%s' for %s: allowed is a number", text, name);
+  double v;
+  if (!busca_number_parse(text, &v)) {
+    cli_error(command, "bad value '%s' for %s: allowed is a number (" BUSCA_NUMBER_FORMS ")",
+              text, name);
     return 0;
   }
   *out = v;
@@ -94,6 +94,7 @@ void cli_print_param_flags(void) {
     char value[64];
     const busca_params *src = !strcmp(table[k].key, "arrivals") ? &def : &resolved;
     busca_params_format(src, &table[k], value, sizeof value);
+    if (!strcmp(table[k].key, "bus_fraction")) snprintf(value, sizeof value, "1/lanes");
     char flag[48];
     snprintf(flag, sizeof flag, "%s %s", table[k].flag, table[k].type == BUSCA_PARAM_UPDATE ? "S" : "X");
     printf("  %-22s %s (default %s)\n", flag, table[k].help,
@@ -156,4 +157,150 @@ int cli_state_fits(const busca_params *p, const busca_state *state, busca_diag *
   busca_status st = busca_state_apply(state, road, diag);
   busca_road_destroy(road);
   return st == BUSCA_OK;
+}
+
+/* Did you mean ---------------------------------------------------------------- */
+
+/* Each command's own options (parameter flags are added for run and sumo):
+ * what its --help lists. */
+static const struct {
+  const char *command, *flags;
+  int with_params;
+} command_flags[] = {
+    {"run",
+     "-o --state --trajectory --timeseries --fcd --spacetime --spacetime-bin --spacetime-scale "
+     "--from --to --check --summary --no-summary --help",
+     1},
+    {"sweep", "--output --threads --resume --quiet --dry-run --help", 0},
+    {"bench", "--case --cells --lockstep --seconds --trials --update --help", 0},
+    {"net", "-o --cells --edges --lanes --netconvert --help", 0},
+    {"plot",
+     "-o --output -x -y --by --where --separator --trial-column --table --raw --mean "
+     "--no-errors --dashed --title --xlabel --ylabel --xmin --xmax --ymin --ymax --logx --logy "
+     "--width --height --font-size --format --label --legend --legend-title --name --no-grid "
+     "--no-markers --help",
+     0},
+    {"analyze",
+     "-o --output -x -y --by --where --separator --trial-column --boot --level --log10-x "
+     "--log10-y --means --min-change --rule --seed --threshold --x-scale --xmin --xmax --help",
+     0},
+    {"sumo",
+     "-o -c --car-following --sigma --step-length --fcd --state --gui --quit-on-end "
+     "--keep-files --dry-run --resume --spacetime --spacetime-bin --spacetime-scale --help",
+     1},
+    {"sumo -c",
+     "-o -c --net --routes --additional --lines --bus-types --stops --rates --arrivals-per-hour "
+     "--sidewalk --waiting --headway-stop --replace-stops --bus-lane-changes --car-lane-changes "
+     "--capacity --dwell --a-dec --alpha --seed --steps --transient --trials --sigma "
+     "--step-length --fcd --gui --quit-on-end --keep-files --help",
+     0},
+    {"fcd",
+     "-o --cells --lanes --edges --from --to --timeseries --no-geometry-check --spacetime "
+     "--spacetime-bin --spacetime-scale --help",
+     0},
+};
+
+/* Optimal string alignment distance (edits: insert, delete, substitute,
+ * swap two neighbours), capped at 9. */
+static int edit_distance(const char *a, const char *b) {
+  size_t n = strlen(a), m = strlen(b);
+  if (n > 62 || m > 62) return 9;
+  int d[64][64];
+  for (size_t i = 0; i <= n; ++i) d[i][0] = (int)i;
+  for (size_t j = 0; j <= m; ++j) d[0][j] = (int)j;
+  for (size_t i = 1; i <= n; ++i)
+    for (size_t j = 1; j <= m; ++j) {
+      int cost = a[i - 1] != b[j - 1];
+      int v = d[i - 1][j] + 1;
+      if (d[i][j - 1] + 1 < v) v = d[i][j - 1] + 1;
+      if (d[i - 1][j - 1] + cost < v) v = d[i - 1][j - 1] + cost;
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
+          d[i - 2][j - 2] + 1 < v)
+        v = d[i - 2][j - 2] + 1;
+      d[i][j] = v;
+    }
+  return d[n][m] < 9 ? d[n][m] : 9;
+}
+
+/* How far `typed` (normalised: no "=value", '_' as '-', lower case, a single
+ * leading dash doubled for long names) is from option `flag`. */
+static int flag_distance(const char *typed, const char *flag) {
+  int d = 2 * edit_distance(typed, flag); /* in half edits */
+  size_t n = strlen(typed);
+  /* an abbreviation counts one and a half edits: after a one-edit typo, before two */
+  if (n >= 4 && n < strlen(flag) && !strncmp(flag, typed, n) && d > 3) d = 3;
+  return d;
+}
+
+const char *cli_suggest_flag(const char *command, const char *arg) {
+  static char best[64];
+  char typed[64];
+  size_t k = 0;
+  const char *s = arg;
+  if (s[0] == '-' && s[1] != '-' && strlen(s) > 2) typed[k++] = '-'; /* -density */
+  for (; *s && *s != '=' && k + 1 < sizeof typed; ++s)
+    typed[k++] = *s == '_' ? '-' : (char)((*s >= 'A' && *s <= 'Z') ? *s - 'A' + 'a' : *s);
+  typed[k] = '\0';
+  size_t t = 0;
+  while (t < sizeof command_flags / sizeof command_flags[0] &&
+         strcmp(command_flags[t].command, command))
+    t++;
+  if (t == sizeof command_flags / sizeof command_flags[0]) return NULL;
+  int best_d = 99, ties = 0;
+  best[0] = '\0';
+  /* the command's own options, then the parameter flags */
+  const char *p = command_flags[t].flags;
+  size_t n_params = 0;
+  const busca_param_info *table = busca_params_table(&n_params);
+  if (!command_flags[t].with_params) n_params = 0;
+  size_t param = 0;
+  for (;;) {
+    char flag[64];
+    if (*p) {
+      size_t len = strcspn(p, " ");
+      if (len >= sizeof flag) len = sizeof flag - 1;
+      memcpy(flag, p, len);
+      flag[len] = '\0';
+      p += len;
+      p += strspn(p, " ");
+    } else if (param < n_params) {
+      snprintf(flag, sizeof flag, "%s", table[param++].flag);
+    } else {
+      break;
+    }
+    int d = flag_distance(typed, flag);
+    if (d < best_d) {
+      best_d = d;
+      ties = 1;
+      snprintf(best, sizeof best, "%s", flag);
+    } else if (d == best_d && strcmp(best, flag)) {
+      ties++;
+    }
+  }
+  size_t len = strlen(typed);
+  int limit = 2 * (len <= 4 ? 1 : len <= 8 ? 2 : 3);
+  if (best_d > limit || ties > 1 || !strcmp(best, arg)) return NULL;
+  return best;
+}
+
+void cli_unknown_option(const char *command, const char *arg) {
+  const char *help = !strcmp(command, "sumo -c") ? "sumo -c x" : command;
+  const char *name = !strcmp(command, "sumo -c") ? "sumo" : command;
+  const char *hint = cli_suggest_flag(command, arg);
+  if (hint)
+    cli_error(name, "unknown option '%s': did you mean %s? (see busca %s --help)", arg, hint,
+              help);
+  else
+    cli_error(name, "unknown option '%s' (see busca %s --help)", arg, help);
+}
+
+void cli_print_exit_status(FILE *fp) {
+  fprintf(fp,
+      "\n"
+      "Exit status: 0 done; 2 a bad command line or scenario file (unknown option\n"
+      "or key, bad or missing value, a refused parameter set, a scenario file that\n"
+      "cannot be read); 1 a run-time failure (a data input such as a state, CSV or\n"
+      "FCD file that cannot be read or does not hold what is needed, an output\n"
+      "that cannot be written, a failed run); 128 + N when stopped by signal N\n"
+      "(130 for Ctrl-C).\n");
 }

@@ -11,6 +11,7 @@
 #include "busca_atomic.h"
 #include "busca_csv.h"
 #include "busca_fcd_read.h"
+#include "busca_number.h"
 #include "cli.h"
 #include "cli_spacetime.h"
 
@@ -59,6 +60,7 @@ static void usage(void) {
       "speed,speed_bus,speed_car,speed_ms,speed_bus_ms,speed_car_ms,load_bus (empty =\n"
       "none); load_bus is the mean passengers on board per bus record, from the\n"
       "records' personNumber (written by busca run --fcd and busca sumo --fcd)\n");
+  cli_print_exit_status(stdout);
 }
 
 typedef struct fcd_opts {
@@ -71,10 +73,8 @@ typedef struct fcd_opts {
 
 /* Parses a finite number of seconds for `name`; reports and returns 0 on error. */
 static int parse_seconds(const char *name, const char *text, double *out) {
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  if (end == text || *end != '\0' || !isfinite(v)) {
+  double v;
+  if (!busca_number_parse(text, &v)) {
     cli_error(CMD, "bad %s '%s': allowed is a time in seconds (a finite number)", name, text);
     return 0;
   }
@@ -132,7 +132,7 @@ static int parse(int argc, char **argv, fcd_opts *o) {
       int r = parse_option(argc, argv, &i, o);
       if (r < 0) return 2;
       if (r == 0) {
-        cli_error(CMD, "unknown option '%s' (see busca fcd --help)", argv[i]);
+        cli_unknown_option(CMD, argv[i]);
         return 2;
       }
     } else if (o->file) {

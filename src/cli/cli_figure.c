@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "busca_atomic.h"
+#include "busca_number.h"
 #include "busca_table.h"
 #include "cli.h"
 #include "cli_labels.h"
@@ -35,9 +36,8 @@ static int parse_rule(const char *command, const char *opt, const char *text, in
 }
 
 static int parse_font_size(const char *command, const char *text, double *out) {
-  char *end;
-  double v = strtod(text, &end);
-  if (!*text || *end || !(v >= 4 && v <= 200)) {
+  double v;
+  if (!busca_number_parse(text, &v) || !(v >= 4 && v <= 200)) {
     cli_error(command, "bad value '%s' for --font-size: allowed is a number in [4, 200]", text);
     return 0;
   }

@@ -21,6 +21,7 @@ static void usage(void) {
       "                   runs faster with many short edges)\n"
       "  --netconvert P   netconvert program (default: netconvert on PATH)\n"
       "  -o FILE          the network (written whole or not at all)\n");
+  cli_print_exit_status(stdout);
 }
 
 int cli_net_main(int argc, char **argv) {
@@ -48,7 +49,7 @@ int cli_net_main(int argc, char **argv) {
     } else if ((v = cli_option(CMD, argc, argv, &i, "-o", &bad))) {
       out = v;
     } else {
-      if (!bad) cli_error(CMD, "unknown option '%s' (see busca net --help)", argv[i]);
+      if (!bad) cli_unknown_option(CMD, argv[i]);
       return 2;
     }
     if (bad) return 2;

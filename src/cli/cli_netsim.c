@@ -366,10 +366,11 @@ static int parse(int argc, char **argv, netsim_opts *o) {
     if (r == 0) r = parse_other(argc, argv, &i, o);
     if (r < 0) return EXIT_USAGE;
     if (r == 0) {
-      cli_error(CMD, argv[i][0] == '-' ? "unknown option '%s' (see busca sumo -c x --help)"
-                                       : "unexpected argument '%s': with -c or --net the "
-                                         "scenario is SUMO's, not a busca scenario file",
-                argv[i]);
+      if (argv[i][0] == '-')
+        cli_unknown_option("sumo -c", argv[i]);
+      else
+        cli_error(CMD, "unexpected argument '%s': with -c or --net the scenario is SUMO's, "
+                       "not a busca scenario file", argv[i]);
       return EXIT_USAGE;
     }
   }

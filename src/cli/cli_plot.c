@@ -232,7 +232,7 @@ static int parse(int argc, char **argv, plot_opts *o) {
     if (r < 0) return 0;
     if (r > 0) continue;
     if (arg[0] == '-' && arg[1] != '\0') {
-      cli_error(CMD, "unknown option '%s' (see busca plot --help)", arg);
+      cli_unknown_option(CMD, arg);
       return 0;
     }
     if (!cli_table_input(CMD, arg, &o->data)) return 0;

@@ -2,14 +2,18 @@
  * with optional trajectories, time series, space-time PNG and FCD of the
  * first realisation. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "busca_atomic.h"
 #include "busca_csv.h"
 #include "busca_fcd.h"
 #include "busca_outputs.h"
+#include "busca_reading.h"
+#include "busca_sanity.h"
 #include "busca_run.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
@@ -28,12 +32,21 @@ static void usage(void) {
       "sweeps), then the flags below. Realisation k uses the random stream\n"
       "(seed, k), so it is reproducible and matches the same row of a sweep.\n"
       "\n"
+      "On a terminal it prints a summary instead (the key observables with\n"
+      "units and the state: free flow, platoon or congested); the CSV goes to\n"
+      "-o FILE, or to stdout when stdout is a pipe or a file. Numbers accept\n"
+      "0.3, 1e-4, 10^-1.6 and 1/3.\n"
+      "\n"
       "model parameters:\n");
   cli_print_param_flags();
   printf(
       "\n"
       "outputs:\n"
-      "  -o FILE                result CSV (default stdout)\n"
+      "  -o FILE                result CSV (default: stdout unless it is a terminal;\n"
+      "                         -o - forces stdout)\n"
+      "  --summary              print the summary on stdout also when it is not a\n"
+      "                         terminal (the CSV then needs -o FILE)\n"
+      "  --no-summary           no summary: the CSV on stdout also on a terminal\n"
       "  --state FILE           start from an explicit state: CSV kind,lane,cell,speed\n"
       "                         (kind car|bus|passenger; lanes from 1)\n"
       "  --trajectory FILE      every vehicle at every step: step,id,kind,lane,cell,speed\n"
@@ -49,6 +62,7 @@ static void usage(void) {
       "\n"
       "A file output is replaced whole when the run succeeds (a symlink's target,\n"
       "the link kept); '-', devices and FIFOs are written directly.\n");
+  cli_print_exit_status(stdout);
 }
 
 typedef struct run_opts {
@@ -57,6 +71,7 @@ typedef struct run_opts {
   cli_spacetime spacetime;
   int64_t from, to;
   int check;
+  int summary; /* 1 --summary, -1 --no-summary, 0 as stdout is */
 } run_opts;
 
 /* Applies a scenario file (no sweeps allowed) to o->params. */
@@ -110,6 +125,10 @@ static int parse_output_option(int argc, char **argv, int *i, run_opts *o, int *
     o->check = 1;
     return 1;
   }
+  if (!strcmp(argv[*i], "--summary") || !strcmp(argv[*i], "--no-summary")) {
+    o->summary = argv[*i][2] == 's' ? 1 : -1;
+    return 1;
+  }
   return 0;
 }
 
@@ -135,8 +154,9 @@ static int parse(int argc, char **argv, run_opts *o) {
     if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) return -1;
     if (argv[i][0] == '-') {
       if (takes_value(argv[i])) i++;
-      else if (strcmp(argv[i], "--check") && !strchr(argv[i], '=')) {
-        cli_error(CMD, "unknown option '%s' (see busca run --help)", argv[i]);
+      else if (strcmp(argv[i], "--check") && strcmp(argv[i], "--summary") &&
+               strcmp(argv[i], "--no-summary") && !strchr(argv[i], '=')) {
+        cli_unknown_option(CMD, argv[i]);
         return 2;
       }
     } else {
@@ -158,12 +178,22 @@ static int parse(int argc, char **argv, run_opts *o) {
       if (bad) return 2;
       continue;
     }
-    cli_error(CMD, "unknown option '%s' (see busca run --help)", argv[i]);
+    cli_unknown_option(CMD, argv[i]);
     return 2;
   }
   busca_diag diag;
   if (busca_params_resolve(&o->params, &diag) != BUSCA_OK) {
     cli_error(CMD, "%s", diag.message);
+    return 2;
+  }
+  char warn[1024];
+  if (busca_params_sanity(&o->params, o->state != NULL, warn, sizeof warn, &diag) != BUSCA_OK) {
+    cli_error(CMD, "%s", diag.message);
+    return 2;
+  }
+  if (warn[0]) cli_error(CMD, "warning: %s", warn);
+  if (o->summary > 0 && o->out && !strcmp(o->out, "-")) {
+    cli_error(CMD, "--summary and -o - both write to stdout: give -o FILE for the CSV");
     return 2;
   }
   if (!cli_spacetime_check(CMD, &o->spacetime)) return 2;
@@ -254,8 +284,146 @@ static busca_status outputs_finish(const run_opts *o, run_outputs *out, busca_di
   return st;
 }
 
+/* The summary ------------------------------------------------------------- */
+
+typedef struct acc {
+  double sum, sumsq;
+  int64_t n;
+} acc;
+
+static void acc_add(acc *a, double x) {
+  if (isnan(x)) return;
+  a->sum += x;
+  a->sumsq += x * x;
+  a->n++;
+}
+
+static double acc_mean(const acc *a) { return a->n ? a->sum / (double)a->n : NAN; }
+
+/* Standard error of the mean over realisations (NaN for fewer than two). */
+static double acc_se(const acc *a) {
+  if (a->n < 2) return NAN;
+  double m = acc_mean(a);
+  double var = (a->sumsq - (double)a->n * m * m) / (double)(a->n - 1);
+  return var > 0 ? sqrt(var / (double)a->n) : 0.0;
+}
+
+enum {
+  S_VEHICLES, S_BUSES, S_DENSITY, S_FLOW, S_SPEED, S_SPEED_BUS, S_SPEED_CAR, S_BOARDED,
+  S_WAIT_MEAN, S_WAIT_MEDIAN, S_STILL_WAITING, S_HEADWAYS, S_HEADWAY_MEAN, S_HEADWAY_CV,
+  S_FULL_BUSES, S_LANE_CHANGES, S_COUNT
+};
+
+typedef struct summary {
+  acc v[S_COUNT];
+  int64_t readings[BUSCA_READING_COUNT];
+  int64_t trials;
+} summary;
+
+static void summary_add(summary *s, const busca_params *p, const busca_observables *o) {
+  const double x[S_COUNT] = {
+      (double)o->vehicles, (double)o->buses, o->density, o->flow, o->speed, o->speed_bus,
+      o->speed_car, (double)o->boarded, o->wait_mean, o->wait_median, (double)o->still_waiting,
+      (double)o->bus_headways, o->headway_mean, o->headway_cv, (double)o->full_buses,
+      (double)o->lane_changes};
+  for (int k = 0; k < S_COUNT; ++k) acc_add(&s->v[k], x[k]);
+  s->readings[busca_reading_of(p, o)]++;
+  s->trials++;
+}
+
+/* "0.5028" or "0.5028 +- 0.0012" (mean, standard error over realisations). */
+static const char *value(const summary *s, int k, char *buf, size_t size) {
+  double m = acc_mean(&s->v[k]), se = acc_se(&s->v[k]);
+  const char *f = fabs(m) >= 1e4 ? "%.0f" : "%.4g";
+  int n = 0;
+  if (isnan(m)) n = snprintf(buf, size, "-");
+  else n = snprintf(buf, size, f, m);
+  if (!isnan(m) && !isnan(se) && se > 0 && n > 0 && (size_t)n < size)
+    snprintf(buf + n, size - (size_t)n, fabs(se) >= 1e4 ? " \xc2\xb1 %.0f" : " \xc2\xb1 %.2g",
+             se);
+  return buf;
+}
+
+static void summary_print(const run_opts *o, const summary *s, FILE *fp) {
+  const busca_params *p = &o->params;
+  const busca_road_def *d = &p->road;
+  char a[64], b[64];
+  /* units: 1 cell = 5.5 m, 1 step = 1.65 s, so 1 cell/step = 12 km/h */
+  const double kmh = BUSCA_CELL_METRES / BUSCA_STEP_SECONDS * 3.6;
+  const double per_hour = 3600.0 / BUSCA_STEP_SECONDS;
+  char cap[32];
+  if (d->capacity) snprintf(cap, sizeof cap, "%d", d->capacity);
+  else snprintf(cap, sizeof cap, "inf");
+  fprintf(fp,
+          "busca run: %lld realisation%s of L = %d cells x %d lane%s, rho = %g, f_B = %g, "
+          "alpha = %g, d = %d, c = %s\n"
+          "           (%lld transient + %lld measured steps of 1.65 s, seed %llu%s)\n\n",
+          (long long)s->trials, s->trials == 1 ? "" : "s", d->cells, d->lanes,
+          d->lanes == 1 ? "" : "s", d->density, d->bus_fraction, d->alpha, d->stop_spacing, cap,
+          (long long)p->transient, (long long)p->steps, (unsigned long long)p->seed,
+          s->trials > 1 ? "; mean \xc2\xb1 standard error over realisations" : "");
+  double buses = acc_mean(&s->v[S_BUSES]), vehicles = acc_mean(&s->v[S_VEHICLES]);
+  fprintf(fp, "  vehicles      %s (%s buses); realised density %s per cell\n",
+          value(s, S_VEHICLES, a, sizeof a), value(s, S_BUSES, b, sizeof b),
+          value(s, S_DENSITY, (char[64]){0}, 64));
+  double flow = acc_mean(&s->v[S_FLOW]);
+  fprintf(fp, "  flow          %s vehicles per cell per step (%.4g vehicles/h per lane)\n",
+          value(s, S_FLOW, a, sizeof a), flow * per_hour);
+  double v_free = (double)d->vmax - d->p_slow;
+  fprintf(fp, "  mean speed    %s cells/step (%.4g km/h; free speed vmax - p_slow = %g = %.3g km/h)\n",
+          value(s, S_SPEED, a, sizeof a), acc_mean(&s->v[S_SPEED]) * kmh, v_free, v_free * kmh);
+  if (buses > 0 && buses < vehicles) {
+    fprintf(fp, "  bus speed     %s cells/step (%.4g km/h)\n", value(s, S_SPEED_BUS, a, sizeof a),
+            acc_mean(&s->v[S_SPEED_BUS]) * kmh);
+    fprintf(fp, "  car speed     %s cells/step (%.4g km/h)\n", value(s, S_SPEED_CAR, a, sizeof a),
+            acc_mean(&s->v[S_SPEED_CAR]) * kmh);
+  }
+  if (s->v[S_HEADWAY_CV].n > 0)
+    fprintf(fp,
+            "  bus headways  CV %s (0 regular, 1 random, > 1 bunched), mean %s steps (%.4g s)\n",
+            value(s, S_HEADWAY_CV, a, sizeof a), value(s, S_HEADWAY_MEAN, b, sizeof b),
+            acc_mean(&s->v[S_HEADWAY_MEAN]) * BUSCA_STEP_SECONDS);
+  if (buses > 0) {
+    double wm = acc_mean(&s->v[S_WAIT_MEAN]), wq = acc_mean(&s->v[S_WAIT_MEDIAN]);
+    fprintf(fp, "  passengers    %s boarded, %s still waiting at the end\n",
+            value(s, S_BOARDED, a, sizeof a), value(s, S_STILL_WAITING, b, sizeof b));
+    if (!isnan(wm))
+      fprintf(fp, "  waiting time  mean %s steps (%.4g min), median %s steps (%.4g min)\n",
+              value(s, S_WAIT_MEAN, a, sizeof a), wm * BUSCA_STEP_SECONDS / 60.0,
+              value(s, S_WAIT_MEDIAN, b, sizeof b), wq * BUSCA_STEP_SECONDS / 60.0);
+    if (d->capacity)
+      fprintf(fp, "  full buses    %s at the end\n", value(s, S_FULL_BUSES, a, sizeof a));
+  }
+  if (d->lanes > 1)
+    fprintf(fp, "  lane changes  %s\n", value(s, S_LANE_CHANGES, a, sizeof a));
+  /* the state: the reading of each realisation */
+  int top = 0;
+  for (int r = 1; r < BUSCA_READING_COUNT; ++r)
+    if (s->readings[r] > s->readings[top]) top = r;
+  fprintf(fp, "\n  state: %s", busca_reading_name((busca_reading)top));
+  if (s->trials > 1 && s->readings[top] == s->trials) {
+    fprintf(fp, " (all %lld realisations)", (long long)s->trials);
+  } else if (s->trials > 1) {
+    fprintf(fp, " (");
+    int first = 1;
+    for (int r = 0; r < BUSCA_READING_COUNT; ++r) {
+      if (!s->readings[r]) continue;
+      fprintf(fp, "%s%s %lld", first ? "" : ", ", busca_reading_name((busca_reading)r),
+              (long long)s->readings[r]);
+      first = 0;
+    }
+    fprintf(fp, " of %lld realisations)", (long long)s->trials);
+  }
+  fprintf(fp, ": %s\n\n", busca_reading_meaning((busca_reading)top));
+  if (o->out)
+    fprintf(fp, "CSV (one row per realisation, every column): %s\n",
+            !strcmp(o->out, "-") ? "stdout" : o->out);
+  else
+    fprintf(fp, "CSV not written: add -o FILE, or pipe the output (busca run ... > run.csv)\n");
+}
+
 static busca_status run_trials(const run_opts *o, const busca_state *state, busca_atomic *csv,
-                               busca_diag *diag) {
+                               summary *sum, busca_diag *diag) {
   const busca_params *p = &o->params;
   run_outputs out;
   memset(&out, 0, sizeof out);
@@ -263,8 +431,8 @@ static busca_status run_trials(const run_opts *o, const busca_state *state, busc
   cli_progress_init(&out.progress);
   out.step_total = (double)(p->transient + p->steps) * p->trials;
   busca_run_hooks progress = {&out, progress_hook};
-  FILE *fp = busca_atomic_file(csv);
-  if (st == BUSCA_OK) st = busca_csv_write_header(fp);
+  FILE *fp = csv ? busca_atomic_file(csv) : NULL;
+  if (st == BUSCA_OK && fp) st = busca_csv_write_header(fp);
   for (int32_t trial = 0; trial < p->trials && st == BUSCA_OK; ++trial) {
     busca_hook_list list = trial == 0 ? out.list : (busca_hook_list){0};
     if (out.progress.enabled) busca_hook_list_add(&list, progress, diag);
@@ -274,6 +442,8 @@ static busca_status run_trials(const run_opts *o, const busca_state *state, busc
     st = busca_run_realisation(p, trial, state, &hooks, o->check, &obs, diag);
     if (st == BUSCA_OK && trial == 0) st = outputs_finish(o, &out, diag);
     if (st != BUSCA_OK) break;
+    summary_add(sum, p, &obs);
+    if (!fp) continue;
     busca_csv_row row = {"ca", "nasch", 1.65, 0, trial, p, &obs};
     st = busca_csv_write_row(fp, &row);
     if (st != BUSCA_OK)
@@ -304,19 +474,37 @@ int cli_run_main(int argc, char **argv) {
     busca_state_free(&state);
     return 1;
   }
-  busca_atomic *csv = busca_atomic_open(o.out ? o.out : "-", &diag);
-  if (!csv) {
-    cli_error(CMD, "%s", diag.message);
-    busca_state_free(&state);
-    return 1;
+  /* the summary on a terminal (or with --summary); the CSV to -o, or to a
+   * stdout that is not a terminal */
+  int to_stdout = o.out && !strcmp(o.out, "-");
+  int show = o.summary > 0 || (o.summary == 0 && !to_stdout && isatty(STDOUT_FILENO));
+  busca_atomic *csv = NULL;
+  if (o.out || !show) {
+    csv = busca_atomic_open(o.out ? o.out : "-", &diag);
+    if (!csv) {
+      cli_error(CMD, "%s", diag.message);
+      busca_state_free(&state);
+      return 1;
+    }
   }
-  busca_status st = run_trials(&o, o.state ? &state : NULL, csv, &diag);
-  if (st == BUSCA_OK) st = busca_atomic_commit(csv, &diag);
-  else busca_atomic_abort(csv);
+  summary sum;
+  memset(&sum, 0, sizeof sum);
+  busca_status st = run_trials(&o, o.state ? &state : NULL, csv, &sum, &diag);
+  if (csv) {
+    if (st == BUSCA_OK) st = busca_atomic_commit(csv, &diag);
+    else busca_atomic_abort(csv);
+  }
   busca_state_free(&state);
   if (st != BUSCA_OK) {
     cli_error(CMD, "%s", diag.message[0] ? diag.message : busca_status_str(st));
     return 1;
+  }
+  if (show) {
+    summary_print(&o, &sum, stdout);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+      cli_error(CMD, "cannot write the summary to stdout: %s", strerror(errno));
+      return 1;
+    }
   }
   return 0;
 }

@@ -120,6 +120,7 @@ static void usage(void) {
       "Ctrl-C (SIGINT) or SIGTERM stops after the current realisation, keeps\n"
       "FILE.partial and exits with 130 (143); run the same command to continue.\n"
       "The resume check compares the CSV's parameter columns: --sigma is not one.\n");
+  cli_print_exit_status(stdout);
 }
 
 typedef struct override {
@@ -338,7 +339,7 @@ static int scan_args(int argc, char **argv, sumo_opts *o) {
     if (argv[i][0] == '-') {
       if (takes_value(argv[i])) i++;
       else if (!is_flag_option(argv[i]) && !strchr(argv[i], '=')) {
-        cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
+        cli_unknown_option(CMD, argv[i]);
         return EXIT_USAGE;
       }
     } else if (o->scenario) {
@@ -375,7 +376,7 @@ static int parse(int argc, char **argv, sumo_opts *o) {
       if (bad) return EXIT_USAGE;
       continue;
     }
-    cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
+    cli_unknown_option(CMD, argv[i]);
     return EXIT_USAGE;
   }
   if (o->out && !strcmp(o->out, "-")) o->out = NULL;

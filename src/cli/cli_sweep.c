@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "busca_csv.h"
+#include "busca_sanity.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_sweep.h"
@@ -111,6 +112,7 @@ static void usage(FILE *fp) {
           busca_sweep_online_cpus());
   for (size_t k = 0; k < n; k++)
     fprintf(fp, "  %-13s %s; %s\n", t[k].key, t[k].help, t[k].allowed);
+  cli_print_exit_status(fp);
 }
 
 static int parse_threads(const char *s, int *out) {
@@ -174,7 +176,7 @@ static int parse_args(int argc, char **argv, options *o) {
     } else if ((v = option_value(argc, argv, &i, "--threads", "-j", &matched)) || matched) {
       if (!v || !parse_threads(v, &o->threads)) return 0;
     } else {
-      report("unknown option '%s' (see busca sweep --help)", a);
+      cli_unknown_option("sweep", a);
       return 0;
     }
   }
@@ -222,13 +224,22 @@ static int check_points(const busca_scenario *sc) {
       return 0;
     }
   }
-  size_t points = busca_scenario_points(sc);
+  size_t points = busca_scenario_points(sc), warned = 0;
+  char first_warning[1024] = "";
   for (size_t k = 0; k < points; k++) {
     busca_params p;
     busca_diag d;
     busca_diag_clear(&d);
+    char warn[512];
     busca_status st = busca_scenario_point_params(sc, k, &p, &d);
     if (st == BUSCA_OK) st = busca_params_resolve(&p, &d);
+    /* refused: no vehicles; warned: a stop spacing that does not divide L... */
+    if (st == BUSCA_OK) st = busca_params_sanity(&p, 0, warn, sizeof warn, &d);
+    if (st == BUSCA_OK && warn[0] && warned++ == 0) {
+      char where[512];
+      describe_point(sc, k, where, sizeof where);
+      snprintf(first_warning, sizeof first_warning, "point %zu%s: %s", k, where, warn);
+    }
     if (st != BUSCA_OK) {
       char where[512];
       describe_point(sc, k, where, sizeof where);
@@ -237,6 +248,9 @@ static int check_points(const busca_scenario *sc) {
       return 0;
     }
   }
+  if (warned)
+    report("warning: %s%s", first_warning,
+           warned > 1 ? " (and more points: see --dry-run)" : "");
   return 1;
 }
 
@@ -255,6 +269,24 @@ static int dry_run(const busca_scenario *sc) {
   printf("%s: %zu points x %d trials = %lld realisations, %.3g vehicle-updates\n",
          sc->source, points, (int)sc->base.trials,
          (long long)points * (long long)sc->base.trials, updates);
+  /* every axis's values, in grid order (the last varies fastest) */
+  for (size_t a = 0; a < sc->n_axes; a++) {
+    printf("  %s (%zu):", sc->axes[a].key, sc->axes[a].n_values);
+    for (size_t v = 0; v < sc->axes[a].n_values; v++) printf(" %s", sc->axes[a].values[v]);
+    putchar('\n');
+  }
+  /* the warnings of every point */
+  for (size_t k = 0; k < points; k++) {
+    busca_params p;
+    char warn[512];
+    if (busca_scenario_point_params(sc, k, &p, NULL) != BUSCA_OK ||
+        busca_params_resolve(&p, NULL) != BUSCA_OK ||
+        busca_params_sanity(&p, 0, warn, sizeof warn, NULL) != BUSCA_OK || !warn[0])
+      continue;
+    char where[512];
+    describe_point(sc, k, where, sizeof where);
+    printf("  warning: point %zu%s: %s\n", k, where, warn);
+  }
   return fflush(stdout) == 0 ? BUSCA_SWEEP_EXIT_OK : BUSCA_SWEEP_EXIT_FAILURE;
 }
 
@@ -439,7 +471,7 @@ static int open_output(const options *o, const busca_scenario *sc, int64_t total
 }
 
 static int sweep_scenario(const options *o, const busca_scenario *sc) {
-  if (!check_points(sc)) return BUSCA_SWEEP_EXIT_FAILURE;
+  if (!check_points(sc)) return BUSCA_SWEEP_EXIT_USAGE; /* the scenario is refused: 2 */
   if (o->dry_run) return dry_run(sc);
   int64_t total = (int64_t)busca_scenario_points(sc) * sc->base.trials;
   cli c = {sc, stdout, NULL, "stdout", 0, 0, 0};
@@ -466,7 +498,7 @@ int cli_sweep_main(int argc, char **argv) {
   if (busca_scenario_read(o.scenario, &sc, &d) != BUSCA_OK) {
     report("%s", d.message);
     busca_scenario_free(&sc);
-    return BUSCA_SWEEP_EXIT_FAILURE;
+    return BUSCA_SWEEP_EXIT_USAGE; /* the scenario named is missing or wrong: 2 */
   }
   int rc = sweep_scenario(&o, &sc);
   busca_scenario_free(&sc);

@@ -20,8 +20,8 @@ extern "C" {
 /* Exit codes of cli_sweep_main. */
 enum {
   BUSCA_SWEEP_EXIT_OK = 0,
-  BUSCA_SWEEP_EXIT_FAILURE = 1,   /* bad scenario, I/O or run error */
-  BUSCA_SWEEP_EXIT_USAGE = 2,     /* bad command line */
+  BUSCA_SWEEP_EXIT_FAILURE = 1,   /* I/O or run error */
+  BUSCA_SWEEP_EXIT_USAGE = 2,     /* bad command line or scenario file */
   BUSCA_SWEEP_EXIT_INTERRUPTED = 130 /* 128 + SIGINT (143 for SIGTERM) */
 };
 

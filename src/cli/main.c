@@ -21,10 +21,21 @@ static const char usage[] =
     "  sumo     the CA's bus rules on SUMO vehicles (coupled run)\n"
     "  fcd      flow, speeds and a space-time diagram from an FCD file\n"
     "\n"
-    "With no arguments, `busca run` runs the built-in default scenario.\n";
+    "`busca` alone prints this help. `busca run` runs the built-in default\n"
+    "scenario (MODEL.md's defaults); on a terminal it prints a summary, to a\n"
+    "pipe or with -o FILE it writes the CSV.\n"
+    "\n"
+    "Exit status, every command: 0 done, 2 a bad command line or input (unknown\n"
+    "option, bad value, refused scenario), 1 a run-time failure (a file that\n"
+    "cannot be read or written, a failed simulation), 128 + signal when\n"
+    "interrupted. Misspelt options get a suggestion; numbers accept 0.3, 1e-4,\n"
+    "10^-1.6 and 1/3.\n";
 
 static int dispatch(int argc, char **argv) {
-  if (argc < 2) return cli_run_main(1, (char *[]){"run", NULL});
+  if (argc < 2) {
+    fputs(usage, stdout);
+    return 0;
+  }
   const char *cmd = argv[1];
   if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
     fputs(usage, stdout);

@@ -35,6 +35,12 @@ size_t busca_csv_format_double(double x, char buf[BUSCA_CSV_DOUBLE_MAX]) {
   return (size_t)n;
 }
 
+size_t busca_csv_format_measured(double x, char buf[BUSCA_CSV_DOUBLE_MAX]) {
+  if (isnan(x) || isinf(x)) return busca_csv_format_double(x, buf);
+  if (x == 0) x = 0; /* no "-0" */
+  return (size_t)snprintf(buf, BUSCA_CSV_DOUBLE_MAX, "%.10g", x);
+}
+
 /* Bounded appender with snprintf semantics -------------------------------- */
 
 typedef struct out {
@@ -96,6 +102,14 @@ static void field_double(out *o, double x) {
   put(o, b, busca_csv_format_double(x, b));
 }
 
+/* A measured value: at most 10 significant digits. */
+static void field_measured(out *o, double x) {
+  sep(o);
+  if (isnan(x)) return;
+  char b[BUSCA_CSV_DOUBLE_MAX];
+  put(o, b, busca_csv_format_measured(x, b));
+}
+
 static void field_int(out *o, int64_t v) {
   sep(o);
   char b[24];
@@ -144,28 +158,28 @@ static double minutes(double steps) { return steps * BUSCA_STEP_SECONDS / 60.0; 
 static void row_observables(out *o, const busca_observables *v, int lanes) {
   field_int(o, v->vehicles);
   field_int(o, v->buses);
-  field_double(o, v->density);
-  field_double(o, v->flow);
+  field_measured(o, v->density);
+  field_measured(o, v->flow);
   for (int l = 0; l < BUSCA_MAX_LANES; ++l)
-    field_double(o, l < lanes ? v->flow_lane[l] : NAN);
-  field_double(o, v->speed);
-  field_double(o, v->speed_bus);
-  field_double(o, v->speed_car);
+    field_measured(o, l < lanes ? v->flow_lane[l] : NAN);
+  field_measured(o, v->speed);
+  field_measured(o, v->speed_bus);
+  field_measured(o, v->speed_car);
   field_int(o, v->boarded);
-  field_double(o, v->wait_mean);
-  field_double(o, v->wait_median);
-  field_double(o, v->wait_q1);
-  field_double(o, v->wait_q3);
+  field_measured(o, v->wait_mean);
+  field_measured(o, v->wait_median);
+  field_measured(o, v->wait_q1);
+  field_measured(o, v->wait_q3);
   field_int_or_missing(o, v->wait_max);
-  field_double(o, minutes(v->wait_mean));
-  field_double(o, minutes(v->wait_median));
+  field_measured(o, minutes(v->wait_mean));
+  field_measured(o, minutes(v->wait_median));
   field_int(o, v->spawned);
   field_int(o, v->still_waiting);
   field_int(o, v->full_buses);
   field_int_or_missing(o, v->t_cap);
   field_int(o, v->bus_headways);
-  field_double(o, v->headway_mean);
-  field_double(o, v->headway_cv);
+  field_measured(o, v->headway_mean);
+  field_measured(o, v->headway_cv);
   field_int(o, v->lane_changes);
 }
 

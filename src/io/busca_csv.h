@@ -6,9 +6,11 @@
  * point, trial, then every busca_params_table() entry (its `column` name,
  * table order, busca_params_format values), then the observables (see
  * busca_csv_header_format). Missing values (NaN, t_cap or wait_max -1, lanes
- * beyond N) are empty fields, which pandas and R read as NaN/NA. Doubles are
- * written in the shortest of %.15g/%.16g/%.17g that reads back exactly
- * (C locale assumed: the library never calls setlocale). Lines end in "\n".
+ * beyond N) are empty fields, which pandas and R read as NaN/NA. Parameter
+ * doubles are written in the shortest of %.15g/%.16g/%.17g that reads back
+ * exactly, measured doubles with at most 10 significant digits
+ * (busca_csv_format_measured; C locale assumed: the library never calls
+ * setlocale). Lines end in "\n".
  *
  * Reader: RFC 4180 with the usual leniencies: LF or CRLF line ends, quoted
  * fields with "" for a quote (and newlines inside), a last line without a
@@ -37,6 +39,12 @@ enum { BUSCA_CSV_DOUBLE_MAX = 32 };
 /* Shortest decimal that strtod reads back as exactly x ("0.1", "1e-05",
  * "inf", "nan"); returns the length. buf needs BUSCA_CSV_DOUBLE_MAX bytes. */
 size_t busca_csv_format_double(double x, char buf[BUSCA_CSV_DOUBLE_MAX]);
+
+/* A measured value with at most 10 significant digits ("%.10g": 0.50281,
+ * 195.4837377, 1.66375), trailing zeros dropped; "inf"/"nan" as above.
+ * Parameters are written shortest-exact (busca_csv_format_double), every
+ * measured column of every CSV busca writes this way. */
+size_t busca_csv_format_measured(double x, char buf[BUSCA_CSV_DOUBLE_MAX]);
 
 /* Writes s as one CSV text field (RFC 4180: quoted, with quotes doubled,
  * when it holds a comma, quote or line end); no separator. */

@@ -100,7 +100,7 @@ static char *put_int(char *p, int64_t v) {
 
 static char *put_double(char *p, double x) {
   char b[BUSCA_CSV_DOUBLE_MAX];
-  size_t n = busca_csv_format_double(x, b);
+  size_t n = busca_csv_format_measured(x, b);
   memcpy(p, b, n);
   return p + n;
 }

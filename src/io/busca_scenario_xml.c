@@ -23,6 +23,7 @@
 #include <libxml/xmlerror.h>
 
 #include "busca_csv.h"
+#include "busca_number.h"
 #include "busca_xml_errors.h"
 
 typedef struct parse_ctx {
@@ -113,12 +114,10 @@ static busca_status set_fixed(parse_ctx *pc, const char *key, const char *value,
 
 static busca_status parse_number(const parse_ctx *pc, const char *attr, const char *s,
                                  int line, double *out) {
-  char *end = NULL;
-  errno = 0;
-  double v = strtod(s, &end);
-  while (end && (*end == ' ' || *end == '\t')) ++end;
-  if (end == s || *end != '\0' || !isfinite(v) || errno == ERANGE)
-    return fail(pc, BUSCA_ERR_INVALID, line, "bad value '%s' for %s: allowed is a finite number",
+  double v;
+  if (!busca_number_parse(s, &v))
+    return fail(pc, BUSCA_ERR_INVALID, line,
+                "bad value '%s' for %s: allowed is a finite number (" BUSCA_NUMBER_FORMS ")",
                 s, attr);
   *out = v;
   return BUSCA_OK;
@@ -198,7 +197,7 @@ static busca_status values_list(const parse_ctx *pc, busca_scenario_axis *axis,
 
 static busca_status linear_range(const parse_ctx *pc, busca_scenario_axis *axis,
                                  const sweep_attrs *s, int line) {
-  double from, to, step;
+  double from = 0, to = 0, step = 0;
   busca_status st = parse_number(pc, "from", s->from, line, &from);
   if (st == BUSCA_OK) st = parse_number(pc, "to", s->to, line, &to);
   if (st == BUSCA_OK) st = parse_number(pc, "step", s->step, line, &step);
@@ -214,6 +213,26 @@ static busca_status linear_range(const parse_ctx *pc, busca_scenario_axis *axis,
                 axis->key, BUSCA_SCENARIO_MAX_VALUES);
   size_t n = (size_t)floor(x + 1e-9) + 1, cap = 0;
   char buf[BUSCA_CSV_DOUBLE_MAX];
+  if (fabs(x - round(x)) > 1e-9 * (fabs(x) > 1 ? fabs(x) : 1)) {
+    /* 'to' is not on the grid: say which values it would give, and refuse */
+    char list[160], last[BUSCA_CSV_DOUBLE_MAX];
+    size_t len = 0;
+    list[0] = '\0';
+    for (size_t i = 0; i < n && len < sizeof list; ++i) {
+      if (n > 6 && i == 3) {
+        len += (size_t)snprintf(list + len, sizeof list - len, ", ...");
+        i = n - 2;
+        continue;
+      }
+      grid_value(from + (double)i * step, buf);
+      len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", i ? ", " : "", buf);
+    }
+    grid_value(from + (double)(n - 1) * step, last);
+    return fail(pc, BUSCA_ERR_INVALID, line,
+                "sweep '%s' from %s to %s step %s does not land on %s (it gives %s): allowed "
+                "is a step that divides to - from (e.g. to=\"%s\"), or values=\"...\"",
+                axis->key, s->from, s->to, s->step, s->to, list, last);
+  }
   for (size_t i = 0; i < n && st == BUSCA_OK; ++i) {
     grid_value(from + (double)i * step, buf);
     st = add_value(pc, axis, &cap, buf, line);
@@ -223,7 +242,7 @@ static busca_status linear_range(const parse_ctx *pc, busca_scenario_axis *axis,
 
 static busca_status log_range(const parse_ctx *pc, busca_scenario_axis *axis,
                               const sweep_attrs *s, int line) {
-  double from, to, count;
+  double from = 0, to = 0, count = 0;
   busca_status st = parse_number(pc, "log10-from", s->lfrom, line, &from);
   if (st == BUSCA_OK) st = parse_number(pc, "log10-to", s->lto, line, &to);
   if (st == BUSCA_OK) st = parse_number(pc, "count", s->count, line, &count);

@@ -2,6 +2,8 @@
  * and the arrivals/alpha resolution. Each parameter is declared once. */
 #include "busca_params.h"
 
+#include "busca_number.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,6 +15,7 @@ busca_params busca_params_default(void) {
   memset(&p, 0, sizeof p);
   p.road = busca_road_def_default();
   p.road.alpha = NAN;
+  p.road.bus_fraction = NAN; /* unset: min(1, 1/lanes), so any --lanes runs */
   p.arrivals = NAN;
   p.transient = 3000;
   p.steps = 3000;
@@ -93,16 +96,8 @@ static int in_range(const busca_param_info *info, double x) {
   return 1;
 }
 
-/* Parses a whole string as a finite double. */
-static int parse_double(const char *s, double *out) {
-  char *end;
-  errno = 0;
-  double x = strtod(s, &end);
-  while (*end == ' ' || *end == '\t') end++;
-  if (end == s || *end || errno == ERANGE || !isfinite(x)) return 0;
-  *out = x;
-  return 1;
-}
+/* Parses a whole string as a finite number (busca_number.h: also 10^E, A/B). */
+static int parse_double(const char *s, double *out) { return busca_number_parse(s, out); }
 
 /* Parses an integer, also written as an integral number like 1e4. */
 static int parse_integer(const char *s, double *out) {
@@ -266,6 +261,7 @@ busca_status busca_params_resolve(busca_params *p, busca_diag *diag) {
     if (isnan(d->alpha)) d->alpha = busca_road_def_default().alpha;
     p->arrivals = d->alpha * (double)d->cells / (double)d->stop_spacing;
   }
+  if (isnan(d->bus_fraction)) d->bus_fraction = d->lanes > 1 ? 1.0 / d->lanes : 1.0;
   if (p->trials < 1)
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
                           "bad value %d for trials: allowed is an integer >= 1", p->trials);

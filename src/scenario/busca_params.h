@@ -16,7 +16,8 @@ extern "C" {
 #endif
 
 typedef struct busca_params {
-  busca_road_def road; /* road.alpha is NaN until resolved when unset */
+  busca_road_def road; /* road.alpha and road.bus_fraction are NaN until
+                          resolved when unset */
   double arrivals;     /* A = alpha L / d per step; NaN when unset */
   int64_t transient;   /* T_tau, steps before measuring (default 3000) */
   int64_t steps;       /* T, measured steps (default 3000) */
@@ -24,7 +25,9 @@ typedef struct busca_params {
   uint64_t seed;       /* scenario seed (default 1) */
 } busca_params;
 
-/* MODEL.md defaults; alpha and arrivals unset (alpha resolves to 0.01). */
+/* MODEL.md defaults; alpha, arrivals and bus_fraction unset (alpha resolves
+ * to 0.01, bus_fraction to min(1, 1/lanes): all buses on one lane, the
+ * most that fits in lane 1). */
 busca_params busca_params_default(void);
 
 typedef enum busca_param_type {
@@ -66,7 +69,8 @@ busca_status busca_params_set(busca_params *p, const char *key, const char *valu
 void busca_params_format(const busca_params *p, const busca_param_info *info,
                          char *buf, size_t size);
 
-/* Resolves alpha from arrivals (alpha = A d / L) or the default, and checks
+/* Resolves alpha from arrivals (alpha = A d / L) or the default, an unset
+ * bus_fraction to min(1, 1/lanes), and checks
  * every field and cross-field rule (f_B <= 1/N, alpha <= 1, not both alpha
  * and arrivals). After success road.alpha and arrivals are both set. */
 busca_status busca_params_resolve(busca_params *p, busca_diag *diag);

@@ -1,7 +1,8 @@
 # Command-line tests: the busca command as a user runs it (exit codes, one-
 # line errors, no half-written outputs, determinism, stored answers).
 set(BUSCA_CLI_CASES
-  help default_run scenario_run bad_values bad_files no_partial_output
+  help no_args default_run summary numbers did_you_mean exit_codes degenerate
+  scenario_run bad_values bad_files no_partial_output
   determinism state_run outputs spacetime sweep_threads regression full_bus bench_cases)
 foreach(case IN LISTS BUSCA_CLI_CASES)
   add_test(NAME cli_${case}

@@ -17,13 +17,179 @@ help)
   "$B" --help | grep -q "commands:" || fail "busca --help lists no commands"
   expect_error "unknown command 'frobnicate'" "$B" frobnicate
   ;;
+no_args)
+  # busca alone prints the help on stdout and exits 0 (it runs nothing)
+  "$B" >h.txt 2>e.txt || fail "busca with no arguments exited $?"
+  grep -q "^commands:" h.txt || fail "busca alone prints no help"
+  [ ! -s e.txt ] || fail "busca alone wrote to stderr: $(cat e.txt)"
+  "$B" --help >h2.txt && cmp -s h.txt h2.txt || fail "busca alone differs from busca --help"
+  grep -q "Exit status" h.txt || fail "busca --help states no exit status"
+  echo "ok: busca alone prints its help, exit 0"
+  ;;
 default_run)
-  "$B" >d.csv || fail "busca with no arguments failed"
+  # stdout not a terminal: the CSV, as before
+  "$B" run >d.csv || fail "busca run failed"
   [ "$(wc -l <d.csv)" -eq 2 ] || fail "default run: expected header + 1 row"
   head -1 d.csv | grep -q "^model,car_following,step_length,point,trial,cells" || fail "header"
   [ "$(column d.csv density 1)" = "0.2" ] || fail "realised density $(column d.csv density 1)"
   [ "$(column d.csv vehicles 1)" = "100" ] || fail "vehicles"
   echo "ok: default run gives one row, density 0.2, 100 vehicles"
+  ;;
+summary)
+  # --summary (as on a terminal): observables with units and the state
+  "$B" run "$SRC/scenarios/default.xml" --summary >s.txt 2>e.txt || fail "run --summary"
+  [ ! -s e.txt ] || fail "stderr: $(cat e.txt)"
+  grep -q "^  mean speed    0.5028 cells/step (6.034 km/h" s.txt || fail "speed line: $(cat s.txt)"
+  grep -q "^  flow          0.1006 vehicles per cell per step" s.txt || fail "flow line"
+  grep -q "^  state: platoon: buses travel bunched" s.txt || fail "default scenario not a platoon"
+  grep -q "^CSV not written: add -o FILE" s.txt || fail "no hint where the CSV goes"
+  ! grep -q "^model," s.txt || fail "CSV header in the summary"
+  # with -o the CSV goes to the file and the summary says so
+  "$B" run --summary --trials 3 -o r.csv >s3.txt || fail "run -o"
+  [ "$(wc -l <r.csv)" -eq 4 ] || fail "r.csv rows"
+  grep -q "^CSV (one row per realisation, every column): r.csv$" s3.txt || fail "CSV line"
+  grep -q "mean ± standard error over realisations" s3.txt || fail "trials: no ± explained"
+  grep -q "^  state: platoon (all 3 realisations)" s3.txt || fail "state of 3 trials: $(grep state s3.txt)"
+  # the three readings (thresholds: busca_reading.h; the numbers: README)
+  "$B" run --bus-fraction 0 --density 0.12 --summary >ff.txt || fail "free flow run"
+  grep -q "^  state: free flow" ff.txt || fail "cars at rho 0.12: $(grep state ff.txt)"
+  "$B" run --density 0.8 --summary >cg.txt || fail "congested run"
+  grep -q "^  state: congested" cg.txt || fail "buses at rho 0.8: $(grep state cg.txt)"
+  "$B" run --lanes 2 --density 0.3 --summary >l2.txt || fail "two lanes"
+  grep -q "^  car speed " l2.txt && grep -q "^  lane changes " l2.txt || fail "cars/lanes lines"
+  EXPECT_RC=2 expect_error "--summary and -o - both write to stdout" "$B" run --summary -o -
+  # a terminal (script(1) gives one): the summary, no CSV; -o - forces the CSV
+  if command -v script >/dev/null 2>&1; then
+    script -qec "$B run --steps 300 --transient 300" /dev/null >tty.txt </dev/null ||
+      fail "run on a terminal"
+    grep -q "state: " tty.txt || fail "no summary on a terminal: $(head -3 tty.txt)"
+    ! grep -q "model,car_following" tty.txt || fail "CSV on a terminal without -o"
+    script -qec "$B run --steps 300 --transient 300 -o -" /dev/null >tty2.txt </dev/null ||
+      fail "run -o - on a terminal"
+    grep -q "model,car_following" tty2.txt && ! grep -q "state: " tty2.txt ||
+      fail "-o - on a terminal"
+    script -qec "$B run --steps 300 --transient 300 --no-summary" /dev/null >tty3.txt </dev/null
+    grep -q "model,car_following" tty3.txt || fail "--no-summary on a terminal"
+    echo "ok: on a terminal: summary; -o - and --no-summary: the CSV"
+  fi
+  echo "ok: the summary: units, state (free flow, platoon, congested), where the CSV went"
+  ;;
+numbers)
+  # 10^E and A/B wherever a number is; the CSV's parameters exact, measured <= 10 digits
+  "$B" run --alpha 10^-1.6 --lanes 3 --steps 200 --transient 200 >n.csv || fail "10^-1.6"
+  [ "$(column n.csv alpha 1)" = "0.025118864315095794" ] || fail "alpha $(column n.csv alpha 1)"
+  [ "$(column n.csv bus_fraction 1)" = "0.3333333333333333" ] || fail "default f_B on 3 lanes"
+  "$B" run --bus-fraction 1/3 --lanes 3 --steps 200 --transient 200 >t.csv || fail "1/3"
+  cmp -s n.csv t.csv || true
+  [ "$(column t.csv bus_fraction 1)" = "0.3333333333333333" ] || fail "1/3"
+  "$B" run --lanes 4 --steps 100 --transient 100 >f.csv || fail "--lanes 4 with the default f_B"
+  [ "$(column f.csv bus_fraction 1)" = "0.25" ] || fail "f_B on 4 lanes"
+  EXPECT_RC=2 expect_error "at most 1/3" "$B" run --lanes 3 --bus-fraction 1
+  EXPECT_RC=2 expect_error "bad value '1/0' for density" "$B" run --density 1/0
+  "$B" plot n.csv -x alpha -y flow --font-size 24/2 -o p.svg || fail "plot --font-size 24/2"
+  # measured columns (vehicles on): at most 10 significant digits; "1.6637499999999998" never
+  "$B" run "$SRC/scenarios/default.xml" >d.csv || fail "default"
+  [ "$(column d.csv wait_median_min 1)" = "1.66375" ] || fail "wait_median_min $(column d.csv wait_median_min 1)"
+  [ "$(column d.csv wait_mean 1)" = "195.4837377" ] || fail "wait_mean $(column d.csv wait_mean 1)"
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "vehicles") first = i; next }
+    { for (i = first; i <= NF; i++) { m = $i; sub(/[eE].*/, "", m); gsub(/[^0-9]/, "", m)
+        sub(/^0+/, "", m); if (length(m) > 10) { print "field " i ": " $i; bad = 1 } } }
+    END { exit bad }' d.csv n.csv || fail "a measured value with more than 10 digits"
+  echo "ok: 10^E and A/B accepted; default f_B = 1/N; measured columns <= 10 digits"
+  ;;
+did_you_mean)
+  # every command: the nearest option, '_' read as '-'; exit 2, one line
+  EXPECT_RC=2
+  expect_error "unknown option '--densty': did you mean --density?" "$B" run --densty 0.3
+  expect_error "did you mean --bus-fraction?" "$B" run --bus_fraction 0.5
+  expect_error "did you mean --bus-fraction?" "$B" run --bus_fraction=0.5
+  expect_error "did you mean --dry-run?" "$B" sweep --dryrun "$DATA/small_sweep.xml"
+  expect_error "did you mean --seconds?" "$B" bench --second 1
+  expect_error "did you mean --edges?" "$B" net --edge 4 -o x.net.xml
+  expect_error "did you mean --legend?" "$B" plot x.csv --legand top -o x.svg
+  expect_error "did you mean --threshold?" "$B" analyze crossover x.csv --treshold 1
+  expect_error "did you mean --timeseries?" "$B" fcd x.xml --timeseris t.csv
+  expect_error "unknown option '--frobnicate' (see busca run --help)" "$B" run --frobnicate
+  if "$B" sumo --help >/dev/null 2>&1; then
+    expect_error "did you mean --density?" "$B" sumo --densty 0.3
+    expect_error "did you mean --car-following?" "$B" sumo --car_following IDM
+    expect_error "did you mean --arrivals-per-hour?" "$B" sumo -c x.sumocfg --arrivals-per-hr 5
+  fi
+  ;;
+exit_codes)
+  # one convention: 0 done, 2 a bad command line or scenario, 1 a run-time failure
+  printf 'x,y\n1,2\n' >d.csv
+  EXPECT_RC=2
+  for cmd in run sweep bench net plot "analyze crossover" fcd; do
+    expect_error "unknown option '--bogus'" "$B" $cmd --bogus
+  done
+  expect_error "bad value '2' for density" "$B" run --density 2
+  expect_error "missing.xml" "$B" run missing.xml
+  expect_error "missing.xml" "$B" sweep missing.xml
+  expect_error "bad_scenario_value.xml" "$B" sweep "$DATA/bad_scenario_value.xml"
+  expect_error "--seconds" "$B" bench --seconds 0
+  expect_error "-o" "$B" net --cells 100
+  expect_error "no output file" "$B" plot d.csv -x x -y y
+  expect_error "missing what to do" "$B" analyze
+  expect_error "no FCD file" "$B" fcd
+  EXPECT_RC=1
+  expect_error "no-such-dir" "$B" run --steps 10 --transient 0 -o no-such-dir/r.csv
+  expect_error "no-such-dir" "$B" sweep "$DATA/small_sweep.xml" -o no-such-dir/s.csv
+  expect_error "missing.csv" "$B" run --state missing.csv
+  expect_error "missing.csv" "$B" plot missing.csv -x x -y y -o p.svg
+  expect_error "missing.csv" "$B" analyze crossover missing.csv -x x -y y
+  expect_error "missing.xml" "$B" fcd missing.xml --cells 100 --lanes 1
+  unset EXPECT_RC
+  for cmd in run sweep bench net plot analyze fcd; do
+    "$B" $cmd --help >h.txt || fail "busca $cmd --help exited $?"
+    grep -q "Exit status" h.txt || fail "busca $cmd --help states no exit status"
+  done
+  if "$B" sumo --help >h.txt 2>/dev/null; then
+    grep -q "Exit status" h.txt || fail "busca sumo --help states no exit status"
+    EXPECT_RC=2 expect_error "did you mean" "$B" sumo --densty 0.3
+    EXPECT_RC=2 expect_error "missing.xml" "$B" sumo missing.xml
+  fi
+  echo "ok: exit codes 2 (usage) and 1 (run time) in every command, in every --help"
+  ;;
+degenerate)
+  # no vehicles: refused; a stop spacing that does not divide L: warned
+  EXPECT_RC=2 expect_error "density 0.001 on 500 cells x 1 lane gives 0 vehicles: allowed is a density >= 1/(L N) = 0.002" \
+    "$B" run --density 0.001
+  "$B" run --stop-spacing 7 --steps 100 --transient 100 >s.csv 2>e.txt || fail "stop spacing 7"
+  [ "$(wc -l <e.txt)" -eq 1 ] && grep -q "warning: stop_spacing 7 does not divide cells 500: 72 stops, the last gap 3 cells" e.txt ||
+    fail "no warning: $(cat e.txt)"
+  [ "$(wc -l <s.csv)" -eq 2 ] || fail "the warned run wrote no row"
+  "$B" run --stop-spacing 5 --steps 100 --transient 100 >s.csv 2>e.txt && [ ! -s e.txt ] ||
+    fail "d = 5 divides 500: $(cat e.txt)"
+  # a sweep step that misses 'to' is refused, naming the values
+  cat >off.xml <<'XML'
+<busca-scenario trials="1">
+  <param key="steps" value="10"/>
+  <sweep key="density" from="0.1" to="0.5" step="0.15"/>
+</busca-scenario>
+XML
+  EXPECT_RC=2 expect_error "off.xml:3: sweep 'density' from 0.1 to 0.5 step 0.15 does not land on 0.5 (it gives 0.1, 0.25, 0.4)" \
+    "$B" sweep off.xml --dry-run
+  cat >zero.xml <<'XML'
+<busca-scenario trials="1">
+  <sweep key="density" values="0.001 0.1"/>
+</busca-scenario>
+XML
+  EXPECT_RC=2 expect_error "point 0 (density=0.001): density 0.001 on 500 cells" "$B" sweep zero.xml
+  # --dry-run lists every axis's values and the warnings
+  cat >ok.xml <<'XML'
+<busca-scenario trials="2">
+  <sweep key="stop_spacing" values="5 7"/>
+  <sweep key="density" from="0.1" to="0.4" step="0.15"/>
+  <sweep key="alpha" log10-from="-3" log10-to="-2" count="3"/>
+</busca-scenario>
+XML
+  "$B" sweep ok.xml --dry-run >dry.txt 2>/dev/null || fail "dry run"
+  grep -q "^  stop_spacing (2): 5 7$" dry.txt || fail "stop_spacing values: $(cat dry.txt)"
+  grep -q "^  density (3): 0.1 0.25 0.4$" dry.txt || fail "density values"
+  grep -q "^  alpha (3): 0.001 0.00316227766017 0.01$" dry.txt || fail "alpha values: $(grep alpha dry.txt)"
+  [ "$(grep -c "warning: point .*stop_spacing=7" dry.txt)" -eq 9 ] || fail "warnings in the dry run"
+  echo "ok: no vehicles refused, stop spacing warned, off-grid sweeps refused, dry run lists values"
   ;;
 scenario_run)
   "$B" run "$SRC/scenarios/default.xml" --steps 200 >s.csv || fail "run default.xml"

@@ -210,7 +210,7 @@ static void test_csv_roundtrip(void) {
   CHECK_STR(FIELD("flow_lane3"), "");
   CHECK_STR(FIELD("flow_lane4"), "");
   CHECK_STR(FIELD("speed_bus"), "");
-  CHECK_STR(FIELD("speed_car"), "0.3333333333333333");
+  CHECK_STR(FIELD("speed_car"), "0.3333333333"); /* measured: 10 significant digits */
   CHECK_STR(FIELD("wait_median"), "36.5");
   CHECK_STR(FIELD("wait_max"), "");
   CHECK_STR(FIELD("t_cap"), "");
@@ -694,7 +694,7 @@ static void test_scenario_range(void) {
       "  <sweep key='p_slow' from='0.1' to='0.5' step='0.1'/>\n"
       "  <sweep key='p_lane' from='1' to='0' step='-0.25'/>\n"
       "  <sweep key='cells' from='100' to='1000' step='100'/>\n"
-      "  <sweep key='density' from='0.3' to='1' step='0.3'/>\n"
+      "  <sweep key='density' from='0.3' to='0.9' step='0.3'/>\n"
       "  <sweep key='dwell' values='1, 2 ,3'/>\n"
       "  <sweep key='update' values='parallel sequential'/>\n"
       "  <sweep key='vmax' from='5' to='5' step='1'/>\n"
@@ -714,7 +714,7 @@ static void test_scenario_range(void) {
   CHECK(sc.axes[2].n_values == 10);
   CHECK_STR(sc.axes[2].values[0], "100");
   CHECK_STR(sc.axes[2].values[9], "1000");
-  CHECK(sc.axes[3].n_values == 3); /* 0.3 0.6 0.9: the end is not reached */
+  CHECK(sc.axes[3].n_values == 3); /* 0.3 0.6 0.9 */
   CHECK_STR(sc.axes[3].values[2], "0.9");
   CHECK(sc.axes[4].n_values == 3);
   CHECK_STR(sc.axes[4].values[1], "2");
@@ -736,6 +736,40 @@ static void test_scenario_range(void) {
     CHECK_STR(sc.axes[0].values[1], "10");
     CHECK_STR(sc.axes[0].values[2], "100");
     CHECK_STR(sc.axes[1].values[0], "0.01");
+  }
+  busca_scenario_free(&sc);
+
+  /* a step that does not land on 'to' is refused, naming the values */
+  const char *off =
+      "<busca-scenario>\n"
+      "  <sweep key='density' from='0.1' to='0.5' step='0.15'/>\n"
+      "</busca-scenario>\n";
+  CHECK(parse_text(off, &sc, &d) == BUSCA_ERR_INVALID);
+  CHECK(strstr(d.message, "sc.xml:2:") && strstr(d.message, "does not land on 0.5") &&
+        strstr(d.message, "0.1, 0.25, 0.4") && strstr(d.message, "to=\"0.4\""));
+  busca_scenario_free(&sc);
+  /* a long grid is shortened in the message */
+  const char *off_long =
+      "<busca-scenario>\n"
+      "  <sweep key='density' from='0.01' to='0.995' step='0.01'/>\n"
+      "</busca-scenario>\n";
+  CHECK(parse_text(off_long, &sc, &d) == BUSCA_ERR_INVALID);
+  CHECK(strstr(d.message, "0.01, 0.02, 0.03, ..., 0.99"));
+  busca_scenario_free(&sc);
+
+  /* numbers as 10^E and A/B, in values and in range attributes */
+  const char *forms =
+      "<busca-scenario>\n"
+      "  <param key='alpha' value='10^-1.6'/>\n"
+      "  <sweep key='bus_fraction' values='1/4 1/2'/>\n"
+      "  <sweep key='density' from='1/10' to='3/10' step='1/10'/>\n"
+      "</busca-scenario>\n";
+  CHECK(parse_text(forms, &sc, &d) == BUSCA_OK);
+  CHECK(sc.base.road.alpha == pow(10.0, -1.6));
+  CHECK(sc.n_axes == 2 && sc.axes[1].n_values == 3);
+  if (sc.n_axes == 2 && sc.axes[1].n_values == 3) {
+    CHECK_STR(sc.axes[0].values[0], "1/4");
+    CHECK_STR(sc.axes[1].values[2], "0.3");
   }
   busca_scenario_free(&sc);
 
@@ -1158,8 +1192,8 @@ static void test_timeseries_writer(void) {
     const busca_step_stats *s = busca_road_last_step(road);
     int64_t moved = s->moved[0] + s->moved[1];
     char fl[32], sp[32], line[128];
-    busca_csv_format_double((double)moved / 40.0, fl);
-    busca_csv_format_double((double)moved / 3.0, sp);
+    busca_csv_format_measured((double)moved / 40.0, fl);
+    busca_csv_format_measured((double)moved / 3.0, sp);
     snprintf(line, sizeof line, "%d,%s,%s,%d,%d,%d,%d\n", t, fl, sp, (int)s->waiting,
              (int)s->full_buses, (int)s->boarded, (int)s->spawned);
     strcat(want, line);

@@ -772,7 +772,7 @@ static int case_cli_bad_path(void) {
   tmp_path(out, sizeof out, "out.csv");
   tmp_path(partial, sizeof partial, "out.csv.partial");
   char *argv[] = {"sweep", "/nonexistent/scenario.xml", "-o", out, NULL};
-  CHECK(expect_error(4, argv, 1, "/nonexistent/scenario.xml"));
+  CHECK(expect_error(4, argv, 2, "/nonexistent/scenario.xml"));
   CHECK(!exists(out) && !exists(partial));
 
   tmp_path(xml, sizeof xml, "bad.xml");
@@ -780,19 +780,19 @@ static int case_cli_bad_path(void) {
                     "</busca-scenario>\n";
   CHECK(write_file(xml, bad, strlen(bad)));
   char *argv2[] = {"sweep", xml, "-o", out, NULL};
-  CHECK(expect_error(4, argv2, 1, ":2:"));
+  CHECK(expect_error(4, argv2, 2, ":2:"));
   CHECK(!exists(out) && !exists(partial));
 
   /* valid values, an impossible combination at one point */
   bad = "<busca-scenario>\n  <param key=\"lanes\" value=\"2\"/>\n"
         "  <sweep key=\"bus_fraction\" values=\"0.25 0.75\"/>\n</busca-scenario>\n";
   CHECK(write_file(xml, bad, strlen(bad)));
-  CHECK(expect_error(4, argv2, 1, "point 1 (bus_fraction=0.75)"));
+  CHECK(expect_error(4, argv2, 2, "point 1 (bus_fraction=0.75)"));
   CHECK(!exists(out) && !exists(partial));
 
   bad = "<busca-scenario>\n  <sweep key=\"trials\" values=\"1 2\"/>\n</busca-scenario>\n";
   CHECK(write_file(xml, bad, strlen(bad)));
-  CHECK(expect_error(4, argv2, 1, "trials cannot be swept"));
+  CHECK(expect_error(4, argv2, 2, "trials cannot be swept"));
 
   char dir_out[256];
   tmp_path(dir_out, sizeof dir_out, "no-such-dir/out.csv");
