@@ -169,9 +169,10 @@ static const struct {
 } command_flags[] = {
     {"run",
      "-o --state --trajectory --timeseries --fcd --spacetime --spacetime-bin --spacetime-scale "
-     "--from --to --check --summary --no-summary --help",
+     "--from --to --check --lockstep --summary --no-summary --help",
      1},
-    {"sweep", "--output --threads --resume --quiet --dry-run --help", 0},
+    {"sweep", "--output --threads --resume --quiet --dry-run --lockstep --help", 0},
+    {"merge", "--output --quiet --help", 0},
     {"bench", "--case --cells --lockstep --seconds --trials --update --help", 0},
     {"net", "-o --cells --edges --lanes --netconvert --help", 0},
     {"plot",

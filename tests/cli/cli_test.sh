@@ -104,6 +104,7 @@ did_you_mean)
   expect_error "did you mean --bus-fraction?" "$B" run --bus_fraction 0.5
   expect_error "did you mean --bus-fraction?" "$B" run --bus_fraction=0.5
   expect_error "did you mean --dry-run?" "$B" sweep --dryrun "$DATA/small_sweep.xml"
+  expect_error "did you mean --quiet?" "$B" merge --quite a.csv
   expect_error "did you mean --seconds?" "$B" bench --second 1
   expect_error "did you mean --edges?" "$B" net --edge 4 -o x.net.xml
   expect_error "did you mean --legend?" "$B" plot x.csv --legand top -o x.svg
@@ -120,7 +121,7 @@ exit_codes)
   # one convention: 0 done, 2 a bad command line or scenario, 1 a run-time failure
   printf 'x,y\n1,2\n' >d.csv
   EXPECT_RC=2
-  for cmd in run sweep bench net plot "analyze crossover" fcd; do
+  for cmd in run sweep merge bench net plot "analyze crossover" fcd; do
     expect_error "unknown option '--bogus'" "$B" $cmd --bogus
   done
   expect_error "bad value '2' for density" "$B" run --density 2
@@ -140,7 +141,7 @@ exit_codes)
   expect_error "missing.csv" "$B" analyze crossover missing.csv -x x -y y
   expect_error "missing.xml" "$B" fcd missing.xml --cells 100 --lanes 1
   unset EXPECT_RC
-  for cmd in run sweep bench net plot analyze fcd; do
+  for cmd in run sweep merge bench net plot analyze fcd; do
     "$B" $cmd --help >h.txt || fail "busca $cmd --help exited $?"
     grep -q "Exit status" h.txt || fail "busca $cmd --help states no exit status"
   done
@@ -342,6 +343,33 @@ sweep_threads)
     OFS=, s1.csv)
   [ -n "$got" ] && [ "$want" = "$got" ] || fail "sweep row differs from busca run: $got / $want"
   echo "ok: sweep identical on 1 and 2 threads; rows reproducible with busca run"
+  ;;
+lockstep)
+  # trials in SIMD lockstep (blocks of 16) give the rows of trials run one by one
+  set -- --cells 300 --density 0.25 --alpha 0.05 --transient 100 --steps 300 --trials 35
+  "$B" run "$@" --lockstep no -o no.csv || fail "run --lockstep no"
+  "$B" run "$@" -o yes.csv || fail "run (lockstep)"
+  cmp -s no.csv yes.csv || fail "busca run: lockstep rows differ from one by one"
+  "$B" run "$@" --trajectory t.csv -o obs.csv || fail "run with trial 0 observed"
+  cmp -s no.csv obs.csv || fail "busca run: rows differ when trial 0 is observed"
+  expect_error "yes or no" "$B" run --lockstep maybe
+  cat >grid.xml <<EOF
+<busca-scenario name="lockstep" seed="3" trials="20">
+  <param key="cells" value="200"/>
+  <param key="transient" value="50"/>
+  <param key="steps" value="200"/>
+  <param key="bus_fraction" value="0.5"/>
+  <sweep key="density" values="0.1 0.4"/>
+  <sweep key="lanes" values="1 2"/>
+</busca-scenario>
+EOF
+  "$B" sweep grid.xml --threads 1 --lockstep no -q -o s0.csv || fail "sweep --lockstep no"
+  for j in 1 2 3; do
+    "$B" sweep grid.xml --threads $j -q -o s$j.csv || fail "sweep $j threads"
+    cmp -s s0.csv s$j.csv || fail "sweep on $j threads in lockstep differs from one by one"
+  done
+  expect_error "yes or no" "$B" sweep grid.xml --lockstep maybe
+  echo "ok: lockstep rows equal one-by-one rows (run and sweep, 1-3 threads)"
   ;;
 regression)
   "$B" run "$DATA/regression.xml" -o now.csv || fail "run"
