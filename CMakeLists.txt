@@ -50,6 +50,7 @@ set(CMAKE_C_FLAGS_RELEASE "-O2")
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 
 add_subdirectory(src)
+include(cmake/install.cmake)
 
 include(CTest)
 if(BUILD_TESTING)

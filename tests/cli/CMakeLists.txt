@@ -67,3 +67,13 @@ foreach(case IN LISTS BUSCA_DIST_CASES)
   set_tests_properties(dist_${case} PROPERTIES LABELS "cli;dist" SKIP_RETURN_CODE 77 TIMEOUT 600
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+
+# The installed tool: cmake --install into a private prefix (binaries,
+# static libraries, headers, busca.pc, busca(1)) and a C program built with
+# pkg-config against it; cpack -G DEB's control fields and contents.
+foreach(case IN ITEMS tree deb)
+  add_test(NAME install_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${case} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(install_${case} PROPERTIES LABELS install SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()
