@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_sanity.h"
 #include "cli.h"
 #include "cli_spacetime.h"
 
@@ -288,11 +289,22 @@ static void describe_point(const sumo_opts *o, size_t k, char *buf, size_t size)
  * SUMO run; fills first, points and trials. */
 static int check_points(sumo_opts *o) {
   o->points = o->has_sc ? busca_scenario_points(&o->sc) : 1;
+  size_t warned = 0;
   for (size_t k = 0; k < o->points; k++) {
     busca_params p;
     busca_diag diag;
     busca_diag_clear(&diag);
-    if (point_params(o, k, &p, &diag) != BUSCA_OK) {
+    char warn[512] = "";
+    busca_status st = point_params(o, k, &p, &diag);
+    /* refused: no vehicles; warned: a stop spacing that does not divide L... */
+    if (st == BUSCA_OK) st = busca_params_sanity(&p, o->state != NULL, warn, sizeof warn, &diag);
+    if (st == BUSCA_OK && warn[0] && warned++ == 0) {
+      char where[512];
+      describe_point(o, k, where, sizeof where);
+      if (o->points > 1) cli_error(CMD, "warning: point %zu%s: %s", k, where, warn);
+      else cli_error(CMD, "warning: %s", warn);
+    }
+    if (st != BUSCA_OK) {
       char where[512];
       describe_point(o, k, where, sizeof where);
       if (o->points > 1) cli_error(CMD, "%s: point %zu%s: %s", o->scenario, k, where, diag.message);
@@ -532,6 +544,12 @@ static int dry_run(const sumo_opts *o) {
          o->scenario ? o->scenario : "busca sumo", o->points, (int)o->trials,
          (long long)o->points * o->trials, sumo_steps, updates, seconds < 10 ? 1 : 0, seconds,
          o->gui ? "sumo-gui over TraCI is slower" : "libsumo");
+  /* every axis's values, in grid order (the last varies fastest) */
+  for (size_t a = 0; o->has_sc && a < o->sc.n_axes; a++) {
+    printf("  %s (%zu):", o->sc.axes[a].key, o->sc.axes[a].n_values);
+    for (size_t v = 0; v < o->sc.axes[a].n_values; v++) printf(" %s", o->sc.axes[a].values[v]);
+    putchar('\n');
+  }
   const char *home = getenv("SUMO_HOME");
   printf("SUMO_HOME=%s%s\n", home ? home : "", sumo_home_origin);
   return fflush(stdout) == 0 ? 0 : EXIT_FAILURE_RUN;

@@ -190,6 +190,13 @@ XML
   grep -q "^  density (3): 0.1 0.25 0.4$" dry.txt || fail "density values"
   grep -q "^  alpha (3): 0.001 0.00316227766017 0.01$" dry.txt || fail "alpha values: $(grep alpha dry.txt)"
   [ "$(grep -c "warning: point .*stop_spacing=7" dry.txt)" -eq 9 ] || fail "warnings in the dry run"
+  if "$B" sumo --help >/dev/null 2>&1; then
+    EXPECT_RC=2 expect_error "gives 0 vehicles" "$B" sumo --density 0.001
+    "$B" sumo ok.xml --dry-run >sdry.txt 2>se.txt || fail "busca sumo --dry-run"
+    grep -q "^  density (3): 0.1 0.25 0.4$" sdry.txt || fail "sumo dry run values: $(cat sdry.txt)"
+    grep -q "warning: point 9 (stop_spacing=7, density=0.1, alpha=0.001)" se.txt ||
+      fail "sumo warning: $(cat se.txt)"
+  fi
   echo "ok: no vehicles refused, stop spacing warned, off-grid sweeps refused, dry run lists values"
   ;;
 scenario_run)
