@@ -405,6 +405,15 @@ static void put_double(FILE *fp, double x) {
   fputs(b, fp);
 }
 
+/* A measured value: at most 10 significant digits, as the result CSV's. */
+static void put_measured(FILE *fp, double x) {
+  fputc(',', fp);
+  if (isnan(x)) return;
+  char b[BUSCA_CSV_DOUBLE_MAX];
+  busca_csv_format_measured(x, b);
+  fputs(b, fp);
+}
+
 static void put_int(FILE *fp, int64_t v) { fprintf(fp, ",%lld", (long long)v); }
 
 static void put_text(FILE *fp, const char *s) {
@@ -457,7 +466,7 @@ static int write_row(const run_info *ri, int32_t trial, double dt, const busca_o
   put_int(fp, t->places);
   put_int(fp, t->passed);
   put_int(fp, t->stop_events);
-  put_double(fp, t->dwell_mean);
+  put_measured(fp, t->dwell_mean);
   put_int(fp, t->teleports);
   put_int(fp, t->collisions);
   put_int(fp, t->buses_departed);
@@ -482,18 +491,18 @@ static void write_stops(const run_info *ri, const busca_netsim *ns, int32_t tria
     put_int(fp, s.boarded);
     put_int(fp, s.still_waiting);
     put_int(fp, s.passed);
-    put_double(fp, s.wait_mean);
-    put_double(fp, s.wait_median);
-    put_double(fp, s.wait_q1);
-    put_double(fp, s.wait_q3);
+    put_measured(fp, s.wait_mean);
+    put_measured(fp, s.wait_median);
+    put_measured(fp, s.wait_q1);
+    put_measured(fp, s.wait_q3);
     if (s.wait_max >= 0) put_int(fp, s.wait_max);
     else fputc(',', fp);
     put_int(fp, s.bus_passings);
     put_int(fp, s.headways);
-    put_double(fp, s.headway_mean);
-    put_double(fp, s.headway_cv);
+    put_measured(fp, s.headway_mean);
+    put_measured(fp, s.headway_cv);
     put_int(fp, s.stop_events);
-    put_double(fp, s.dwell_mean);
+    put_measured(fp, s.dwell_mean);
     fputc('\n', fp);
   }
 }
