@@ -238,7 +238,7 @@ static int check_points(const busca_scenario *sc) {
     }
   }
   size_t points = busca_scenario_points(sc), warned = 0;
-  char first_warning[1024] = "";
+  char first_warning[1536] = "";
   for (size_t k = 0; k < points; k++) {
     busca_params p;
     busca_diag d;

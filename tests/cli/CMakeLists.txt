@@ -71,9 +71,14 @@ endforeach()
 # The installed tool: cmake --install into a private prefix (binaries,
 # static libraries, headers, busca.pc, busca(1)) and a C program built with
 # pkg-config against it; cpack -G DEB's control fields and contents.
-foreach(case IN ITEMS tree deb)
-  add_test(NAME install_${case}
-           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${case} ${CMAKE_BINARY_DIR}
-                   ${CMAKE_SOURCE_DIR})
-  set_tests_properties(install_${case} PROPERTIES LABELS install SKIP_RETURN_CODE 77 TIMEOUT 600)
-endforeach()
+# Not in sanitizer or fuzzing builds: their libraries need the sanitizer
+# runtime, which an embedding program built with plain pkg-config flags lacks.
+if(NOT BUSCA_SANITIZE AND NOT BUSCA_FUZZ)
+  foreach(case IN ITEMS tree deb)
+    add_test(NAME install_${case}
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${case} ${CMAKE_BINARY_DIR}
+                     ${CMAKE_SOURCE_DIR})
+    set_tests_properties(install_${case} PROPERTIES LABELS install SKIP_RETURN_CODE 77
+                         TIMEOUT 600)
+  endforeach()
+endif()

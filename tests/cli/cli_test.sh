@@ -60,15 +60,15 @@ summary)
   EXPECT_RC=2 expect_error "--summary and -o - both write to stdout" "$B" run --summary -o -
   # a terminal (script(1) gives one): the summary, no CSV; -o - forces the CSV
   if command -v script >/dev/null 2>&1; then
-    script -qec "$B run --steps 300 --transient 300" /dev/null >tty.txt </dev/null ||
+    script -qec "$B run --steps 300 --transient 300" ts1.txt >tty.txt </dev/null ||
       fail "run on a terminal"
     grep -q "state: " tty.txt || fail "no summary on a terminal: $(head -3 tty.txt)"
     ! grep -q "model,car_following" tty.txt || fail "CSV on a terminal without -o"
-    script -qec "$B run --steps 300 --transient 300 -o -" /dev/null >tty2.txt </dev/null ||
+    script -qec "$B run --steps 300 --transient 300 -o -" ts2.txt >tty2.txt </dev/null ||
       fail "run -o - on a terminal"
     grep -q "model,car_following" tty2.txt && ! grep -q "state: " tty2.txt ||
       fail "-o - on a terminal"
-    script -qec "$B run --steps 300 --transient 300 --no-summary" /dev/null >tty3.txt </dev/null
+    script -qec "$B run --steps 300 --transient 300 --no-summary" ts3.txt >tty3.txt </dev/null
     grep -q "model,car_following" tty3.txt || fail "--no-summary on a terminal"
     echo "ok: on a terminal: summary; -o - and --no-summary: the CSV"
   fi
