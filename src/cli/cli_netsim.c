@@ -172,6 +172,8 @@ static int param_flag(int argc, char **argv, int *i, netsim_opts *o) {
   name[len] = '\0';
   const busca_param_info *info = busca_params_find(name);
   if (!info || strcmp(name, info->flag) != 0) return 0;
+  /* --step-length and --sigma are this command's own options */
+  if (!strcmp(info->key, "step_length") || !strcmp(info->key, "sigma")) return 0;
   int used = 0;
   for (size_t k = 0; k < sizeof used_keys / sizeof used_keys[0]; ++k)
     used |= !strcmp(used_keys[k], info->key);

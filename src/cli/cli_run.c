@@ -162,7 +162,14 @@ static int parse(int argc, char **argv, run_opts *o) {
     return 2;
   }
   busca_diag diag;
-  if (busca_params_resolve(&o->params, &diag) != BUSCA_OK) {
+  if (o->params.model != 0) {
+    cli_error(CMD, "--model %s is a SUMO model: busca run runs the CA (use busca sumo or busca "
+                   "sweep for SUMO)",
+              busca_params_models(NULL)[o->params.model]);
+    return 2;
+  }
+  if (busca_params_check_family(&o->params, &diag) != BUSCA_OK ||
+      busca_params_resolve(&o->params, &diag) != BUSCA_OK) {
     cli_error(CMD, "%s", diag.message);
     return 2;
   }

@@ -83,13 +83,14 @@ static void usage(void) {
   printf(
       "\n"
       "SUMO side:\n"
-      "  --car-following M      SUMO car-following model (default Krauss; also IDM, EIDM,\n"
-      "                         ACC, CACC, KraussPS, KraussOrig1, KraussX, SmartSK, Daniel1,\n"
-      "                         IDMM, PWagner2009, BKerner, Wiedemann, W99)\n"
-      "  --step-length S        SUMO step, s: 1.65 divided by a whole number, in whole\n"
-      "                         ms (1.65, 0.825, 0.55, 0.33, 0.165, 0.15, 0.11, 0.05, ...;\n"
-      "                         default 1.65)\n"
-      "  --sigma X              SUMO driver imperfection in [0, 1] (default 0.5)\n"
+      "  --car-following M      the same as --model M: a SUMO car-following model\n"
+      "                         (default Krauss, or the scenario's <sumo car_following>;\n"
+      "                         also IDM, EIDM, ACC, CACC, KraussPS, KraussOrig1, KraussX,\n"
+      "                         SmartSK, Daniel1, IDMM, PWagner2009, BKerner, Wiedemann,\n"
+      "                         W99). --model, --sigma and --step-length are parameters\n"
+      "                         (above): CSV columns (car_following, sigma, step_length)\n"
+      "                         and part of the resume check. CA-only settings (--p-slow,\n"
+      "                         --update, --p-lane other than 0 or 1) are refused\n"
       "  --gui                  watch the run in sumo-gui (runs busca-gui, the libtraci\n"
       "                         build, from this program's directory; needs a display,\n"
       "                         e.g. xvfb-run -a on a headless machine). Each realisation\n"
@@ -118,8 +119,7 @@ static void usage(void) {
       "\n"
       "Progress (realisations done, ETA) is shown on stderr when it is a terminal.\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the current realisation, keeps\n"
-      "FILE.partial and exits with 130 (143); run the same command to continue.\n"
-      "The resume check compares the CSV's parameter columns: --sigma is not one.\n");
+      "FILE.partial and exits with 130 (143); run the same command to continue.\n");
 }
 
 typedef struct override {
@@ -136,31 +136,18 @@ typedef struct sumo_opts {
   int32_t trials;
   const char *scenario, *state, *out, *fcd, *keep;
   cli_spacetime spacetime;
-  const char *car_following;
-  double step_length, sigma;
+  const char *car_following; /* model when no model key or flag is given */
+  int cf_flag;               /* --car-following given */
+  int model_swept;
   int gui, quit_on_end, resume, dry_run;
 } sumo_opts;
 
-static int parse_double(const char *name, const char *text, double *out) {
-  return cli_number(CMD, name, text, out);
-}
-
-/* SUMO settings of the scenario's <sumo> element. */
+/* The scenario's <sumo car_following=> is the model of this SUMO run unless
+ * a model key or flag says otherwise (sigma and step_length of <sumo> are
+ * parameters: busca_scenario_read sets them). */
 static int sumo_settings(sumo_opts *o) {
-  for (size_t k = 0; k < o->sc.n_sumo; ++k) {
-    const char *name = o->sc.sumo[k].name, *value = o->sc.sumo[k].value;
-    if (!strcmp(name, "car_following")) {
-      o->car_following = value;
-    } else if (!strcmp(name, "sigma")) {
-      if (!parse_double("sigma", value, &o->sigma)) return 0;
-    } else if (!strcmp(name, "step_length")) {
-      if (!parse_double("step_length", value, &o->step_length)) return 0;
-    } else {
-      cli_error(CMD, "%s: unknown <sumo> attribute '%s': allowed are car_following, sigma, "
-                     "step_length", o->scenario, name);
-      return 0;
-    }
-  }
+  const char *cf = busca_scenario_sumo_get(&o->sc, "car_following");
+  if (cf && !o->cf_flag) o->car_following = cf;
   return 1;
 }
 
@@ -172,6 +159,8 @@ static int load_scenario(sumo_opts *o) {
   }
   o->has_sc = 1;
   for (size_t a = 0; a < o->sc.n_axes; a++)
+    if (!strcmp(o->sc.axes[a].key, "model")) o->model_swept = 1;
+  for (size_t a = 0; a < o->sc.n_axes; a++)
     if (!strcmp(o->sc.axes[a].key, "trials")) {
       cli_error(CMD, "%s:%d: trials cannot be swept (set it once; points x trials is the grid)",
                 o->scenario, o->sc.axes[a].line);
@@ -180,9 +169,8 @@ static int load_scenario(sumo_opts *o) {
   return sumo_settings(o);
 }
 
-static const char *const value_options[] = {"-o",         "--state",         "--fcd",
-                                            "--keep-files", "--car-following", "--step-length",
-                                            "--sigma"};
+static const char *const value_options[] = {"-o", "--state", "--fcd", "--keep-files",
+                                            "--car-following"};
 static const char *const flag_options[] = {"--gui", "--quit-on-end", "--resume", "--dry-run",
                                            "-n"};
 
@@ -211,15 +199,10 @@ static int parse_option(int argc, char **argv, int *i, sumo_opts *o, int *bad) {
     if (*bad) return 1;
     if (v) {
       *files[k] = v;
+      if (k == 4) o->cf_flag = 1;
       return 1;
     }
   }
-  const char *v = cli_option(CMD, argc, argv, i, "--step-length", bad);
-  if (*bad) return 1;
-  if (v) return parse_double("--step-length", v, &o->step_length) ? 1 : (*bad = 1);
-  v = cli_option(CMD, argc, argv, i, "--sigma", bad);
-  if (*bad) return 1;
-  if (v) return parse_double("--sigma", v, &o->sigma) ? 1 : (*bad = 1);
   int *flags[] = {&o->gui, &o->quit_on_end, &o->resume, &o->dry_run, &o->dry_run};
   for (size_t k = 0; k < sizeof flags / sizeof flags[0]; ++k)
     if (!strcmp(argv[*i], flag_options[k])) {
@@ -265,7 +248,21 @@ static busca_status point_params(const sumo_opts *o, size_t k, busca_params *p,
   else *p = busca_params_default();
   for (int j = 0; j < o->n_ov && st == BUSCA_OK; ++j)
     st = busca_params_set(p, o->ov[j].key, o->ov[j].value, diag);
-  return st == BUSCA_OK ? busca_params_resolve(p, diag) : st;
+  if (st != BUSCA_OK) return st;
+  const busca_param_info *model = busca_params_find("model");
+  int model_given = (int)(p->given >> (model - busca_params_table(NULL)) & 1u);
+  if (o->cf_flag || !model_given) {
+    uint64_t given = p->given;
+    st = busca_params_set(p, "model", o->car_following, diag);
+    p->given = given;
+    if (st != BUSCA_OK) return st;
+  }
+  if (p->model == 0)
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "model ca is the cellular automaton: run it with busca run or busca "
+                          "sweep (busca sumo runs SUMO's models)");
+  if (!o->model_swept && (st = busca_params_check_family(p, diag)) != BUSCA_OK) return st;
+  return busca_params_resolve(p, diag);
 }
 
 /* "(density=0.25, alpha=0.01)": the swept values of point k. */
@@ -311,13 +308,8 @@ static int check_points(sumo_opts *o) {
 
 static int check_sumo_values(const sumo_opts *o) {
   busca_diag diag;
-  if (busca_cosim_check_car_following(o->car_following, &diag) != BUSCA_OK ||
-      busca_cosim_check_step_length(o->step_length, &diag) != BUSCA_OK) {
+  if (busca_cosim_check_car_following(o->car_following, &diag) != BUSCA_OK) {
     cli_error(CMD, "%s", diag.message);
-    return 0;
-  }
-  if (!(o->sigma >= 0 && o->sigma <= 1)) {
-    cli_error(CMD, "bad value '%g' for --sigma: allowed is a number in [0, 1]", o->sigma);
     return 0;
   }
   if (o->resume && !o->out) {
@@ -357,8 +349,6 @@ static int parse(int argc, char **argv, sumo_opts *o) {
   memset(o, 0, sizeof *o);
   cli_spacetime_init(&o->spacetime);
   o->car_following = def.car_following;
-  o->step_length = def.step_length;
-  o->sigma = def.sigma;
 #ifdef BUSCA_SUMO_GUI
   o->gui = 1; /* busca-gui always drives sumo-gui */
 #endif
@@ -520,7 +510,7 @@ static int dry_run(const sumo_opts *o) {
   for (size_t k = 0; k < o->points; k++) {
     busca_params p;
     if (point_params(o, k, &p, NULL) != BUSCA_OK) return EXIT_FAILURE_RUN; /* checked */
-    double substeps = (double)(p.transient + p.steps) * BUSCA_STEP_SECONDS / o->step_length;
+    double substeps = (double)(p.transient + p.steps) * BUSCA_STEP_SECONDS / p.step_length;
     double u = (double)busca_road_def_vehicles(&p.road) * substeps * p.trials;
     updates += u;
     sumo_steps += substeps * p.trials;
@@ -567,7 +557,8 @@ static busca_status finish_first(const sumo_opts *o, first_outputs *f, busca_dia
   }
   if (o->spacetime.path) {
     char title[256], prefix[96];
-    snprintf(prefix, sizeof prefix, "SUMO %s, %g s steps", o->car_following, o->step_length);
+    snprintf(prefix, sizeof prefix, "SUMO %s, %g s steps", busca_params_models(NULL)[o->first.model],
+             o->first.step_length);
     cli_spacetime_title(prefix, &o->first.road, title, sizeof title);
     return cli_spacetime_write(&o->spacetime, f->st, title, 1, diag);
   }
@@ -593,9 +584,9 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   busca_cosim_def def = busca_cosim_def_default();
   busca_status st = point_params(o, (size_t)point, &def.params, diag);
   if (st != BUSCA_OK) return st;
-  def.car_following = o->car_following;
-  def.step_length = o->step_length;
-  def.sigma = o->sigma;
+  def.car_following = busca_params_models(NULL)[def.params.model];
+  def.step_length = def.params.step_length;
+  def.sigma = def.params.sigma;
   def.work_dir = r > 0 && rc->rest ? rc->rest : rc->dir; /* --keep-files: realisation 0 */
   def.program = o->gui ? "sumo-gui" : NULL;
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;
@@ -606,7 +597,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
                        prog->progress.enabled ? &hooks : NULL, &obs, diag);
   if (st == BUSCA_OK && r == 0) st = finish_first(o, f, diag);
   if (st != BUSCA_OK) return st;
-  busca_csv_row row = {"sumo", o->car_following, o->step_length, point, trial, &def.params,
+  busca_csv_row row = {"sumo", def.car_following, def.step_length, point, trial, &def.params,
                        &obs};
   if (busca_csv_write_row(rc->out, &row) != BUSCA_OK || fflush(rc->out) != 0)
     return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write %s: %s", rc->out_name,
@@ -659,10 +650,11 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
 static busca_status expected_row(void *user, int64_t r, busca_csv_row *row, busca_params *p,
                                  busca_diag *diag) {
   const sumo_opts *o = user;
-  busca_csv_row id = {"sumo", o->car_following, o->step_length, r / o->trials,
+  busca_status st = point_params(o, (size_t)(r / o->trials), p, diag);
+  busca_csv_row id = {"sumo", busca_params_models(NULL)[p->model], p->step_length, r / o->trials,
                       (int32_t)(r % o->trials), p, row->obs};
   *row = id;
-  return point_params(o, (size_t)(r / o->trials), p, diag);
+  return st;
 }
 
 /* Opens the output: stdout, or FILE.partial (locked) resumed or afresh. */

@@ -228,6 +228,11 @@ static int check_points(const busca_scenario *sc) {
     busca_diag d;
     busca_diag_clear(&d);
     busca_status st = busca_scenario_point_params(sc, k, &p, &d);
+    if (st == BUSCA_OK && p.model != 0)
+      st = busca_diag_set(&d, BUSCA_ERR_UNSUPPORTED,
+                          "model %s is SUMO's: run this scenario with busca sumo",
+                          busca_params_models(NULL)[p.model]);
+    if (st == BUSCA_OK) st = busca_params_check_family(&p, &d);
     if (st == BUSCA_OK) st = busca_params_resolve(&p, &d);
     if (st != BUSCA_OK) {
       char where[512];

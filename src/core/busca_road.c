@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_limits.h"
 #include "busca_road_internal.h"
 
 busca_road_def busca_road_def_default(void) {
@@ -43,55 +44,38 @@ int64_t busca_road_def_buses(const busca_road_def *def) {
   return busca_floor_guarded((double)busca_road_def_vehicles(def) * def->bus_fraction);
 }
 
-static int in_unit(double p) { return p >= 0.0 && p <= 1.0; }
+/* Ranges and messages come from busca_limits.c (one table). */
+static busca_status check(busca_limit_id id, double x, busca_diag *diag) {
+  return busca_limit_check(busca_limit_get(id), x, diag);
+}
 
 busca_status busca_road_def_validate(const busca_road_def *d, busca_diag *diag) {
-  if (d->cells < 2 || d->cells > 100000000)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %d for cells: allowed is an integer in [2, 100000000]",
-                          d->cells);
-  if (d->lanes < 1 || d->lanes > BUSCA_MAX_LANES)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %d for lanes: allowed is an integer in [1, 4]", d->lanes);
-  if (d->vmax < 1 || d->vmax > 31)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %d for vmax: allowed is an integer in [1, 31]", d->vmax);
-  if (!in_unit(d->p_slow))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %g for p_slow: allowed is a number in [0, 1]", d->p_slow);
-  if (d->a_dec < 1 || d->a_dec > 64)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %d for a_dec: allowed is an integer in [1, 64]", d->a_dec);
-  if (!(d->density > 0.0 && d->density <= 1.0))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %g for density: allowed is a number in (0, 1]", d->density);
-  if (!in_unit(d->bus_fraction))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %g for bus_fraction: allowed is a number in [0, 1]",
-                          d->bus_fraction);
+  busca_status st;
+  if ((st = check(BUSCA_LIMIT_CELLS, d->cells, diag)) != BUSCA_OK ||
+      (st = check(BUSCA_LIMIT_LANES, d->lanes, diag)) != BUSCA_OK ||
+      (st = check(BUSCA_LIMIT_VMAX, d->vmax, diag)) != BUSCA_OK ||
+      (st = check(BUSCA_LIMIT_P_SLOW, d->p_slow, diag)) != BUSCA_OK ||
+      (st = check(BUSCA_LIMIT_A_DEC, d->a_dec, diag)) != BUSCA_OK ||
+      (st = check(BUSCA_LIMIT_DENSITY, d->density, diag)) != BUSCA_OK ||
+      (st = check(BUSCA_LIMIT_BUS_FRACTION, d->bus_fraction, diag)) != BUSCA_OK)
+    return st;
   if (d->bus_fraction * d->lanes > 1.0 + 1e-12)
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
                           "bad value %g for bus_fraction: with %d lanes all buses must fit "
                           "in lane 1, so allowed is at most 1/%d",
                           d->bus_fraction, d->lanes, d->lanes);
-  if (!in_unit(d->alpha))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %g for alpha: allowed is a number in [0, 1]", d->alpha);
-  if (d->stop_spacing < 1 || d->stop_spacing > d->cells)
+  if ((st = check(BUSCA_LIMIT_ALPHA, d->alpha, diag)) != BUSCA_OK ||
+      (st = check(BUSCA_LIMIT_STOP_SPACING, d->stop_spacing, diag)) != BUSCA_OK)
+    return st;
+  if (d->stop_spacing > d->cells)
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
                           "bad value %d for stop_spacing: allowed is an integer in [1, cells=%d]",
                           d->stop_spacing, d->cells);
-  if (d->capacity < 0)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %d for capacity: allowed is an integer >= 1, or inf",
-                          d->capacity);
-  if (d->dwell < 1 || d->dwell > 1000000)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %d for dwell: allowed is an integer in [1, 1000000]",
-                          d->dwell);
-  if (!in_unit(d->p_lane))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %g for p_lane: allowed is a number in [0, 1]", d->p_lane);
+  if (d->capacity != 0 && (st = check(BUSCA_LIMIT_CAPACITY, d->capacity, diag)) != BUSCA_OK)
+    return st;
+  if ((st = check(BUSCA_LIMIT_DWELL, d->dwell, diag)) != BUSCA_OK ||
+      (st = check(BUSCA_LIMIT_P_LANE, d->p_lane, diag)) != BUSCA_OK)
+    return st;
   if (d->update != BUSCA_UPDATE_PARALLEL && d->update != BUSCA_UPDATE_SEQUENTIAL)
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
                           "bad update scheme %d: allowed is parallel or sequential",

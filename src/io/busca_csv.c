@@ -133,7 +133,8 @@ size_t busca_csv_header_format(char *buf, size_t size) {
   for (size_t i = 0; i < COUNT(lead_columns); ++i) field_str(&o, lead_columns[i]);
   size_t n = 0;
   const busca_param_info *table = busca_params_table(&n);
-  for (size_t i = 0; i < n; ++i) field_str(&o, table[i].column);
+  for (size_t i = 0; i < n; ++i)
+    if (table[i].column) field_str(&o, table[i].column);
   for (size_t i = 0; i < COUNT(obs_columns); ++i) field_str(&o, obs_columns[i]);
   put_finish(&o);
   return o.len;
@@ -185,7 +186,9 @@ size_t busca_csv_row_format_unset(const busca_csv_row *row, const unsigned char 
   const busca_param_info *table = busca_params_table(&n);
   char value[128];
   for (size_t i = 0; i < n; ++i) {
-    if (unset && unset[i]) value[0] = '\0';
+    if (!table[i].column) continue;
+    /* a setting that did not take effect in this row's family stays empty */
+    if ((unset && unset[i]) || !busca_params_applies(row->params, &table[i])) value[0] = '\0';
     else busca_params_format(row->params, &table[i], value, sizeof value);
     field_str(&o, value);
   }

@@ -44,7 +44,7 @@ int busca_resume_is_identity_column(const char *name) {
   size_t n;
   const busca_param_info *t = busca_params_table(&n);
   for (size_t k = 0; k < n; k++)
-    if (!strcmp(name, t[k].column)) return 1;
+    if (t[k].column && !strcmp(name, t[k].column)) return 1;
   return 0;
 }
 

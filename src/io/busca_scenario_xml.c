@@ -375,7 +375,30 @@ static busca_status read_sumo(parse_ctx *pc, const xmlNode *node) {
   busca_status st = BUSCA_OK;
   for (const xmlAttr *a = node->properties; a && st == BUSCA_OK; a = a->next) {
     char *v = attr_value(a);
-    st = add_sumo_attr(pc, (const char *)a->name, v ? v : "", line);
+    const char *name = (const char *)a->name;
+    st = add_sumo_attr(pc, name, v ? v : "", line);
+    /* <sumo sigma= step_length=/> sets the keys sigma and step_length, as
+     * SUMO-side settings (not "given": a CA run of the file is not refused
+     * for them); car_following is the model of a SUMO run of the file
+     * (busca sumo FILE, or a grid's SUMO default), checked here. */
+    if (st == BUSCA_OK) {
+      if (!strcmp(name, "car_following")) {
+        busca_params scratch = busca_params_default();
+        st = apply(pc, &scratch, "model", v ? v : "", line);
+        if (st == BUSCA_OK && scratch.model == 0)
+          st = fail(pc, BUSCA_ERR_INVALID, line,
+                    "bad value 'ca' for <sumo car_following>: allowed is a SUMO "
+                    "car-following model");
+      } else if (!strcmp(name, "sigma") || !strcmp(name, "step_length")) {
+        st = set_fixed(pc, name, v ? v : "", line);
+        long idx = find_key(pc, name, line);
+        if (idx >= 0) pc->sc->base.given &= ~((uint64_t)1 << idx);
+      } else
+        st = fail(pc, BUSCA_ERR_INVALID, line,
+                  "unknown <sumo> attribute '%s': allowed are car_following, sigma, "
+                  "step_length (the keys model, sigma, step_length)",
+                  name);
+    }
     if (v) xmlFree(v);
   }
   return st;

@@ -1,8 +1,25 @@
-/* busca_params.h - every run parameter, declared once.
+/* busca_params.h - every run parameter of both model families, declared once.
  *
  * One key -> field table drives scenario files (key), command-line flags
- * (flag) and sweep axes (key), with MODEL.md's defaults and allowed ranges.
- * Keys use underscores ("p_slow"), flags dashes ("--p-slow"). */
+ * (flag), sweep axes (key), CSV columns and the resume identity, with
+ * MODEL.md's defaults and allowed ranges (road ranges and their messages
+ * live in src/core/busca_limits.c, which the table points at). Keys use
+ * underscores ("p_slow"), flags dashes ("--p-slow").
+ *
+ * Families: `model` is "ca" (the cellular automaton) or the name of a SUMO
+ * car-following model ("Krauss", "IDM", ...: busca_params_models). Each
+ * entry says which family it applies to: CA only (p_slow, update, p_lane
+ * other than 0 or 1, full_bus brake), SUMO only (sigma, step_length), or
+ * both. A row leaves the columns that do not apply to its family empty; a
+ * single-family run given a setting it cannot honour refuses it
+ * (busca_params_check_family), while a grid with a `model` axis applies
+ * CA-only keys to its CA points and SUMO-only keys to its SUMO points.
+ *
+ * CSV: `model` has no column of its own: it is the lead columns `model`
+ * ("ca" or "sumo") and `car_following` ("nasch" for the CA, the SUMO model
+ * otherwise); `step_length` is the lead column `step_length` (1.65 for the
+ * CA, whose step is 1.65 s); `sigma` is a parameter column (empty for CA
+ * rows). */
 #ifndef BUSCA_PARAMS_H
 #define BUSCA_PARAMS_H
 
@@ -22,6 +39,10 @@ typedef struct busca_params {
   int64_t steps;       /* T, measured steps (default 3000) */
   int32_t trials;      /* realisations (default 1) */
   uint64_t seed;       /* scenario seed (default 1) */
+  int model;           /* 0 = the CA; k >= 1 = SUMO model busca_params_models()[k] */
+  double step_length;  /* SUMO step, s: 1.65 / k in whole ms (default 1.65) */
+  double sigma;        /* SUMO driver imperfection in [0, 1] (default 0.5) */
+  uint64_t given;      /* bit k: table entry k was set by busca_params_set */
 } busca_params;
 
 /* MODEL.md defaults; alpha and arrivals unset (alpha resolves to 0.01). */
@@ -34,21 +55,59 @@ typedef enum busca_param_type {
   BUSCA_PARAM_DOUBLE,   /* double field */
   BUSCA_PARAM_UPDATE,   /* busca_update: "parallel" | "sequential" */
   BUSCA_PARAM_FULL_BUS, /* busca_full_bus: "ignore" | "brake" */
-  BUSCA_PARAM_CAPACITY  /* int field, 0 = unlimited: "inf" accepted/printed */
+  BUSCA_PARAM_CAPACITY, /* int field, 0 = unlimited: "inf" accepted/printed */
+  BUSCA_PARAM_MODEL,    /* int field: index into busca_params_models() */
+  BUSCA_PARAM_STEP      /* double field: a SUMO step length (1.65 / k, whole ms) */
 } busca_param_type;
+
+/* Which model family a setting applies to. */
+typedef enum busca_family {
+  BUSCA_FAMILY_BOTH = 0,
+  BUSCA_FAMILY_CA = 1,  /* the cellular automaton only */
+  BUSCA_FAMILY_SUMO = 2 /* SUMO only */
+} busca_family;
 
 typedef struct busca_param_info {
   const char *key;     /* scenario key and CSV column: "p_slow" */
   const char *flag;    /* command-line flag: "--p-slow" */
   const char *column;  /* CSV column: the key, but "density_requested" for
-                          density (the CSV's "density" is the realised one) */
+                          density (the CSV's "density" is the realised one);
+                          NULL for model and step_length (lead columns) */
   const char *help;    /* one line for --help */
   const char *allowed; /* "a number in [0, 1]", used in error messages */
   busca_param_type type;
   size_t offset;       /* into busca_params */
   double min, max;     /* allowed range (inclusive unless *_open) */
   int min_open, max_open;
+  busca_family family; /* where it applies (see busca_params_applies) */
+  const char *instead; /* what the other family uses instead, for refusals:
+                          "SUMO's randomness is --sigma" */
 } busca_param_info;
+
+/* Model names: [0] "ca", then SUMO's car-following models (the list
+ * busca_cosim_car_following_models() accepts); *count entries. */
+const char *const *busca_params_models(size_t *count);
+
+/* Family of a model index (0 = CA, else SUMO). */
+busca_family busca_params_family(const busca_params *p);
+
+/* 1 when setting `info` takes effect in a run of p's family with p's
+ * values: p_lane applies to SUMO when 0 (no lane changes) or 1 (SUMO's own
+ * lane changing), full_bus when ignore; sigma and step_length to SUMO
+ * only; p_slow and update to the CA only. */
+int busca_params_applies(const busca_params *p, const busca_param_info *info);
+
+/* Refuses a setting that was given (p->given) and does not apply to p's
+ * family: BUSCA_ERR_UNSUPPORTED "--p-slow applies to the CA only; SUMO's
+ * randomness is --sigma". */
+busca_status busca_params_check_family(const busca_params *p, busca_diag *diag);
+
+/* Number of CSV parameter columns (table entries with a column). */
+size_t busca_params_column_count(void);
+
+/* Checks a SUMO step length: 1.65 s divided by a whole number, in whole
+ * milliseconds (BUSCA_ERR_RANGE with the allowed values otherwise). */
+busca_status busca_params_check_step_length(double step_length, busca_diag *diag);
 
 /* The table, in CSV column order. */
 const busca_param_info *busca_params_table(size_t *count);

@@ -123,12 +123,8 @@ static int substeps_of(double step_length) {
 }
 
 busca_status busca_cosim_check_step_length(double step_length, busca_diag *diag) {
-  if (substeps_of(step_length)) return BUSCA_OK;
-  return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                        "bad step length %g s: allowed is 1.65 s divided by a whole number, in "
-                        "whole milliseconds (1.65, 0.825, 0.55, 0.33, 0.275, 0.165, 0.15, 0.11, "
-                        "0.075, 0.066, 0.055, 0.05, ..., 0.001)",
-                        step_length);
+  /* the rule and its message live in the parameter table */
+  return busca_params_check_step_length(step_length, diag);
 }
 
 busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag) {

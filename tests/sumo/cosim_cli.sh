@@ -14,11 +14,17 @@ help)
   done
   ;;
 bad_values)
-  expect_error 2 "bad step length 0 s" --step-length 0
-  expect_error 2 "bad step length 1 s" --step-length 1.0
+  expect_error 2 "bad value '0' for step_length: allowed is 1.65 s divided" --step-length 0
+  expect_error 2 "bad value '1.0' for step_length" --step-length 1.0
   expect_error 2 "unknown car-following model 'Foo'" --car-following Foo
   expect_error 2 "allowed is a number in \[0, 1\]" --sigma 2
-  expect_error 2 "bad value 'x' for --sigma" --sigma x
+  expect_error 2 "bad value 'x' for sigma: allowed is a number in" --sigma x
+  # CA-only settings are refused, naming what SUMO uses instead (issue 6)
+  expect_error 2 "busca sumo: --p-slow 0.3 applies to the CA only; SUMO's randomness is --sigma" --p-slow 0.3
+  expect_error 2 "--update sequential applies to the CA only" --update sequential
+  expect_error 2 "--p-lane 0.5 applies to the CA only; SUMO takes p_lane 0" --lanes 2 --bus-fraction 0.5 --p-lane 0.5
+  expect_error 2 "model ca is the cellular automaton" --model ca
+  expect_error 2 "bad value 'Foo' for model" --model Foo
   expect_error 2 "unknown option '--nope'" --nope
   expect_error 2 "density" --density 2
   expect_error 2 "unknown <sumo> attribute 'car_follow'" "$D/bad_sumo_attr.xml"

@@ -27,9 +27,10 @@ for a, b in zip(ring, gen):
         else:
             assert a[k] == b[k], (k, a[k], b[k])
     empty = [k for k in a if b.get(k) == "" and a[k] != ""]
-    assert set(empty) == {"cells", "lanes", "vmax", "p_slow", "density_requested",
-                          "bus_fraction", "arrivals", "stop_spacing", "p_lane", "update",
-                          "full_bus"}, empty
+    # p_slow and update are empty in both (CA-only); the ring row has sigma
+    assert set(empty) == {"cells", "lanes", "vmax", "density_requested",
+                          "bus_fraction", "arrivals", "stop_spacing", "p_lane",
+                          "full_bus", "sigma"}, empty
 PY
 }
 
@@ -140,7 +141,7 @@ errors)
   expect_error 2 "-c and --net exclude each other" -c "$N/cross.sumocfg" --net "$N/cross.net.xml"
   expect_error 2 "--waiting queue is for busStops" -c "$N/cross.sumocfg" --sidewalk lanes --waiting queue
   expect_error 2 "bad value 'kerb' for --sidewalk" -c "$N/cross.sumocfg" --sidewalk kerb
-  expect_error 2 "bad step length 0.1 s" -c "$N/cross.sumocfg" --step-length 0.1
+  expect_error 2 "bad value 0.1 for step_length" -c "$N/cross.sumocfg" --step-length 0.1
   expect_error 2 "--alpha and --arrivals-per-hour exclude" -c "$N/cross.sumocfg" --alpha 0.1 \
     --arrivals-per-hour 60
   expect_error 2 "unknown option '--nope'" -c "$N/cross.sumocfg" --nope

@@ -398,9 +398,9 @@ static void test_errors(void) {
   CHECK(strstr(diag.message, "IDM") != NULL);
   bad = d;
   bad.step_length = 1.0;
-  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad step length 1");
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad value 1 for step_length");
   bad.step_length = 0;
-  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad step length 0");
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad value 0 for step_length");
   CHECK(busca_cosim_check_step_length(0.165, &diag) == BUSCA_OK);
   CHECK(busca_cosim_check_step_length(0.001, &diag) == BUSCA_OK);
   CHECK(busca_cosim_check_step_length(0.1, &diag) != BUSCA_OK);

@@ -7,7 +7,7 @@ add_executable(test_io ${CMAKE_SOURCE_DIR}/tests/unit/test_io.c)
 target_link_libraries(test_io busca_io PNG::PNG LibXml2::LibXml2 Threads::Threads)
 target_compile_definitions(test_io PRIVATE BUSCA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
 set(BUSCA_IO_CASES
-  csv_header csv_roundtrip csv_double csv_reader csv_separator csv_scan csv_text
+  csv_header registry_ranges registry_families csv_roundtrip csv_double csv_reader csv_separator csv_scan csv_text
   atomic_commit atomic_abort
   state_valid state_malformed state_apply
   scenario_values scenario_range scenario_bad_key scenario_bad_value

@@ -23,6 +23,7 @@
 
 #include "busca_atomic.h"
 #include "busca_csv.h"
+#include "busca_limits.h"
 #include "busca_outputs.h"
 #include "busca_png.h"
 #include "busca_scenario_xml.h"
@@ -154,8 +155,8 @@ static void test_csv_header(void) {
                "wait_q1,wait_q3,wait_max,wait_mean_min,wait_median_min,spawned,"
                "still_waiting,full_buses,t_cap,bus_headways,headway_mean,headway_cv,"
                "lane_changes");
-  size_t n_params = 0;
-  busca_params_table(&n_params);
+  size_t n_params = busca_params_column_count();
+  CHECK_HAS(h, ",full_bus,sigma,transient,");
   CHECK(count_fields(h) == 5 + n_params + 27);
   /* snprintf semantics: a short buffer still reports the full length. */
   char small[10];
@@ -680,7 +681,7 @@ static void test_scenario_values(void) {
   CHECK(sc.has_sumo && sc.n_sumo == 3);
   CHECK_STR(sc.sumo[0].name, "car_following");
   CHECK_STR(sc.sumo[0].value, "IDM");
-  CHECK_STR(busca_scenario_sumo_get(&sc, "step_length"), "1.0");
+  CHECK_STR(busca_scenario_sumo_get(&sc, "step_length"), "0.825");
   CHECK(busca_scenario_sumo_get(&sc, "tau") == NULL);
   busca_scenario_free(&sc);
   CHECK(sc.n_axes == 0 && sc.axes == NULL);
@@ -793,7 +794,7 @@ static void test_scenario_bad_key(void) {
   CHECK(parse_text(xml, &sc, &d) == BUSCA_ERR_INVALID);
   CHECK(d.line == 3);
   CHECK_STR(d.file, "sc.xml");
-  CHECK_HAS(d.message, "sc.xml:3: unknown parameter key 'cellz': allowed are cells, lanes,");
+  CHECK_HAS(d.message, "sc.xml:3: unknown parameter key 'cellz': allowed are model, step_length, cells, lanes,");
   CHECK_HAS(d.message, "seed");
   const char *flag = "<busca-scenario>\n<param key='--cells' value='100'/>\n</busca-scenario>";
   CHECK(parse_text(flag, &sc, &d) == BUSCA_ERR_INVALID);
@@ -822,7 +823,7 @@ static void test_scenario_bad_key(void) {
   const char *rootname = "<scenario>\n</scenario>";
   CHECK(parse_text(rootname, &sc, &d) == BUSCA_ERR_PARSE);
   CHECK_HAS(d.message, "sc.xml:1: root element <scenario>: allowed is <busca-scenario>");
-  const char *sumo2 = "<busca-scenario>\n<sumo a='1'/>\n<sumo b='2'/>\n</busca-scenario>";
+  const char *sumo2 = "<busca-scenario>\n<sumo sigma='1'/>\n<sumo sigma='0'/>\n</busca-scenario>";
   CHECK(parse_text(sumo2, &sc, &d) == BUSCA_ERR_INVALID);
   CHECK(d.line == 3);
   CHECK_HAS(d.message, "second <sumo> element");
@@ -1359,8 +1360,151 @@ static void test_csv_separator(void) {
 
 /* Driver ---------------------------------------------------------------------------- */
 
+
+/* Registry ------------------------------------------------------------------ */
+
+/* A value of limit l just outside [min, max] on one side (for probing). */
+static double outside(const busca_limit *l, int high) {
+  double x = high ? l->max : l->min;
+  if (high ? l->max_open : l->min_open) return x;
+  return high ? (l->integer ? x + 1 : x + 1e-9) : (l->integer ? x - 1 : x - 1e-9);
+}
+
+/* Every road range exists once: the parameter table's entry is the limits
+ * table's, and busca_road_def_validate enforces exactly it, probed at both
+ * bounds, with the table's message. */
+static void test_registry_ranges(void) {
+  size_t n = 0;
+  const busca_param_info *t = busca_params_table(&n);
+  for (int id = 0; id < BUSCA_LIMIT_COUNT; ++id) {
+    const busca_limit *l = busca_limit_get((busca_limit_id)id);
+    const busca_param_info *info = busca_params_find(l->key);
+    CHECK(info != NULL);
+    if (!info) continue;
+    CHECK(info->min == l->min && info->max == l->max);
+    CHECK(info->min_open == l->min_open && info->max_open == l->max_open);
+    CHECK(info->allowed == l->allowed); /* the same string, not a copy */
+    for (int high = 0; high <= 1; ++high) {
+      double in = high ? l->max : l->min, out = outside(l, high);
+      if (high ? l->max_open : l->min_open) in = high ? l->max - 1e-9 : l->min + 1e-9;
+      busca_params p = busca_params_default();
+      busca_road_def *d = &p.road;
+      d->cells = 100000000; /* stop_spacing's bound is cells */
+      d->lanes = 1;
+      d->alpha = 0.01;
+      d->bus_fraction = 0;
+      char *field = (char *)&p + info->offset;
+      busca_diag diag;
+      for (int k = 0; k < 2; ++k) {
+        double x = k ? out : in;
+        if (!strcmp(l->key, "capacity") && x == 0) x = -1; /* 0 means unlimited */
+        if (info->type == BUSCA_PARAM_DOUBLE) memcpy(field, &x, sizeof x);
+        else {
+          int v = (int)x;
+          memcpy(field, &v, sizeof v);
+        }
+        if (!strcmp(l->key, "cells") && x < 100000000) d->stop_spacing = 1;
+        busca_diag_clear(&diag);
+        busca_status st = busca_road_def_validate(d, &diag);
+        if (k == 0) {
+          if (st != BUSCA_OK) fprintf(stderr, "%s at %g: %s\n", l->key, x, diag.message);
+          CHECK(st == BUSCA_OK);
+        } else {
+          if (st == BUSCA_OK) fprintf(stderr, "%s at %g accepted\n", l->key, x);
+          CHECK(st == BUSCA_ERR_RANGE);
+          CHECK_HAS(diag.message, l->allowed);
+          CHECK_HAS(diag.message, l->key);
+        }
+        /* the parser takes the same decision from the same table */
+        char text[64];
+        snprintf(text, sizeof text, "%.17g", x);
+        busca_params q = busca_params_default();
+        busca_status ps = busca_params_set(&q, l->key, text, &diag);
+        CHECK((ps == BUSCA_OK) == (k == 0));
+        if (k && ps != BUSCA_OK) CHECK_HAS(diag.message, l->allowed);
+      }
+    }
+  }
+  /* every entry names a family, and cross-family ones say what is used instead */
+  for (size_t k = 0; k < n; ++k)
+    if (t[k].family != BUSCA_FAMILY_BOTH) CHECK(t[k].instead != NULL);
+}
+
+/* model / sigma / step_length are parameters; not-applicable columns are
+ * empty; a single-family run refuses a setting it cannot honour. */
+static void test_registry_families(void) {
+  busca_diag d;
+  busca_diag_clear(&d);
+  busca_params ca = busca_params_default();
+  CHECK(busca_params_set(&ca, "p_slow", "0.3", &d) == BUSCA_OK);
+  CHECK(busca_params_check_family(&ca, &d) == BUSCA_OK);
+  CHECK(busca_params_set(&ca, "sigma", "0.2", &d) == BUSCA_OK);
+  CHECK(busca_params_check_family(&ca, &d) == BUSCA_ERR_UNSUPPORTED);
+  CHECK_STR(d.message, "--sigma 0.2 applies to SUMO only; the CA's randomness is --p-slow");
+  busca_params su = busca_params_default();
+  CHECK(busca_params_set(&su, "model", "IDM", &d) == BUSCA_OK);
+  CHECK(busca_params_family(&su) == BUSCA_FAMILY_SUMO);
+  CHECK(busca_params_set(&su, "--step-length", "0.55", &d) == BUSCA_OK);
+  CHECK(busca_params_set(&su, "p_lane", "0", &d) == BUSCA_OK);
+  CHECK(busca_params_check_family(&su, &d) == BUSCA_OK);
+  busca_params bad = su;
+  CHECK(busca_params_set(&bad, "p_slow", "0.3", &d) == BUSCA_OK);
+  CHECK(busca_params_check_family(&bad, &d) == BUSCA_ERR_UNSUPPORTED);
+  CHECK_STR(d.message, "--p-slow 0.3 applies to the CA only; SUMO's randomness is --sigma");
+  bad = su;
+  CHECK(busca_params_set(&bad, "update", "sequential", &d) == BUSCA_OK);
+  CHECK(busca_params_check_family(&bad, &d) == BUSCA_ERR_UNSUPPORTED);
+  CHECK_HAS(d.message, "--update sequential applies to the CA only");
+  bad = su;
+  CHECK(busca_params_set(&bad, "p_lane", "0.5", &d) == BUSCA_OK);
+  CHECK(busca_params_check_family(&bad, &d) == BUSCA_ERR_UNSUPPORTED);
+  CHECK_HAS(d.message, "--p-lane 0.5 applies to the CA only; SUMO takes p_lane 0");
+  CHECK(busca_params_set(&bad, "model", "Foo", &d) == BUSCA_ERR_RANGE);
+  CHECK_HAS(d.message, "bad value 'Foo' for model: allowed is ca or a SUMO car-following");
+  CHECK(busca_params_set(&bad, "step_length", "0.7", &d) == BUSCA_ERR_RANGE);
+  CHECK_HAS(d.message, "bad value '0.7' for step_length: allowed is 1.65 s divided");
+  /* rows: a SUMO row leaves p_slow and update empty, a CA row sigma */
+  CHECK(busca_params_resolve(&ca, &d) == BUSCA_OK);
+  CHECK(busca_params_resolve(&su, &d) == BUSCA_OK);
+  busca_observables o = sample_observables();
+  char head[8192], line[8192];
+  busca_csv_header_format(head, sizeof head);
+  busca_csv_row rc = {"ca", "nasch", 1.65, 0, 0, &ca, &o};
+  busca_csv_row rs = {"sumo", "IDM", 0.55, 0, 0, &su, &o};
+  const char *want[][3] = {{"p_slow", "0.3", ""}, {"update", "parallel", ""},
+                           {"sigma", "", "0.5"}, {"p_lane", "1", "0"}};
+  for (int k = 0; k < 2; ++k) {
+    busca_csv_row_format(k ? &rs : &rc, line, sizeof line);
+    for (size_t w = 0; w < sizeof want / sizeof want[0]; ++w) {
+      /* field index of column want[w][0] in the header */
+      size_t idx = 0, col = 0;
+      const char *h = head;
+      while (h) {
+        const char *e = strchr(h, ',');
+        size_t len = e ? (size_t)(e - h) : strlen(h);
+        if (len == strlen(want[w][0]) && !strncmp(h, want[w][0], len)) idx = col;
+        col++;
+        h = e ? e + 1 : NULL;
+      }
+      const char *f = line;
+      for (size_t c = 0; c < idx && f; ++c) f = strchr(f, ',') + 1;
+      const char *e = strchr(f, ',');
+      char value[64];
+      snprintf(value, sizeof value, "%.*s", (int)(e - f), f);
+      if (strcmp(value, want[w][1 + k]))
+        fprintf(stderr, "%s row, column %s: '%s'\n", k ? "SUMO" : "CA", want[w][0], value);
+      CHECK_STR(value, want[w][1 + k]);
+    }
+  }
+  size_t nm = 0;
+  const char *const *models = busca_params_models(&nm);
+  CHECK(nm > 2 && !strcmp(models[0], "ca") && !strcmp(models[1], "Krauss"));
+}
+
 static const check_case cases[] = {
     {"csv_header", test_csv_header},
+    {"registry_ranges", test_registry_ranges},
+    {"registry_families", test_registry_families},
     {"csv_roundtrip", test_csv_roundtrip},
     {"csv_double", test_csv_double},
     {"csv_reader", test_csv_reader},

@@ -6,5 +6,5 @@
   <sweep key="bus_fraction" values="0 1"/>
   <sweep key="density" from="0.02" to="0.98" step="0.02"/>
   <sweep key="alpha" log10-from="-3" log10-to="-1" count="21"/>
-  <sumo car_following="IDM" sigma="0.5" step_length="1.0"/>
+  <sumo car_following="IDM" sigma="0.5" step_length="0.825"/>
 </busca-scenario>
