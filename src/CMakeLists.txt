@@ -10,4 +10,6 @@ if(BUSCA_WITH_SUMO)
 endif()
 # The MPI executor (optional OpenMPI).
 include(${CMAKE_CURRENT_SOURCE_DIR}/experiment/mpi.cmake)
+# The experiment engine: grid of a scenario (CA + SUMO) and the local executor.
+include(${CMAKE_CURRENT_SOURCE_DIR}/experiment/experiment.cmake)
 add_subdirectory(cli)

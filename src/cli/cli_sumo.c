@@ -45,6 +45,7 @@ int cli_sumo_main(int argc, char **argv) {
 #include "busca_atomic.h"
 #include "busca_cosim.h"
 #include "busca_csv.h"
+#include "busca_experiment.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
@@ -122,14 +123,12 @@ static void usage(void) {
       "FILE.partial and exits with 130 (143); run the same command to continue.\n");
 }
 
-typedef struct override {
-  const char *key, *value;
-} override;
 
 typedef struct sumo_opts {
   busca_scenario sc; /* empty (one point of defaults) without a scenario file */
   int has_sc;
-  override ov[MAX_OVERRIDES]; /* parameter flags, applied to every point */
+  busca_override ov[MAX_OVERRIDES]; /* parameter flags, applied to every point */
+  busca_experiment *e;              /* the grid (points checked) */
   int n_ov;
   busca_params first; /* point 0, resolved */
   size_t points;
@@ -240,63 +239,44 @@ static int parse_param_flag(int argc, char **argv, int *i, sumo_opts *o) {
   return 1;
 }
 
-/* Resolved parameters of grid point k: scenario (or defaults), then flags. */
+/* Resolved parameters of grid point k (the experiment checked them). */
 static busca_status point_params(const sumo_opts *o, size_t k, busca_params *p,
                                  busca_diag *diag) {
-  busca_status st = BUSCA_OK;
-  if (o->has_sc) st = busca_scenario_point_params(&o->sc, k, p, diag);
-  else *p = busca_params_default();
-  for (int j = 0; j < o->n_ov && st == BUSCA_OK; ++j)
-    st = busca_params_set(p, o->ov[j].key, o->ov[j].value, diag);
-  if (st != BUSCA_OK) return st;
-  const busca_param_info *model = busca_params_find("model");
-  int model_given = (int)(p->given >> (model - busca_params_table(NULL)) & 1u);
-  if (o->cf_flag || !model_given) {
-    uint64_t given = p->given;
-    st = busca_params_set(p, "model", o->car_following, diag);
-    p->given = given;
-    if (st != BUSCA_OK) return st;
-  }
-  if (p->model == 0)
-    return busca_diag_set(diag, BUSCA_ERR_INVALID,
-                          "model ca is the cellular automaton: run it with busca run or busca "
-                          "sweep (busca sumo runs SUMO's models)");
-  if (!o->model_swept && (st = busca_params_check_family(p, diag)) != BUSCA_OK) return st;
-  return busca_params_resolve(p, diag);
+  (void)diag;
+  *p = *busca_experiment_point(o->e, (int64_t)k);
+  return BUSCA_OK;
 }
 
-/* "(density=0.25, alpha=0.01)": the swept values of point k. */
-static void describe_point(const sumo_opts *o, size_t k, char *buf, size_t size) {
-  size_t idx[64], len = 0;
-  buf[0] = '\0';
-  if (!o->has_sc || o->sc.n_axes == 0 || o->sc.n_axes > 64) return;
-  busca_scenario_point_indices(&o->sc, k, idx);
-  for (size_t a = 0; a < o->sc.n_axes && len + 2 < size; a++) {
-    int w = snprintf(buf + len, size - len - 1, "%s%s=%s", a ? ", " : " (", o->sc.axes[a].key,
-                     o->sc.axes[a].values[idx[a]]);
-    if (w < 0) return;
-    len += (size_t)w < size - len - 1 ? (size_t)w : size - len - 2;
-  }
-  snprintf(buf + len, size - len, ")");
-}
-
-/* Resolves every grid point up front, so that a bad one fails before any
- * SUMO run; fills first, points and trials. */
+/* Builds the grid (busca_experiment: the same points and rows as busca
+ * sweep), checking every point before any SUMO run; fills first, points
+ * and trials. */
 static int check_points(sumo_opts *o) {
-  o->points = o->has_sc ? busca_scenario_points(&o->sc) : 1;
-  for (size_t k = 0; k < o->points; k++) {
-    busca_params p;
-    busca_diag diag;
-    busca_diag_clear(&diag);
-    if (point_params(o, k, &p, &diag) != BUSCA_OK) {
-      char where[512];
-      describe_point(o, k, where, sizeof where);
-      if (o->points > 1) cli_error(CMD, "%s: point %zu%s: %s", o->scenario, k, where, diag.message);
-      else cli_error(CMD, "%s", diag.message);
+  if (o->cf_flag) {
+    if (o->n_ov == MAX_OVERRIDES) {
+      cli_error(CMD, "more than %d parameter flags", MAX_OVERRIDES);
       return 0;
     }
-    if (k == 0) o->first = p;
+    o->ov[o->n_ov].key = "model";
+    o->ov[o->n_ov].value = o->car_following;
+    o->n_ov++;
   }
+  busca_experiment_def def;
+  memset(&def, 0, sizeof def);
+  def.sc = o->has_sc ? &o->sc : NULL;
+  def.source = o->scenario ? o->scenario : "busca sumo";
+  def.ov = o->ov;
+  def.n_ov = (size_t)o->n_ov;
+  def.default_model = o->car_following;
+  def.require_family = 1;
+  busca_diag diag;
+  busca_diag_clear(&diag);
+  o->e = busca_experiment_create(&def, &diag);
+  if (!o->e) {
+    cli_error(CMD, "%s", diag.message);
+    return 0;
+  }
+  o->points = (size_t)busca_experiment_points(o->e);
+  o->first = *busca_experiment_point(o->e, 0);
   o->trials = o->first.trials;
   if (o->state && o->points > 1) {
     cli_error(CMD, "--state gives one initial state, but %s has %zu points: use a scenario "
@@ -597,8 +577,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
                        prog->progress.enabled ? &hooks : NULL, &obs, diag);
   if (st == BUSCA_OK && r == 0) st = finish_first(o, f, diag);
   if (st != BUSCA_OK) return st;
-  busca_csv_row row = {"sumo", def.car_following, def.step_length, point, trial, &def.params,
-                       &obs};
+  busca_csv_row row = busca_experiment_csv_row(&def.params, point, trial, &obs);
   if (busca_csv_write_row(rc->out, &row) != BUSCA_OK || fflush(rc->out) != 0)
     return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write %s: %s", rc->out_name,
                           strerror(errno));
@@ -646,17 +625,6 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
   return st;
 }
 
-/* Plans FILE.partial: the identity of realisation r (busca_resume_row_fn). */
-static busca_status expected_row(void *user, int64_t r, busca_csv_row *row, busca_params *p,
-                                 busca_diag *diag) {
-  const sumo_opts *o = user;
-  busca_status st = point_params(o, (size_t)(r / o->trials), p, diag);
-  busca_csv_row id = {"sumo", busca_params_models(NULL)[p->model], p->step_length, r / o->trials,
-                      (int32_t)(r % o->trials), p, row->obs};
-  *row = id;
-  return st;
-}
-
 /* Opens the output: stdout, or FILE.partial (locked) resumed or afresh. */
 static FILE *open_output(const sumo_opts *o, busca_resume *res, int64_t total,
                          int64_t *start) {
@@ -670,7 +638,7 @@ static FILE *open_output(const sumo_opts *o, busca_resume *res, int64_t total,
   }
   const char *partial = busca_resume_partial(res);
   busca_resume_plan plan = {0, -1};
-  if (busca_resume_plan_file(res, total, expected_row, (void *)o, &plan, &diag) != BUSCA_OK) {
+  if (busca_resume_plan_file(res, total, busca_experiment_expected_row, o->e, &plan, &diag) != BUSCA_OK) {
     if (o->resume) {
       cli_error(CMD, "cannot resume %s: %s (remove it to start afresh)", partial, diag.message);
       return NULL;
@@ -773,10 +741,12 @@ int cli_sumo_main(int argc, char **argv) {
   int r = parse(argc, argv, &o);
   if (r < 0) usage();
   if (r == 0 && o.gui && !o.dry_run && cli_sumo_gui(o.quit_on_end, argc, argv, &r)) {
+    busca_experiment_destroy(o.e);
     busca_scenario_free(&o.sc);
     return r;
   }
   if (r == 0) r = o.dry_run ? dry_run(&o) : run_command(&o);
+  busca_experiment_destroy(o.e);
   busca_scenario_free(&o.sc);
   return r < 0 ? 0 : r;
 }

@@ -1,4 +1,8 @@
-/* cli_sweep.c - `busca sweep`: scenario file -> busca_sweep -> CSV.
+/* cli_sweep.c - `busca sweep`: scenario file + flags -> busca_experiment ->
+ * an executor -> CSV. CA-only grids run on busca_sweep (threads, trials in
+ * SIMD lockstep); grids with SUMO points on busca_exec_local (threads, and a
+ * worker process `busca _worker sweep ARGS...` per thread for the SUMO
+ * realisations). The rows are the same bytes either way, for any --jobs.
  *
  * Output invariants: the file (FILE.partial while running) always holds the
  * header and then complete rows 0..k-1 in realisation order, each flushed
@@ -23,6 +27,8 @@
 #include <unistd.h>
 
 #include "busca_csv.h"
+#include "busca_exec.h"
+#include "busca_experiment.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_sweep.h"
@@ -32,19 +38,24 @@ enum { MAX_THREADS = 1024 };
 typedef struct options {
   const char *scenario;
   const char *output; /* NULL or "-" = stdout */
-  int threads;        /* 0 = online CPUs */
+  int threads;        /* --jobs: 0 = online CPUs */
+  busca_override ov[BUSCA_EXPERIMENT_MAX_OVERRIDES]; /* parameter flags */
+  size_t n_ov;
   int no_lockstep;    /* --lockstep no: one realisation at a time */
   int resume, quiet, help, dry_run;
 } options;
 
 typedef struct cli {
   const busca_scenario *sc;
+  busca_experiment *e;
   FILE *out;
   busca_resume *res;    /* -o FILE: the locked FILE.partial (or a direct output) */
   const char *out_name; /* for messages */
   int64_t start;        /* first realisation run in this session */
   int show_progress;
   int progress_shown;
+  int argc; /* the command line, for worker processes */
+  char **argv;
 } cli;
 
 static void report(const char *fmt, ...)
@@ -68,32 +79,43 @@ static void usage(FILE *fp) {
   size_t n;
   const busca_param_info *t = busca_params_table(&n);
   fprintf(fp,
-          "usage: busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet]\n"
-          "                            [--dry-run] [--lockstep yes|no]\n"
+          "usage: busca sweep SCENARIO [--jobs K] [-o FILE] [--resume] [--quiet]\n"
+          "                            [--dry-run] [--lockstep yes|no] [PARAMETER FLAGS]\n"
           "\n"
           "Runs every grid point x trial of a scenario file and writes one CSV row\n"
           "per realisation, in realisation order (r = point * trials + trial): the\n"
-          "same bytes for any number of threads.\n"
+          "same bytes for any --jobs. Both model families: a point whose model is ca\n"
+          "runs the CA (on threads), any other model SUMO's car-following model (in\n"
+          "worker processes, one SUMO session each: libsumo allows one per process).\n"
+          "<sweep key=\"model\" values=\"ca Krauss IDM\"/> compares them in one run;\n"
+          "then CA-only keys (p_slow, update, ...) apply to the CA points and\n"
+          "SUMO-only keys (sigma, step_length) to the SUMO points. Row k is the row\n"
+          "of the single run of point k (busca run / busca sumo), byte for byte.\n"
+          "The parameter flags of busca run (--trials 5, --cells 200, --sigma 0.2,\n"
+          "...) override the file at every point; a flag may not set a swept key.\n"
           "\n"
           "options:\n"
           "  -o, --output FILE  write to FILE: rows go to FILE.partial while running\n"
           "                     (flushed row by row), renamed to FILE when complete;\n"
           "                     without -o (or with -o -) rows go to stdout; FILE.partial\n"
           "                     is locked: a second run on the same FILE refuses at once\n"
-          "  -j, --threads K    worker threads (default 0 = all %d online CPUs)\n"
+          "  -j, --jobs K       threads, each with at most one SUMO worker process\n"
+          "                     (default 0 = all %d online CPUs; --threads K is the same)\n"
           "      --resume       continue FILE.partial after its last complete row\n"
           "                     (done automatically when FILE.partial exists and\n"
           "                     belongs to this scenario; --resume makes a\n"
           "                     mismatch an error instead of starting afresh)\n"
           "  -q, --quiet        no progress line and no summary on stderr\n"
-          "  -n, --dry-run      check the scenario, print its size and cost, run nothing\n"
+          "  -n, --dry-run      check every point, print each axis's values, the size\n"
+          "                     and an estimate of the run time; run nothing\n"
           "      --lockstep yes|no  yes (default): a thread runs up to 16 trials of a\n"
           "                     point together, in SIMD lockstep where the CPU and the\n"
           "                     point allow (one lane, parallel update); no: one\n"
           "                     realisation at a time. The rows are the same bytes.\n"
           "  -h, --help         this text\n"
           "\n"
-          "Progress is shown on stderr when it is a terminal. Ctrl-C (SIGINT) or\n"
+          "Progress (realisations, ETA weighted by cost: a SUMO realisation costs\n"
+          "hundreds of CA ones) is shown on stderr when it is a terminal. Ctrl-C (SIGINT) or\n"
           "SIGTERM stops after the realisations in progress, keeps FILE.partial and\n"
           "exits with 130 (143); run the same command again to continue. A second\n"
           "Ctrl-C stops at once (the next run drops the cut-off last line).\n"
@@ -116,15 +138,17 @@ static void usage(FILE *fp) {
           busca_sweep_online_cpus());
   for (size_t k = 0; k < n; k++)
     fprintf(fp, "  %-13s %s; %s\n", t[k].key, t[k].help, t[k].allowed);
+  fprintf(fp, "\nparameter flags (override the file at every point):\n");
+  cli_print_param_flags();
 }
 
-static int parse_threads(const char *s, int *out) {
+static int parse_threads(const char *flag, const char *s, int *out) {
   char *end;
   errno = 0;
   long v = strtol(s, &end, 10);
   if (errno || end == s || *end || v < 0 || v > MAX_THREADS) {
-    report("bad value '%s' for --threads: allowed is an integer in [0, %d] (0 = all CPUs)",
-           s, MAX_THREADS);
+    report("bad value '%s' for %s: allowed is an integer in [0, %d] (0 = all CPUs)", s, flag,
+           MAX_THREADS);
     return 0;
   }
   *out = (int)v;
@@ -148,6 +172,45 @@ static const char *option_value(int argc, char **argv, int *i, const char *lng,
     return NULL;
   }
   return argv[++*i];
+}
+
+/* A parameter flag of busca run ("--trials 5", "--sigma=0.2"): checked and
+ * kept as an override. 1 taken; *matched -1 after an error (reported). */
+static int param_flag(int argc, char **argv, int *i, options *o, int *matched) {
+  const char *a = argv[*i];
+  char name[64];
+  size_t len = strcspn(a, "=");
+  *matched = 0;
+  if (len >= sizeof name || strncmp(a, "--", 2)) return 0;
+  memcpy(name, a, len);
+  name[len] = '\0';
+  const busca_param_info *info = busca_params_find(name);
+  if (!info || strcmp(name, info->flag)) return 0;
+  *matched = -1;
+  const char *value = a[len] == '=' ? a + len + 1 : NULL;
+  if (!value) {
+    if (*i + 1 >= argc) {
+      report("option %s needs a value (see busca sweep --help)", a);
+      return 1;
+    }
+    value = argv[++*i];
+  }
+  busca_params scratch = busca_params_default();
+  busca_diag d;
+  busca_diag_clear(&d);
+  if (busca_params_set(&scratch, info->key, value, &d) != BUSCA_OK) {
+    report("%s", d.message);
+    return 1;
+  }
+  if (o->n_ov == BUSCA_EXPERIMENT_MAX_OVERRIDES) {
+    report("more than %d parameter flags", BUSCA_EXPERIMENT_MAX_OVERRIDES);
+    return 1;
+  }
+  o->ov[o->n_ov].key = info->key;
+  o->ov[o->n_ov].value = value;
+  o->n_ov++;
+  *matched = 1;
+  return 1;
 }
 
 static int parse_args(int argc, char **argv, options *o) {
@@ -176,8 +239,13 @@ static int parse_args(int argc, char **argv, options *o) {
     } else if ((v = option_value(argc, argv, &i, "--output", "-o", &matched)) || matched) {
       if (!v) return 0;
       o->output = v;
-    } else if ((v = option_value(argc, argv, &i, "--threads", "-j", &matched)) || matched) {
-      if (!v || !parse_threads(v, &o->threads)) return 0;
+    } else if ((v = option_value(argc, argv, &i, "--threads", "-j", &matched)) || matched ||
+               (v = option_value(argc, argv, &i, "--jobs", "-j", &matched)) || matched) {
+      if (!v || !parse_threads(strncmp(a, "--threads", 9) ? "--jobs" : "--threads", v,
+                               &o->threads))
+        return 0;
+    } else if (param_flag(argc, argv, &i, o, &matched) || matched) {
+      if (matched < 0) return 0;
     } else if ((v = option_value(argc, argv, &i, "--lockstep", "--lockstep", &matched)) ||
                matched) {
       if (!v) return 0;
@@ -204,97 +272,67 @@ static int parse_args(int argc, char **argv, options *o) {
   return 1;
 }
 
-/* Scenario checks ----------------------------------------------------------- */
+/* Scenario checks and --dry-run --------------------------------------------- */
 
-/* "density=0.26, alpha=0.001": the swept values of point k. */
-static void describe_point(const busca_scenario *sc, size_t k, char *buf, size_t size) {
-  size_t idx[64];
-  buf[0] = 0;
-  if (sc->n_axes == 0 || sc->n_axes > 64) return;
-  busca_scenario_point_indices(sc, k, idx);
-  size_t len = 0;
-  for (size_t a = 0; a < sc->n_axes && len < size; a++) {
-    int w = snprintf(buf + len, size - len, "%s%s=%s", a ? ", " : " (", sc->axes[a].key,
-                     sc->axes[a].values[idx[a]]);
-    if (w < 0) break;
-    len += (size_t)w;
-  }
-  if (len + 1 < size) {
-    buf[len] = ')';
-    buf[len + 1] = 0;
-  }
+static busca_experiment *make_experiment(const options *o, const busca_scenario *sc) {
+  busca_experiment_def def;
+  memset(&def, 0, sizeof def);
+  def.sc = sc;
+  def.source = sc->source;
+  def.ov = o->ov;
+  def.n_ov = o->n_ov;
+  busca_diag d;
+  busca_diag_clear(&d);
+  busca_experiment *e = busca_experiment_create(&def, &d);
+  if (!e) report("%s", d.message);
+  return e;
 }
 
-/* Resolves every grid point up front, so that a bad combination (f_B above
- * 1/lanes, alpha and arrivals both set...) fails before any work. */
-static int check_points(const busca_scenario *sc) {
+static void format_duration(double s, char *buf, size_t size) {
+  long long t = (long long)(s + 0.5);
+  if (t < 60) snprintf(buf, size, "%llds", t);
+  else if (t < 3600) snprintf(buf, size, "%lldm%02llds", t / 60, t % 60);
+  else snprintf(buf, size, "%lldh%02lldm", t / 3600, (t / 60) % 60);
+}
+
+static int jobs_of(const options *o) {
+  return o->threads > 0 ? o->threads : busca_sweep_online_cpus();
+}
+
+/* --dry-run: every axis's values, the size and the cost on stdout. */
+static int dry_run(const options *o, const busca_scenario *sc, const busca_experiment *e) {
+  int64_t points = busca_experiment_points(e), total = busca_experiment_total(e);
+  int64_t sumo = busca_experiment_sumo_points(e) * busca_experiment_trials(e);
+  double updates = 0, seconds = 0;
+  for (int64_t k = 0; k < points; k++) {
+    const busca_params *p = busca_experiment_point(e, k);
+    updates += (double)busca_road_def_vehicles(&p->road) * (double)(p->transient + p->steps) *
+               (double)p->trials;
+  }
+  for (int64_t r = 0; r < total; r++) seconds += busca_experiment_cost(e, r);
   for (size_t a = 0; a < sc->n_axes; a++) {
-    if (!strcmp(sc->axes[a].key, "trials")) {
-      report("%s:%d: trials cannot be swept (set it once; points x trials is the grid)",
-             sc->source, sc->axes[a].line);
-      return 0;
-    }
+    printf("%s: %zu value%s:", sc->axes[a].key, sc->axes[a].n_values,
+           sc->axes[a].n_values == 1 ? "" : "s");
+    for (size_t v = 0; v < sc->axes[a].n_values; v++) printf(" %s", sc->axes[a].values[v]);
+    printf("\n");
   }
-  size_t points = busca_scenario_points(sc);
-  for (size_t k = 0; k < points; k++) {
-    busca_params p;
-    busca_diag d;
-    busca_diag_clear(&d);
-    busca_status st = busca_scenario_point_params(sc, k, &p, &d);
-    if (st == BUSCA_OK && p.model != 0)
-      st = busca_diag_set(&d, BUSCA_ERR_UNSUPPORTED,
-                          "model %s is SUMO's: run this scenario with busca sumo",
-                          busca_params_models(NULL)[p.model]);
-    if (st == BUSCA_OK) st = busca_params_check_family(&p, &d);
-    if (st == BUSCA_OK) st = busca_params_resolve(&p, &d);
-    if (st != BUSCA_OK) {
-      char where[512];
-      describe_point(sc, k, where, sizeof where);
-      report("%s: point %zu%s: %s", sc->source, k, where,
-             d.message[0] ? d.message : busca_status_str(st));
-      return 0;
-    }
-  }
-  return 1;
-}
-
-/* --dry-run: points, realisations and vehicle-updates on stdout. */
-static int dry_run(const busca_scenario *sc) {
-  size_t points = busca_scenario_points(sc);
-  double updates = 0;
-  for (size_t k = 0; k < points; k++) {
-    busca_params p;
-    if (busca_scenario_point_params(sc, k, &p, NULL) != BUSCA_OK ||
-        busca_params_resolve(&p, NULL) != BUSCA_OK)
-      return BUSCA_SWEEP_EXIT_FAILURE; /* check_points passed: cannot happen */
-    updates += (double)busca_road_def_vehicles(&p.road) * (double)(p.transient + p.steps) *
-               (double)p.trials;
-  }
-  printf("%s: %zu points x %d trials = %lld realisations, %.3g vehicle-updates\n",
-         sc->source, points, (int)sc->base.trials,
-         (long long)points * (long long)sc->base.trials, updates);
+  int jobs = jobs_of(o);
+  char one[32], all[32];
+  format_duration(seconds, one, sizeof one);
+  format_duration(seconds / (double)(jobs < total ? jobs : (total > 0 ? total : 1)), all, sizeof all);
+  printf("%s: %lld points x %d trials = %lld realisations (%lld CA, %lld SUMO), %.3g "
+         "CA-step vehicle-updates, about %s on one core, %s on %d jobs\n",
+         sc->source, (long long)points, (int)busca_experiment_trials(e), (long long)total,
+         (long long)(total - sumo), (long long)sumo, updates, one, all, jobs);
   return fflush(stdout) == 0 ? BUSCA_SWEEP_EXIT_OK : BUSCA_SWEEP_EXIT_FAILURE;
 }
 
 /* Resume -------------------------------------------------------------------- */
 
-/* The identity of realisation r in this scenario (busca_resume_row_fn). */
-static busca_status expected_row(void *user, int64_t r, busca_csv_row *row,
-                                 busca_params *p, busca_diag *d) {
-  const busca_scenario *sc = user;
-  int32_t trials = sc->base.trials;
-  busca_status st = busca_scenario_point_params(sc, (size_t)(r / trials), p, d);
-  if (st == BUSCA_OK) st = busca_params_resolve(p, d);
-  busca_csv_row id = {"ca", "nasch", BUSCA_STEP_SECONDS, r / trials, (int32_t)(r % trials), p,
-                      row->obs};
-  *row = id;
-  return st;
-}
-
 /* Decides where to start from FILE.partial (busca_resume_plan_file); a
  * file of another scenario is started afresh with a warning, or is an
  * error with --resume. Returns 0 after reporting an error. */
-static int plan_resume(const options *o, const busca_scenario *sc, busca_resume *res,
+static int plan_resume(const options *o, busca_experiment *e, busca_resume *res,
                        int64_t total, busca_resume_plan *plan) {
   const char *partial = busca_resume_partial(res);
   plan->start = 0;
@@ -307,7 +345,8 @@ static int plan_resume(const options *o, const busca_scenario *sc, busca_resume 
   }
   busca_diag d;
   busca_diag_clear(&d);
-  if (busca_resume_plan_file(res, total, expected_row, (void *)sc, plan, &d) == BUSCA_OK)
+  if (busca_resume_plan_file(res, total, busca_experiment_expected_row, e, plan, &d) ==
+      BUSCA_OK)
     return 1;
   plan->start = 0;
   plan->offset = -1;
@@ -321,38 +360,46 @@ static int plan_resume(const options *o, const busca_scenario *sc, busca_resume 
   return 1;
 }
 
-/* Sweep callbacks --------------------------------------------------------- */
+/* Executor callbacks -------------------------------------------------------- */
 
+static busca_status write_line(cli *c, const char *line, busca_diag *diag) {
+  if (fputs(line, c->out) < 0 || fputc('\n', c->out) < 0 || fflush(c->out) != 0)
+    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write %s: %s", c->out_name,
+                          strerror(errno));
+  return BUSCA_OK;
+}
+
+/* busca_sweep (CA grids): the point's parameters and the result rows. */
 static busca_status fill(void *user, int64_t point, busca_params *out, busca_diag *diag) {
   const cli *c = user;
-  return busca_scenario_point_params(c->sc, (size_t)point, out, diag);
+  (void)diag;
+  *out = *busca_experiment_point_unresolved(c->e, point);
+  return BUSCA_OK;
 }
 
 static busca_status on_result(void *user, int64_t point, int32_t trial,
                               const busca_params *p, const busca_observables *obs,
                               busca_diag *diag) {
   cli *c = user;
-  busca_csv_row row = {"ca", "nasch", BUSCA_STEP_SECONDS, point, trial, p, obs};
-  if (busca_csv_write_row(c->out, &row) != BUSCA_OK || fflush(c->out) != 0)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write %s: %s", c->out_name,
-                          strerror(errno));
-  return BUSCA_OK;
+  char *line = busca_experiment_format_row(p, point, trial, obs);
+  if (!line) return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
+  busca_status st = write_line(c, line, diag);
+  free(line);
+  return st;
 }
 
-static void format_duration(double s, char *buf, size_t size) {
-  long long t = (long long)(s + 0.5);
-  if (t < 60) snprintf(buf, size, "%llds", t);
-  else if (t < 3600) snprintf(buf, size, "%lldm%02llds", t / 60, t % 60);
-  else snprintf(buf, size, "%lldh%02lldm", t / 3600, (t / 60) % 60);
+/* busca_exec_local (grids with SUMO points). */
+static busca_status emit(void *user, int64_t r, const char *row, busca_diag *diag) {
+  (void)r;
+  return write_line(user, row, diag);
 }
 
-static void on_progress(void *user, int64_t done, int64_t total, double elapsed) {
-  cli *c = user;
+static void show_progress(cli *c, int64_t done, int64_t total, double done_cost,
+                          double total_cost, double elapsed) {
   if (!c->show_progress) return;
   char eta[32] = "--";
-  if (done > c->start && elapsed > 0)
-    format_duration((double)(total - done) * elapsed / (double)(done - c->start), eta,
-                    sizeof eta);
+  if (done > c->start && elapsed > 0 && done_cost > 0)
+    format_duration((total_cost - done_cost) * elapsed / done_cost, eta, sizeof eta);
   fprintf(stderr, "\rsweep: %lld/%lld realisations (%.1f%%), %.1f s elapsed, ETA %s   ",
           (long long)done, (long long)total,
           total ? 100.0 * (double)done / (double)total : 100.0, elapsed, eta);
@@ -360,31 +407,78 @@ static void on_progress(void *user, int64_t done, int64_t total, double elapsed)
   c->progress_shown = 1;
 }
 
+static void on_exec_progress(void *user, int64_t done, int64_t total, double done_cost,
+                             double total_cost, double elapsed) {
+  show_progress(user, done, total, done_cost, total_cost, elapsed);
+}
+
+/* busca_sweep reports counts: CA realisations all cost alike there. */
+static void on_progress(void *user, int64_t done, int64_t total, double elapsed) {
+  cli *c = user;
+  show_progress(c, done, total, (double)(done - c->start), (double)(total - c->start), elapsed);
+}
+
 /* The run ----------------------------------------------------------------- */
 
+/* The worker argv: this program, "_worker", then the command line. */
+static char **worker_argv(int argc, char **argv) {
+  static char self[4096];
+  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) return NULL;
+  self[n] = '\0';
+  char **w = calloc((size_t)argc + 3, sizeof *w);
+  if (!w) return NULL;
+  w[0] = self;
+  w[1] = "_worker";
+  for (int i = 0; i < argc; i++) w[2 + i] = argv[i];
+  w[argc + 2] = NULL;
+  return w;
+}
 
-/* Runs the sweep from `start` into c->out; returns the sweep status. */
-static busca_status run(cli *c, const options *o, int64_t start, busca_sweep_summary *sum,
+/* Runs the grid from `start` into c->out; returns the executor's status. */
+static busca_status run(cli *c, const options *o, int64_t start, busca_exec_summary *sum,
                         busca_diag *d) {
-  busca_sweep_def def = busca_sweep_def_default();
-  def.points = (int64_t)busca_scenario_points(c->sc);
-  def.trials = c->sc->base.trials;
-  def.start = start;
-  def.threads = o->threads;
-  def.lockstep = !o->no_lockstep;
-  def.user = c;
-  def.fill_params = fill;
-  def.on_result = on_result;
-  def.on_progress = on_progress;
-  def.cancel = &cli_stop_signal;
+  busca_status st;
   cli_signals_catch();
-  busca_status st = busca_sweep_run(&def, sum, d);
+  if (busca_experiment_sumo_points(c->e) == 0) {
+    busca_sweep_def def = busca_sweep_def_default();
+    def.points = busca_experiment_points(c->e);
+    def.trials = busca_experiment_trials(c->e);
+    def.start = start;
+    def.threads = o->threads;
+    def.lockstep = !o->no_lockstep;
+    def.user = c;
+    def.fill_params = fill;
+    def.on_result = on_result;
+    def.on_progress = on_progress;
+    def.cancel = &cli_stop_signal;
+    busca_sweep_summary s;
+    st = busca_sweep_run(&def, &s, d);
+    busca_exec_summary es = {s.total, s.next, s.delivered, s.threads, s.elapsed};
+    *sum = es;
+  } else {
+    char **wargv = worker_argv(c->argc, c->argv);
+    busca_grid grid = busca_experiment_grid(c->e);
+    busca_exec_def def = busca_exec_def_default();
+    def.grid = &grid;
+    def.start = start;
+    def.jobs = o->threads;
+    def.user = c;
+    def.emit = emit;
+    def.progress = on_exec_progress;
+    def.cancel = &cli_stop_signal;
+    def.worker_argv = wargv;
+    st = wargv ? busca_exec_local(&def, sum, d)
+               : busca_diag_set(d, BUSCA_ERR_IO, "cannot find this program (/proc/self/exe): %s",
+                                strerror(errno));
+    free(wargv);
+  }
   cli_signals_restore();
   if (c->progress_shown) fputc('\n', stderr);
   return st;
 }
 
-static int interrupted(const char *partial, const busca_sweep_summary *s) {
+static int interrupted(const char *partial, const busca_exec_summary *s) {
   int sig = cli_stop_signal ? (int)cli_stop_signal : SIGINT;
   if (partial)
     report("interrupted after %lld of %lld realisations; %s keeps the rows done: run the "
@@ -398,7 +492,8 @@ static int interrupted(const char *partial, const busca_sweep_summary *s) {
 }
 
 static int sweep_to(cli *c, const options *o, int64_t start) {
-  busca_sweep_summary sum;
+  busca_exec_summary sum;
+  memset(&sum, 0, sizeof sum);
   busca_diag d;
   busca_diag_clear(&d);
   c->start = start;
@@ -429,14 +524,13 @@ static int sweep_to(cli *c, const options *o, int64_t start) {
   if (!o->quiet)
     report("%lld realisation%s%s%s in %.1f s on %d thread%s%s%s", (long long)sum.delivered,
            sum.delivered == 1 ? "" : "s", start ? " (resumed)" : "",
-           o->output ? "" : " done", sum.elapsed, sum.threads, sum.threads == 1 ? "" : "s",
+           o->output ? "" : " done", sum.elapsed, sum.jobs, sum.jobs == 1 ? "" : "s",
            o->output ? ", written to " : "", o->output ? o->output : "");
   return BUSCA_SWEEP_EXIT_OK;
 }
 
 /* -o FILE: locks FILE.partial, plans the resume and opens the stream. */
-static int open_output(const options *o, const busca_scenario *sc, int64_t total, cli *c,
-                       busca_resume_plan *plan) {
+static int open_output(const options *o, int64_t total, cli *c, busca_resume_plan *plan) {
   busca_diag d;
   busca_diag_clear(&d);
   if (!(c->res = busca_resume_begin(o->output, &d))) {
@@ -444,7 +538,8 @@ static int open_output(const options *o, const busca_scenario *sc, int64_t total
     return 0;
   }
   const char *partial = busca_resume_partial(c->res);
-  if (!plan_resume(o, sc, c->res, total, plan) || !(c->out = busca_resume_open(c->res, plan, &d))) {
+  if (!plan_resume(o, c->e, c->res, total, plan) ||
+      !(c->out = busca_resume_open(c->res, plan, &d))) {
     if (d.message[0]) report("%s", d.message);
     busca_resume_end(c->res);
     c->res = NULL;
@@ -457,19 +552,49 @@ static int open_output(const options *o, const busca_scenario *sc, int64_t total
   return 1;
 }
 
-static int sweep_scenario(const options *o, const busca_scenario *sc) {
-  if (!check_points(sc)) return BUSCA_SWEEP_EXIT_FAILURE;
-  if (o->dry_run) return dry_run(sc);
-  int64_t total = (int64_t)busca_scenario_points(sc) * sc->base.trials;
-  cli c = {sc, stdout, NULL, "stdout", 0, 0, 0};
+static int sweep_scenario(const options *o, const busca_scenario *sc, int argc, char **argv) {
+  busca_experiment *e = make_experiment(o, sc);
+  if (!e) return BUSCA_SWEEP_EXIT_FAILURE;
+  if (o->dry_run) {
+    int rc = dry_run(o, sc, e);
+    busca_experiment_destroy(e);
+    return rc;
+  }
+  int64_t total = busca_experiment_total(e);
+  cli c;
+  memset(&c, 0, sizeof c);
+  c.sc = sc;
+  c.e = e;
+  c.out = stdout;
+  c.out_name = "stdout";
+  c.argc = argc;
+  c.argv = argv;
   busca_resume_plan plan = {0, -1};
+  int rc;
   if (o->output) {
-    if (!open_output(o, sc, total, &c, &plan)) return BUSCA_SWEEP_EXIT_FAILURE;
+    if (!open_output(o, total, &c, &plan)) {
+      busca_experiment_destroy(e);
+      return BUSCA_SWEEP_EXIT_FAILURE;
+    }
   } else if (busca_csv_write_header(c.out) != BUSCA_OK || fflush(c.out) != 0) {
     report("cannot write %s: %s", c.out_name, strerror(errno));
+    busca_experiment_destroy(e);
     return BUSCA_SWEEP_EXIT_FAILURE;
   }
-  return sweep_to(&c, o, plan.start);
+  rc = sweep_to(&c, o, plan.start);
+  busca_experiment_destroy(e);
+  return rc;
+}
+
+static int read_scenario(const options *o, busca_scenario *sc) {
+  busca_diag d;
+  busca_diag_clear(&d);
+  if (busca_scenario_read(o->scenario, sc, &d) != BUSCA_OK) {
+    report("%s", d.message);
+    busca_scenario_free(sc);
+    return 0;
+  }
+  return 1;
 }
 
 int cli_sweep_main(int argc, char **argv) {
@@ -480,14 +605,32 @@ int cli_sweep_main(int argc, char **argv) {
     return fflush(stdout) == 0 ? BUSCA_SWEEP_EXIT_OK : BUSCA_SWEEP_EXIT_FAILURE;
   }
   busca_scenario sc;
-  busca_diag d;
-  busca_diag_clear(&d);
-  if (busca_scenario_read(o.scenario, &sc, &d) != BUSCA_OK) {
-    report("%s", d.message);
-    busca_scenario_free(&sc);
-    return BUSCA_SWEEP_EXIT_FAILURE;
+  if (!read_scenario(&o, &sc)) return BUSCA_SWEEP_EXIT_FAILURE;
+  int rc = sweep_scenario(&o, &sc, argc, argv);
+  busca_scenario_free(&sc);
+  return rc;
+}
+
+int cli_sweep_worker_main(int argc, char **argv) {
+  options o;
+  if (argc < 1 || strcmp(argv[0], "sweep") || !parse_args(argc, argv, &o) || o.help)
+    return BUSCA_SWEEP_EXIT_USAGE;
+  busca_scenario sc;
+  if (!read_scenario(&o, &sc)) return BUSCA_SWEEP_EXIT_FAILURE;
+  busca_experiment *e = make_experiment(&o, &sc);
+  int rc = BUSCA_SWEEP_EXIT_FAILURE;
+  if (e) {
+    /* rows go to the pipe on fd 1; anything SUMO prints goes to stderr */
+    int out = dup(STDOUT_FILENO);
+    busca_diag d;
+    busca_diag_clear(&d);
+    if (out >= 0 && dup2(STDERR_FILENO, STDOUT_FILENO) >= 0) {
+      busca_grid grid = busca_experiment_grid(e);
+      if (busca_exec_serve(&grid, STDIN_FILENO, out, &d) == BUSCA_OK) rc = BUSCA_SWEEP_EXIT_OK;
+      else report("%s", d.message);
+    }
+    busca_experiment_destroy(e);
   }
-  int rc = sweep_scenario(&o, &sc);
   busca_scenario_free(&sc);
   return rc;
 }

@@ -31,6 +31,11 @@ enum {
  * Returns the exit code. */
 int cli_sweep_main(int argc, char **argv);
 
+/* `busca _worker sweep ARGS...`: a worker process of busca_exec_local. Builds
+ * the same grid from the same arguments and serves realisations on
+ * stdin/stdout (busca_exec_serve) until stdin closes. */
+int cli_sweep_worker_main(int argc, char **argv);
+
 #ifdef __cplusplus
 }
 #endif

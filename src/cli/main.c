@@ -37,6 +37,7 @@ static int dispatch(int argc, char **argv) {
   }
   if (!strcmp(cmd, "run")) return cli_run_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "sweep")) return cli_sweep_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "_worker")) return cli_sweep_worker_main(argc - 2, argv + 2);
   if (!strcmp(cmd, "merge")) return cli_merge_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "bench")) return cli_bench_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);

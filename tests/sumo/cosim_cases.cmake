@@ -81,3 +81,12 @@ foreach(case IN LISTS BUSCA_PTSIM_CASES)
   set_tests_properties(sumo_ptsim_${case} PROPERTIES
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300)
 endforeach()
+
+# busca sweep on grids of both families (the experiment engine, issue 6)
+foreach(case IN ITEMS mixed_rows jobs_bytes worker_death interrupt flags)
+  add_test(NAME sumo_engine_${case}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/engine_cli.sh $<TARGET_FILE:busca> ${case}
+            ${CMAKE_CURRENT_BINARY_DIR}/engine_cli_${case})
+  set_tests_properties(sumo_engine_${case} PROPERTIES
+    LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300)
+endforeach()
