@@ -9,9 +9,17 @@ if(SUMO_DIR)
 else()
   set(BUSCA_SUMO_HOME /usr/share/sumo)
 endif()
+# busca-sumo: the same command with libsumo in process. busca itself does not
+# link SUMO (libsumo pulls in ~200 shared libraries: 0.2 s of CPU and 65 MB
+# at every start of every command) and hands `busca sumo` to busca-sumo
+# from its own directory (cli_exec_sibling).
 if(BUSCA_WITH_SUMO AND TARGET busca_sumo)
-  target_link_libraries(busca PRIVATE busca_sumo)
-  target_compile_definitions(busca PRIVATE BUSCA_HAVE_SUMO=1 BUSCA_SUMO_HOME="${BUSCA_SUMO_HOME}")
+  add_executable(busca-sumo ${BUSCA_CLI_SOURCES})
+  target_link_libraries(busca-sumo PRIVATE busca_io busca_analysis busca_plot busca_sumo)
+  target_compile_definitions(busca-sumo PRIVATE BUSCA_HAVE_SUMO=1
+                             BUSCA_SUMO_HOME="${BUSCA_SUMO_HOME}")
+  target_compile_definitions(busca PRIVATE BUSCA_SUMO_PROGRAM="busca-sumo")
+  add_dependencies(busca busca-sumo)
 endif()
 
 # busca-gui: the same command over libtraci (busca_sumo_traci), so that

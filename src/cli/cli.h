@@ -51,6 +51,13 @@ void cli_progress_done(cli_progress *p);
 
 double cli_now(void);
 
+/* Replaces this process by `program` from this program's own directory,
+ * running `program argv[0] argv[1] ...` (argv[0] the command name): how
+ * `busca`, which does not link SUMO (its start-up stays a few ms instead
+ * of loading libsumo's ~200 libraries), hands `busca sumo` to busca-sumo.
+ * Returns (exit code 1) only when that failed, after reporting. */
+int cli_exec_sibling(const char *command, const char *program, int argc, char **argv);
+
 /* SIGINT / SIGTERM during a long run: cli_signals_catch installs a handler
  * that stores the signal in cli_stop_signal (0 until then) and restores the
  * default action, so that a second Ctrl-C stops at once; the command stops

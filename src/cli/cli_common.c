@@ -1,6 +1,7 @@
 /* cli_common.c - flags from the parameter table, errors, progress, signals. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -156,4 +157,29 @@ int cli_state_fits(const busca_params *p, const busca_state *state, busca_diag *
   busca_status st = busca_state_apply(state, road, diag);
   busca_road_destroy(road);
   return st == BUSCA_OK;
+}
+
+int cli_exec_sibling(const char *command, const char *program, int argc, char **argv) {
+  char self[PATH_MAX], path[PATH_MAX + 64];
+  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) {
+    cli_error(command, "cannot find this program's directory to run %s (/proc/self/exe: %s)",
+              program, strerror(errno));
+    return 1;
+  }
+  self[n] = '\0';
+  char *slash = strrchr(self, '/');
+  if (slash) *slash = '\0';
+  snprintf(path, sizeof path, "%s/%s", self, program);
+  char **args = calloc((size_t)argc + 2, sizeof *args);
+  if (!args) {
+    cli_error(command, "out of memory");
+    return 1;
+  }
+  args[0] = path;
+  for (int i = 0; i < argc; ++i) args[i + 1] = argv[i];
+  execv(path, args);
+  cli_error(command, "cannot run %s (the build with SUMO): %s", path, strerror(errno));
+  free(args);
+  return 1;
 }

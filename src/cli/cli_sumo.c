@@ -9,10 +9,12 @@
  * FILE appears when the grid is complete. SUMO FCD and the space-time PNG
  * are of realisation 0.
  *
- * The same source builds two executables: `busca` (libsumo, in process) and,
- * with BUSCA_SUMO_GUI, `busca-gui` (libtraci, a sumo-gui child). `busca sumo
- * --gui` re-executes `busca-gui sumo ...` from its own directory. Built
- * without SUMO (BUSCA_HAVE_SUMO unset) the command only says so. */
+ * The same source builds three executables: `busca` (no SUMO: `busca sumo`
+ * re-executes `busca-sumo sumo ...` from its own directory, BUSCA_SUMO_PROGRAM),
+ * `busca-sumo` (libsumo, in process) and, with BUSCA_SUMO_GUI, `busca-gui`
+ * (libtraci, a sumo-gui child). `busca sumo --gui` re-executes `busca-gui
+ * sumo ...` from its own directory. Built without SUMO (BUSCA_HAVE_SUMO and
+ * BUSCA_SUMO_PROGRAM unset) the command only says so. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <stdio.h>
@@ -25,11 +27,15 @@
 #ifndef BUSCA_HAVE_SUMO
 
 int cli_sumo_main(int argc, char **argv) {
+#ifdef BUSCA_SUMO_PROGRAM /* busca itself: busca-sumo beside it links libsumo */
+  return cli_exec_sibling("sumo", BUSCA_SUMO_PROGRAM, argc, argv);
+#else
   (void)argc;
   (void)argv;
   cli_error("sumo", "this busca was built without SUMO (cmake -DBUSCA_WITH_SUMO=ON, with the "
                     "Debian package sumo installed)");
   return 1;
+#endif
 }
 
 #else

@@ -42,9 +42,7 @@ static int dispatch(int argc, char **argv) {
   if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "plot")) return cli_plot_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "analyze")) return cli_analyze_main(argc - 1, argv + 1);
-#ifdef BUSCA_HAVE_SUMO
-  if (!strcmp(cmd, "sumo")) return cli_sumo_main(argc - 1, argv + 1);
-#endif
+  if (!strcmp(cmd, "sumo")) return cli_sumo_main(argc - 1, argv + 1); /* busca-sumo's */
   if (!strcmp(cmd, "fcd")) return cli_fcd_main(argc - 1, argv + 1);
   fprintf(stderr,
           "busca: unknown command '%s': allowed are run, sweep, merge, bench, net, plot, analyze, sumo, fcd\n",

@@ -223,6 +223,8 @@ gui)
   (unset DISPLAY && expect_error 2 "xvfb-run" --gui --cells 100 --steps 2) || fails=$((fails + 1))
   # a busca without busca-gui beside it says what it looked for
   cp "$B" "$W/busca"
+  # (busca hands `busca sumo` to busca-sumo beside it: that one goes too)
+  [ ! -e "$(dirname "$B")/busca-sumo" ] || cp "$(dirname "$B")/busca-sumo" "$W/busca-sumo"
   "$W/busca" sumo --gui --cells 100 --steps 2 >"$W/out" 2>"$W/err"
   [ $? = 1 ] && grep -q "$W/busca-gui" "$W/err" && [ "$(wc -l <"$W/err")" -eq 1 ] ||
     fail "missing busca-gui: $(cat "$W/err")"
