@@ -50,6 +50,9 @@ KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {
 }
 
 KT uint32_t k_movemask(vi mask) { return (uint32_t)_mm256_movemask_ps((__m256)mask); }
+KT uint32_t k_nonzero(vi a) { return k_movemask(a != 0); }
+KT vi k_min(vi a, vi b) { return (vi)_mm256_min_epi32((__m256i)a, (__m256i)b); }
+KT vi k_max(vi a, vi b) { return (vi)_mm256_max_epi32((__m256i)a, (__m256i)b); }
 KT int k_any(vi mask) { return !_mm256_testz_si256((__m256i)mask, (__m256i)mask); }
 KT int k_anyq(vq mask) { return !_mm256_testz_si256((__m256i)mask, (__m256i)mask); }
 

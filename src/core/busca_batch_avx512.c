@@ -50,6 +50,9 @@ KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {
 }
 
 KT uint32_t k_movemask(vi mask) { return _mm512_movepi32_mask((__m512i)mask); }
+KT uint32_t k_nonzero(vi a) { return _mm512_test_epi32_mask((__m512i)a, (__m512i)a); }
+KT vi k_min(vi a, vi b) { return (vi)_mm512_min_epi32((__m512i)a, (__m512i)b); }
+KT vi k_max(vi a, vi b) { return (vi)_mm512_max_epi32((__m512i)a, (__m512i)b); }
 KT int k_any(vi mask) { return k_movemask(mask) != 0; }
 KT int k_anyq(vq mask) { return _mm512_test_epi64_mask((__m512i)mask, (__m512i)mask) != 0; }
 

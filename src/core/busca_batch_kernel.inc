@@ -8,7 +8,8 @@
  *   k_gather_bytes(base, offsets)    16 x 32-bit loads at byte offsets;
  *   k_scatter_u32(base, index, v)    16 x 32-bit stores of v at indices;
  *   k_gather_u16, k_gather_u32, k_gather_f64 (VW lanes), k_gather_u64 (VW/2 lanes);
- *   k_any(mask), k_movemask(mask), k_anyq(mask64);
+ *   k_any(mask), k_movemask(mask), k_anyq(mask64), k_nonzero(v) (the
+ *   movemask of v != 0), k_min, k_max (lane-wise signed 32-bit);
  *   VW                 lanes per vector (16, or 8: a row in two halves);
  *   K_LANES, K_LO, K_HI the lists 0 .. VW-1, 0 .. VW/2-1, VW/2 .. VW-1;
  * and the vector types vi, vu, vf (VW x 32 bits), vq, vl, vd (VW/2 x 64
@@ -34,8 +35,8 @@ KT vi v_load(const int32_t *p) {
 KT void v_store(int32_t *p, vi v) { memcpy(p, &v, sizeof v); }
 
 KT vi v_sel(vi m, vi a, vi b) { return (a & m) | (b & ~m); }
-KT vi v_min(vi a, vi b) { return v_sel(a < b, a, b); }
-KT vi v_max(vi a, vi b) { return v_sel(a > b, a, b); }
+KT vi v_min(vi a, vi b) { return k_min(a, b); } /* one instruction, not a select */
+KT vi v_max(vi a, vi b) { return k_max(a, b); }
 
 /* Trailing zeros of lanes 1 <= x < 2^24, from the exponent of the lowest
  * set bit as a float (exact: a power of two). */
@@ -94,13 +95,57 @@ KT void refill(busca_batch_group *g, int32_t lane0, uint64_t thr, vq *bits) {
   bits[1] = succ[1];
 }
 
-/* Each lane's next slowdown bit (0 or 1). */
-KT vi take_bit(vq *bits) {
-  vh lo = __builtin_convertvector(bits[0] & 1, vh);
-  vh hi = __builtin_convertvector(bits[1] & 1, vh);
-  bits[0] >>= 1;
-  bits[1] >>= 1;
-  return __builtin_shufflevector(lo, hi, K_LANES);
+/* The slowdown bits of the lanes in 32-bit words, the order of the 64-bit
+ * buffers kept: `cur` holds the next `ncur` bits of each lane (bit 0
+ * first), `nxt` the following `left - ncur`. Taking a bit is an and and a
+ * shift, with no 64-to-32-bit conversion per row. */
+typedef struct k_bits {
+  vi cur, nxt;
+  int32_t ncur, left;
+} k_bits;
+
+KT vi low32(vq lo, vq hi) {
+  return __builtin_shufflevector(__builtin_convertvector(lo, vh), __builtin_convertvector(hi, vh),
+                                 K_LANES);
+}
+
+/* From the 64-bit buffers (bits[0], bits[1]: the lanes' halves) with
+ * `left` bits each. */
+KT k_bits bits_split(const vq *bits, int32_t left) {
+  k_bits kb;
+  kb.cur = low32(bits[0], bits[1]);
+  kb.nxt = low32(bits[0] >> 32, bits[1] >> 32);
+  kb.left = left;
+  kb.ncur = left < 32 ? left : 32;
+  return kb;
+}
+
+/* Back to 64-bit buffers: the `left` bits in order from bit 0. */
+KT void bits_join(const k_bits *kb, vq *bits) {
+  vu c = (vu)kb->cur, x = (vu)kb->nxt;
+  vq c0 = __builtin_convertvector(__builtin_shufflevector(c, c, K_LO), vq);
+  vq c1 = __builtin_convertvector(__builtin_shufflevector(c, c, K_HI), vq);
+  vq x0 = __builtin_convertvector(__builtin_shufflevector(x, x, K_LO), vq);
+  vq x1 = __builtin_convertvector(__builtin_shufflevector(x, x, K_HI), vq);
+  if (kb->left > kb->ncur && kb->ncur < 64) { /* nxt follows cur's ncur bits */
+    c0 |= x0 << kb->ncur;
+    c1 |= x1 << kb->ncur;
+  }
+  bits[0] = c0;
+  bits[1] = c1;
+}
+
+/* Each lane's next slowdown bit (0 or 1); the caller refills at left 0. */
+KT vi take_bit(k_bits *kb) {
+  if (kb->ncur == 0) { /* cur used up: nxt's bits are next */
+    kb->cur = kb->nxt;
+    kb->ncur = kb->left;
+  }
+  vi bit = kb->cur & 1;
+  kb->cur = (vi)((vu)kb->cur >> 1);
+  kb->ncur--;
+  kb->left--;
+  return bit;
 }
 
 /* ---- spawning --------------------------------------------------------------------- */
@@ -359,14 +404,14 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     v_store(ROW(g->vprev, i), vp);
     if (tentative) { /* before the rows that look across the ring's end */
       vu w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
-      uint32_t m = k_movemask((vi)(w & 1) != 0);
+      uint32_t m = k_nonzero((vi)(w & 1));
       if (m) withdraw(b, g, lane0, m, x);
     }
   }
   vq bits[2];
   memcpy(&bits[0], g->bits + lane0, sizeof(vq));
   memcpy(&bits[1], g->bits + lane0 + VW / 2, sizeof(vq));
-  int32_t left = g->left;
+  k_bits kb = bits_split(bits, g->left);
   vi sum_bus = (vi){0}, sum_car = (vi){0}, sum_cross = (vi){0};
   vi leader_old = v_load(ROW(g->cell, 0));
   for (int32_t i = n - 1; i >= 0; --i) {
@@ -387,7 +432,7 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     if (kinds == K_BUSES || (kinds == K_MIXED && k_any(bus))) {
       w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
       if (tentative) {
-        uint32_t m = k_movemask((vi)(w & 1) != 0);
+        uint32_t m = k_nonzero((vi)(w & 1));
         if (m) withdraw(b, g, lane0, m, x);
         w &= (vu){0} + 0xfffffffeu; /* withdrawn: bit 0 also serves pb_next at v = 0 */
       }
@@ -402,12 +447,11 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
       if (limited && k.capacity > 0 && !k.full_brakes) brakes &= ~(ld >= k.capacity);
       v = v_sel(brakes, braked, lim);
     }
-    if (left == 0) {
+    if (kb.left == 0) {
       refill(g, lane0, thr, bits);
-      left = 64;
+      kb = bits_split(bits, 64);
     }
-    vi slow = take_bit(bits);
-    left--;
+    vi slow = take_bit(&kb);
     v -= slow & (v > 0);
     vi pb_next = -(vi)((w >> (vu)v) & 1); /* a passenger beside the new cell */
     v_store(ROW(g->speed, i), v);
@@ -430,9 +474,10 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     }
   }
 #undef ROW
+  bits_join(&kb, bits);
   memcpy(g->bits + lane0, &bits[0], sizeof(vq));
   memcpy(g->bits + lane0 + VW / 2, &bits[1], sizeof(vq));
-  if (lane0 + VW == 16) g->left = left;
+  if (lane0 + VW == 16) g->left = kb.left;
 }
 
 KT void group_step(busca_batch *b, busca_batch_group *g, int kinds, int limited) {
