@@ -164,7 +164,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->ncell = xcalloc(cap, sizeof(int32_t), &failed);
   r->kind = xcalloc(cap, sizeof(uint8_t), &failed);
   r->changed = xcalloc(cap, sizeof(uint8_t), &failed);
-  r->order = xcalloc(cap, sizeof(int32_t), &failed);
+  r->order = xcalloc((size_t)cap + BUSCA_ORDER_PAD, sizeof(int32_t), &failed); /* zeros past n */
   r->scratch = xcalloc(cap, sizeof(int32_t), &failed);
   r->occ = xcalloc(cap, sizeof(int32_t), &failed);
   r->side = xcalloc((size_t)r->L, sizeof(int64_t), &failed);

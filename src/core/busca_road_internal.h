@@ -15,7 +15,8 @@
 #include "busca_rng.h"
 #include "busca_road.h"
 
-enum { BUSCA_SIDE_PAD = 80 }; /* side8 bytes past L: mirror + word reads */
+enum { BUSCA_SIDE_PAD = 80 };
+enum { BUSCA_ORDER_PAD = 16 }; /* r->order entries past cap (prefetch distance) */ /* side8 bytes past L: mirror + word reads */
 
 /* Occupancy byte maps of the lanes kernel (busca_step_lanes.c), one row of
  * L + 2 M bytes per lane, cell c at byte M + c (0 = empty, else the speed
@@ -33,7 +34,9 @@ struct busca_road {
   /* vehicles (capacity cap) */
   int32_t *id, *cell, *lane, *speed, *vprev, *load, *dwell, *ncell;
   uint8_t *kind, *changed;
-  int32_t *order;   /* processing order (shuffled on multi-lane roads) */
+  int32_t *order;   /* processing order (shuffled on multi-lane roads), with
+                       BUSCA_ORDER_PAD entries of valid indices past cap, read
+                       by the lanes kernel's prefetch ahead of the walk */
   int32_t *scratch; /* L*N entries, for placement and re-sorting */
 
   int32_t *occ;        /* [lane * L + cell] -> vehicle index, or -1 */

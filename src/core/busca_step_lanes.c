@@ -22,7 +22,7 @@
  * next one starts. Never allocates. */
 #include "busca_step_internal.h"
 
-enum { M = BUSCA_O8_MIRROR };
+enum { M = BUSCA_O8_MIRROR, PREFETCH = BUSCA_ORDER_PAD };
 
 typedef int32_t busca_v4i __attribute__((vector_size(16)));
 
@@ -238,6 +238,9 @@ static inline __attribute__((always_inline)) void phase_three_all(busca_road *r,
   memset(r->changed, 0, (size_t)n);
   for (int32_t j = 0; j < n; ++j) {
     const int32_t i = lanes > 1 ? order[j] : j;
+    /* the shuffled order visits the records at random: fetch ahead (order
+     * has PREFETCH valid entries past cap: busca_road_internal.h) */
+    if (lanes > 1) __builtin_prefetch(&lv[order[j + PREFETCH]], 1, 3);
     busca_lane_vehicle *veh = &lv[i];
     const int32_t x = veh->cell, l = veh->lane, vp = veh->speed;
     veh->vprev = (uint8_t)vp;
