@@ -1,7 +1,7 @@
 # The busca command: uses only the modules' public headers.
 file(GLOB BUSCA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_executable(busca ${BUSCA_CLI_SOURCES})
-target_link_libraries(busca PRIVATE busca_experiment busca_io busca_analysis busca_plot)
+target_link_libraries(busca PRIVATE busca_experiment_ca busca_io busca_analysis busca_plot)
 # SUMO_HOME for a run whose environment has none: the SUMO this busca is
 # built with (the directory above its CMake package, e.g. /usr/share/sumo).
 if(SUMO_DIR)
@@ -15,7 +15,7 @@ endif()
 # from its own directory (cli_exec_sibling).
 if(BUSCA_WITH_SUMO AND TARGET busca_sumo)
   add_executable(busca-sumo ${BUSCA_CLI_SOURCES})
-  target_link_libraries(busca-sumo PRIVATE busca_io busca_analysis busca_plot busca_sumo)
+  target_link_libraries(busca-sumo PRIVATE busca_experiment busca_io busca_analysis busca_plot busca_sumo)
   target_compile_definitions(busca-sumo PRIVATE BUSCA_HAVE_SUMO=1
                              BUSCA_SUMO_HOME="${BUSCA_SUMO_HOME}")
   target_compile_definitions(busca PRIVATE BUSCA_SUMO_PROGRAM="busca-sumo")

@@ -560,6 +560,15 @@ static int sweep_scenario(const options *o, const busca_scenario *sc, int argc, 
     busca_experiment_destroy(e);
     return rc;
   }
+#ifdef BUSCA_SUMO_PROGRAM
+  /* busca itself does not link libsumo: a grid with SUMO points runs in
+   * busca-sumo beside it (the same command), whose worker processes and MPI
+   * ranks then run SUMO in process. */
+  if (busca_experiment_sumo_points(e) > 0) {
+    busca_experiment_destroy(e);
+    return cli_exec_sibling("sweep", BUSCA_SUMO_PROGRAM, argc, argv);
+  }
+#endif
   int64_t total = busca_experiment_total(e);
   cli c;
   memset(&c, 0, sizeof c);

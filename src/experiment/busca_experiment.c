@@ -77,7 +77,10 @@ static busca_status check_point(const busca_experiment *e, busca_params *p, busc
   busca_status st = BUSCA_OK;
   if (!e->mixed) st = busca_params_check_family(p, diag);
   if (st == BUSCA_OK) st = busca_params_resolve(p, diag);
-#ifdef BUSCA_HAVE_SUMO
+#if defined(BUSCA_HAVE_SUMO) || defined(BUSCA_SUMO_SIBLING)
+  /* BUSCA_SUMO_SIBLING: this library is busca's, without libsumo; its SUMO
+   * points run in busca-sumo (the CLI hands the grid over), so they are
+   * checked here like the CA's. */
   if (st == BUSCA_OK && p->model != 0 && p->road.full_bus != BUSCA_FULL_BUS_IGNORE)
     st = busca_diag_set(diag, BUSCA_ERR_UNSUPPORTED,
                         "--full-bus brake applies to the CA only; the SUMO controller "
@@ -313,7 +316,8 @@ busca_status busca_experiment_row(busca_experiment *e, int64_t r, char **row,
       st = busca_cosim_run(&def, trial, NULL, NULL, NULL, &obs, diag);
     }
 #else
-    st = busca_diag_set(diag, BUSCA_ERR_UNSUPPORTED, "this busca was built without SUMO");
+    st = busca_diag_set(diag, BUSCA_ERR_UNSUPPORTED,
+                        "this busca was built without libsumo (SUMO points run in busca-sumo)");
 #endif
   }
   if (st != BUSCA_OK) return st;
