@@ -207,7 +207,9 @@ outputs)
     "$B" sumo $R -o "$W/null" --fcd "$W/null" 2>"$W/err" || fail "device: $(cat "$W/err")"
     [ -c "$W/null" ] || fail "the null node is no longer a device"
   fi
-  ls "$W" "$W/data" | grep -q 'tmp\|partial' && fail "temporary files left: $(ls "$W" "$W/data")"
+  # names only (ls of two directories prints their paths, which may hold "tmp")
+  left=$(find "$W" -mindepth 1 \( -name '*tmp*' -o -name '*partial*' \) -print)
+  [ -z "$left" ] || fail "temporary files left: $left"
   # the first run is stopped (SIGSTOP) while it holds the lock
   "$B" sumo $R --trials 6 -o "$W/two.csv" 2>"$W/first.err" &
   first=$!
