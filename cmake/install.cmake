@@ -1,7 +1,7 @@
 # install.cmake - `cmake --install build --prefix P` and `cpack -G DEB`.
 #
-# Installs: bin/busca (and bin/busca-gui beside it, which `busca sumo --gui`
-# re-executes from its own directory), the static libraries of the
+# Installs: bin/busca (and bin/busca-sumo, bin/busca-gui beside it, which
+# `busca sumo` and `busca sumo --gui` re-execute from busca's own directory), the static libraries of the
 # simulation (busca_core, busca_measure, busca_scenario) and of its files
 # (busca_io: CSV, scenario XML, state files, FCD), their public headers under
 # include/busca/, lib/pkgconfig/busca.pc, the man page busca(1) generated from
@@ -9,9 +9,11 @@
 include(GNUInstallDirs)
 
 install(TARGETS busca RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-if(TARGET busca-gui)
-  install(TARGETS busca-gui RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
+foreach(sibling busca-sumo busca-gui)
+  if(TARGET ${sibling})
+    install(TARGETS ${sibling} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
 
 set(BUSCA_INSTALL_LIBS busca_io busca_scenario busca_measure busca_core)
 install(TARGETS ${BUSCA_INSTALL_LIBS} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -51,7 +53,7 @@ install(FILES ${PROJECT_BINARY_DIR}/busca.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # CPack: a Debian package with its run-time dependencies declared (what
-# `ldd busca busca-gui` needs, by Debian 12 package: libsumocpp.so and
+# `ldd busca busca-sumo busca-gui` needs, by Debian 12 package: libsumocpp.so and
 # libtracicpp.so are in the package sumo, which also brings sumo-gui and
 # netconvert; sumo-tools holds SUMO_HOME's tools and schemas)
 set(CPACK_PACKAGE_NAME busca)

@@ -1,6 +1,7 @@
 /* cli_common.c - flags from the parameter table, errors, progress, signals. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -171,7 +172,7 @@ static const struct {
      "-o --state --trajectory --timeseries --fcd --spacetime --spacetime-bin --spacetime-scale "
      "--from --to --check --lockstep --summary --no-summary --help",
      1},
-    {"sweep", "--output --threads --resume --quiet --dry-run --lockstep --help", 0},
+    {"sweep", "--output --threads --jobs --resume --quiet --dry-run --lockstep --help", 1},
     {"merge", "--output --quiet --help", 0},
     {"bench", "--case --cells --lockstep --seconds --trials --update --help", 0},
     {"net", "-o --cells --edges --lanes --netconvert --help", 0},
@@ -304,4 +305,29 @@ void cli_print_exit_status(FILE *fp) {
       "FCD file that cannot be read or does not hold what is needed, an output\n"
       "that cannot be written, a failed run); 128 + N when stopped by signal N\n"
       "(130 for Ctrl-C).\n");
+}
+
+int cli_exec_sibling(const char *command, const char *program, int argc, char **argv) {
+  char self[PATH_MAX], path[PATH_MAX + 64];
+  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) {
+    cli_error(command, "cannot find this program's directory to run %s (/proc/self/exe: %s)",
+              program, strerror(errno));
+    return 1;
+  }
+  self[n] = '\0';
+  char *slash = strrchr(self, '/');
+  if (slash) *slash = '\0';
+  snprintf(path, sizeof path, "%s/%s", self, program);
+  char **args = calloc((size_t)argc + 2, sizeof *args);
+  if (!args) {
+    cli_error(command, "out of memory");
+    return 1;
+  }
+  args[0] = path;
+  for (int i = 0; i < argc; ++i) args[i + 1] = argv[i];
+  execv(path, args);
+  cli_error(command, "cannot run %s (the build with SUMO): %s", path, strerror(errno));
+  free(args);
+  return 1;
 }

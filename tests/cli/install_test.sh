@@ -18,9 +18,11 @@ tree)
   P=$WORK/prefix
   cmake --install "$BUILD" --prefix "$P" >install.log 2>&1 || fail "cmake --install: $(tail -3 install.log)"
   [ -x "$P/bin/busca" ] || fail "no bin/busca"
-  if [ -x "$BUILD/src/cli/busca-gui" ]; then
-    [ -x "$P/bin/busca-gui" ] || fail "busca-gui built but not installed"
-  fi
+  for sibling in busca-sumo busca-gui; do
+    if [ -x "$BUILD/src/cli/$sibling" ]; then
+      [ -x "$P/bin/$sibling" ] || fail "$sibling built but not installed"
+    fi
+  done
   for f in lib/libbusca_core.a lib/libbusca_measure.a lib/libbusca_scenario.a lib/libbusca_io.a \
     include/busca/busca_run.h include/busca/busca_params.h include/busca/busca_road.h \
     include/busca/busca_csv.h include/busca/busca_number.h lib/pkgconfig/busca.pc \
@@ -95,15 +97,18 @@ deb)
     grep "^Depends:" control.txt | grep -q "sumo" || fail "Depends lacks sumo (libsumocpp)"
   fi
   dpkg-deb -c "$deb" >contents.txt || fail "dpkg-deb -c"
-  for f in ./usr/bin/busca ./usr/lib/pkgconfig/busca.pc ./usr/include/busca/busca_run.h \
+  files="./usr/bin/busca"
+  [ ! -x "$BUILD/src/cli/busca-sumo" ] || files="$files ./usr/bin/busca-sumo"
+  for f in $files ./usr/lib/pkgconfig/busca.pc ./usr/include/busca/busca_run.h \
     ./usr/share/man/man1/busca.1; do
     grep -q " $f\$" contents.txt || fail "the package lacks $f"
   done
   # every shared library busca needs is a declared dependency's (dpkg -S)
   if command -v dpkg >/dev/null 2>&1 && command -v ldd >/dev/null 2>&1; then
     deps=$(sed -n 's/^Depends: //p' control.txt | tr ',' '\n' | sed 's/(.*//; s/ //g')
-    for lib in libxml2.so.2 libpng16.so.16 libcairo.so.2 libsumocpp.so; do
-      path=$(ldd "$B" | awk -v l="$lib" '$1 == l { print $3 }')
+    for lib in libxml2.so.2 libpng16.so.16 libcairo.so.2 libsumocpp.so libtracicpp.so; do
+      path=$(ldd "$B" "$BUILD/src/cli/busca-sumo" "$BUILD/src/cli/busca-gui" 2>/dev/null |
+        awk -v l="$lib" '$1 == l { print $3; exit }')
       [ -n "$path" ] || continue
       pkg=$(dpkg -S "$path" 2>/dev/null | head -1 | cut -d: -f1)
       [ -n "$pkg" ] || pkg=$(dpkg -S "$(readlink -f "$path")" 2>/dev/null | head -1 | cut -d: -f1)

@@ -171,7 +171,8 @@ static void test_suggest(void) {
   CHECK(suggests("run", "--frobnicate", NULL));
   CHECK(suggests("sweep", "--dryrun", "--dry-run"));
   CHECK(suggests("sweep", "--thread", "--threads"));
-  CHECK(suggests("sweep", "--densty", NULL)); /* not an option of sweep */
+  CHECK(suggests("sweep", "--densty", "--density")); /* parameter flags override the file */
+  CHECK(suggests("bench", "--densty", NULL));         /* not an option of bench */
   CHECK(suggests("bench", "--secs", NULL));
   CHECK(suggests("bench", "--second", "--seconds"));
   CHECK(suggests("net", "--edge", "--edges"));
