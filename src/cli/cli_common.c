@@ -299,12 +299,12 @@ void cli_unknown_option(const char *command, const char *arg) {
 void cli_print_exit_status(FILE *fp) {
   fprintf(fp,
       "\n"
-      "Exit status: 0 done; 2 a bad command line or scenario file (unknown option\n"
-      "or key, bad or missing value, a refused parameter set, a scenario file that\n"
-      "cannot be read); 1 a run-time failure (a data input such as a state, CSV or\n"
-      "FCD file that cannot be read or does not hold what is needed, an output\n"
-      "that cannot be written, a failed run); 128 + N when stopped by signal N\n"
-      "(130 for Ctrl-C).\n");
+      "Exit status: 0 done; 2 a bad command line or busca scenario file (unknown\n"
+      "option or key, bad or missing value, a refused parameter set, a scenario\n"
+      "file that cannot be read); 1 a run-time failure (a data input such as a\n"
+      "state, CSV, FCD file or SUMO configuration that cannot be read or does not\n"
+      "hold what is needed, an output that cannot be written, a failed run);\n"
+      "128 + N when stopped by signal N (130 for Ctrl-C).\n");
 }
 
 int cli_exec_sibling(const char *command, const char *program, int argc, char **argv) {
