@@ -7,7 +7,7 @@ foreach(case IN LISTS BUSCA_CORE_CASES)
 endforeach()
 
 foreach(fragment io_cases atomic_cases sweep_cases fcd_cases analysis_cases plot_cases
-                 mpi_cases)
+                 mpi_cases exec_cases)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${fragment}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/unit/${fragment}.cmake)
   endif()
