@@ -230,6 +230,21 @@ busca_status busca_params_check_family(const busca_params *p, busca_diag *diag) 
   return BUSCA_OK;
 }
 
+static int in_range(const busca_param_info *info, double x);
+static void format_double(double x, char *buf, size_t size);
+#define format_value format_double
+
+busca_status busca_params_check_value(const char *key, double x, busca_diag *diag) {
+  const busca_param_info *info = busca_params_find(key);
+  if (!info)
+    return busca_diag_set(diag, BUSCA_ERR_INVALID, "unknown parameter '%s'", key);
+  if (in_range(info, x)) return BUSCA_OK;
+  char v[40];
+  format_value(x, v, sizeof v);
+  return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad value %s for %s: allowed is %s", v,
+                        info->key, info->allowed);
+}
+
 busca_status busca_params_check_step_length(double step_length, busca_diag *diag) {
   double ms = step_length * 1000.0;
   long ims = lround(ms);
@@ -471,11 +486,12 @@ busca_status busca_params_resolve(busca_params *p, busca_diag *diag) {
     if (isnan(d->alpha)) d->alpha = busca_road_def_default().alpha;
     p->arrivals = d->alpha * (double)d->cells / (double)d->stop_spacing;
   }
-  if (p->trials < 1)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad value %d for trials: allowed is an integer >= 1", p->trials);
-  if (p->steps < 1 || p->transient < 0)
-    return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad transient %lld / steps %lld",
-                          (long long)p->transient, (long long)p->steps);
+  busca_status st;
+  if ((st = busca_params_check_value("trials", (double)p->trials, diag)) != BUSCA_OK ||
+      (st = busca_params_check_value("steps", (double)p->steps, diag)) != BUSCA_OK ||
+      (st = busca_params_check_value("transient", (double)p->transient, diag)) != BUSCA_OK ||
+      (st = busca_params_check_value("sigma", p->sigma, diag)) != BUSCA_OK ||
+      (st = busca_params_check_step_length(p->step_length, diag)) != BUSCA_OK)
+    return st;
   return busca_road_def_validate(d, diag);
 }

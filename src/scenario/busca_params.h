@@ -105,6 +105,10 @@ busca_status busca_params_check_family(const busca_params *p, busca_diag *diag);
 /* Number of CSV parameter columns (table entries with a column). */
 size_t busca_params_column_count(void);
 
+/* Checks x against the range of table entry `key` (the table's message:
+ * "bad value 2 for sigma: allowed is a number in [0, 1]"). */
+busca_status busca_params_check_value(const char *key, double x, busca_diag *diag);
+
 /* Checks a SUMO step length: 1.65 s divided by a whole number, in whole
  * milliseconds (BUSCA_ERR_RANGE with the allowed values otherwise). */
 busca_status busca_params_check_step_length(double step_length, busca_diag *diag);

@@ -137,9 +137,8 @@ busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag)
   if (st != BUSCA_OK) return st;
   st = busca_cosim_check_step_length(def->step_length, diag);
   if (st != BUSCA_OK) return st;
-  if (!(def->sigma >= 0 && def->sigma <= 1))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad sigma %g: allowed is a number in [0, 1]",
-                          def->sigma);
+  st = busca_params_check_value("sigma", def->sigma, diag); /* the table's range */
+  if (st != BUSCA_OK) return st;
   if (!def->work_dir || !def->work_dir[0])
     return busca_diag_set(diag, BUSCA_ERR_INVALID, "no work directory for the SUMO files");
   if (def->params.road.lanes > BUSCA_MAX_LANES)

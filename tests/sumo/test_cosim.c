@@ -406,7 +406,7 @@ static void test_errors(void) {
   CHECK(busca_cosim_check_step_length(0.1, &diag) != BUSCA_OK);
   bad = d;
   bad.sigma = 2;
-  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad sigma 2");
+  CHECK_FAILS(create_status(&bad, NULL, &diag), "bad value 2 for sigma");
   bad = d;
   bad.edges = 1; /* a ring needs at least three edges */
   CHECK_FAILS(create_status(&bad, NULL, &diag), "edges");
