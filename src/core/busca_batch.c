@@ -63,6 +63,7 @@ static void group_free(busca_batch_group *g) {
   free(g->stamp);
   free(g->pbits);
   free(g->boarded);
+  free(g->bmask);
 }
 
 /* What the vector kernel covers: one lane, parallel update, the one-word
@@ -88,6 +89,7 @@ static int group_alloc(busca_batch *b, busca_batch_group *g) {
   g->stamp = aligned((size_t)W * (size_t)b->L * sizeof(uint32_t), &failed);
   g->pbits = aligned((size_t)W * (size_t)b->pstride, &failed);
   g->boarded = aligned(3 * rows * W * sizeof(int32_t), &failed);
+  g->bmask = aligned((rows + 4) * sizeof(uint16_t), &failed);
   return !failed;
 }
 

@@ -18,8 +18,8 @@
  * While a group is `in_vector` its roads' vehicle arrays, streams, occ and
  * sidewalk byte maps are stale (vehicles_stale: the views call
  * busca_batch_sync_member); the sidewalk, counts, totals and step counts
- * of the roads are kept exact. Boardings found in a step's rows clear their
- * pbits at once and are booked on the roads after the rows (boarded[]). */
+ * of the roads are kept exact. A step's boardings clear their pbits before
+ * the rows and are booked on the roads after them (boarded[]). */
 #ifndef BUSCA_BATCH_INTERNAL_H
 #define BUSCA_BATCH_INTERNAL_H
 
@@ -44,6 +44,7 @@ typedef struct busca_batch_group {
   uint32_t *stamp;  /* [W][L] */
   uint8_t *pbits;   /* [W][pstride] */
   int32_t *boarded; /* this step's boardings: (lane, cell, new load) triples */
+  uint16_t *bmask;  /* [n + 4]: the boarding lanes of each row (board_all) */
   int32_t n_boarded;
 } busca_batch_group;
 

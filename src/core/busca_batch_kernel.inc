@@ -312,10 +312,63 @@ typedef struct k_rules {
   int32_t L, vmax, a_dec, K, S_const, look_mask, p_none, capacity, tw, full_brakes;
 } k_rules;
 
-/* Phase 3 of row i in registers: acceleration, dwell, loading (scalar per
- * boarding lane). Returns v; sets *vp, *ld (load after boarding). */
-KT vi phase3(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i,
-             vi x, vi bus, vi *vp_out, vi *ld_out, int kinds, int limited) {
+/* The lanes of row i whose bus boards this step (MODEL.md step 3: a
+ * passenger beside, the bus below capacity). */
+KT vi boards(const busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, vi bus,
+             int limited) {
+  vi board = v_load(g->pb + i * 16 + lane0) & bus;
+  if (limited && k->capacity > 0) board &= ~(v_load(g->load + i * 16 + lane0) >= k->capacity);
+  return board;
+}
+
+/* Every boarding of the step, before the rows (busca_batch_internal.h):
+ * the boarding lanes of each row as a 16-bit mask, then the boardings one
+ * by one from those masks four rows (64 bits) at a time, so that the
+ * branches follow words rather than rows (a boarding in about every other
+ * row made the per-row branch a coin toss): the passenger's bits go, the
+ * record is kept for the road's books, the load rises. */
+KT void board_all(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lane0,
+                  int kinds, int limited) {
+  const int32_t n = b->n;
+  const vi all = (vi){0} - 1;
+  uint16_t *bm = g->bmask;
+  uint32_t any = 0;
+  for (int32_t i = 0; i < n; ++i) {
+    vi bus = kinds == K_BUSES ? all : v_load(g->kind + i * 16 + lane0);
+    uint32_t m = k_movemask(boards(g, k, lane0, i, bus, limited));
+    bm[i] = (uint16_t)m;
+    any |= m;
+  }
+  if (!any) return;
+  memset(bm + n, 0, 4 * sizeof *bm);
+  int32_t *rec = g->boarded + 3 * g->n_boarded;
+  for (int32_t i0 = 0; i0 < n; i0 += 4) {
+    uint64_t w;
+    memcpy(&w, bm + i0, sizeof w);
+    while (w) {
+      int bit = __builtin_ctzll(w);
+      w &= w - 1;
+      int32_t i = i0 + (bit >> 4), j = bit & 15, lane = lane0 + j;
+      int32_t at = i * 16 + lane, c = g->cell[at];
+      uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
+      bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
+      int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
+      bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
+      int32_t load = g->load[at] + 1;
+      if (!limited) g->load[at] = load; /* limited: the row's phase 3 does it */
+      rec[0] = lane;
+      rec[1] = c;
+      rec[2] = load;
+      rec += 3;
+    }
+  }
+  g->n_boarded = (int32_t)((rec - g->boarded) / 3);
+}
+
+/* Phase 3 of row i in registers: acceleration, dwell, loading (booked
+ * already by board_all). Returns v; sets *vp, *ld (load after boarding). */
+KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, vi bus,
+             vi *vp_out, vi *ld_out, int kinds, int limited) {
   i = i * 16 + lane0; /* from here on: the offset of the row's part */
   vi vp = v_load(g->speed + i);
   vi v = v_min(vp + 1, (vi){0} + k->vmax);
@@ -328,36 +381,15 @@ KT vi phase3(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lan
     dw += stand; /* -1 where standing */
     v_store(g->dwell + i, dw);
   }
-  if (kinds != K_CARS) {
+  if (kinds != K_CARS) { /* without branches: boardings are no rarity */
     vi board = v_load(g->pb + i) & bus;
     if (limited && k->capacity > 0) board &= ~(ld >= k->capacity);
-    if (k_any(board)) {
-      if (!limited) ld = v_load(g->load + i);
-      ld -= board; /* + 1 where boarding */
-      /* inline, no call (a call would spill every vector register): the
-       * passenger's bit goes now, the road's books after the rows */
-      uint32_t m = k_movemask(board);
-      int32_t *rec = g->boarded + 3 * g->n_boarded;
-      g->n_boarded += __builtin_popcount(m);
-      while (m) {
-        int j = __builtin_ctz(m);
-        m &= m - 1;
-        int32_t c = x[j], lane = lane0 + j;
-        uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
-        bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
-        int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
-        bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
-        rec[0] = lane;
-        rec[1] = c;
-        rec[2] = ld[j];
-        rec += 3;
-      }
-      v &= ~board;
+    v &= ~board;
+    if (limited) {
+      ld -= board; /* + 1 where boarding (board_all kept the old load) */
       v_store(g->load + i, ld);
-      if (limited) {
-        vi dw = v_load(g->dwell + i);
-        v_store(g->dwell + i, v_sel(board, (vi){0} + (k->tw - 1), dw));
-      }
+      vi dw = v_load(g->dwell + i);
+      v_store(g->dwell + i, v_sel(board, (vi){0} + (k->tw - 1), dw));
     }
   }
   *vp_out = vp;
@@ -396,10 +428,11 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
       E = i + 1;
     }
   }
+  if (kinds != K_CARS) board_all(b, g, &k, lane0, kinds, limited);
   for (int32_t i = 0; i < E; ++i) {
     vi x = v_load(ROW(g->cell, i)), vp, ld;
     vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
-    vi v = phase3(b, g, &k, lane0, i, x, bus, &vp, &ld, kinds, limited);
+    vi v = phase3(g, &k, lane0, i, bus, &vp, &ld, kinds, limited);
     v_store(ROW(g->speed, i), v);
     v_store(ROW(g->vprev, i), vp);
     if (tentative) { /* before the rows that look across the ring's end */
@@ -418,7 +451,7 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     vi x = v_load(ROW(g->cell, i)), v, vp, ld;
     vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
     if (i >= E) {
-      v = phase3(b, g, &k, lane0, i, x, bus, &vp, &ld, kinds, limited);
+      v = phase3(g, &k, lane0, i, bus, &vp, &ld, kinds, limited);
     } else {
       v = v_load(ROW(g->speed, i));
       vp = v_load(ROW(g->vprev, i));
