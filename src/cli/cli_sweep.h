@@ -1,10 +1,13 @@
 /* cli_sweep.h - the `busca sweep` command (its own header: tests call it in process).
  *
- *   busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet] [--dry-run]
+ *   busca sweep SCENARIO [--jobs K] [-o FILE] [--resume] [--quiet] [--dry-run]
+ *                        [PARAMETER FLAGS]
  *
- * Runs every grid point x trial of a scenario file (busca_scenario_xml.h)
- * with busca_sweep and writes the result table (busca_csv.h), one row per
- * realisation in realisation order, byte-identical for any thread count
+ * Runs every grid point x trial of a scenario file (busca_scenario_xml.h),
+ * CA and SUMO points alike (busca_experiment.h: CA-only grids on busca_sweep,
+ * others on busca_exec_local with worker processes), and writes the result
+ * table (busca_csv.h), one row per realisation in realisation order,
+ * byte-identical for any --jobs
  * (--dry-run only checks the file and prints its size and cost).
  * With -o FILE rows go to FILE.partial (flushed row by row), renamed to FILE
  * when complete; an existing FILE.partial of the same scenario is resumed
