@@ -309,10 +309,10 @@ spacetime)
   # the figure in three formats from the extension; the exact raw image; the
   # bin size; bad values are one-line usage errors that write nothing
   R="--lanes 2 --bus-fraction 0.5 --density 0.3 --alpha 0.1 --capacity 5 --transient 0 --steps 60"
-  "$B" run $R --spacetime st.svg --spacetime-bin mean -o /dev/null || fail "svg"
-  "$B" run $R --spacetime st.pdf --spacetime-scale 2x3 -o /dev/null || fail "pdf"
-  "$B" run $R --spacetime st.png -o /dev/null || fail "png"
-  "$B" run $R --spacetime raw.png --spacetime-scale raw -o /dev/null || fail "raw"
+  "$B" run $R --spacetime st.svg --spacetime-bin mean -o run.csv || fail "svg"
+  "$B" run $R --spacetime st.pdf --spacetime-scale 2x3 -o run.csv || fail "pdf"
+  "$B" run $R --spacetime st.png -o run.csv || fail "png"
+  "$B" run $R --spacetime raw.png --spacetime-scale raw -o run.csv || fail "raw"
   is_figure svg st.svg
   is_figure pdf st.pdf
   is_figure png st.png
