@@ -5,6 +5,7 @@
 #define BUSCA_CLI_H
 
 #include <signal.h>
+#include <stdio.h>
 #include <stdint.h>
 
 #include "busca_params.h"
@@ -37,6 +38,18 @@ int cli_number(const char *command, const char *name, const char *text, double *
 int cli_integer(const char *command, const char *name, const char *text, int64_t min,
                 int64_t max, int64_t *out);
 
+/* An unknown option of `command` ("run", "sweep", "bench", "net", "plot",
+ * "analyze", "sumo", "sumo -c", "fcd"): "busca run: unknown option
+ * '--densty': did you mean --density? (see busca run --help)". The
+ * suggestion is the command's option (or parameter flag) nearest to what was
+ * typed (edit distance over the name without "=value", '_' read as '-'),
+ * when it is near and unique; cli_suggest_flag returns it (NULL: none). */
+void cli_unknown_option(const char *command, const char *arg);
+const char *cli_suggest_flag(const char *command, const char *arg);
+
+/* Prints the exit status convention shared by every command, for --help. */
+void cli_print_exit_status(FILE *fp);
+
 /* Prints every parameter flag with its help and default, for --help. */
 void cli_print_param_flags(void);
 
@@ -50,6 +63,13 @@ void cli_progress_update(cli_progress *p, const char *what, double done, double 
 void cli_progress_done(cli_progress *p);
 
 double cli_now(void);
+
+/* Replaces this process by `program` from this program's own directory,
+ * running `program argv[0] argv[1] ...` (argv[0] the command name): how
+ * `busca`, which does not link SUMO (its start-up stays a few ms instead
+ * of loading libsumo's ~200 libraries), hands `busca sumo` to busca-sumo.
+ * Returns (exit code 1) only when that failed, after reporting. */
+int cli_exec_sibling(const char *command, const char *program, int argc, char **argv);
 
 /* SIGINT / SIGTERM during a long run: cli_signals_catch installs a handler
  * that stores the signal in cli_stop_signal (0 until then) and restores the

@@ -9,27 +9,34 @@
  * FILE appears when the grid is complete. SUMO FCD and the space-time PNG
  * are of realisation 0.
  *
- * The same source builds two executables: `busca` (libsumo, in process) and,
- * with BUSCA_SUMO_GUI, `busca-gui` (libtraci, a sumo-gui child). `busca sumo
- * --gui` re-executes `busca-gui sumo ...` from its own directory. Built
- * without SUMO (BUSCA_HAVE_SUMO unset) the command only says so. */
+ * The same source builds three executables: `busca` (no SUMO: `busca sumo`
+ * re-executes `busca-sumo sumo ...` from its own directory, BUSCA_SUMO_PROGRAM),
+ * `busca-sumo` (libsumo, in process) and, with BUSCA_SUMO_GUI, `busca-gui`
+ * (libtraci, a sumo-gui child). `busca sumo --gui` re-executes `busca-gui
+ * sumo ...` from its own directory. Built without SUMO (BUSCA_HAVE_SUMO and
+ * BUSCA_SUMO_PROGRAM unset) the command only says so. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_sanity.h"
 #include "cli.h"
 #include "cli_spacetime.h"
 
 #ifndef BUSCA_HAVE_SUMO
 
 int cli_sumo_main(int argc, char **argv) {
+#ifdef BUSCA_SUMO_PROGRAM /* busca itself: busca-sumo beside it links libsumo */
+  return cli_exec_sibling("sumo", BUSCA_SUMO_PROGRAM, argc, argv);
+#else
   (void)argc;
   (void)argv;
   cli_error("sumo", "this busca was built without SUMO (cmake -DBUSCA_WITH_SUMO=ON, with the "
                     "Debian package sumo installed)");
   return 1;
+#endif
 }
 
 #else
@@ -45,6 +52,7 @@ int cli_sumo_main(int argc, char **argv) {
 #include "busca_atomic.h"
 #include "busca_cosim.h"
 #include "busca_csv.h"
+#include "busca_experiment.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
@@ -83,13 +91,14 @@ static void usage(void) {
   printf(
       "\n"
       "SUMO side:\n"
-      "  --car-following M      SUMO car-following model (default Krauss; also IDM, EIDM,\n"
-      "                         ACC, CACC, KraussPS, KraussOrig1, KraussX, SmartSK, Daniel1,\n"
-      "                         IDMM, PWagner2009, BKerner, Wiedemann, W99)\n"
-      "  --step-length S        SUMO step, s: 1.65 divided by a whole number, in whole\n"
-      "                         ms (1.65, 0.825, 0.55, 0.33, 0.165, 0.15, 0.11, 0.05, ...;\n"
-      "                         default 1.65)\n"
-      "  --sigma X              SUMO driver imperfection in [0, 1] (default 0.5)\n"
+      "  --car-following M      the same as --model M: a SUMO car-following model\n"
+      "                         (default Krauss, or the scenario's <sumo car_following>;\n"
+      "                         also IDM, EIDM, ACC, CACC, KraussPS, KraussOrig1, KraussX,\n"
+      "                         SmartSK, Daniel1, IDMM, PWagner2009, BKerner, Wiedemann,\n"
+      "                         W99). --model, --sigma and --step-length are parameters\n"
+      "                         (above): CSV columns (car_following, sigma, step_length)\n"
+      "                         and part of the resume check. CA-only settings (--p-slow,\n"
+      "                         --update, --p-lane other than 0 or 1) are refused\n"
       "  --gui                  watch the run in sumo-gui (runs busca-gui, the libtraci\n"
       "                         build, from this program's directory; needs a display,\n"
       "                         e.g. xvfb-run -a on a headless machine). Each realisation\n"
@@ -118,49 +127,34 @@ static void usage(void) {
       "\n"
       "Progress (realisations done, ETA) is shown on stderr when it is a terminal.\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the current realisation, keeps\n"
-      "FILE.partial and exits with 130 (143); run the same command to continue.\n"
-      "The resume check compares the CSV's parameter columns: --sigma is not one.\n");
+      "FILE.partial and exits with 130 (143); run the same command to continue.\n");
+  cli_print_exit_status(stdout);
 }
 
-typedef struct override {
-  const char *key, *value;
-} override;
 
 typedef struct sumo_opts {
   busca_scenario sc; /* empty (one point of defaults) without a scenario file */
   int has_sc;
-  override ov[MAX_OVERRIDES]; /* parameter flags, applied to every point */
+  busca_override ov[MAX_OVERRIDES]; /* parameter flags, applied to every point */
+  busca_experiment *e;              /* the grid (points checked) */
   int n_ov;
   busca_params first; /* point 0, resolved */
   size_t points;
   int32_t trials;
   const char *scenario, *state, *out, *fcd, *keep;
   cli_spacetime spacetime;
-  const char *car_following;
-  double step_length, sigma;
+  const char *car_following; /* model when no model key or flag is given */
+  int cf_flag;               /* --car-following given */
+  int model_swept;
   int gui, quit_on_end, resume, dry_run;
 } sumo_opts;
 
-static int parse_double(const char *name, const char *text, double *out) {
-  return cli_number(CMD, name, text, out);
-}
-
-/* SUMO settings of the scenario's <sumo> element. */
+/* The scenario's <sumo car_following=> is the model of this SUMO run unless
+ * a model key or flag says otherwise (sigma and step_length of <sumo> are
+ * parameters: busca_scenario_read sets them). */
 static int sumo_settings(sumo_opts *o) {
-  for (size_t k = 0; k < o->sc.n_sumo; ++k) {
-    const char *name = o->sc.sumo[k].name, *value = o->sc.sumo[k].value;
-    if (!strcmp(name, "car_following")) {
-      o->car_following = value;
-    } else if (!strcmp(name, "sigma")) {
-      if (!parse_double("sigma", value, &o->sigma)) return 0;
-    } else if (!strcmp(name, "step_length")) {
-      if (!parse_double("step_length", value, &o->step_length)) return 0;
-    } else {
-      cli_error(CMD, "%s: unknown <sumo> attribute '%s': allowed are car_following, sigma, "
-                     "step_length", o->scenario, name);
-      return 0;
-    }
-  }
+  const char *cf = busca_scenario_sumo_get(&o->sc, "car_following");
+  if (cf && !o->cf_flag) o->car_following = cf;
   return 1;
 }
 
@@ -172,6 +166,8 @@ static int load_scenario(sumo_opts *o) {
   }
   o->has_sc = 1;
   for (size_t a = 0; a < o->sc.n_axes; a++)
+    if (!strcmp(o->sc.axes[a].key, "model")) o->model_swept = 1;
+  for (size_t a = 0; a < o->sc.n_axes; a++)
     if (!strcmp(o->sc.axes[a].key, "trials")) {
       cli_error(CMD, "%s:%d: trials cannot be swept (set it once; points x trials is the grid)",
                 o->scenario, o->sc.axes[a].line);
@@ -180,9 +176,8 @@ static int load_scenario(sumo_opts *o) {
   return sumo_settings(o);
 }
 
-static const char *const value_options[] = {"-o",         "--state",         "--fcd",
-                                            "--keep-files", "--car-following", "--step-length",
-                                            "--sigma"};
+static const char *const value_options[] = {"-o", "--state", "--fcd", "--keep-files",
+                                            "--car-following"};
 static const char *const flag_options[] = {"--gui", "--quit-on-end", "--resume", "--dry-run",
                                            "-n"};
 
@@ -211,15 +206,10 @@ static int parse_option(int argc, char **argv, int *i, sumo_opts *o, int *bad) {
     if (*bad) return 1;
     if (v) {
       *files[k] = v;
+      if (k == 4) o->cf_flag = 1;
       return 1;
     }
   }
-  const char *v = cli_option(CMD, argc, argv, i, "--step-length", bad);
-  if (*bad) return 1;
-  if (v) return parse_double("--step-length", v, &o->step_length) ? 1 : (*bad = 1);
-  v = cli_option(CMD, argc, argv, i, "--sigma", bad);
-  if (*bad) return 1;
-  if (v) return parse_double("--sigma", v, &o->sigma) ? 1 : (*bad = 1);
   int *flags[] = {&o->gui, &o->quit_on_end, &o->resume, &o->dry_run, &o->dry_run};
   for (size_t k = 0; k < sizeof flags / sizeof flags[0]; ++k)
     if (!strcmp(argv[*i], flag_options[k])) {
@@ -257,49 +247,62 @@ static int parse_param_flag(int argc, char **argv, int *i, sumo_opts *o) {
   return 1;
 }
 
-/* Resolved parameters of grid point k: scenario (or defaults), then flags. */
+/* Resolved parameters of grid point k (the experiment checked them). */
 static busca_status point_params(const sumo_opts *o, size_t k, busca_params *p,
                                  busca_diag *diag) {
-  busca_status st = BUSCA_OK;
-  if (o->has_sc) st = busca_scenario_point_params(&o->sc, k, p, diag);
-  else *p = busca_params_default();
-  for (int j = 0; j < o->n_ov && st == BUSCA_OK; ++j)
-    st = busca_params_set(p, o->ov[j].key, o->ov[j].value, diag);
-  return st == BUSCA_OK ? busca_params_resolve(p, diag) : st;
+  (void)diag;
+  *p = *busca_experiment_point(o->e, (int64_t)k);
+  return BUSCA_OK;
 }
 
-/* "(density=0.25, alpha=0.01)": the swept values of point k. */
-static void describe_point(const sumo_opts *o, size_t k, char *buf, size_t size) {
-  size_t idx[64], len = 0;
-  buf[0] = '\0';
-  if (!o->has_sc || o->sc.n_axes == 0 || o->sc.n_axes > 64) return;
-  busca_scenario_point_indices(&o->sc, k, idx);
-  for (size_t a = 0; a < o->sc.n_axes && len + 2 < size; a++) {
-    int w = snprintf(buf + len, size - len - 1, "%s%s=%s", a ? ", " : " (", o->sc.axes[a].key,
-                     o->sc.axes[a].values[idx[a]]);
-    if (w < 0) return;
-    len += (size_t)w < size - len - 1 ? (size_t)w : size - len - 2;
-  }
-  snprintf(buf + len, size - len, ")");
-}
-
-/* Resolves every grid point up front, so that a bad one fails before any
- * SUMO run; fills first, points and trials. */
+/* Builds the grid (busca_experiment: the same points and rows as busca
+ * sweep), checking every point before any SUMO run; fills first, points
+ * and trials. */
 static int check_points(sumo_opts *o) {
-  o->points = o->has_sc ? busca_scenario_points(&o->sc) : 1;
-  for (size_t k = 0; k < o->points; k++) {
-    busca_params p;
-    busca_diag diag;
-    busca_diag_clear(&diag);
-    if (point_params(o, k, &p, &diag) != BUSCA_OK) {
-      char where[512];
-      describe_point(o, k, where, sizeof where);
-      if (o->points > 1) cli_error(CMD, "%s: point %zu%s: %s", o->scenario, k, where, diag.message);
-      else cli_error(CMD, "%s", diag.message);
+  if (o->cf_flag) {
+    if (o->n_ov == MAX_OVERRIDES) {
+      cli_error(CMD, "more than %d parameter flags", MAX_OVERRIDES);
       return 0;
     }
-    if (k == 0) o->first = p;
+    o->ov[o->n_ov].key = "model";
+    o->ov[o->n_ov].value = o->car_following;
+    o->n_ov++;
   }
+  busca_experiment_def def;
+  memset(&def, 0, sizeof def);
+  def.sc = o->has_sc ? &o->sc : NULL;
+  def.source = o->scenario ? o->scenario : "busca sumo";
+  def.ov = o->ov;
+  def.n_ov = (size_t)o->n_ov;
+  def.default_model = o->car_following;
+  def.require_family = 1;
+  busca_diag diag;
+  busca_diag_clear(&diag);
+  o->e = busca_experiment_create(&def, &diag);
+  if (!o->e) {
+    cli_error(CMD, "%s", diag.message);
+    return 0;
+  }
+  o->points = (size_t)busca_experiment_points(o->e);
+  /* refused: no vehicles; warned: a stop spacing that does not divide L... */
+  size_t warned = 0;
+  for (size_t k = 0; k < o->points; k++) {
+    char warn[512], where[512];
+    busca_diag_clear(&diag);
+    busca_status st = busca_params_sanity(busca_experiment_point(o->e, (int64_t)k),
+                                          o->state != NULL, warn, sizeof warn, &diag);
+    if (st != BUSCA_OK || (warn[0] && warned++ == 0)) {
+      busca_experiment_describe_point(o->e, (int64_t)k, where, sizeof where);
+      const char *text = st != BUSCA_OK ? diag.message : warn;
+      if (o->points > 1)
+        cli_error(CMD, "%s%s: point %zu%s: %s", st != BUSCA_OK ? "" : "warning: ",
+                  o->scenario ? o->scenario : "busca sumo", k, where, text);
+      else
+        cli_error(CMD, "%s%s", st != BUSCA_OK ? "" : "warning: ", text);
+      if (st != BUSCA_OK) return 0;
+    }
+  }
+  o->first = *busca_experiment_point(o->e, 0);
   o->trials = o->first.trials;
   if (o->state && o->points > 1) {
     cli_error(CMD, "--state gives one initial state, but %s has %zu points: use a scenario "
@@ -311,13 +314,8 @@ static int check_points(sumo_opts *o) {
 
 static int check_sumo_values(const sumo_opts *o) {
   busca_diag diag;
-  if (busca_cosim_check_car_following(o->car_following, &diag) != BUSCA_OK ||
-      busca_cosim_check_step_length(o->step_length, &diag) != BUSCA_OK) {
+  if (busca_cosim_check_car_following(o->car_following, &diag) != BUSCA_OK) {
     cli_error(CMD, "%s", diag.message);
-    return 0;
-  }
-  if (!(o->sigma >= 0 && o->sigma <= 1)) {
-    cli_error(CMD, "bad value '%g' for --sigma: allowed is a number in [0, 1]", o->sigma);
     return 0;
   }
   if (o->resume && !o->out) {
@@ -338,7 +336,7 @@ static int scan_args(int argc, char **argv, sumo_opts *o) {
     if (argv[i][0] == '-') {
       if (takes_value(argv[i])) i++;
       else if (!is_flag_option(argv[i]) && !strchr(argv[i], '=')) {
-        cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
+        cli_unknown_option(CMD, argv[i]);
         return EXIT_USAGE;
       }
     } else if (o->scenario) {
@@ -357,8 +355,6 @@ static int parse(int argc, char **argv, sumo_opts *o) {
   memset(o, 0, sizeof *o);
   cli_spacetime_init(&o->spacetime);
   o->car_following = def.car_following;
-  o->step_length = def.step_length;
-  o->sigma = def.sigma;
 #ifdef BUSCA_SUMO_GUI
   o->gui = 1; /* busca-gui always drives sumo-gui */
 #endif
@@ -375,7 +371,7 @@ static int parse(int argc, char **argv, sumo_opts *o) {
       if (bad) return EXIT_USAGE;
       continue;
     }
-    cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
+    cli_unknown_option(CMD, argv[i]);
     return EXIT_USAGE;
   }
   if (o->out && !strcmp(o->out, "-")) o->out = NULL;
@@ -520,7 +516,7 @@ static int dry_run(const sumo_opts *o) {
   for (size_t k = 0; k < o->points; k++) {
     busca_params p;
     if (point_params(o, k, &p, NULL) != BUSCA_OK) return EXIT_FAILURE_RUN; /* checked */
-    double substeps = (double)(p.transient + p.steps) * BUSCA_STEP_SECONDS / o->step_length;
+    double substeps = (double)(p.transient + p.steps) * BUSCA_STEP_SECONDS / p.step_length;
     double u = (double)busca_road_def_vehicles(&p.road) * substeps * p.trials;
     updates += u;
     sumo_steps += substeps * p.trials;
@@ -531,6 +527,13 @@ static int dry_run(const sumo_opts *o) {
          o->scenario ? o->scenario : "busca sumo", o->points, (int)o->trials,
          (long long)o->points * o->trials, sumo_steps, updates, seconds < 10 ? 1 : 0, seconds,
          o->gui ? "sumo-gui over TraCI is slower" : "libsumo");
+  /* every axis's values, in grid order (the last varies fastest) */
+  for (size_t a = 0; o->has_sc && a < o->sc.n_axes; a++) {
+    printf("%s: %zu value%s:", o->sc.axes[a].key, o->sc.axes[a].n_values,
+           o->sc.axes[a].n_values == 1 ? "" : "s");
+    for (size_t v = 0; v < o->sc.axes[a].n_values; v++) printf(" %s", o->sc.axes[a].values[v]);
+    putchar('\n');
+  }
   const char *home = getenv("SUMO_HOME");
   printf("SUMO_HOME=%s%s\n", home ? home : "", sumo_home_origin);
   return fflush(stdout) == 0 ? 0 : EXIT_FAILURE_RUN;
@@ -567,7 +570,8 @@ static busca_status finish_first(const sumo_opts *o, first_outputs *f, busca_dia
   }
   if (o->spacetime.path) {
     char title[256], prefix[96];
-    snprintf(prefix, sizeof prefix, "SUMO %s, %g s steps", o->car_following, o->step_length);
+    snprintf(prefix, sizeof prefix, "SUMO %s, %g s steps", busca_params_models(NULL)[o->first.model],
+             o->first.step_length);
     cli_spacetime_title(prefix, &o->first.road, title, sizeof title);
     return cli_spacetime_write(&o->spacetime, f->st, title, 1, diag);
   }
@@ -593,9 +597,9 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   busca_cosim_def def = busca_cosim_def_default();
   busca_status st = point_params(o, (size_t)point, &def.params, diag);
   if (st != BUSCA_OK) return st;
-  def.car_following = o->car_following;
-  def.step_length = o->step_length;
-  def.sigma = o->sigma;
+  def.car_following = busca_params_models(NULL)[def.params.model];
+  def.step_length = def.params.step_length;
+  def.sigma = def.params.sigma;
   def.work_dir = r > 0 && rc->rest ? rc->rest : rc->dir; /* --keep-files: realisation 0 */
   def.program = o->gui ? "sumo-gui" : NULL;
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;
@@ -606,8 +610,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
                        prog->progress.enabled ? &hooks : NULL, &obs, diag);
   if (st == BUSCA_OK && r == 0) st = finish_first(o, f, diag);
   if (st != BUSCA_OK) return st;
-  busca_csv_row row = {"sumo", o->car_following, o->step_length, point, trial, &def.params,
-                       &obs};
+  busca_csv_row row = busca_experiment_csv_row(&def.params, point, trial, &obs);
   if (busca_csv_write_row(rc->out, &row) != BUSCA_OK || fflush(rc->out) != 0)
     return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write %s: %s", rc->out_name,
                           strerror(errno));
@@ -655,16 +658,6 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
   return st;
 }
 
-/* Plans FILE.partial: the identity of realisation r (busca_resume_row_fn). */
-static busca_status expected_row(void *user, int64_t r, busca_csv_row *row, busca_params *p,
-                                 busca_diag *diag) {
-  const sumo_opts *o = user;
-  busca_csv_row id = {"sumo", o->car_following, o->step_length, r / o->trials,
-                      (int32_t)(r % o->trials), p, row->obs};
-  *row = id;
-  return point_params(o, (size_t)(r / o->trials), p, diag);
-}
-
 /* Opens the output: stdout, or FILE.partial (locked) resumed or afresh. */
 static FILE *open_output(const sumo_opts *o, busca_resume *res, int64_t total,
                          int64_t *start) {
@@ -678,7 +671,7 @@ static FILE *open_output(const sumo_opts *o, busca_resume *res, int64_t total,
   }
   const char *partial = busca_resume_partial(res);
   busca_resume_plan plan = {0, -1};
-  if (busca_resume_plan_file(res, total, expected_row, (void *)o, &plan, &diag) != BUSCA_OK) {
+  if (busca_resume_plan_file(res, total, busca_experiment_expected_row, o->e, &plan, &diag) != BUSCA_OK) {
     if (o->resume) {
       cli_error(CMD, "cannot resume %s: %s (remove it to start afresh)", partial, diag.message);
       return NULL;
@@ -781,10 +774,12 @@ int cli_sumo_main(int argc, char **argv) {
   int r = parse(argc, argv, &o);
   if (r < 0) usage();
   if (r == 0 && o.gui && !o.dry_run && cli_sumo_gui(o.quit_on_end, argc, argv, &r)) {
+    busca_experiment_destroy(o.e);
     busca_scenario_free(&o.sc);
     return r;
   }
   if (r == 0) r = o.dry_run ? dry_run(&o) : run_command(&o);
+  busca_experiment_destroy(o.e);
   busca_scenario_free(&o.sc);
   return r < 0 ? 0 : r;
 }

@@ -8,7 +8,8 @@
  *   k_gather_bytes(base, offsets)    16 x 32-bit loads at byte offsets;
  *   k_scatter_u32(base, index, v)    16 x 32-bit stores of v at indices;
  *   k_gather_u16, k_gather_u32, k_gather_f64 (VW lanes), k_gather_u64 (VW/2 lanes);
- *   k_any(mask), k_movemask(mask), k_anyq(mask64);
+ *   k_any(mask), k_movemask(mask), k_anyq(mask64), k_nonzero(v) (the
+ *   movemask of v != 0), k_min, k_max (lane-wise signed 32-bit);
  *   VW                 lanes per vector (16, or 8: a row in two halves);
  *   K_LANES, K_LO, K_HI the lists 0 .. VW-1, 0 .. VW/2-1, VW/2 .. VW-1;
  * and the vector types vi, vu, vf (VW x 32 bits), vq, vl, vd (VW/2 x 64
@@ -34,8 +35,8 @@ KT vi v_load(const int32_t *p) {
 KT void v_store(int32_t *p, vi v) { memcpy(p, &v, sizeof v); }
 
 KT vi v_sel(vi m, vi a, vi b) { return (a & m) | (b & ~m); }
-KT vi v_min(vi a, vi b) { return v_sel(a < b, a, b); }
-KT vi v_max(vi a, vi b) { return v_sel(a > b, a, b); }
+KT vi v_min(vi a, vi b) { return k_min(a, b); } /* one instruction, not a select */
+KT vi v_max(vi a, vi b) { return k_max(a, b); }
 
 /* Trailing zeros of lanes 1 <= x < 2^24, from the exponent of the lowest
  * set bit as a float (exact: a power of two). */
@@ -94,13 +95,57 @@ KT void refill(busca_batch_group *g, int32_t lane0, uint64_t thr, vq *bits) {
   bits[1] = succ[1];
 }
 
-/* Each lane's next slowdown bit (0 or 1). */
-KT vi take_bit(vq *bits) {
-  vh lo = __builtin_convertvector(bits[0] & 1, vh);
-  vh hi = __builtin_convertvector(bits[1] & 1, vh);
-  bits[0] >>= 1;
-  bits[1] >>= 1;
-  return __builtin_shufflevector(lo, hi, K_LANES);
+/* The slowdown bits of the lanes in 32-bit words, the order of the 64-bit
+ * buffers kept: `cur` holds the next `ncur` bits of each lane (bit 0
+ * first), `nxt` the following `left - ncur`. Taking a bit is an and and a
+ * shift, with no 64-to-32-bit conversion per row. */
+typedef struct k_bits {
+  vi cur, nxt;
+  int32_t ncur, left;
+} k_bits;
+
+KT vi low32(vq lo, vq hi) {
+  return __builtin_shufflevector(__builtin_convertvector(lo, vh), __builtin_convertvector(hi, vh),
+                                 K_LANES);
+}
+
+/* From the 64-bit buffers (bits[0], bits[1]: the lanes' halves) with
+ * `left` bits each. */
+KT k_bits bits_split(const vq *bits, int32_t left) {
+  k_bits kb;
+  kb.cur = low32(bits[0], bits[1]);
+  kb.nxt = low32(bits[0] >> 32, bits[1] >> 32);
+  kb.left = left;
+  kb.ncur = left < 32 ? left : 32;
+  return kb;
+}
+
+/* Back to 64-bit buffers: the `left` bits in order from bit 0. */
+KT void bits_join(const k_bits *kb, vq *bits) {
+  vu c = (vu)kb->cur, x = (vu)kb->nxt;
+  vq c0 = __builtin_convertvector(__builtin_shufflevector(c, c, K_LO), vq);
+  vq c1 = __builtin_convertvector(__builtin_shufflevector(c, c, K_HI), vq);
+  vq x0 = __builtin_convertvector(__builtin_shufflevector(x, x, K_LO), vq);
+  vq x1 = __builtin_convertvector(__builtin_shufflevector(x, x, K_HI), vq);
+  if (kb->left > kb->ncur && kb->ncur < 64) { /* nxt follows cur's ncur bits */
+    c0 |= x0 << kb->ncur;
+    c1 |= x1 << kb->ncur;
+  }
+  bits[0] = c0;
+  bits[1] = c1;
+}
+
+/* Each lane's next slowdown bit (0 or 1); the caller refills at left 0. */
+KT vi take_bit(k_bits *kb) {
+  if (kb->ncur == 0) { /* cur used up: nxt's bits are next */
+    kb->cur = kb->nxt;
+    kb->ncur = kb->left;
+  }
+  vi bit = kb->cur & 1;
+  kb->cur = (vi)((vu)kb->cur >> 1);
+  kb->ncur--;
+  kb->left--;
+  return bit;
 }
 
 /* ---- spawning --------------------------------------------------------------------- */
@@ -267,10 +312,63 @@ typedef struct k_rules {
   int32_t L, vmax, a_dec, K, S_const, look_mask, p_none, capacity, tw, full_brakes;
 } k_rules;
 
-/* Phase 3 of row i in registers: acceleration, dwell, loading (scalar per
- * boarding lane). Returns v; sets *vp, *ld (load after boarding). */
-KT vi phase3(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i,
-             vi x, vi bus, vi *vp_out, vi *ld_out, int kinds, int limited) {
+/* The lanes of row i whose bus boards this step (MODEL.md step 3: a
+ * passenger beside, the bus below capacity). */
+KT vi boards(const busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, vi bus,
+             int limited) {
+  vi board = v_load(g->pb + i * 16 + lane0) & bus;
+  if (limited && k->capacity > 0) board &= ~(v_load(g->load + i * 16 + lane0) >= k->capacity);
+  return board;
+}
+
+/* Every boarding of the step, before the rows (busca_batch_internal.h):
+ * the boarding lanes of each row as a 16-bit mask, then the boardings one
+ * by one from those masks four rows (64 bits) at a time, so that the
+ * branches follow words rather than rows (a boarding in about every other
+ * row made the per-row branch a coin toss): the passenger's bits go, the
+ * record is kept for the road's books, the load rises. */
+KT void board_all(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lane0,
+                  int kinds, int limited) {
+  const int32_t n = b->n;
+  const vi all = (vi){0} - 1;
+  uint16_t *bm = g->bmask;
+  uint32_t any = 0;
+  for (int32_t i = 0; i < n; ++i) {
+    vi bus = kinds == K_BUSES ? all : v_load(g->kind + i * 16 + lane0);
+    uint32_t m = k_movemask(boards(g, k, lane0, i, bus, limited));
+    bm[i] = (uint16_t)m;
+    any |= m;
+  }
+  if (!any) return;
+  memset(bm + n, 0, 4 * sizeof *bm);
+  int32_t *rec = g->boarded + 3 * g->n_boarded;
+  for (int32_t i0 = 0; i0 < n; i0 += 4) {
+    uint64_t w;
+    memcpy(&w, bm + i0, sizeof w);
+    while (w) {
+      int bit = __builtin_ctzll(w);
+      w &= w - 1;
+      int32_t i = i0 + (bit >> 4), j = bit & 15, lane = lane0 + j;
+      int32_t at = i * 16 + lane, c = g->cell[at];
+      uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
+      bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
+      int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
+      bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
+      int32_t load = g->load[at] + 1;
+      if (!limited) g->load[at] = load; /* limited: the row's phase 3 does it */
+      rec[0] = lane;
+      rec[1] = c;
+      rec[2] = load;
+      rec += 3;
+    }
+  }
+  g->n_boarded = (int32_t)((rec - g->boarded) / 3);
+}
+
+/* Phase 3 of row i in registers: acceleration, dwell, loading (booked
+ * already by board_all). Returns v; sets *vp, *ld (load after boarding). */
+KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, vi bus,
+             vi *vp_out, vi *ld_out, int kinds, int limited) {
   i = i * 16 + lane0; /* from here on: the offset of the row's part */
   vi vp = v_load(g->speed + i);
   vi v = v_min(vp + 1, (vi){0} + k->vmax);
@@ -283,36 +381,15 @@ KT vi phase3(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lan
     dw += stand; /* -1 where standing */
     v_store(g->dwell + i, dw);
   }
-  if (kinds != K_CARS) {
+  if (kinds != K_CARS) { /* without branches: boardings are no rarity */
     vi board = v_load(g->pb + i) & bus;
     if (limited && k->capacity > 0) board &= ~(ld >= k->capacity);
-    if (k_any(board)) {
-      if (!limited) ld = v_load(g->load + i);
-      ld -= board; /* + 1 where boarding */
-      /* inline, no call (a call would spill every vector register): the
-       * passenger's bit goes now, the road's books after the rows */
-      uint32_t m = k_movemask(board);
-      int32_t *rec = g->boarded + 3 * g->n_boarded;
-      g->n_boarded += __builtin_popcount(m);
-      while (m) {
-        int j = __builtin_ctz(m);
-        m &= m - 1;
-        int32_t c = x[j], lane = lane0 + j;
-        uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
-        bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
-        int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
-        bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
-        rec[0] = lane;
-        rec[1] = c;
-        rec[2] = ld[j];
-        rec += 3;
-      }
-      v &= ~board;
+    v &= ~board;
+    if (limited) {
+      ld -= board; /* + 1 where boarding (board_all kept the old load) */
       v_store(g->load + i, ld);
-      if (limited) {
-        vi dw = v_load(g->dwell + i);
-        v_store(g->dwell + i, v_sel(board, (vi){0} + (k->tw - 1), dw));
-      }
+      vi dw = v_load(g->dwell + i);
+      v_store(g->dwell + i, v_sel(board, (vi){0} + (k->tw - 1), dw));
     }
   }
   *vp_out = vp;
@@ -351,29 +428,30 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
       E = i + 1;
     }
   }
+  if (kinds != K_CARS) board_all(b, g, &k, lane0, kinds, limited);
   for (int32_t i = 0; i < E; ++i) {
     vi x = v_load(ROW(g->cell, i)), vp, ld;
     vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
-    vi v = phase3(b, g, &k, lane0, i, x, bus, &vp, &ld, kinds, limited);
+    vi v = phase3(g, &k, lane0, i, bus, &vp, &ld, kinds, limited);
     v_store(ROW(g->speed, i), v);
     v_store(ROW(g->vprev, i), vp);
     if (tentative) { /* before the rows that look across the ring's end */
       vu w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
-      uint32_t m = k_movemask((vi)(w & 1) != 0);
+      uint32_t m = k_nonzero((vi)(w & 1));
       if (m) withdraw(b, g, lane0, m, x);
     }
   }
   vq bits[2];
   memcpy(&bits[0], g->bits + lane0, sizeof(vq));
   memcpy(&bits[1], g->bits + lane0 + VW / 2, sizeof(vq));
-  int32_t left = g->left;
+  k_bits kb = bits_split(bits, g->left);
   vi sum_bus = (vi){0}, sum_car = (vi){0}, sum_cross = (vi){0};
   vi leader_old = v_load(ROW(g->cell, 0));
   for (int32_t i = n - 1; i >= 0; --i) {
     vi x = v_load(ROW(g->cell, i)), v, vp, ld;
     vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
     if (i >= E) {
-      v = phase3(b, g, &k, lane0, i, x, bus, &vp, &ld, kinds, limited);
+      v = phase3(g, &k, lane0, i, bus, &vp, &ld, kinds, limited);
     } else {
       v = v_load(ROW(g->speed, i));
       vp = v_load(ROW(g->vprev, i));
@@ -387,7 +465,7 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     if (kinds == K_BUSES || (kinds == K_MIXED && k_any(bus))) {
       w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
       if (tentative) {
-        uint32_t m = k_movemask((vi)(w & 1) != 0);
+        uint32_t m = k_nonzero((vi)(w & 1));
         if (m) withdraw(b, g, lane0, m, x);
         w &= (vu){0} + 0xfffffffeu; /* withdrawn: bit 0 also serves pb_next at v = 0 */
       }
@@ -402,12 +480,11 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
       if (limited && k.capacity > 0 && !k.full_brakes) brakes &= ~(ld >= k.capacity);
       v = v_sel(brakes, braked, lim);
     }
-    if (left == 0) {
+    if (kb.left == 0) {
       refill(g, lane0, thr, bits);
-      left = 64;
+      kb = bits_split(bits, 64);
     }
-    vi slow = take_bit(bits);
-    left--;
+    vi slow = take_bit(&kb);
     v -= slow & (v > 0);
     vi pb_next = -(vi)((w >> (vu)v) & 1); /* a passenger beside the new cell */
     v_store(ROW(g->speed, i), v);
@@ -430,9 +507,10 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     }
   }
 #undef ROW
+  bits_join(&kb, bits);
   memcpy(g->bits + lane0, &bits[0], sizeof(vq));
   memcpy(g->bits + lane0 + VW / 2, &bits[1], sizeof(vq));
-  if (lane0 + VW == 16) g->left = left;
+  if (lane0 + VW == 16) g->left = kb.left;
 }
 
 KT void group_step(busca_batch *b, busca_batch_group *g, int kinds, int limited) {
