@@ -319,12 +319,14 @@ cat <<'EOF'
 
 Notes:
 
-- Rows 4, 5, 16 and 19 use the `midpoint` rule on the mean speed (or flow) against
-  density; "none (at_start / at_end / small_change)" means no crossover inside the grid.
+- Rows 4, 5, 16, 19 and 22 use the `midpoint` rule on the mean speed against density
+  (row 19: the buses' speed); "none (at_start / at_end / small_change)" means no
+  crossover inside the grid (or inside the range named).
 - Row 6's authors-rule value is a grid point of `geomspace(1e-4, 1, 49)`; its interval
   is in grid points too.
-- SUMO rows use 6 (α*) or 10 (T_cap) trials and L = 500; the intervals say how well they
-  place the values.
+- SUMO cells give their trials (L = 500); the intervals say how well so few trials
+  place the values. Rows whose CA cell says "10 trials" ran with 10 instead of 50 (a
+  shared machine; REPRODUCTION.md, full-scale section).
 EOF
 } >"$T/claims.md"
 mv "$T/claims.md" "$OUT"
