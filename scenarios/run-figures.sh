@@ -41,7 +41,7 @@ run_one() { # $1 scenario file, $2 window
     xml=$1
   fi
   [ -f "$csv" ] && { echo "$csv exists, skipped" >&2; return 0; }
-  size=$("$B" sweep "$xml" --dry-run 2>&1 | sed -n 's/.* = \([0-9]*\) realisations, \([0-9.e+]*\) vehicle-updates.*/\1\t\2/p')
+  size=$("$B" sweep "$xml" --dry-run 2>&1 | sed -n 's/.* = \([0-9]*\) realisations.*, \([0-9.e+]*\) [^,]*vehicle-updates.*/\1\t\2/p')
   start=$(date -u +%Y-%m-%dT%H:%M:%SZ)
   /usr/bin/time -f '%e\t%U' -o "$csv.time" nice -n "$N" "$B" sweep "$xml" --threads "$T" --quiet -o "$csv"
   printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$(basename "$csv")" "$2" "$size" "$(cat "$csv.time")" "$T" "$start" >>"$out/times.tsv"
