@@ -6,7 +6,8 @@ foreach(case IN LISTS BUSCA_CORE_CASES)
   add_test(NAME core_${case} COMMAND test_core ${case})
 endforeach()
 
-foreach(fragment io_cases atomic_cases sweep_cases fcd_cases analysis_cases plot_cases)
+foreach(fragment io_cases atomic_cases sweep_cases fcd_cases analysis_cases plot_cases
+                 observe_cases)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${fragment}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/unit/${fragment}.cmake)
   endif()

@@ -1,8 +1,9 @@
 /* busca_csv.c - result table writer and a minimal RFC 4180 reader.
  *
  * Writer invariant: busca_csv_header_format and busca_csv_row_format emit
- * the same columns in the same order (obs_columns below and row_observables
- * must agree; test_io checks the field counts). Reader invariant: after a
+ * the same columns in the same order: the lead and parameter columns, then
+ * the observables, both of these generated from their tables (obs_header
+ * and obs_row walk busca_obs_table(); test_io checks the field counts). Reader invariant: after a
  * record, `starts[0..nfields)` index NUL-terminated fields in `data`, and
  * `consumed` counts every byte taken from the input. */
 #define _POSIX_C_SOURCE 200809L
@@ -117,16 +118,38 @@ static void field_int_or_missing(out *o, int64_t v) {
 static const char *const lead_columns[] = {"model", "car_following", "step_length",
                                            "point", "trial"};
 
-static const char *const obs_columns[] = {
-    "vehicles",      "buses",         "density",       "flow",
-    "flow_lane1",    "flow_lane2",    "flow_lane3",    "flow_lane4",
-    "speed",         "speed_bus",     "speed_car",     "boarded",
-    "wait_mean",     "wait_median",   "wait_q1",       "wait_q3",
-    "wait_max",      "wait_mean_min", "wait_median_min", "spawned",
-    "still_waiting", "full_buses",    "t_cap",         "bus_headways",
-    "headway_mean",  "headway_cv",    "lane_changes"};
-
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
+
+/* The observable part: generated from busca_obs_table(). */
+static void obs_header(out *o) {
+  size_t n = 0;
+  const busca_obs_info *t = busca_obs_table(&n);
+  for (size_t i = 0; i < n; ++i) field_str(o, t[i].column);
+}
+
+static void obs_row(out *o, const busca_observables *v, int lanes) {
+  size_t n = 0;
+  const busca_obs_info *t = busca_obs_table(&n);
+  for (size_t i = 0; i < n; ++i) {
+    if (t[i].type == BUSCA_OBS_INT) field_int_or_missing(o, busca_obs_int(&t[i], v));
+    else field_double(o, busca_obs_double(&t[i], v, lanes));
+  }
+}
+
+size_t busca_csv_obs_header_format(char *buf, size_t size) {
+  out o = {buf, size, 0, 0};
+  obs_header(&o);
+  put_finish(&o);
+  return o.len;
+}
+
+size_t busca_csv_obs_row_format(const busca_observables *obs, int lanes, char *buf,
+                                size_t size) {
+  out o = {buf, size, 0, 0};
+  obs_row(&o, obs, lanes);
+  put_finish(&o);
+  return o.len;
+}
 
 size_t busca_csv_header_format(char *buf, size_t size) {
   out o = {buf, size, 0, 0};
@@ -134,39 +157,9 @@ size_t busca_csv_header_format(char *buf, size_t size) {
   size_t n = 0;
   const busca_param_info *table = busca_params_table(&n);
   for (size_t i = 0; i < n; ++i) field_str(&o, table[i].column);
-  for (size_t i = 0; i < COUNT(obs_columns); ++i) field_str(&o, obs_columns[i]);
+  obs_header(&o);
   put_finish(&o);
   return o.len;
-}
-
-static double minutes(double steps) { return steps * BUSCA_STEP_SECONDS / 60.0; }
-
-static void row_observables(out *o, const busca_observables *v, int lanes) {
-  field_int(o, v->vehicles);
-  field_int(o, v->buses);
-  field_double(o, v->density);
-  field_double(o, v->flow);
-  for (int l = 0; l < BUSCA_MAX_LANES; ++l)
-    field_double(o, l < lanes ? v->flow_lane[l] : NAN);
-  field_double(o, v->speed);
-  field_double(o, v->speed_bus);
-  field_double(o, v->speed_car);
-  field_int(o, v->boarded);
-  field_double(o, v->wait_mean);
-  field_double(o, v->wait_median);
-  field_double(o, v->wait_q1);
-  field_double(o, v->wait_q3);
-  field_int_or_missing(o, v->wait_max);
-  field_double(o, minutes(v->wait_mean));
-  field_double(o, minutes(v->wait_median));
-  field_int(o, v->spawned);
-  field_int(o, v->still_waiting);
-  field_int(o, v->full_buses);
-  field_int_or_missing(o, v->t_cap);
-  field_int(o, v->bus_headways);
-  field_double(o, v->headway_mean);
-  field_double(o, v->headway_cv);
-  field_int(o, v->lane_changes);
 }
 
 size_t busca_csv_row_format(const busca_csv_row *row, char *buf, size_t size) {
@@ -189,7 +182,7 @@ size_t busca_csv_row_format_unset(const busca_csv_row *row, const unsigned char 
     else busca_params_format(row->params, &table[i], value, sizeof value);
     field_str(&o, value);
   }
-  row_observables(&o, row->obs, row->params->road.lanes);
+  obs_row(&o, row->obs, row->params->road.lanes);
   put_finish(&o);
   return o.len;
 }

@@ -4,8 +4,8 @@
  * Result table: one row per realisation, the same columns for CA and SUMO
  * rows so that they stack in one file: model, car_following, step_length,
  * point, trial, then every busca_params_table() entry (its `column` name,
- * table order, busca_params_format values), then the observables (see
- * busca_csv_header_format). Missing values (NaN, t_cap or wait_max -1, lanes
+ * table order, busca_params_format values), then the observables (every
+ * busca_obs_table() entry, in its order). Missing values (NaN, t_cap or wait_max -1, lanes
  * beyond N) are empty fields, which pandas and R read as NaN/NA. Doubles are
  * written in the shortest of %.15g/%.16g/%.17g that reads back exactly
  * (C locale assumed: the library never calls setlocale). Lines end in "\n".
@@ -67,6 +67,14 @@ size_t busca_csv_row_format(const busca_csv_row *row, char *buf, size_t size);
  * row (e.g. cells for a SUMO scenario of the user's); NULL: none. */
 size_t busca_csv_row_format_unset(const busca_csv_row *row, const unsigned char *unset,
                                   char *buf, size_t size);
+
+/* The observable columns alone (busca_obs_table order), snprintf-style,
+ * no newline, no leading separator: the header part, and one row of obs
+ * (lanes beyond `lanes` empty). For the time series and the FCD analysis,
+ * which put their own lead columns before them. */
+size_t busca_csv_obs_header_format(char *buf, size_t size);
+size_t busca_csv_obs_row_format(const busca_observables *obs, int lanes, char *buf,
+                                size_t size);
 
 /* Writes the header line plus "\n"; BUSCA_ERR_IO on a stream error. */
 busca_status busca_csv_write_header(FILE *fp);

@@ -1,11 +1,11 @@
-/* busca_measure.c - accumulating MODEL.md observables over the window
- * steps transient+1 .. transient+steps, and space-time buffers.
+/* busca_measure.c - the CA's observables through the one observation path
+ * (busca_observe.h), and space-time buffers.
  *
- * Waiting times go into a histogram indexed by wait in steps (a wait never
- * exceeds the run length), so quantiles are exact and observing never
- * allocates. Bus time headways are taken at the boundary between cells
- * L-1 and 0 of lane 1: successive bus crossings inside the window; buses
- * crossing in the same step have headway 0. */
+ * Every step becomes a busca_step_record: one sample, rates = cells moved
+ * (integers, so the sums are exact), waits from the step statistics, bus
+ * crossings of the boundary between cells L-1 and 0 of lane 1 at the step
+ * itself (buses crossing in the same step have headway 0). Loads are the
+ * boardings since step 1 (buses start empty, nobody alights). */
 #include "busca_measure.h"
 
 #include <math.h>
@@ -13,16 +13,9 @@
 #include <string.h>
 
 struct busca_measure {
-  int64_t transient, steps;
-  int64_t hist_size;
-  int64_t *hist; /* waits of boardings in the window */
-  int64_t moved[BUSCA_MAX_LANES], moved_bus, moved_car;
-  int64_t boarded, spawned, lane_changes;
-  int64_t t_cap;
-  int64_t last_crossing;
-  int64_t headways;
-  double headway_sum, headway_sumsq;
-  int32_t lanes, cells;
+  busca_obs_acc *acc;
+  int32_t vehicles;
+  int64_t boarded; /* since step 1: passengers on board */
 };
 
 busca_measure *busca_measure_create(const busca_road *road, int64_t transient,
@@ -32,159 +25,64 @@ busca_measure *busca_measure_create(const busca_road *road, int64_t transient,
                           "bad measurement window: transient %lld, steps %lld",
                           (long long)transient, (long long)steps),
            NULL;
+  const busca_road_def *def = busca_road_def_of(road);
   busca_measure *m = calloc(1, sizeof *m);
-  if (m) {
-    m->hist_size = transient + steps + 1;
-    m->hist = calloc((size_t)m->hist_size, sizeof(int64_t));
-  }
-  if (!m || !m->hist) {
-    free(m);
+  if (!m) {
     busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory for a measurement");
     return NULL;
   }
-  const busca_road_def *def = busca_road_def_of(road);
-  m->transient = transient;
-  m->steps = steps;
-  m->lanes = def->lanes;
-  m->cells = def->cells;
-  m->t_cap = -1;
-  m->last_crossing = -1;
+  m->acc = busca_obs_acc_create(def->cells, def->lanes, transient + 1, transient + steps,
+                                transient + steps + 1, 0, diag);
+  if (!m->acc) {
+    free(m);
+    return NULL;
+  }
+  m->vehicles = busca_road_vehicles(road).n;
   return m;
 }
 
 void busca_measure_destroy(busca_measure *m) {
   if (!m) return;
-  free(m->hist);
+  busca_obs_acc_destroy(m->acc);
   free(m);
 }
 
-static void observe_crossings(busca_measure *m, int64_t t, int32_t crossings) {
-  for (int32_t c = 0; c < crossings; ++c) {
-    if (m->last_crossing >= 0) {
-      double h = (double)(t - m->last_crossing);
-      m->headways++;
-      m->headway_sum += h;
-      m->headway_sumsq += h * h;
-    }
-    m->last_crossing = t;
-  }
+void busca_measure_record(const busca_road *road, int32_t vehicles, int64_t boarded_before,
+                          busca_step_record *r) {
+  const busca_step_stats *s = busca_road_last_step(road);
+  const busca_road_def *def = busca_road_def_of(road);
+  int32_t n_bus = busca_road_bus_count(road); /* no view: batch members stay in vectors */
+  memset(r, 0, sizeof *r);
+  r->step = s->step;
+  r->vehicles = vehicles;
+  r->buses = n_bus;
+  r->cars = vehicles - n_bus;
+  for (int l = 0; l < def->lanes && l < BUSCA_MAX_LANES; ++l) r->rate_lane[l] = (double)s->moved[l];
+  r->rate_bus = (double)s->moved_bus;
+  r->rate_car = (double)s->moved_car;
+  r->spawned = s->spawned;
+  r->boarded = s->boarded;
+  r->waits = s->waits;
+  r->crossings = s->bus_crossings;
+  r->lane_changes = s->lane_changes;
+  r->waiting = s->waiting;
+  r->full_buses = s->full_buses;
+  r->load_sum = boarded_before + s->boarded;
+  r->load_count = n_bus;
 }
 
 void busca_measure_observe(busca_measure *m, const busca_road *road) {
-  const busca_step_stats *s = busca_road_last_step(road);
-  const busca_road_def *def = busca_road_def_of(road);
-  int64_t t = s->step;
-  if (t <= 0) return;
-  int32_t n_bus = busca_road_bus_count(road); /* no view: batch members stay in vectors */
-  if (m->t_cap < 0 && def->capacity > 0 && n_bus > 0 && s->full_buses == n_bus) m->t_cap = t;
-  if (t <= m->transient || t > m->transient + m->steps) return;
-  for (int l = 0; l < m->lanes; ++l) m->moved[l] += s->moved[l];
-  m->moved_bus += s->moved_bus;
-  m->moved_car += s->moved_car;
-  m->spawned += s->spawned;
-  m->lane_changes += s->lane_changes;
-  m->boarded += s->boarded;
-  for (int32_t k = 0; k < s->boarded; ++k) {
-    int64_t w = s->waits[k];
-    if (w >= m->hist_size) w = m->hist_size - 1; /* only with explicit old stamps */
-    m->hist[w]++;
-  }
-  observe_crossings(m, t, s->bus_crossings);
-}
-
-/* The k-th smallest value (0-based) of a histogram holding more than k. */
-static double order_statistic(const int64_t *counts, int64_t n, int64_t k) {
-  int64_t seen = 0;
-  for (int64_t v = 0; v < n; ++v) {
-    seen += counts[v];
-    if (seen > k) return (double)v;
-  }
-  return (double)(n - 1);
-}
-
-void busca_wait_stats(const int64_t *counts, int64_t n, busca_observables *o) {
-  int64_t total = 0, max = -1;
-  double sum = 0;
-  for (int64_t w = 0; w < n; ++w) {
-    total += counts[w];
-    sum += (double)w * (double)counts[w];
-    if (counts[w]) max = w;
-  }
-  o->wait_mean = total ? sum / (double)total : NAN;
-  o->wait_median = busca_histogram_quantile(counts, n, 0.5);
-  o->wait_q1 = busca_histogram_quantile(counts, n, 0.25);
-  o->wait_q3 = busca_histogram_quantile(counts, n, 0.75);
-  o->wait_max = max;
-}
-
-void busca_headway_stats(int64_t count, double sum, double sumsq, double *mean, double *cv) {
-  *mean = *cv = NAN;
-  if (count <= 0) return;
-  double m = sum / (double)count;
-  double var = sumsq / (double)count - m * m;
-  *mean = m;
-  *cv = count > 1 && m > 0 ? sqrt(var > 0 ? var : 0) / m : NAN;
-}
-
-double busca_histogram_quantile(const int64_t *counts, int64_t n, double q) {
-  int64_t total = 0;
-  for (int64_t k = 0; k < n; ++k) total += counts[k];
-  if (total == 0) return NAN;
-  double h = (double)(total - 1) * q;
-  int64_t lo = (int64_t)floor(h);
-  int64_t hi = lo + 1 < total ? lo + 1 : total - 1;
-  double x_lo = order_statistic(counts, n, lo);
-  double x_hi = order_statistic(counts, n, hi);
-  return x_lo + (h - (double)lo) * (x_hi - x_lo);
+  busca_step_record r;
+  if (busca_road_last_step(road)->step <= 0) return;
+  busca_measure_record(road, m->vehicles, m->boarded, &r);
+  m->boarded = r.load_sum;
+  busca_obs_acc_add(m->acc, &r);
 }
 
 void busca_measure_result(const busca_measure *m, const busca_road *road,
                           busca_observables *o) {
-  const busca_road_def *def = busca_road_def_of(road);
-  const busca_step_stats *s = busca_road_last_step(road);
-  busca_vehicles veh = busca_road_vehicles(road);
-  int64_t done = s->step - m->transient;
-  double T = (double)(done < m->steps ? (done > 0 ? done : 0) : m->steps);
-  double L = (double)def->cells, N = (double)def->lanes;
-  memset(o, 0, sizeof *o);
-  o->vehicles = veh.n;
-  o->buses = veh.n_bus;
-  o->density = (double)veh.n / (L * N);
-  int64_t moved = 0;
-  for (int l = 0; l < BUSCA_MAX_LANES; ++l) {
-    moved += m->moved[l];
-    o->flow_lane[l] = (l < def->lanes && T > 0) ? (double)m->moved[l] / (T * L) : NAN;
-  }
-  o->flow = T > 0 ? (double)moved / (T * L * N) : NAN;
-  o->speed = (T > 0 && veh.n > 0) ? (double)moved / (T * (double)veh.n) : NAN;
-  o->speed_bus = (T > 0 && veh.n_bus > 0) ? (double)m->moved_bus / (T * veh.n_bus) : NAN;
-  int64_t cars = veh.n - veh.n_bus;
-  o->speed_car = (T > 0 && cars > 0) ? (double)m->moved_car / (T * (double)cars) : NAN;
-  o->boarded = m->boarded;
-  double sum = 0.0;
-  o->wait_max = -1;
-  for (int64_t k = 0; k < m->hist_size; ++k) {
-    sum += (double)k * (double)m->hist[k];
-    if (m->hist[k]) o->wait_max = k;
-  }
-  o->wait_mean = m->boarded ? sum / (double)m->boarded : NAN;
-  o->wait_median = busca_histogram_quantile(m->hist, m->hist_size, 0.5);
-  o->wait_q1 = busca_histogram_quantile(m->hist, m->hist_size, 0.25);
-  o->wait_q3 = busca_histogram_quantile(m->hist, m->hist_size, 0.75);
-  o->spawned = m->spawned;
-  o->still_waiting = s->waiting;
-  o->full_buses = s->full_buses;
-  o->t_cap = m->t_cap;
-  o->bus_headways = m->headways;
-  if (m->headways > 0) {
-    double mean = m->headway_sum / (double)m->headways;
-    double var = m->headway_sumsq / (double)m->headways - mean * mean;
-    o->headway_mean = mean;
-    o->headway_cv = (m->headways > 1 && mean > 0) ? sqrt(var > 0 ? var : 0) / mean : NAN;
-  } else {
-    o->headway_mean = o->headway_cv = NAN;
-  }
-  o->lane_changes = m->lane_changes;
+  (void)road;
+  busca_obs_acc_result(m->acc, o);
 }
 
 busca_spacetime *busca_spacetime_create(int cells, int lanes, int64_t first_step,

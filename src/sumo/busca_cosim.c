@@ -74,12 +74,16 @@ struct busca_cosim {
   int64_t step;      /* CA steps done */
   int64_t substeps;  /* SUMO steps done (the first at t = 0 included) */
   double time;       /* simulated s after the last SUMO step */
-  /* measurement (window: CA steps transient+1 .. transient+steps) */
-  double flow_sum, flow_lane_sum[BUSCA_MAX_LANES], bus_speed_sum, car_speed_sum;
-  int64_t window_substeps;
-  int64_t *wait_hist, hist_len, boarded_win, spawned_win, lane_changes, t_cap;
-  int64_t headways;
-  double last_crossing, headway_sum, headway_sumsq;
+  /* measurement (busca_observe.h): the record of the CA step being run,
+   * its substeps' speed sums, boarding waits and bus crossing times, and
+   * the accumulator over the window (CA steps transient+1 .. transient+steps) */
+  busca_step_record rec;
+  double sub_lane[BUSCA_MAX_LANES], sub_bus, sub_car;
+  int32_t *rec_waits;
+  double *rec_crossings;
+  int64_t waits_cap, crossings_cap;
+  int rec_nomem;
+  busca_obs_acc *acc;
   busca_cosim_totals totals;
   busca_ptsim *pt;    /* pickup = sumo: SUMO's persons and stops */
   size_t replay_next; /* next command of def.replay */
@@ -236,8 +240,9 @@ static busca_status alloc_arrays(busca_cosim *c, busca_diag *diag) {
   c->appeared = xcalloc(L, sizeof(int64_t), &ok);
   c->claimed = xcalloc(L, sizeof(int32_t), &ok);
   c->occupied = xcalloc(L, 1, &ok);
-  c->hist_len = c->p.transient + c->p.steps + 2;
-  c->wait_hist = xcalloc((size_t)c->hist_len, sizeof(int64_t), &ok);
+  c->waits_cap = c->crossings_cap = 2 * (int64_t)(n ? n : 1);
+  c->rec_waits = xcalloc((size_t)c->waits_cap, sizeof(int32_t), &ok);
+  c->rec_crossings = xcalloc((size_t)c->crossings_cap, sizeof(double), &ok);
   if (!ok) return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory for %d vehicles", c->n);
   return BUSCA_OK;
 }
@@ -542,9 +547,18 @@ static busca_status create_ptsim(busca_cosim *c, busca_diag *diag) {
 }
 
 /* Initial passengers (a state file's) are not spawns of the run. */
-static void init_measure(busca_cosim *c) {
-  c->t_cap = -1;
-  c->last_crossing = -1;
+static busca_status init_measure(busca_cosim *c, busca_diag *diag) {
+  int64_t total = c->p.transient + c->p.steps;
+  c->acc = busca_obs_acc_create(c->cells, c->lanes, c->p.transient + 1, total, total + 2, 0,
+                                diag);
+  if (!c->acc) return diag ? diag->status : BUSCA_ERR_NOMEM;
+  busca_step_record r; /* the initial state */
+  busca_step_record_clear(&r);
+  r.vehicles = c->n;
+  r.buses = c->n_bus;
+  r.cars = c->n - c->n_bus;
+  busca_obs_acc_add(c->acc, &r);
+  return BUSCA_OK;
 }
 
 busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
@@ -600,13 +614,13 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
   if (st == BUSCA_OK) st = write_config(c, diag);
   if (st == BUSCA_OK) st = start_sumo(c, diag);
   if (st == BUSCA_OK) st = setup_vehicles(c, diag);
+  if (st == BUSCA_OK) st = init_measure(c, diag);
   if (st != BUSCA_OK) {
     busca_diag keep = diag ? *diag : (busca_diag){0};
     busca_cosim_destroy(c, NULL);
     if (diag) *diag = keep;
     return NULL;
   }
-  init_measure(c);
   return c;
 }
 
@@ -614,11 +628,12 @@ busca_status busca_cosim_destroy(busca_cosim *c, busca_diag *diag) {
   if (!c) return BUSCA_OK;
   busca_status st = c->running ? busca_sumo_close(diag) : BUSCA_OK;
   busca_ptsim_destroy(c->pt);
+  busca_obs_acc_destroy(c->acc);
   void *arrays[] = {c->kind_bus,   c->id,         c->kind,      c->handles,   c->lane,      c->lane_prev,
                     c->s0,         c->dist,      c->dist_prev, c->s,         c->speed,
                     c->refresh_at, c->load,      c->target,    c->bus_order, c->bus_rank,    c->phase,     c->boarded,
                     c->passed,     c->last_passed, c->stop_pos, c->stop_time, c->leave_time,
-                    c->appeared,   c->claimed,   c->occupied,  c->wait_hist};
+                    c->appeared,   c->claimed,   c->occupied,  c->rec_waits, c->rec_crossings};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) free(arrays[i]);
   free(c);
   return st;
@@ -626,8 +641,31 @@ busca_status busca_cosim_destroy(busca_cosim *c, busca_diag *diag) {
 
 /* ---- one CA step --------------------------------------------------------------- */
 
-static int in_window(const busca_cosim *c, int64_t t) {
-  return t > c->p.transient && t <= c->p.transient + c->p.steps;
+/* Grows a record buffer to hold one more item; 0 (rec_nomem set) if it cannot. */
+static int grow(busca_cosim *c, void **items, int64_t used, int64_t *cap, size_t size) {
+  if (used < *cap) return 1;
+  void *g = realloc(*items, (size_t)(2 * *cap) * size);
+  if (!g) {
+    c->rec_nomem = 1;
+    return 0;
+  }
+  *items = g;
+  *cap *= 2;
+  return 1;
+}
+
+static void record_wait(busca_cosim *c, int64_t wait) {
+  void *items = c->rec_waits;
+  if (!grow(c, &items, c->rec.boarded, &c->waits_cap, sizeof(int32_t))) return;
+  c->rec_waits = items;
+  c->rec_waits[c->rec.boarded++] = (int32_t)wait;
+}
+
+static void record_crossing(busca_cosim *c, double when) {
+  void *items = c->rec_crossings;
+  if (!grow(c, &items, c->rec.crossings, &c->crossings_cap, sizeof(double))) return;
+  c->rec_crossings = items;
+  c->rec_crossings[c->rec.crossings++] = when;
 }
 
 /* MODEL.md step 1 at the start of CA step t: a Bernoulli(alpha) draw for
@@ -641,7 +679,7 @@ static busca_status spawn_ptsim(busca_cosim *c, int64_t t, busca_diag *diag) {
     if (!busca_rng_bernoulli(&c->rng, c->alpha_threshold)) continue;
     st = busca_ptsim_arrive(c->pt, x / d, t, diag);
     c->totals.spawned++;
-    if (in_window(c, t)) c->spawned_win++;
+    c->rec.spawned++;
   }
   return st;
 }
@@ -656,7 +694,7 @@ static void spawn(busca_cosim *c, int64_t t) {
     if (c->appeared[x] >= 0 || c->occupied[x]) continue;
     c->appeared[x] = t;
     c->totals.spawned++;
-    if (in_window(c, t)) c->spawned_win++;
+    c->rec.spawned++;
   }
 }
 
@@ -720,7 +758,7 @@ static busca_status check_counters(busca_cosim *c, busca_diag *diag) {
 }
 
 /* Positions and speeds from the odometer; lane changes; buses in lane 0. */
-static busca_status read_vehicles(busca_cosim *c, int64_t t, busca_diag *diag) {
+static busca_status read_vehicles(busca_cosim *c, busca_diag *diag) {
   int missing = 0;
   busca_status st = busca_sumo_read_subset(c->n, c->handles, c->dist,
                                            c->lanes > 1 ? c->lane : NULL, &missing, diag);
@@ -730,17 +768,10 @@ static busca_status read_vehicles(busca_cosim *c, int64_t t, busca_diag *diag) {
     c->speed[i] = (c->dist[i] - c->dist_prev[i]) / c->dt;
     c->dist_prev[i] = c->dist[i];
     double s = fmod(c->s0[i] + c->dist[i], c->ring);
-    if (c->kind[i] == BUSCA_BUS && s < c->s[i] && in_window(c, t)) {
+    if (c->kind[i] == BUSCA_BUS && s < c->s[i]) {
       /* crossing ring position 0 (the cell boundary L-1 -> 0) */
       double frac = c->speed[i] > 0 ? s / (c->speed[i] * c->dt) : 0;
-      double when = (c->time - frac * c->dt) / BUSCA_STEP_SECONDS;
-      if (c->last_crossing >= 0) {
-        double h = when - c->last_crossing;
-        c->headways++;
-        c->headway_sum += h;
-        c->headway_sumsq += h * h;
-      }
-      c->last_crossing = when;
+      record_crossing(c, (c->time - frac * c->dt) / BUSCA_STEP_SECONDS);
     }
     c->s[i] = s;
   }
@@ -752,15 +783,15 @@ static busca_status read_vehicles(busca_cosim *c, int64_t t, busca_diag *diag) {
           return busca_diag_set(diag, BUSCA_ERR_STATE, "bus %s left lane 0 at t=%.2f s",
                                 veh_name(c, i, name, sizeof name), c->time);
         }
-        if (in_window(c, t)) c->lane_changes++;
+        c->rec.lane_changes++;
         c->lane_prev[i] = c->lane[i];
       }
     }
   return BUSCA_OK;
 }
 
-static void measure_substep(busca_cosim *c, int64_t t) {
-  if (!in_window(c, t)) return;
+/* One substep's speeds (cells per CA step) into the step's record sums. */
+static void measure_substep(busca_cosim *c) {
   const double to_cells = BUSCA_STEP_SECONDS / BUSCA_CELL_METRES;
   double lane_sum[BUSCA_MAX_LANES] = {0}, bus = 0, car = 0;
   for (int32_t i = 0; i < c->n; ++i) {
@@ -769,15 +800,9 @@ static void measure_substep(busca_cosim *c, int64_t t) {
     if (c->kind[i] == BUSCA_BUS) bus += v;
     else car += v;
   }
-  double total = 0;
-  for (int l = 0; l < c->lanes; ++l) {
-    c->flow_lane_sum[l] += lane_sum[l] / c->cells;
-    total += lane_sum[l];
-  }
-  c->flow_sum += total / ((double)c->cells * c->lanes);
-  c->bus_speed_sum += bus;
-  c->car_speed_sum += car;
-  c->window_substeps++;
+  for (int l = 0; l < c->lanes; ++l) c->sub_lane[l] += lane_sum[l];
+  c->sub_bus += bus;
+  c->sub_car += car;
 }
 
 void busca_cosim_log_free(busca_cosim_log *log) {
@@ -923,11 +948,7 @@ static busca_status at_stop(busca_cosim *c, int32_t i, int *stopped, busca_diag 
 
 static void board(busca_cosim *c, int32_t i, int64_t t) {
   int x = c->target[i];
-  int64_t wait = t - c->appeared[x];
-  if (in_window(c, t)) {
-    c->boarded_win++;
-    c->wait_hist[wait < c->hist_len ? wait : c->hist_len - 1]++;
-  }
+  record_wait(c, t - c->appeared[x]);
   c->appeared[x] = -1;
   c->claimed[x] = -1;
   c->load[i]++;
@@ -990,11 +1011,7 @@ static busca_status ptsim_substep(busca_cosim *c, int64_t t, busca_diag *diag) {
   for (int32_t i = 0; i < c->n; ++i) loaded += c->kind_bus[i] ? c->load[i] : 0;
   busca_status st = busca_ptsim_substep(c->pt, &b, t, &waits, &m, diag);
   for (int32_t k = 0; st == BUSCA_OK && k < m; ++k) {
-    int64_t wait = waits[k];
-    if (in_window(c, t)) {
-      c->boarded_win++;
-      c->wait_hist[wait < c->hist_len ? wait : c->hist_len - 1]++;
-    }
+    record_wait(c, waits[k]);
     c->totals.boarded++;
   }
   int64_t now = 0;
@@ -1045,9 +1062,9 @@ static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
   if (st != BUSCA_OK) return st;
   if (!c->def.control) return c->def.replay ? replay_commands(c, diag) : BUSCA_OK;
   st = check_counters(c, diag);
-  if (st == BUSCA_OK) st = read_vehicles(c, t, diag);
+  if (st == BUSCA_OK) st = read_vehicles(c, diag);
   if (st != BUSCA_OK) return st;
-  measure_substep(c, t);
+  measure_substep(c);
   if (c->pt) st = ptsim_substep(c, t, diag);
   for (int32_t i = 0; i < c->n && st == BUSCA_OK && !c->pt; ++i)
     if (c->kind[i] == BUSCA_BUS) st = bus_substep(c, i, t, diag);
@@ -1057,20 +1074,56 @@ static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
   return st;
 }
 
+/* A new record for CA step t: events and substep sums start at zero. */
+static void record_begin(busca_cosim *c, int64_t t) {
+  busca_step_record_clear(&c->rec);
+  c->rec.step = t;
+  memset(c->sub_lane, 0, sizeof c->sub_lane);
+  c->sub_bus = c->sub_car = 0;
+}
+
+/* The step's record: mean speeds of its substeps, the state at its end;
+ * into the accumulator. */
+static busca_status record_end(busca_cosim *c, busca_diag *diag) {
+  busca_step_record *r = &c->rec;
+  if (c->rec_nomem)
+    return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory recording step %lld",
+                          (long long)r->step);
+  double k = (double)c->k;
+  for (int l = 0; l < c->lanes; ++l) r->rate_lane[l] = c->sub_lane[l] / k;
+  r->rate_bus = c->sub_bus / k;
+  r->rate_car = c->sub_car / k;
+  r->vehicles = c->n;
+  r->buses = c->n_bus;
+  r->cars = c->n - c->n_bus;
+  r->waits = c->rec_waits;
+  r->crossing_times = c->rec_crossings;
+  int64_t waiting = 0, full = 0, load = 0;
+  for (int x = 0; x < c->cells; ++x) waiting += c->appeared[x] >= 0;
+  if (c->pt) waiting = busca_ptsim_waiting(c->pt);
+  for (int32_t i = 0; i < c->n; ++i)
+    if (c->kind[i] == BUSCA_BUS) {
+      full += bus_full(c, i);
+      load += c->load[i];
+    }
+  r->waiting = (int32_t)waiting;
+  r->full_buses = (int32_t)full;
+  r->load_sum = load;
+  r->load_count = c->n_bus;
+  busca_obs_acc_add(c->acc, r);
+  return BUSCA_OK;
+}
+
 busca_status busca_cosim_step(busca_cosim *c, busca_diag *diag) {
   int64_t t = c->step + 1;
   busca_status st = BUSCA_OK;
+  record_begin(c, t);
   if (c->def.control && c->pt) st = spawn_ptsim(c, t, diag);
   else if (c->def.control) spawn(c, t);
   for (int j = 0; j < c->k && st == BUSCA_OK; ++j) st = substep(c, t, diag);
   if (st != BUSCA_OK) return st;
   c->step = t;
-  if (c->t_cap < 0 && c->p.road.capacity > 0 && c->n_bus > 0) {
-    int32_t full = 0;
-    for (int32_t i = 0; i < c->n; ++i) full += c->kind[i] == BUSCA_BUS && bus_full(c, i);
-    if (full == c->n_bus) c->t_cap = t;
-  }
-  return BUSCA_OK;
+  return c->def.control ? record_end(c, diag) : BUSCA_OK; /* plain SUMO: nothing measured */
 }
 
 /* ---- views ------------------------------------------------------------------------ */
@@ -1125,36 +1178,12 @@ void busca_cosim_spacetime_record(const busca_cosim *c, busca_spacetime *st) {
   if (row + 1 > st->recorded) st->recorded = row + 1;
 }
 
-static void wait_stats(const busca_cosim *c, busca_observables *o) {
-  o->boarded = c->boarded_win;
-  busca_wait_stats(c->wait_hist, c->hist_len, o);
+const busca_step_record *busca_cosim_last_record(const busca_cosim *c) {
+  return c->step > 0 ? &c->rec : NULL;
 }
 
 void busca_cosim_result(const busca_cosim *c, busca_observables *o) {
-  memset(o, 0, sizeof *o);
-  double m = (double)c->window_substeps;
-  o->vehicles = c->n;
-  o->buses = c->n_bus;
-  o->density = (double)c->n / ((double)c->cells * c->lanes);
-  o->flow = m > 0 ? c->flow_sum / m : NAN;
-  for (int l = 0; l < BUSCA_MAX_LANES; ++l)
-    o->flow_lane[l] = l < c->lanes && m > 0 ? c->flow_lane_sum[l] / m : NAN;
-  o->speed = o->density > 0 ? o->flow / o->density : NAN;
-  o->speed_bus = c->n_bus && m > 0 ? c->bus_speed_sum / (m * c->n_bus) : NAN;
-  o->speed_car = c->n > c->n_bus && m > 0 ? c->car_speed_sum / (m * (c->n - c->n_bus)) : NAN;
-  wait_stats(c, o);
-  o->spawned = c->spawned_win;
-  int64_t waiting = 0, full = 0;
-  for (int x = 0; x < c->cells; ++x) waiting += c->appeared[x] >= 0;
-  if (c->pt) waiting = busca_ptsim_waiting(c->pt);
-  for (int32_t i = 0; i < c->n; ++i) full += c->kind[i] == BUSCA_BUS && bus_full(c, i);
-  o->still_waiting = waiting;
-  o->full_buses = full;
-  o->t_cap = c->t_cap;
-  o->bus_headways = c->headways;
-  busca_headway_stats(c->headways, c->headway_sum, c->headway_sumsq, &o->headway_mean,
-                      &o->headway_cv);
-  o->lane_changes = c->lane_changes;
+  busca_obs_acc_result(c->acc, o);
 }
 
 busca_status busca_cosim_run(const busca_cosim_def *def, int32_t trial,

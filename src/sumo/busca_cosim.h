@@ -11,7 +11,8 @@
  * at the nearest waiting passenger ahead that it can reach braking no harder
  * than a_dec (closer ones are passed by); at the stop the passenger boards
  * and the bus stands T_wait CA steps. It measures the CA's observables
- * (busca_observables) over the same window of CA steps.
+ * (busca_observables) over the same window of CA steps, through the same
+ * path: one busca_step_record per CA step into a busca_obs_acc.
  *
  * One CA step is step_length_ms / 1650 SUMO steps (the step length must
  * divide 1.65 s into whole milliseconds). Vehicle positions come from SUMO's
@@ -132,8 +133,15 @@ busca_status busca_cosim_destroy(busca_cosim *c, busca_diag *diag);
 /* CA steps done so far. */
 int64_t busca_cosim_time(const busca_cosim *c);
 
-/* Observables so far (complete after transient + steps). */
+/* Observables so far (complete after transient + steps): the window's
+ * records through busca_obs_acc (busca_observe.h), as the CA's. */
 void busca_cosim_result(const busca_cosim *c, busca_observables *out);
+
+/* The record of the last CA step (busca_observe.h: speeds averaged over its
+ * substeps, bus crossings at their interpolated times, the state at its
+ * end), valid until the next busca_cosim_step; NULL before the first. For
+ * time series. */
+const busca_step_record *busca_cosim_last_record(const busca_cosim *c);
 
 /* Bus phases. */
 typedef enum busca_cosim_phase {

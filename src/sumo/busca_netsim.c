@@ -173,11 +173,17 @@ struct busca_netsim {
   /* time */
   int64_t step, substeps;
   double time;
-  /* measurement */
-  double flow_sum, flow_lane_sum[LANE_INDICES], bus_speed_sum, car_speed_sum;
-  int64_t window_substeps, veh_substeps, bus_substeps, car_substeps;
+  /* measurement: the CA step's record (busca_observe.h) from its substeps'
+   * sums, into the accumulator; vehicles, t_cap and headways are the
+   * network's own (seen in the window, active buses, the reference stop) */
+  busca_step_record rec;
+  double sub_lane[LANE_INDICES], sub_bus, sub_car;
+  int64_t sub_count, sub_buses;
+  int32_t *rec_waits;
+  int64_t rec_waits_cap;
+  busca_obs_acc *acc;
   int64_t vehicles_seen, buses_seen;
-  int64_t *wait_hist, hist_len, boarded_win, spawned_win, lane_changes, t_cap;
+  int64_t t_cap;
   wait_rec *waits;
   size_t n_waits, cap_waits;
   int waits_sorted;
@@ -896,10 +902,8 @@ static void arrive(busca_netsim *n, place *p, int64_t t) {
     }
     p->q[(p->q_head + p->q_len++) % p->q_cap] = t;
   }
-  if (in_window(n, t)) {
-    n->spawned_win++;
-    p->spawned++;
-  }
+  n->rec.spawned++;
+  if (in_window(n, t)) p->spawned++;
 }
 
 /* The next passenger to board at p: its appearance step (removed). */
@@ -1061,9 +1065,18 @@ static void bus_look(busca_netsim *n, int32_t i, int64_t t) {
 /* Boards the next passenger of the place the bus stands at. */
 static void board(busca_netsim *n, bus_rec *b, place *p, int64_t t) {
   int64_t wait = t - take(n, p);
+  if (n->rec.boarded == n->rec_waits_cap) {
+    int64_t cap = n->rec_waits_cap ? 2 * n->rec_waits_cap : 64;
+    int32_t *g = realloc(n->rec_waits, (size_t)cap * sizeof *g);
+    if (!g) {
+      n->oom = 1;
+      return;
+    }
+    n->rec_waits = g;
+    n->rec_waits_cap = cap;
+  }
+  n->rec_waits[n->rec.boarded++] = (int32_t)wait;
   if (in_window(n, t)) {
-    n->boarded_win++;
-    n->wait_hist[wait < n->hist_len ? wait : n->hist_len - 1]++;
     p->boarded++;
     if (n->n_waits == n->cap_waits) {
       size_t cap = n->cap_waits ? 2 * n->cap_waits : 1024;
@@ -1314,7 +1327,8 @@ static busca_status car_lanes(busca_netsim *n, int h, int64_t t, busca_diag *dia
     if (from >= 0 && to >= 0) st = leads_to(n, from, to, &yes, diag);
     changed = !yes;
   }
-  if (changed && in_window(n, t)) n->lane_changes++;
+  (void)t;
+  if (changed) n->rec.lane_changes++;
   n->last_normal_lane[h] = n->lane[h];
   if (r >= 0) n->last_normal_r[h] = r;
   return st;
@@ -1353,9 +1367,8 @@ static busca_status read_vehicles(busca_netsim *n, int64_t t, busca_diag *diag) 
 }
 
 /* Flow and speeds of one SUMO step, as busca_cosim's measure_substep, over
- * the vehicles in the network for the whole step. */
+ * the vehicles in the network for the whole step, into the step's sums. */
 static void measure_substep(busca_netsim *n, int64_t t) {
-  if (!in_window(n, t)) return;
   const double to_cells = BUSCA_STEP_SECONDS / BUSCA_CELL_METRES;
   double lane_sum[LANE_INDICES] = {0}, bus = 0, car = 0;
   int64_t count = 0, buses = 0;
@@ -1372,24 +1385,55 @@ static void measure_substep(busca_netsim *n, int64_t t) {
       car += v;
     }
     count++;
-    if (!n->seen[h]) {
+    if (in_window(n, t) && !n->seen[h]) {
       n->seen[h] = 1;
       n->vehicles_seen++;
       if (n->kind[h] == BUSCA_BUS) n->buses_seen++;
     }
   }
-  double total = 0;
+  for (int l = 0; l < n->lane_indices && l < LANE_INDICES; ++l) n->sub_lane[l] += lane_sum[l];
+  n->sub_bus += bus;
+  n->sub_car += car;
+  n->sub_count += count;
+  n->sub_buses += buses;
+}
+
+static void record_begin(busca_netsim *n, int64_t t) {
+  busca_step_record_clear(&n->rec);
+  n->rec.step = t;
+  memset(n->sub_lane, 0, sizeof n->sub_lane);
+  n->sub_bus = n->sub_car = 0;
+  n->sub_count = n->sub_buses = 0;
+}
+
+/* The CA step's record: means over its substeps, the state at its end. */
+static void record_end(busca_netsim *n) {
+  busca_step_record *r = &n->rec;
+  double k = (double)n->k;
   for (int l = 0; l < n->lane_indices && l < LANE_INDICES; ++l) {
-    if (n->cells_index[l] > 0) n->flow_lane_sum[l] += lane_sum[l] / n->cells_index[l];
-    total += lane_sum[l];
+    if (l < BUSCA_MAX_LANES) r->rate_lane[l] = n->sub_lane[l] / k;
+    else r->rate_more += n->sub_lane[l] / k;
   }
-  n->flow_sum += total / n->cells_total;
-  n->bus_speed_sum += bus;
-  n->car_speed_sum += car;
-  n->veh_substeps += count;
-  n->bus_substeps += buses;
-  n->car_substeps += count - buses;
-  n->window_substeps++;
+  r->rate_bus = n->sub_bus / k;
+  r->rate_car = n->sub_car / k;
+  r->vehicles = (double)n->sub_count / k;
+  r->buses = (double)n->sub_buses / k;
+  r->cars = (double)(n->sub_count - n->sub_buses) / k;
+  r->waits = n->rec_waits;
+  int64_t still = 0, full = 0, load = 0, on = 0;
+  for (int32_t i = 0; i < n->n_places; ++i) still += waiting(n, &n->places[i]);
+  for (int32_t i = 0; i < n->n_buses; ++i) {
+    if (!n->buses[i].active) continue;
+    on++;
+    full += bus_full(n, &n->buses[i]);
+    load += n->buses[i].load;
+  }
+  r->waiting = (int32_t)still;
+  r->full_buses = (int32_t)full;
+  r->load_sum = load;
+  r->load_count = on;
+  r->unknown = BUSCA_REC_NO_HEADWAYS | BUSCA_REC_NO_FULL; /* the network's own */
+  busca_obs_acc_add(n->acc, r);
 }
 
 /* ---- one SUMO step, one CA step ---------------------------------------------------- */
@@ -1420,11 +1464,13 @@ static busca_status substep(busca_netsim *n, int64_t t, busca_diag *diag) {
 
 busca_status busca_netsim_step(busca_netsim *n, busca_diag *diag) {
   int64_t t = n->step + 1;
+  record_begin(n, t);
   busca_status st = spawn(n, t, diag);
   if (st == BUSCA_OK) st = board_due(n, t, diag);
   for (int j = 0; j < n->k && st == BUSCA_OK; ++j) st = substep(n, t, diag);
   if (st != BUSCA_OK) return st;
   n->step = t;
+  record_end(n);
   if (n->t_cap < 0 && n->def.capacity > 0) {
     int32_t on = 0, full = 0;
     for (int32_t i = 0; i < n->n_buses; ++i) {
@@ -1640,12 +1686,17 @@ busca_netsim *busca_netsim_create(const busca_netsim_def *def, int32_t trial, bu
   n->trial = trial;
   n->a_ms = def->a_dec * BUSCA_CELL_METRES / (BUSCA_STEP_SECONDS * BUSCA_STEP_SECONDS);
   n->t_cap = -1;
-  n->hist_len = def->transient + def->steps + 2;
-  n->wait_hist = calloc((size_t)n->hist_len, sizeof *n->wait_hist);
+  int64_t total = def->transient + def->steps;
+  n->acc = busca_obs_acc_create(1, 1, def->transient + 1, total, total + 2, 0, NULL);
   /* the passenger stream: (seed, trial) shifted off the placement stream */
   busca_rng_seed(&n->rng, def->seed ^ 0x5eed5eed5eed5eedull, (uint64_t)trial);
-  busca_status st = n->wait_hist ? setup(n, diag)
-                                 : busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
+  busca_status st = n->acc ? setup(n, diag)
+                           : busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
+  if (st == BUSCA_OK) {
+    double cells[BUSCA_MAX_LANES] = {0};
+    for (int l = 0; l < BUSCA_MAX_LANES && l < LANE_INDICES; ++l) cells[l] = n->cells_index[l];
+    busca_obs_acc_set_lanes(n->acc, n->lane_indices, cells, n->cells_total);
+  }
   if (st != BUSCA_OK) {
     busca_diag keep = diag ? *diag : (busca_diag){0};
     busca_netsim_destroy(n, NULL);
@@ -1684,8 +1735,9 @@ busca_status busca_netsim_destroy(busca_netsim *n, busca_diag *diag) {
   void *arrays[] = {n->lanes, n->lane_base, n->lane_count, n->edge_places, n->places, n->order,
                     n->line_names, n->kind, n->state, n->seen, n->bus_of, n->dist, n->dist_prev,
                     n->speed, n->lane, n->lane_prev, n->ri, n->last_normal_lane,
-                    n->last_normal_r, n->route, n->n_route, n->active, n->buses, n->wait_hist,
+                    n->last_normal_r, n->route, n->n_route, n->active, n->buses, n->rec_waits,
                     n->waits, n->wait_index};
+  busca_obs_acc_destroy(n->acc);
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) free(arrays[i]);
   free(n);
   return st;
@@ -1721,27 +1773,14 @@ static void headway_stats(const place *p, int64_t *count, double *mean, double *
 }
 
 void busca_netsim_result(const busca_netsim *n, busca_observables *o, int *lanes) {
-  memset(o, 0, sizeof *o);
-  double m = (double)n->window_substeps;
+  busca_obs_acc_result(n->acc, o);
+  /* the network's own: vehicles seen in the window, every active bus full,
+   * headways at the reference stop */
   o->vehicles = n->vehicles_seen;
   o->buses = n->buses_seen;
-  o->density = m > 0 ? (double)n->veh_substeps / m / n->cells_total : NAN;
-  o->flow = m > 0 ? n->flow_sum / m : NAN;
-  for (int l = 0; l < BUSCA_MAX_LANES; ++l)
-    o->flow_lane[l] = l < n->lane_indices && m > 0 && n->cells_index[l] > 0
-                          ? n->flow_lane_sum[l] / m
-                          : NAN;
-  o->speed = o->density > 0 ? o->flow / o->density : NAN;
-  o->speed_bus = n->bus_substeps ? n->bus_speed_sum / (double)n->bus_substeps : NAN;
-  o->speed_car = n->car_substeps ? n->car_speed_sum / (double)n->car_substeps : NAN;
-  o->boarded = n->boarded_win;
-  busca_wait_stats(n->wait_hist, n->hist_len, o);
-  o->spawned = n->spawned_win;
-  int64_t still = 0, full = 0;
-  for (int32_t i = 0; i < n->n_places; ++i) still += waiting(n, &n->places[i]);
+  int64_t full = 0;
   for (int32_t i = 0; i < n->n_buses; ++i)
     full += n->buses[i].active && bus_full(n, &n->buses[i]);
-  o->still_waiting = still;
   o->full_buses = full;
   o->t_cap = n->t_cap;
   int32_t ref = n->ref_place;
@@ -1752,9 +1791,9 @@ void busca_netsim_result(const busca_netsim *n, busca_observables *o, int *lanes
   if (ref >= 0) {
     headway_stats(&n->places[ref], &o->bus_headways, &o->headway_mean, &o->headway_cv);
   } else {
+    o->bus_headways = 0;
     o->headway_mean = o->headway_cv = NAN;
   }
-  o->lane_changes = n->lane_changes;
   if (lanes) *lanes = n->lane_indices < BUSCA_MAX_LANES ? n->lane_indices : BUSCA_MAX_LANES;
 }
 

@@ -153,10 +153,16 @@ static void test_csv_header(void) {
                "flow_lane4,speed,speed_bus,speed_car,boarded,wait_mean,wait_median,"
                "wait_q1,wait_q3,wait_max,wait_mean_min,wait_median_min,spawned,"
                "still_waiting,full_buses,t_cap,bus_headways,headway_mean,headway_cv,"
-               "lane_changes");
-  size_t n_params = 0;
+               "lane_changes,load_bus,flow_veh_h_lane,speed_ms,speed_bus_ms,speed_car_ms");
+  size_t n_params = 0, n_obs = 0;
   busca_params_table(&n_params);
-  CHECK(count_fields(h) == 5 + n_params + 27);
+  busca_obs_table(&n_obs);
+  CHECK(n_obs == 32);
+  CHECK(count_fields(h) == 5 + n_params + n_obs);
+  /* the observable part alone is the header's tail */
+  char tail[2048];
+  size_t m = busca_csv_obs_header_format(tail, sizeof tail);
+  CHECK(m < n && !strcmp(h + n - m, tail) && h[n - m - 1] == ',');
   /* snprintf semantics: a short buffer still reports the full length. */
   char small[10];
   CHECK(busca_csv_header_format(small, sizeof small) == n);
