@@ -4,6 +4,7 @@
  * and is committed only when the whole file was read without error. */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +12,7 @@
 #include "busca_atomic.h"
 #include "busca_csv.h"
 #include "busca_fcd_read.h"
+#include "busca_outputs.h"
 #include "cli.h"
 #include "cli_spacetime.h"
 
@@ -27,25 +29,33 @@ static void usage(void) {
       "Reads an FCD file (SUMO's --fcd-output schema, as `busca run --fcd` and\n"
       "`sumo --fcd-output` write it; \"-\" = standard input; plain XML, streamed,\n"
       "any size) of vehicles on the busca ring of L cells and N lanes (`busca net`\n"
-      "geometry: lanes e<edge>_<index>) and writes one CSV row: flow, flow per\n"
-      "lane and mean speeds by type (\"bus\", anything else is a car), in the CA's\n"
-      "units (cells/step, 5.5 m cells, 1.65 s steps) and in m/s and veh/h.\n"
+      "geometry: lanes e<edge>_<index>) and writes one CSV row: the window, then\n"
+      "the observables of busca run's result table, measured the same way (each\n"
+      "CA step of 1.65 s is one record: the FCD's timesteps in it averaged), in\n"
+      "the CA's units (cells/step, 5.5 m cells, 1.65 s steps) and in m/s and veh/h.\n"
+      "An FCD has no passengers, capacity or vehicle identity across timesteps:\n"
+      "boarded, waits, spawned, still_waiting, full_buses, t_cap, headways and\n"
+      "lane_changes are empty; load_bus comes from the buses' personNumber.\n"
       "\n"
-      "The window is the timesteps with from < time <= to (seconds): a timestep's\n"
-      "speeds are the motion of the step ending at it, so the measurement window\n"
-      "of `busca run --transient A --steps B --fcd F` is --from 1.65*A (its\n"
-      "timestep 0 is the initial state, not a step).\n"
+      "The window counts CA steps, as every busca command: step k is the time\n"
+      "(1.65 (k-1), 1.65 k] s, i.e. timestep k of a CA file (a timestep's speeds\n"
+      "are the motion of the step ending at it; timestep 0, the initial state, is\n"
+      "no step). `busca run --transient A --steps B --fcd F` is measured by\n"
+      "`busca fcd F --from A+1` (its steps A+1 .. A+B).\n"
       "\n"
       "  --cells L              ring length in cells (the FCD does not record it)\n"
       "  --lanes N              lanes, 1..4\n"
       "  --edges E              edges of the ring (default as busca net: min(64,\n"
       "                         max(3, L/4)))\n"
-      "  --from S               window start in seconds, exclusive (default: none)\n"
-      "  --to S                 window end in seconds, inclusive (default: none)\n"
+      "  --from S               first CA step of the window, inclusive (default 1;\n"
+      "                         0 includes timestep 0, the initial state: no motion)\n"
+      "  --to S                 last CA step of the window, inclusive (default: the end)\n"
+      "  --from-time T          and only timesteps after T seconds (exclusive)\n"
+      "  --to-time T            and only timesteps up to T seconds (inclusive)\n"
+      "  --model NAME           the model column (default fcd; e.g. ca, Krauss, IDM)\n"
       "  -o FILE                result CSV (default stdout)\n"
-      "  --timeseries FILE      per timestep: time,vehicles,buses,cars,density,flow,\n"
-      "                         flow_lane1..4,speed,speed_bus,speed_car,speed_ms,\n"
-      "                         load_bus\n"
+      "  --timeseries FILE      per CA step: model,step,time and the observables over\n"
+      "                         that step (the columns of busca run --timeseries)\n"
       "  --no-geometry-check    accept x,y that are not on the ring's geometry (by\n"
       "                         default a record more than 0.5 m off is an error:\n"
       "                         it means a wrong --cells, --lanes or --edges)\n"
@@ -54,19 +64,18 @@ static void usage(void) {
                       "                         lanes x cells x timesteps)");
   printf(
       "\n"
-      "columns: file,cells,lanes,edges,from,to,timesteps,first_time,last_time,dt,\n"
-      "records,vehicles,buses,cars,density,flow,flow_lane1..4,flow_veh_h_lane,\n"
-      "speed,speed_bus,speed_car,speed_ms,speed_bus_ms,speed_car_ms,load_bus (empty =\n"
-      "none); load_bus is the mean passengers on board per bus record, from the\n"
-      "records' personNumber (written by busca run --fcd and busca sumo --fcd)\n");
+      "columns: model,file,cells,lanes,edges,from,to,from_time,to_time,steps,\n"
+      "timesteps,first_time,last_time,dt,records, then the observables (empty =\n"
+      "none or unknown)\n");
 }
 
 typedef struct fcd_opts {
-  const char *file, *out, *timeseries;
+  const char *file, *out, *timeseries, *model;
   cli_spacetime spacetime;
   busca_net_def net;
   int have_cells, have_lanes, no_geometry;
-  double from, to;
+  int64_t from, to;           /* CA steps; to -1 = the end */
+  double from_time, to_time;  /* s */
 } fcd_opts;
 
 /* Parses a finite number of seconds for `name`; reports and returns 0 on error. */
@@ -99,9 +108,19 @@ static int parse_option(int argc, char **argv, int *i, fcd_opts *o) {
     if (!cli_integer(CMD, "--edges", v, 3, 100000000, &n)) return -1;
     o->net.edges = (int)n;
   } else if ((v = cli_option(CMD, argc, argv, i, "--from", &bad))) {
-    if (!parse_seconds("--from", v, &o->from)) return -1;
+    if (!cli_integer(CMD, "--from", v, 0, INT64_MAX, &o->from)) return -1;
   } else if ((v = cli_option(CMD, argc, argv, i, "--to", &bad))) {
-    if (!parse_seconds("--to", v, &o->to)) return -1;
+    if (!cli_integer(CMD, "--to", v, 1, INT64_MAX, &o->to)) return -1;
+  } else if ((v = cli_option(CMD, argc, argv, i, "--from-time", &bad))) {
+    if (!parse_seconds("--from-time", v, &o->from_time)) return -1;
+  } else if ((v = cli_option(CMD, argc, argv, i, "--to-time", &bad))) {
+    if (!parse_seconds("--to-time", v, &o->to_time)) return -1;
+  } else if ((v = cli_option(CMD, argc, argv, i, "--model", &bad))) {
+    if (!v[0] || strpbrk(v, ",\"\r\n")) {
+      cli_error(CMD, "bad --model '%s': allowed is a name without commas or quotes", v);
+      return -1;
+    }
+    o->model = v;
   } else if ((v = cli_option(CMD, argc, argv, i, "-o", &bad))) {
     o->out = v;
   } else if ((v = cli_option(CMD, argc, argv, i, "--timeseries", &bad))) {
@@ -122,8 +141,11 @@ static int parse(int argc, char **argv, fcd_opts *o) {
   cli_spacetime_init(&o->spacetime);
   o->net = busca_net_def_default();
   o->net.cell_length = 5.5;
-  o->from = -INFINITY;
-  o->to = INFINITY;
+  o->from = 1;
+  o->to = -1;
+  o->from_time = -INFINITY;
+  o->to_time = INFINITY;
+  o->model = "fcd";
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) return -1;
   }
@@ -156,8 +178,14 @@ static int parse(int argc, char **argv, fcd_opts *o) {
               o->net.cells);
     return 2;
   }
-  if (!(o->from < o->to)) {
-    cli_error(CMD, "bad window: --to %g is not after --from %g", o->to, o->from);
+  if (o->to >= 0 && o->to < o->from) {
+    cli_error(CMD, "bad step window: --to %lld is before --from %lld", (long long)o->to,
+              (long long)o->from);
+    return 2;
+  }
+  if (!(o->from_time < o->to_time)) {
+    cli_error(CMD, "bad time window: --to-time %g is not after --from-time %g", o->to_time,
+              o->from_time);
     return 2;
   }
   return cli_spacetime_check(CMD, &o->spacetime) ? 0 : 2;
@@ -175,64 +203,35 @@ static void put_double(FILE *fp, double x) {
 
 static void put_int(FILE *fp, int64_t x) { fprintf(fp, ",%lld", (long long)x); }
 
-
 static void write_result(FILE *fp, const fcd_opts *o, const busca_fcd_result *r) {
-  fputs("file,cells,lanes,edges,from,to,timesteps,first_time,last_time,dt,records,vehicles,"
-        "buses,cars,density,flow,flow_lane1,flow_lane2,flow_lane3,flow_lane4,"
-        "flow_veh_h_lane,speed,speed_bus,speed_car,speed_ms,speed_bus_ms,speed_car_ms,"
-        "load_bus\n",
-        fp);
+  char obs[4096];
+  busca_csv_obs_header_format(obs, sizeof obs);
+  fprintf(fp, "model,file,cells,lanes,edges,from,to,from_time,to_time,steps,timesteps,"
+              "first_time,last_time,dt,records,%s\n", obs);
+  busca_csv_put_text(fp, o->model);
+  fputc(',', fp);
   busca_csv_put_text(fp, o->file);
   put_int(fp, o->net.cells);
   put_int(fp, o->net.lanes);
   put_int(fp, busca_net_edge_count(&o->net));
-  put_double(fp, o->from);
-  put_double(fp, o->to);
+  put_int(fp, o->from);
+  if (o->to >= 0) put_int(fp, o->to);
+  else fputc(',', fp);
+  put_double(fp, o->from_time);
+  put_double(fp, o->to_time);
+  put_int(fp, r->steps);
   put_int(fp, r->timesteps);
   put_double(fp, r->first_time);
   put_double(fp, r->last_time);
   put_double(fp, r->dt);
   put_int(fp, r->records);
-  put_int(fp, r->vehicles);
-  put_int(fp, r->buses);
-  put_int(fp, r->cars);
-  put_double(fp, r->density);
-  put_double(fp, r->flow);
-  for (int k = 0; k < BUSCA_MAX_LANES; ++k) put_double(fp, r->flow_lane[k]);
-  put_double(fp, r->flow_veh_h_lane);
-  put_double(fp, r->speed);
-  put_double(fp, r->speed_bus);
-  put_double(fp, r->speed_car);
-  put_double(fp, r->speed_ms);
-  put_double(fp, r->speed_bus_ms);
-  put_double(fp, r->speed_car_ms);
-  put_double(fp, r->load_bus);
-  fputc('\n', fp);
+  busca_csv_obs_row_format(&r->obs, o->net.lanes, obs, sizeof obs);
+  fprintf(fp, ",%s\n", obs);
 }
 
-/* Time series rows, written as the timesteps are read. */
-static busca_status timeseries_row(void *user, const busca_fcd_timestep *ts, busca_diag *diag) {
-  busca_atomic *a = user;
-  FILE *fp = busca_atomic_file(a);
-  char buf[BUSCA_CSV_DOUBLE_MAX];
-  busca_csv_format_double(ts->time, buf);
-  fputs(buf, fp);
-  put_int(fp, ts->vehicles);
-  put_int(fp, ts->buses);
-  put_int(fp, ts->cars);
-  put_double(fp, ts->density);
-  put_double(fp, ts->flow);
-  for (int k = 0; k < BUSCA_MAX_LANES; ++k) put_double(fp, ts->flow_lane[k]);
-  put_double(fp, ts->speed);
-  put_double(fp, ts->speed_bus);
-  put_double(fp, ts->speed_car);
-  put_double(fp, ts->speed_ms);
-  put_double(fp, ts->load_bus);
-  if (fputc('\n', fp) == EOF)
-    return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write the time series '%s': %s",
-                          busca_atomic_path(a),
-                          strerror(busca_atomic_errno(a) ? busca_atomic_errno(a) : EIO));
-  return BUSCA_OK;
+/* Time series rows, written as the CA steps are read. */
+static busca_status timeseries_row(void *user, const busca_step_record *r, busca_diag *diag) {
+  return busca_series_writer_add(user, r, diag);
 }
 
 /* Progress on a terminal: megabytes read of the input's size. */
@@ -246,29 +245,29 @@ static void show_progress(void *user, int64_t bytes, int64_t size) {
 static busca_status run(const fcd_opts *o, busca_diag *diag) {
   busca_atomic *out = busca_atomic_open(o->out ? o->out : "-", diag);
   if (!out) return diag->status;
-  busca_atomic *ts = NULL;
+  busca_series_writer *ts = NULL;
   if (o->timeseries) {
-    ts = busca_atomic_open(o->timeseries, diag);
+    ts = busca_series_writer_open(o->timeseries, o->model, o->net.cells, o->net.lanes, 0, -1,
+                                  diag);
     if (!ts) {
       busca_atomic_abort(out);
       return diag->status;
     }
-    fputs("time,vehicles,buses,cars,density,flow,flow_lane1,flow_lane2,flow_lane3,"
-          "flow_lane4,speed,speed_bus,speed_car,speed_ms,load_bus\n",
-          busca_atomic_file(ts));
   }
   cli_progress progress;
   cli_progress_init(&progress);
   busca_spacetime *st = NULL;
   busca_fcd_opts fo = busca_fcd_opts_default();
-  fo.from = o->from;
-  fo.to = o->to;
+  fo.from_step = o->from;
+  fo.to_step = o->to >= 0 ? o->to : INT64_MAX;
+  fo.from_time = o->from_time;
+  fo.to_time = o->to_time;
   fo.check_geometry = !o->no_geometry;
   fo.progress = show_progress;
   fo.progress_user = &progress;
   if (ts) {
-    fo.on_timestep = timeseries_row;
-    fo.timestep_user = ts;
+    fo.on_record = timeseries_row;
+    fo.record_user = ts;
   }
   if (o->spacetime.path) {
     fo.spacetime_out = &st;
@@ -294,8 +293,8 @@ static busca_status run(const fcd_opts *o, busca_diag *diag) {
   }
   busca_spacetime_destroy(st);
   if (s == BUSCA_OK) write_result(busca_atomic_file(out), o, &res);
-  if (s == BUSCA_OK && ts) s = busca_atomic_commit(ts, diag);
-  else busca_atomic_abort(ts);
+  if (s == BUSCA_OK && ts) s = busca_series_writer_finish(ts, diag);
+  else busca_series_writer_abort(ts);
   if (s == BUSCA_OK) s = busca_atomic_commit(out, diag);
   else busca_atomic_abort(out);
   if (s != BUSCA_OK && png[0]) remove(png);

@@ -37,12 +37,16 @@ static void usage(void) {
       "  --state FILE           start from an explicit state: CSV kind,lane,cell,speed\n"
       "                         (kind car|bus|passenger; lanes from 1)\n"
       "  --trajectory FILE      every vehicle at every step: step,id,kind,lane,cell,speed\n"
-      "  --timeseries FILE      per step: step,flow,speed,waiting,full_buses,boarded,spawned\n"
+      "  --timeseries FILE      per step: model,step,time and the result table's\n"
+      "                         observables over that one step (the columns of\n"
+      "                         busca fcd --timeseries: the series overlay)\n"
       "  --fcd FILE             trajectories in SUMO's FCD schema (metres, seconds;\n"
       "                         buses with personNumber, their passengers on board)\n");
   cli_spacetime_usage("the first realisation");
   printf(
-      "  --from S --to S        step window of the per-step outputs (default: whole run)\n"
+      "  --from S --to S        step window of the per-step outputs, in CA steps (1.65 s),\n"
+      "                         inclusive (default: the whole run; step 0 is the initial\n"
+      "                         state, and --timeseries starts at step 1)\n"
       "                         (per-step outputs describe the first realisation)\n"
       "  --check                verify the invariants after every step (slow)\n"
       "  --lockstep yes|no      yes (default): trials run 16 at a time in SIMD lockstep\n"
@@ -228,7 +232,7 @@ static busca_status outputs_open(const run_opts *o, run_outputs *out, busca_diag
     busca_hook_list_add(&out->list, busca_trajectory_writer_hooks(out->trajectory), diag);
   }
   if (o->timeseries) {
-    out->timeseries = busca_timeseries_writer_open(o->timeseries, o->from, to, diag);
+    out->timeseries = busca_timeseries_writer_open(o->timeseries, &p->road, o->from, to, diag);
     if (!out->timeseries) return diag->status;
     busca_hook_list_add(&out->list, busca_timeseries_writer_hooks(out->timeseries), diag);
   }

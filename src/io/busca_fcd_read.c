@@ -480,8 +480,10 @@ const char *busca_fcd_reader_name(const busca_fcd_reader *r) { return r->name; }
 busca_fcd_opts busca_fcd_opts_default(void) {
   busca_fcd_opts o;
   memset(&o, 0, sizeof o);
-  o.from = -INFINITY;
-  o.to = INFINITY;
+  o.from_step = 1;
+  o.to_step = INT64_MAX;
+  o.from_time = -INFINITY;
+  o.to_time = INFINITY;
   o.check_geometry = 1;
   return o;
 }
@@ -499,21 +501,23 @@ typedef struct analysis {
   busca_diag *diag;
   int edges, lanes, cells;
   double ring, to_cells; /* ring length (m); m/s -> cells/step */
+  /* the CA step being gathered: sums over its timesteps (rates in cells/step) */
+  int64_t g_step, g_samples;
+  double g_lane[BUSCA_MAX_LANES], g_bus, g_car;
+  int64_t g_n, g_bus_n, g_car_n, g_load, g_load_n;
+  busca_obs_acc *acc;
   /* the timestep being read */
   int in_window;
   double prev_time;      /* previous timestep's time (any), NaN before */
   uint8_t *row, *grown_row; /* its space-time rows (caller's, grown), or NULL */
-  double ts_speed;       /* sums of the timestep, m/s */
-  double ts_lane[BUSCA_MAX_LANES];
+  double ts_lane[BUSCA_MAX_LANES]; /* sums of the timestep, m/s */
   double ts_bus, ts_car;
   int64_t ts_n, ts_bus_n, ts_car_n;
   int64_t ts_load, ts_load_n; /* personNumber of bus records giving it */
   /* totals over the window */
-  int64_t timesteps;
+  int64_t timesteps, steps;
   double first_time, last_time, gap;
-  double sum_speed, sum_lane[BUSCA_MAX_LANES], sum_bus, sum_car;
-  int64_t n_records, n_bus, n_car, sum_load, n_load;
-  int64_t veh_max, veh_min, bus_max, car_max;
+  int64_t n_records, veh_max, veh_min;
   /* space-time: grown buffer and the caller's */
   uint8_t *grown;
   int64_t grown_rows, grown_cap;
@@ -528,9 +532,14 @@ static busca_status check_inputs(const busca_net_def *net, const busca_fcd_opts 
   if (net->lanes > BUSCA_MAX_LANES)
     return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad lanes %d: allowed are 1..%d", net->lanes,
                           BUSCA_MAX_LANES);
-  if (isnan(o->from) || isnan(o->to) || o->to <= o->from)
+  if (isnan(o->from_time) || isnan(o->to_time) || o->to_time <= o->from_time)
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                          "bad time window (%g, %g]: allowed is from < to", o->from, o->to);
+                          "bad time window (%g, %g] s: allowed is from < to", o->from_time,
+                          o->to_time);
+  if (o->from_step < 0 || o->to_step < o->from_step)
+    return busca_diag_set(diag, BUSCA_ERR_RANGE,
+                          "bad step window %lld..%lld: allowed is 0 <= from <= to",
+                          (long long)o->from_step, (long long)o->to_step);
   const busca_spacetime *s = o->spacetime;
   if (s && (s->cells != net->cells || s->lanes != net->lanes))
     return busca_diag_set(diag, BUSCA_ERR_INVALID,
@@ -539,49 +548,60 @@ static busca_status check_inputs(const busca_net_def *net, const busca_fcd_opts 
   return BUSCA_OK;
 }
 
-static double ratio(double num, double den) { return den > 0 ? num / den : NAN; }
-
-/* Hands the timestep just read to opts->on_timestep. */
-static busca_status report_timestep(const analysis *a) {
-  busca_fcd_timestep ts;
-  double LN = (double)a->cells * a->lanes;
-  ts.time = a->last_time;
-  ts.vehicles = a->ts_n;
-  ts.buses = a->ts_bus_n;
-  ts.cars = a->ts_car_n;
-  ts.density = (double)a->ts_n / LN;
-  ts.flow = a->ts_speed * a->to_cells / LN;
-  for (int k = 0; k < BUSCA_MAX_LANES; ++k)
-    ts.flow_lane[k] = k < a->lanes ? a->ts_lane[k] * a->to_cells / a->cells : NAN;
-  ts.speed_ms = ratio(a->ts_speed, (double)a->ts_n);
-  ts.speed = ts.speed_ms * a->to_cells;
-  ts.speed_bus = ratio(a->ts_bus, (double)a->ts_bus_n) * a->to_cells;
-  ts.speed_car = ratio(a->ts_car, (double)a->ts_car_n) * a->to_cells;
-  ts.load_bus = ratio((double)a->ts_load, (double)a->ts_load_n);
-  return a->opts->on_timestep(a->opts->timestep_user, &ts, a->diag);
+/* The CA step of a timestep at time t: the step (1.65 (k-1), 1.65 k] holding it. */
+static int64_t step_of(double t) {
+  return (int64_t)ceil((t - BUSCA_FCD_TIME_EPS) / BUSCA_STEP_SECONDS);
 }
 
-/* Adds the timestep just read to the totals. */
+/* The gathered CA step as a record: means over its timesteps; into the
+ * accumulator and to opts->on_record. An FCD has no passengers, capacity,
+ * headways or lane changes (no vehicle is followed from one timestep to the
+ * next). */
+static busca_status flush_step(analysis *a) {
+  if (a->g_samples == 0) return BUSCA_OK;
+  busca_step_record r;
+  busca_step_record_clear(&r);
+  double k = (double)a->g_samples;
+  r.step = a->g_step;
+  for (int l = 0; l < BUSCA_MAX_LANES; ++l) r.rate_lane[l] = a->g_lane[l] / k;
+  r.rate_bus = a->g_bus / k;
+  r.rate_car = a->g_car / k;
+  r.vehicles = (double)a->g_n / k;
+  r.buses = (double)a->g_bus_n / k;
+  r.cars = (double)a->g_car_n / k;
+  r.load_sum = a->g_load;
+  r.load_count = a->g_load_n;
+  r.unknown = BUSCA_REC_NO_PASSENGERS | BUSCA_REC_NO_FULL | BUSCA_REC_NO_HEADWAYS |
+              BUSCA_REC_NO_LANE_CHANGES;
+  busca_obs_acc_add(a->acc, &r);
+  a->steps++;
+  a->g_samples = 0;
+  memset(a->g_lane, 0, sizeof a->g_lane);
+  a->g_bus = a->g_car = 0;
+  a->g_n = a->g_bus_n = a->g_car_n = a->g_load = a->g_load_n = 0;
+  if (!a->opts->on_record) return BUSCA_OK;
+  busca_status st = a->opts->on_record(a->opts->record_user, &r, a->diag);
+  if (st != BUSCA_OK) a->r->failed = 1;
+  return st;
+}
+
+/* Adds the timestep just read to its CA step and the totals. */
 static busca_status finish_timestep(analysis *a) {
   if (!a->in_window) return BUSCA_OK;
   a->in_window = 0;
-  a->sum_speed += a->ts_speed;
-  for (int k = 0; k < BUSCA_MAX_LANES; ++k) a->sum_lane[k] += a->ts_lane[k];
-  a->sum_bus += a->ts_bus;
-  a->sum_car += a->ts_car;
+  for (int k = 0; k < BUSCA_MAX_LANES; ++k) a->g_lane[k] += a->ts_lane[k] * a->to_cells;
+  a->g_bus += a->ts_bus * a->to_cells;
+  a->g_car += a->ts_car * a->to_cells;
+  a->g_n += a->ts_n;
+  a->g_bus_n += a->ts_bus_n;
+  a->g_car_n += a->ts_car_n;
+  a->g_load += a->ts_load;
+  a->g_load_n += a->ts_load_n;
+  a->g_samples++;
   a->n_records += a->ts_n;
-  a->n_bus += a->ts_bus_n;
-  a->n_car += a->ts_car_n;
-  a->sum_load += a->ts_load;
-  a->n_load += a->ts_load_n;
   if (a->timesteps == 1 || a->ts_n > a->veh_max) a->veh_max = a->ts_n;
   if (a->timesteps == 1 || a->ts_n < a->veh_min) a->veh_min = a->ts_n;
-  if (a->timesteps == 1 || a->ts_bus_n > a->bus_max) a->bus_max = a->ts_bus_n;
-  if (a->timesteps == 1 || a->ts_car_n > a->car_max) a->car_max = a->ts_car_n;
-  if (!a->opts->on_timestep) return BUSCA_OK;
-  busca_status st = report_timestep(a);
-  if (st != BUSCA_OK) a->r->failed = 1;
-  return st;
+  return BUSCA_OK;
 }
 
 static busca_status fail_line(analysis *a, busca_status st, const char *fmt, ...)
@@ -664,17 +684,24 @@ static busca_status on_timestep(analysis *a, int *stop) {
     return fail_line(a, BUSCA_ERR_PARSE,
                      "timestep time %.6g after %.6g: times must increase", t, a->prev_time);
   a->prev_time = t;
-  if (t > a->opts->to + BUSCA_FCD_TIME_EPS) {
+  int64_t k = step_of(t);
+  if (t > a->opts->to_time + BUSCA_FCD_TIME_EPS || k > a->opts->to_step) {
     *stop = 1;
     return BUSCA_OK;
   }
-  if (!(t > a->opts->from + BUSCA_FCD_TIME_EPS)) return BUSCA_OK;
+  if (!(t > a->opts->from_time + BUSCA_FCD_TIME_EPS) || k < a->opts->from_step)
+    return BUSCA_OK;
   st = check_spacing(a, t);
   if (st != BUSCA_OK) return st;
+  if (k != a->g_step) {
+    st = flush_step(a);
+    if (st != BUSCA_OK) return st;
+    a->g_step = k;
+  }
   a->in_window = 1;
   a->last_time = t;
   a->timesteps++;
-  a->ts_speed = a->ts_bus = a->ts_car = 0.0;
+  a->ts_bus = a->ts_car = 0.0;
   memset(a->ts_lane, 0, sizeof a->ts_lane);
   a->ts_n = a->ts_bus_n = a->ts_car_n = 0;
   a->ts_load = a->ts_load_n = 0;
@@ -710,7 +737,6 @@ static busca_status on_vehicle(analysis *a) {
   }
   if (!a->in_window) return BUSCA_OK;
   int bus = !strcmp(v->type, "bus");
-  a->ts_speed += v->speed;
   a->ts_lane[v->lane_index] += v->speed;
   a->ts_n++;
   if (bus) {
@@ -737,30 +763,16 @@ static busca_status on_vehicle(analysis *a) {
 }
 
 static void fill_result(const analysis *a, busca_fcd_result *out) {
-  double T = (double)a->timesteps, LN = (double)a->cells * a->lanes;
+  double T = (double)a->timesteps;
   out->timesteps = a->timesteps;
+  out->steps = a->steps;
   out->first_time = a->first_time;
   out->last_time = a->last_time;
   out->dt = a->timesteps > 1 ? (a->last_time - a->first_time) / (T - 1) : NAN;
   out->records = a->n_records;
-  out->vehicles = a->veh_max;
   out->vehicles_min = a->veh_min;
   out->vehicles_constant = a->veh_max == a->veh_min;
-  out->buses = a->bus_max;
-  out->cars = a->car_max;
-  out->density = (double)a->n_records / T / LN;
-  out->flow = a->sum_speed * a->to_cells / (T * LN);
-  for (int k = 0; k < BUSCA_MAX_LANES; ++k)
-    out->flow_lane[k] =
-        k < a->lanes ? a->sum_lane[k] * a->to_cells / (T * (double)a->cells) : NAN;
-  out->flow_veh_h_lane = a->sum_speed / T / (a->ring * a->lanes) * 3600.0;
-  out->speed_ms = ratio(a->sum_speed, (double)a->n_records);
-  out->speed_bus_ms = ratio(a->sum_bus, (double)a->n_bus);
-  out->load_bus = ratio((double)a->sum_load, (double)a->n_load);
-  out->speed_car_ms = ratio(a->sum_car, (double)a->n_car);
-  out->speed = out->speed_ms * a->to_cells;
-  out->speed_bus = out->speed_bus_ms * a->to_cells;
-  out->speed_car = out->speed_car_ms * a->to_cells;
+  busca_obs_acc_result(a->acc, &out->obs);
   out->spacetime_rows = a->caller_rows;
   out->bytes = busca_fcd_reader_bytes(a->r);
 }
@@ -775,6 +787,26 @@ static busca_status make_spacetime(analysis *a, const busca_fcd_result *res) {
   s->recorded = a->grown_rows;
   *a->opts->spacetime_out = s;
   return BUSCA_OK;
+}
+
+/* "no timestep in the window ...", naming the window as it was given. */
+static busca_status busca_fcd_window_empty(busca_fcd_reader *r, const busca_fcd_opts *o,
+                                           busca_diag *diag) {
+  char steps[96] = "", times[96] = "";
+  if (o->from_step > 1 || o->to_step < INT64_MAX) {
+    if (o->to_step < INT64_MAX)
+      snprintf(steps, sizeof steps, "steps %lld..%lld", (long long)o->from_step,
+               (long long)o->to_step);
+    else
+      snprintf(steps, sizeof steps, "steps %lld..", (long long)o->from_step);
+  }
+  if (isfinite(o->from_time) || isfinite(o->to_time))
+    snprintf(times, sizeof times, "%s(%g, %g] s", steps[0] ? ", " : "", o->from_time,
+             o->to_time);
+  return reader_fail(r, diag, BUSCA_ERR_RANGE, 0,
+                     "no timestep in the window %s%s (CA step k is the time (1.65 (k-1), "
+                     "1.65 k] s; step 0, the initial state, is in none)",
+                     steps[0] || times[0] ? steps : "of steps 1..", times);
 }
 
 static busca_status read_all(analysis *a) {
@@ -792,14 +824,13 @@ static busca_status read_all(analysis *a) {
     }
   } while (st == BUSCA_OK && ev != BUSCA_FCD_END && !stop);
   if (st == BUSCA_OK) st = finish_timestep(a);
+  if (st == BUSCA_OK) st = flush_step(a);
   if (st != BUSCA_OK) return st;
   if (o->progress) o->progress(o->progress_user, a->r->bytes, a->r->size);
   if (a->timesteps == 0) {
     if (busca_fcd_reader_timesteps(a->r) == 0)
       return reader_fail(a->r, a->diag, BUSCA_ERR_RANGE, 0, "no timesteps in the file");
-    return reader_fail(a->r, a->diag, BUSCA_ERR_RANGE, 0,
-                       "no timestep in the window (%g, %g] s (from exclusive, to inclusive)",
-                       o->from, o->to);
+    return busca_fcd_window_empty(a->r, o, a->diag);
   }
   return BUSCA_OK;
 }
@@ -824,13 +855,18 @@ busca_status busca_fcd_analyse_reader(busca_fcd_reader *r, const busca_net_def *
   a.ring = busca_net_ring_length(net);
   a.to_cells = BUSCA_STEP_SECONDS / net->cell_length;
   a.prev_time = NAN;
+  a.g_step = -1;
   a.row_bytes = (size_t)net->lanes * (size_t)net->cells;
+  a.acc = busca_obs_acc_create(net->cells, net->lanes, opts->from_step, opts->to_step, 0, 0,
+                               diag);
+  if (!a.acc) return diag ? diag->status : BUSCA_ERR_NOMEM;
   st = read_all(&a);
   busca_fcd_result res;
   memset(&res, 0, sizeof res);
   if (st == BUSCA_OK) fill_result(&a, &res);
   if (st == BUSCA_OK && opts->spacetime_out) st = make_spacetime(&a, &res);
   free(a.grown);
+  busca_obs_acc_destroy(a.acc);
   if (st == BUSCA_OK && out) *out = res;
   return st;
 }

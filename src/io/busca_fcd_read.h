@@ -20,15 +20,20 @@
  * lines, so there they are the line of the whitespace before the tag: exact
  * for files with one element per line, as SUMO and busca_fcd.h write them.
  *
- * Analysis: the timesteps whose time t satisfies from < t <= to (from
- * exclusive, to inclusive; times within BUSCA_FCD_TIME_EPS of a bound count
- * as equal to it). A timestep's speeds describe the motion of the interval
- * that ends at it, so CA steps T_tau+1 .. T_tau+T, written at times
- * 1.65 k, are exactly the window (1.65 T_tau, 1.65 (T_tau+T)]: the flow of
- * `busca run --transient A --steps B --fcd F` is that of the FCD analysed
- * with from = 1.65 A (to the 2-decimal rounding of the FCD's speeds). The
- * default window is the whole file; note that a CA file's timestep 0 holds
- * the initial state (speeds vmax, no motion), so from = 0 skips it. */
+ * Analysis, through the one observation path (busca_observe.h): the
+ * timesteps of each CA step k, the times (1.65 (k-1), 1.65 k] s (within
+ * BUSCA_FCD_TIME_EPS), become one busca_step_record (means over those
+ * timesteps: one for a CA file or SUMO at 1.65 s steps, k for SUMO at
+ * 1.65 / k s), and one busca_obs_acc gives the observables of the window of
+ * CA steps from_step .. to_step (inclusive; default 1 .. the end: step 0, a
+ * CA file's initial state with no motion, is in no window). A timestep's
+ * speeds describe the motion of the interval that ends at it, so the CA's
+ * steps T_tau+1 .. T_tau+T, written at times 1.65 k, are exactly the steps
+ * from_step = T_tau+1 of its FCD: `busca run --transient A --steps B --fcd
+ * F` is measured by the window A+1 .. A+B (to the 2-decimal rounding of the
+ * FCD's speeds). An optional window in seconds (from_time exclusive, to_time
+ * inclusive) narrows it further. An FCD has no passengers, capacity,
+ * headways or lane changes: those observables are missing. */
 #ifndef BUSCA_FCD_READ_H
 #define BUSCA_FCD_READ_H
 
@@ -37,6 +42,7 @@
 
 #include "busca_measure.h"
 #include "busca_net.h"
+#include "busca_observe.h"
 #include "busca_status.h"
 
 #ifdef __cplusplus
@@ -111,21 +117,12 @@ const char *busca_fcd_reader_name(const busca_fcd_reader *r);
  * it (SUMO's time resolution is 1 ms). */
 #define BUSCA_FCD_TIME_EPS 5e-4
 
-/* One timestep of the window: its own figures, units as busca_fcd_result
- * (NaN where a kind is absent or a lane is beyond N). */
-typedef struct busca_fcd_timestep {
-  double time;                      /* s */
-  int64_t vehicles, buses, cars;    /* records of the timestep */
-  double density;                   /* vehicles / (L N) */
-  double flow, flow_lane[BUSCA_MAX_LANES]; /* cells/step, as the result's */
-  double speed, speed_bus, speed_car;      /* cells/step */
-  double speed_ms;                  /* m/s */
-  double load_bus;                  /* mean personNumber of the bus records giving it */
-} busca_fcd_timestep;
-
 typedef struct busca_fcd_opts {
-  double from; /* window start (exclusive), s; -INFINITY = from the start */
-  double to;   /* window end (inclusive), s; INFINITY = to the end */
+  int64_t from_step; /* window: CA steps from_step .. to_step (inclusive; default 1;
+                        0 includes timestep 0, the initial state: no motion) */
+  int64_t to_step;   /* INT64_MAX = to the end */
+  double from_time;  /* and times from_time < t <= to_time (s); -INFINITY, INFINITY */
+  double to_time;
   /* Space-time diagram, two ways (either or both may be NULL):
    * - spacetime: a caller's buffer (busca_spacetime_create with the ring's
    *   cells and lanes); the k-th timestep of the window fills row k, rows
@@ -143,12 +140,11 @@ typedef struct busca_fcd_opts {
    * input size (-1 unknown); may be NULL. */
   void (*progress)(void *user, int64_t bytes, int64_t size);
   void *progress_user;
-  /* Called with each timestep of the window once its records are read
-   * (for time series); may be NULL. A non-OK status stops the analysis and
-   * is returned (set diag). */
-  busca_status (*on_timestep)(void *user, const busca_fcd_timestep *ts,
-                              busca_diag *diag);
-  void *timestep_user;
+  /* Called with each CA step's record of the window once its timesteps are
+   * read (for time series; waits and crossings NULL); may be NULL. A non-OK
+   * status stops the analysis and is returned (set diag). */
+  busca_status (*on_record)(void *user, const busca_step_record *r, busca_diag *diag);
+  void *record_user;
   /* 1 (default): every record's x,y must lie within BUSCA_FCD_XY_TOLERANCE
    * of where its lane and pos are on the ring (busca_net_xy), which catches
    * a wrong L, N or E that positions alone cannot; 0 for files with other
@@ -166,29 +162,21 @@ typedef struct busca_fcd_opts {
 /* The whole file, no space-time diagram, no progress, geometry checked. */
 busca_fcd_opts busca_fcd_opts_default(void);
 
-/* Results over the window. Missing values (no buses, a single timestep's
- * dt, lanes beyond N) are NaN. Speeds in cells/step convert m/s with the
- * ring's cell length and BUSCA_STEP_SECONDS (1.65 s). */
+/* Results over the window. */
 typedef struct busca_fcd_result {
+  int64_t steps;                 /* CA steps in the window (records) */
   int64_t timesteps;             /* timesteps in the window */
   double first_time, last_time;  /* s */
-  double dt;                     /* spacing (s), uniform (checked) */
+  double dt;                     /* spacing (s), uniform (checked); NaN for one */
   int64_t records;               /* vehicle records in the window */
-  int64_t vehicles, vehicles_min; /* max and min per timestep */
+  int64_t vehicles_min;          /* fewest vehicles in one timestep */
   int vehicles_constant;         /* 1 when every timestep has as many */
-  int64_t buses, cars;           /* max per timestep (type "bus" / other) */
-  double density;                /* mean vehicles per timestep / (L N) */
-  /* CA units: mean over timesteps of sum(speed x 1.65 / cell_length) / (L N);
-   * per lane (SUMO index k = CA lane k+1) over L. */
-  double flow, flow_lane[BUSCA_MAX_LANES];
-  double flow_veh_h_lane;        /* mean sum(speed) / (ring length x N) x 3600 */
-  double speed, speed_bus, speed_car;          /* cells/step, mean of records */
-  double speed_ms, speed_bus_ms, speed_car_ms; /* m/s */
-  double load_bus;               /* passengers per bus: mean personNumber of the bus
-                                    records that give it (NaN when none does) */
+  busca_observables obs;         /* the table's observables (busca_observe.h): speeds
+                                    in cells/step from m/s with the ring's cell length
+                                    and 1.65 s; passengers etc. missing */
   int64_t spacetime_rows;        /* rows written to opts->spacetime */
   int64_t bytes;                 /* input bytes read (reading stops at the
-                                    first timestep after `to`) */
+                                    first timestep after the window) */
 } busca_fcd_result;
 
 /* Reads the FCD at path for the ring `net` (cells L, lanes N <= 4, edges as

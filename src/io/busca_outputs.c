@@ -18,7 +18,7 @@
 
 /* Buffered sink over an atomic file ------------------------------------------ */
 
-enum { SINK_BUFFER = 1 << 20, LINE_MAX_BYTES = 256 };
+enum { SINK_BUFFER = 1 << 20, LINE_MAX_BYTES = 4096 };
 
 typedef struct sink {
   busca_atomic *file;
@@ -204,59 +204,113 @@ void busca_trajectory_writer_abort(busca_trajectory_writer *w) {
   free(w);
 }
 
-/* Time series ---------------------------------------------------------------------- */
+/* Time series of step records ---------------------------------------------------- */
 
-struct busca_timeseries_writer {
+struct busca_series_writer {
   sink out;
+  char model[64];
+  int lanes;
   int64_t from, to;
+  busca_obs_acc *acc; /* one step at a time, waits in a list */
 };
 
-busca_timeseries_writer *busca_timeseries_writer_open(const char *path, int64_t from,
+busca_series_writer *busca_series_writer_open(const char *path, const char *model, int cells,
+                                              int lanes, int64_t from, int64_t to,
+                                              busca_diag *diag) {
+  busca_series_writer *w = calloc(1, sizeof *w);
+  if (!w) {
+    busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory writing '%s'", path);
+    return NULL;
+  }
+  w->acc = busca_obs_acc_create(cells, lanes, 1, 1, 0, 16, diag);
+  if (!w->acc || sink_open(&w->out, path, diag) != BUSCA_OK) {
+    busca_obs_acc_destroy(w->acc);
+    free(w);
+    return NULL;
+  }
+  snprintf(w->model, sizeof w->model, "%s", model);
+  w->lanes = lanes;
+  w->from = from < 0 ? 0 : from;
+  w->to = to;
+  char *p = sink_line(&w->out, diag);
+  p = put_text(p, "model,step,time,");
+  p += busca_csv_obs_header_format(p, LINE_MAX_BYTES - 32);
+  *p++ = '\n';
+  sink_commit_line(&w->out, p);
+  return w;
+}
+
+busca_status busca_series_writer_add(busca_series_writer *w, const busca_step_record *r,
+                                     busca_diag *diag) {
+  if (!in_window(r->step, w->from, w->to)) return BUSCA_OK;
+  busca_obs_acc_reset(w->acc, r->step, r->step);
+  busca_status st = busca_obs_acc_reserve(w->acc, r->boarded, diag);
+  if (st != BUSCA_OK) return st;
+  busca_obs_acc_add(w->acc, r);
+  busca_observables o;
+  busca_obs_acc_result(w->acc, &o);
+  char *p = sink_line(&w->out, diag);
+  if (!p) return BUSCA_ERR_IO;
+  char *start = p;
+  for (const char *m = w->model; *m; ++m) /* a model name is one plain field */
+    *p++ = (*m == ',' || *m == '"' || *m == '\n' || *m == '\r') ? '_' : *m;
+  *p++ = ',';
+  p = put_int(p, r->step);
+  *p++ = ',';
+  p = put_double(p, (double)(r->step * 165) / 100.0); /* 1.65 k s, as the FCD writes it */
+  *p++ = ',';
+  size_t room = LINE_MAX_BYTES - 1 - (size_t)(p - start);
+  size_t n = busca_csv_obs_row_format(&o, w->lanes, p, room);
+  p += n < room ? n : room - 1;
+  *p++ = '\n';
+  sink_commit_line(&w->out, p);
+  return BUSCA_OK;
+}
+
+busca_status busca_series_writer_finish(busca_series_writer *w, busca_diag *diag) {
+  busca_status st = sink_finish(&w->out, diag);
+  busca_obs_acc_destroy(w->acc);
+  free(w);
+  return st;
+}
+
+void busca_series_writer_abort(busca_series_writer *w) {
+  if (!w) return;
+  sink_abort(&w->out);
+  busca_obs_acc_destroy(w->acc);
+  free(w);
+}
+
+/* The CA's time series: its step records through a series writer ------------------ */
+
+struct busca_timeseries_writer {
+  busca_series_writer *series;
+  int64_t boarded; /* since step 1: passengers on board */
+};
+
+busca_timeseries_writer *busca_timeseries_writer_open(const char *path,
+                                                      const busca_road_def *def, int64_t from,
                                                       int64_t to, busca_diag *diag) {
   busca_timeseries_writer *w = calloc(1, sizeof *w);
   if (!w) {
     busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory writing '%s'", path);
     return NULL;
   }
-  if (sink_open(&w->out, path, diag) != BUSCA_OK) {
+  w->series = busca_series_writer_open(path, "ca", def->cells, def->lanes, from, to, diag);
+  if (!w->series) {
     free(w);
     return NULL;
   }
-  w->from = from < 1 ? 1 : from;
-  w->to = to;
-  char *p = sink_line(&w->out, diag);
-  sink_commit_line(&w->out,
-                   put_text(p, "step,flow,speed,waiting,full_buses,boarded,spawned\n"));
   return w;
 }
 
 static busca_status timeseries_step(void *user, const busca_road *road, busca_diag *diag) {
   busca_timeseries_writer *w = user;
-  int64_t t = busca_road_time(road);
-  if (!in_window(t, w->from, w->to)) return BUSCA_OK;
-  const busca_road_def *def = busca_road_def_of(road);
-  const busca_step_stats *s = busca_road_last_step(road);
-  int64_t moved = 0;
-  for (int l = 0; l < def->lanes && l < BUSCA_MAX_LANES; ++l) moved += s->moved[l];
-  int32_t n = busca_road_vehicles(road).n;
-  char *p = sink_line(&w->out, diag);
-  if (!p) return BUSCA_ERR_IO;
-  p = put_int(p, t);
-  *p++ = ',';
-  p = put_double(p, (double)moved / ((double)def->cells * (double)def->lanes));
-  *p++ = ',';
-  if (n > 0) p = put_double(p, (double)moved / (double)n);
-  *p++ = ',';
-  p = put_int(p, s->waiting);
-  *p++ = ',';
-  p = put_int(p, s->full_buses);
-  *p++ = ',';
-  p = put_int(p, s->boarded);
-  *p++ = ',';
-  p = put_int(p, s->spawned);
-  *p++ = '\n';
-  sink_commit_line(&w->out, p);
-  return BUSCA_OK;
+  if (busca_road_time(road) <= 0) return BUSCA_OK;
+  busca_step_record r;
+  busca_measure_record(road, busca_road_vehicles(road).n, w->boarded, &r);
+  w->boarded = r.load_sum;
+  return busca_series_writer_add(w->series, &r, diag);
 }
 
 busca_run_hooks busca_timeseries_writer_hooks(busca_timeseries_writer *w) {
@@ -265,14 +319,14 @@ busca_run_hooks busca_timeseries_writer_hooks(busca_timeseries_writer *w) {
 }
 
 busca_status busca_timeseries_writer_finish(busca_timeseries_writer *w, busca_diag *diag) {
-  busca_status st = sink_finish(&w->out, diag);
+  busca_status st = busca_series_writer_finish(w->series, diag);
   free(w);
   return st;
 }
 
 void busca_timeseries_writer_abort(busca_timeseries_writer *w) {
   if (!w) return;
-  sink_abort(&w->out);
+  busca_series_writer_abort(w->series);
   free(w);
 }
 

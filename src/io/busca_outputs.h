@@ -3,9 +3,12 @@
  * Trajectories CSV `step,id,kind,lane,cell,speed` (kind car|bus, lane from
  * 1, id the stable busca_vehicles id, rows of a step in id order, speed the
  * cells moved in that step; step 0 is the initial state). Time series CSV
- * `step,flow,speed,waiting,full_buses,boarded,spawned`, one row per step
- * >= 1: flow = cells moved that step / (L N), speed = cells moved / vehicles
- * (empty without vehicles), the rest from busca_step_stats. Both write only
+ * `model,step,time,` + the observables of busca_obs_table() (the result
+ * table's columns), one row per CA step >= 1 from its busca_step_record: the
+ * observables of a window of that one step (flow = cells moved that step /
+ * (L N), still_waiting at its end, waits of its boardings, ...); the same
+ * writer serves the CA, the FCD analysis and the SUMO runs, so their series
+ * overlay. Both write only
  * the steps in their window [from, to] (to < 0: to the end) of one
  * realisation, through busca_atomic: finish commits, abort removes, and both
  * free the writer. A hook that fails to write returns BUSCA_ERR_IO, which
@@ -51,9 +54,25 @@ void busca_trajectory_writer_abort(busca_trajectory_writer *w);
 
 /* Time series ------------------------------------------------------------------ */
 
+/* Rows of step records, for any model family: `model` labels the rows
+ * ("ca", a SUMO car-following model, ...), the ring has cells x lanes;
+ * records of steps from..to (to < 0: all) are written, one row each. */
+typedef struct busca_series_writer busca_series_writer;
+
+busca_series_writer *busca_series_writer_open(const char *path, const char *model, int cells,
+                                              int lanes, int64_t from, int64_t to,
+                                              busca_diag *diag);
+busca_status busca_series_writer_add(busca_series_writer *w, const busca_step_record *r,
+                                     busca_diag *diag);
+busca_status busca_series_writer_finish(busca_series_writer *w, busca_diag *diag);
+void busca_series_writer_abort(busca_series_writer *w);
+
+/* The CA's time series (model "ca"): hooks making each step's record
+ * (busca_measure_record) for a series writer. */
 typedef struct busca_timeseries_writer busca_timeseries_writer;
 
-busca_timeseries_writer *busca_timeseries_writer_open(const char *path, int64_t from,
+busca_timeseries_writer *busca_timeseries_writer_open(const char *path,
+                                                      const busca_road_def *def, int64_t from,
                                                       int64_t to, busca_diag *diag);
 busca_run_hooks busca_timeseries_writer_hooks(busca_timeseries_writer *w);
 busca_status busca_timeseries_writer_finish(busca_timeseries_writer *w, busca_diag *diag);

@@ -122,8 +122,7 @@ void busca_obs_acc_add(busca_obs_acc *a, const busca_step_record *r) {
   int64_t t = r->step;
   a->last_vehicles = r->vehicles;
   a->last_buses = r->buses;
-  if (t <= 0) return; /* the initial state: vehicles known, no step */
-  if (s->t_cap < 0 && !(r->unknown & BUSCA_REC_NO_FULL) && r->full_buses > 0 &&
+  if (t > 0 && s->t_cap < 0 && !(r->unknown & BUSCA_REC_NO_FULL) && r->full_buses > 0 &&
       (double)r->full_buses == r->buses)
     s->t_cap = t;
   if (t < a->first || t > a->last) return;

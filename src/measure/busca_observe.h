@@ -104,7 +104,8 @@ typedef struct busca_obs_sums {
 /* Accumulator over the window of CA steps first .. last (inclusive). Records
  * of any step may be added (t_cap counts from step 1); only window steps
  * enter the sums (a record of step 0, the initial state, only gives the
- * vehicles of a window without steps). Waiting times go into a histogram of wait_bins bins (a
+ * vehicles of a window without steps, unless the window starts at 0: an
+ * FCD analysis asked to include its timestep 0). Waiting times go into a histogram of wait_bins bins (a
  * wait of wait_bins - 1 or more lands in the last), so quantiles are exact;
  * wait_bins 0 keeps instead up to wait_list waits of the window in a list
  * (sorted when the result is taken: for one-step windows). */

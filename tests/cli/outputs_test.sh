@@ -55,7 +55,8 @@ fifo)
   read_fifo fts.pipe fts.got
   "$B" fcd ca.xml --cells 100 --lanes 2 -o fr.pipe --timeseries fts.pipe || fail "busca fcd"
   wait
-  [ "$(wc -l <fr.got)" -eq 2 ] && [ "$(wc -l <fts.got)" -eq 22 ] || fail "busca fcd via FIFOs"
+  # the time series: header + steps 1..20 (timestep 0 is no step)
+  [ "$(wc -l <fr.got)" -eq 2 ] && [ "$(wc -l <fts.got)" -eq 21 ] || fail "busca fcd via FIFOs"
   read_fifo p.pipe p.got
   "$B" plot s.got -x density_requested -y flow -o p.pipe || fail "busca plot into a FIFO"
   wait

@@ -46,7 +46,7 @@ static void analyse(const uint8_t *data, size_t size) {
   busca_status st = busca_fcd_analyse_reader(r, &net, &opts, &res, &diag);
   FUZZ_REQUIRE_MESSAGE(st, diag);
   if (st == BUSCA_OK) {
-    FUZZ_REQUIRE(res.timesteps >= 1 && res.vehicles >= res.vehicles_min);
+    FUZZ_REQUIRE(res.timesteps >= 1 && res.obs.vehicles >= res.vehicles_min);
     FUZZ_REQUIRE(st_out != NULL);
   }
   busca_spacetime_destroy(st_out);

@@ -162,7 +162,8 @@ fcd_loads)
   [ "$loads" = "0 1 " ] || fail "loads over time: '$loads'"
   [ "$(grep -c '<vehicle' "$W/s.xml")" -eq "$(grep -c 'personNumber="' "$W/s.xml")" ] ||
     fail "a bus record without personNumber"
-  "$B" fcd "$W/s.xml" --cells 200 --lanes 1 -o "$W/f.csv" 2>"$W/err" || fail "busca fcd"
+  "$B" fcd "$W/s.xml" --cells 200 --lanes 1 --from 0 -o "$W/f.csv" 2>"$W/err" ||
+    fail "busca fcd"
   python3 - "$W/f.csv" "$W/s.xml" <<'PY' || fail "load_bus"
 import csv, re, sys
 row = next(csv.DictReader(open(sys.argv[1])))

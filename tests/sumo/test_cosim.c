@@ -331,20 +331,22 @@ static void test_fcd(void) {
   net.cells = 200;
   net.lanes = 2;
   busca_fcd_opts opts = busca_fcd_opts_default();
-  opts.from = 1.65 * 40;
+  opts.from_step = 41; /* the controller's window: CA steps 41 .. 140 */
   busca_fcd_result r;
   CHECK_OK(busca_fcd_analyse(fcd, &net, &opts, &r, &diag), &diag);
+  const busca_observables *f = &r.obs;
   printf("controller flow %.6f (lanes %.6f %.6f), FCD flow %.6f (lanes %.6f %.6f); %lld "
-         "timesteps of %.3f s, vehicles %lld..%lld\n",
-         o.flow, o.flow_lane[0], o.flow_lane[1], r.flow, r.flow_lane[0], r.flow_lane[1],
-         (long long)r.timesteps, r.dt, (long long)r.vehicles_min, (long long)r.vehicles);
-  CHECK(r.timesteps == 300 && fabs(r.dt - 0.55) < 1e-9);
-  CHECK(r.vehicles_constant && r.vehicles == o.vehicles);
+         "timesteps of %.3f s in %lld CA steps, vehicles %lld..%lld\n",
+         o.flow, o.flow_lane[0], o.flow_lane[1], f->flow, f->flow_lane[0], f->flow_lane[1],
+         (long long)r.timesteps, r.dt, (long long)r.steps, (long long)r.vehicles_min,
+         (long long)f->vehicles);
+  CHECK(r.timesteps == 300 && r.steps == 100 && fabs(r.dt - 0.55) < 1e-9);
+  CHECK(r.vehicles_constant && f->vehicles == o.vehicles && f->density == o.density);
   /* 0.005 m/s rounding per record is 0.0015 cells/step; flows average it away */
-  CHECK(fabs(r.flow - o.flow) < 2e-4);
-  CHECK(fabs(r.flow_lane[0] - o.flow_lane[0]) < 2e-4);
-  CHECK(fabs(r.flow_lane[1] - o.flow_lane[1]) < 2e-4);
-  CHECK(fabs(r.speed_bus - o.speed_bus) < 2e-3);
+  CHECK(fabs(f->flow - o.flow) < 2e-4);
+  CHECK(fabs(f->flow_lane[0] - o.flow_lane[0]) < 2e-4);
+  CHECK(fabs(f->flow_lane[1] - o.flow_lane[1]) < 2e-4);
+  CHECK(fabs(f->speed_bus - o.speed_bus) < 2e-3);
 }
 
 /* Same seed and trial: the same numbers (SUMO seeded from them too). */

@@ -149,17 +149,21 @@ static void test_parse_memory(void) {
   busca_fcd_reader_close(r);
 }
 
-/* Keeps the timesteps handed to on_timestep. */
+/* Keeps the CA step records handed to on_record. */
 typedef struct series {
   int n;
-  busca_fcd_timestep ts[4];
+  busca_step_record ts[4];
 } series;
 
-static busca_status keep_timestep(void *user, const busca_fcd_timestep *ts, busca_diag *diag) {
+static busca_status keep_record(void *user, const busca_step_record *r, busca_diag *diag) {
   series *s = user;
   if (s->n == 4) return busca_diag_set(diag, BUSCA_ERR_IO, "cannot keep more");
-  s->ts[s->n++] = *ts;
+  s->ts[s->n++] = *r;
   return BUSCA_OK;
+}
+
+static double obs_value(const busca_observables *o, const char *column) {
+  return busca_obs_double(busca_obs_find(column), o, 4);
 }
 
 /* The hand-computed results of tests/data/fcd/ring12.xml. */
@@ -171,8 +175,9 @@ static void test_parse_file(void) {
   series ser = {0};
   busca_fcd_opts opts = busca_fcd_opts_default();
   opts.spacetime_out = &st;
-  opts.on_timestep = keep_timestep;
-  opts.timestep_user = &ser;
+  opts.on_record = keep_record;
+  opts.record_user = &ser;
+  opts.from_step = 0; /* the initial state too: the whole file */
   const char *path = BUSCA_TEST_DATA "/fcd/ring12.xml";
   busca_status s = busca_fcd_analyse(path, &net, &opts, &res, &diag);
   CHECK(s == BUSCA_OK);
@@ -182,39 +187,41 @@ static void test_parse_file(void) {
   }
   /* speeds (m/s) 0 and 10 at t = 0, 5 (bus) and 20 (car) at 1.65, none at
    * 3.3; m/s -> cells/step is x 1.65 / 5.5 = 0.3; L N = 24 */
-  CHECK(res.timesteps == 3);
+  const busca_observables *o = &res.obs;
+  CHECK(res.timesteps == 3 && res.steps == 3);
   CHECK(res.first_time == 0.0 && res.last_time == 3.3);
   CHECK_NEAR(res.dt, 1.65, 1e-12);
   CHECK(res.records == 4);
-  CHECK(res.vehicles == 2 && res.vehicles_min == 0 && !res.vehicles_constant);
-  CHECK(res.buses == 1 && res.cars == 1);
-  CHECK_NEAR(res.density, 4.0 / 3.0 / 24.0, 1e-12);
-  CHECK_NEAR(res.flow, 35.0 * 0.3 / (3.0 * 24.0), 1e-12);
-  CHECK_NEAR(res.flow_lane[0], 5.0 * 0.3 / (3.0 * 12.0), 1e-12);
-  CHECK_NEAR(res.flow_lane[1], 30.0 * 0.3 / (3.0 * 12.0), 1e-12);
-  CHECK(isnan(res.flow_lane[2]) && isnan(res.flow_lane[3]));
-  CHECK_NEAR(res.flow_veh_h_lane, 35.0 / 3.0 / (66.0 * 2.0) * 3600.0, 1e-9);
-  CHECK_NEAR(res.speed_ms, 8.75, 1e-12);
-  CHECK_NEAR(res.speed_bus_ms, 2.5, 1e-12);
-  CHECK_NEAR(res.speed_car_ms, 15.0, 1e-12);
-  CHECK_NEAR(res.speed, 2.625, 1e-12);
-  CHECK_NEAR(res.speed_bus, 0.75, 1e-12);
-  CHECK_NEAR(res.speed_car, 4.5, 1e-12);
-  /* the time series: one entry per timestep */
+  CHECK(o->vehicles == 2 && res.vehicles_min == 0 && !res.vehicles_constant);
+  CHECK(o->buses == 1);
+  CHECK_NEAR(o->density, 4.0 / 3.0 / 24.0, 1e-12);
+  CHECK_NEAR(o->flow, 35.0 * 0.3 / (3.0 * 24.0), 1e-12);
+  CHECK_NEAR(o->flow_lane[0], 5.0 * 0.3 / (3.0 * 12.0), 1e-12);
+  CHECK_NEAR(o->flow_lane[1], 30.0 * 0.3 / (3.0 * 12.0), 1e-12);
+  CHECK(isnan(o->flow_lane[2]) && isnan(o->flow_lane[3]));
+  CHECK_NEAR(obs_value(o, "flow_veh_h_lane"), 35.0 / 3.0 / (66.0 * 2.0) * 3600.0, 1e-9);
+  CHECK_NEAR(obs_value(o, "speed_ms"), 8.75, 1e-12);
+  CHECK_NEAR(obs_value(o, "speed_bus_ms"), 2.5, 1e-12);
+  CHECK_NEAR(obs_value(o, "speed_car_ms"), 15.0, 1e-12);
+  CHECK_NEAR(o->speed, 2.625, 1e-12);
+  CHECK_NEAR(o->speed_bus, 0.75, 1e-12);
+  CHECK_NEAR(o->speed_car, 4.5, 1e-12);
+  /* what an FCD cannot know is missing */
+  CHECK(o->boarded == -1 && o->spawned == -1 && o->still_waiting == -1 && isnan(o->wait_mean));
+  CHECK(o->full_buses == -1 && o->t_cap == -1 && o->bus_headways == -1 && o->lane_changes == -1);
+  CHECK(isnan(o->load_bus)); /* no personNumber in the file */
+  /* the time series: one record per CA step (one timestep each here) */
   CHECK(ser.n == 3);
-  CHECK(ser.ts[0].time == 0.0 && ser.ts[1].time == 1.65 && ser.ts[2].time == 3.3);
+  CHECK(ser.ts[0].step == 0 && ser.ts[1].step == 1 && ser.ts[2].step == 2);
   CHECK(ser.ts[0].vehicles == 2 && ser.ts[0].buses == 1 && ser.ts[0].cars == 1);
-  CHECK_NEAR(ser.ts[0].density, 2.0 / 24.0, 1e-12);
-  CHECK_NEAR(ser.ts[0].flow, 10.0 * 0.3 / 24.0, 1e-12);
-  CHECK_NEAR(ser.ts[1].flow, 25.0 * 0.3 / 24.0, 1e-12);
-  CHECK_NEAR(ser.ts[1].flow_lane[0], 5.0 * 0.3 / 12.0, 1e-12);
-  CHECK_NEAR(ser.ts[1].flow_lane[1], 20.0 * 0.3 / 12.0, 1e-12);
-  CHECK(isnan(ser.ts[1].flow_lane[2]));
-  CHECK_NEAR(ser.ts[1].speed, 12.5 * 0.3, 1e-12);
-  CHECK_NEAR(ser.ts[1].speed_ms, 12.5, 1e-12);
-  CHECK_NEAR(ser.ts[1].speed_bus, 1.5, 1e-12);
-  CHECK_NEAR(ser.ts[1].speed_car, 6.0, 1e-12);
-  CHECK(ser.ts[2].vehicles == 0 && ser.ts[2].flow == 0.0 && isnan(ser.ts[2].speed));
+  CHECK_NEAR(ser.ts[0].rate_lane[0] + ser.ts[0].rate_lane[1], 10.0 * 0.3, 1e-12);
+  CHECK_NEAR(ser.ts[1].rate_lane[0], 5.0 * 0.3, 1e-12);
+  CHECK_NEAR(ser.ts[1].rate_lane[1], 20.0 * 0.3, 1e-12);
+  CHECK(ser.ts[1].rate_lane[2] == 0.0);
+  CHECK_NEAR(ser.ts[1].rate_bus, 1.5, 1e-12);
+  CHECK_NEAR(ser.ts[1].rate_car, 6.0, 1e-12);
+  CHECK(ser.ts[1].unknown & BUSCA_REC_NO_PASSENGERS);
+  CHECK(ser.ts[2].vehicles == 0 && ser.ts[2].rate_lane[0] == 0.0 && ser.ts[2].rate_car == 0.0);
   CHECK(st != NULL);
   if (!st) return;
   /* bus: lane 0 cell 0, then pos 8.25 -> cell 1; car: e1 pos 11 = ring 33 m
@@ -309,8 +316,9 @@ static void test_geometry(void) {
   CHECK_HAS(diag.message, "is 3.20 m from lane 'e0_0'");
   busca_fcd_opts o = busca_fcd_opts_default();
   o.check_geometry = 0;
+  o.from_step = 0;
   CHECK(busca_fcd_analyse(path, &net, &o, &res, &diag) == BUSCA_OK && res.records == 4);
-  CHECK(isnan(res.flow_lane[3]) && res.flow_lane[2] == 0.0);
+  CHECK(isnan(res.obs.flow_lane[3]) && res.obs.flow_lane[2] == 0.0);
   net = ring12();
   CHECK(busca_fcd_analyse(path, &net, NULL, &res, &diag) == BUSCA_OK);
 }
@@ -368,10 +376,15 @@ static void test_truncated(void) {
   CHECK(bad == 0);
   busca_fcd_result res;
   busca_diag diag;
-  CHECK(analyse_text(xml, &net, NULL, &res, &diag) == BUSCA_OK && res.records == 3);
+  CHECK(analyse_text(xml, &net, NULL, &res, &diag) == BUSCA_OK && res.records == 1);
+  busca_fcd_opts whole = busca_fcd_opts_default();
+  whole.from_step = 0; /* timestep 0 too */
+  whole.check_geometry = 0;
+  CHECK(analyse_text(xml, &net, &whole, &res, &diag) == BUSCA_OK);
+  CHECK(res.records == 3);
 }
 
-/* Window (from, to]: from exclusive, to inclusive, bounds within
+/* Time window (from, to]: from exclusive, to inclusive, bounds within
  * BUSCA_FCD_TIME_EPS of a time equal to it; reading stops past `to`. */
 static void test_window(void) {
   const char *xml = HEAD "<timestep time=\"0.00\">" VEH("a", "car", "1", "0", "e0_0")
@@ -384,41 +397,67 @@ static void test_window(void) {
   busca_diag diag;
   busca_fcd_opts o = busca_fcd_opts_default();
   o.check_geometry = 0;
-  o.from = 0.0;
-  o.to = 4.95;
+  o.from_time = 0.0;
+  o.to_time = 4.95;
   CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_OK); /* stops before line 7 */
   CHECK(res.timesteps == 3 && res.first_time == 1.65 && res.last_time == 4.95);
-  CHECK_NEAR(res.speed_ms, 14.0 / 3.0, 1e-12);
-  o.from = 1.6502; /* within eps of 1.65: excluded */
-  o.to = 3.2999;   /* within eps of 3.30: included */
+  CHECK_NEAR(obs_value(&res.obs, "speed_ms"), 14.0 / 3.0, 1e-12);
+  o.from_time = 1.6502; /* within eps of 1.65: excluded */
+  o.to_time = 3.2999;   /* within eps of 3.30: included */
   CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_OK);
   CHECK(res.timesteps == 1 && res.first_time == 3.3 && isnan(res.dt));
-  CHECK_NEAR(res.speed_ms, 4.0, 1e-12);
-  o.from = 1.66; /* (1.66, 3.2999]: just 3.30 again */
+  CHECK_NEAR(obs_value(&res.obs, "speed_ms"), 4.0, 1e-12);
+  o.from_time = 1.66; /* (1.66, 3.2999]: just 3.30 again */
   CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_OK && res.timesteps == 1);
-  o.from = 1.7;
-  o.to = 3.0;
+  o.from_time = 1.7;
+  o.to_time = 3.0;
   CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_ERR_RANGE);
   CHECK_HAS(diag.message, "no timestep in the window (1.7, 3] s");
-  o.from = 3.0;
-  o.to = 3.0;
+  o.from_time = 3.0;
+  o.to_time = 3.0;
   CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_ERR_RANGE);
   CHECK_HAS(diag.message, "bad time window");
-  o.from = NAN;
+  o.from_time = NAN;
   CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_ERR_RANGE);
+  /* the step window: CA step k is (1.65 (k-1), 1.65 k]; from and to inclusive */
+  o = busca_fcd_opts_default();
+  o.check_geometry = 0;
+  o.from_step = 2;
+  o.to_step = 3;
+  CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_OK); /* stops before line 7 */
+  CHECK(res.steps == 2 && res.first_time == 3.3 && res.last_time == 4.95);
+  CHECK_NEAR(obs_value(&res.obs, "speed_ms"), 6.0, 1e-12);
+  o.from_step = 0; /* timestep 0 (the initial state) is step 0 */
+  o.to_step = 0;
+  CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_OK);
+  CHECK(res.steps == 1 && res.first_time == 0.0 && res.obs.speed * 5.5 / 1.65 == 1.0);
+  o.from_step = 5;
+  o.to_step = 4;
+  CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_ERR_RANGE);
+  CHECK_HAS(diag.message, "bad step window 5..4");
+  o.to_step = 9;
+  /* before the window, records are still read (and checked): 6.60 s is step 4 */
+  CHECK(analyse_text(xml, &net, &o, &res, &diag) == BUSCA_ERR_PARSE);
+  o.from_step = 6;
+  const char *three = HEAD "<timestep time=\"0\"/>\n<timestep time=\"1.65\"/>\n</fcd-export>";
+  CHECK(analyse_text(three, &net, &o, &res, &diag) == BUSCA_ERR_RANGE);
+  CHECK_HAS(diag.message, "no timestep in the window steps 6..9");
   /* the whole file includes the malformed last timestep */
   CHECK(analyse_text(xml, &net, NULL, &res, &diag) == BUSCA_ERR_PARSE);
   CHECK_HAS(diag.message, "mem.xml:11: <vehicle> has no id attribute");
   /* a non-uniform spacing outside the window does not matter */
   const char *gaps = HEAD "<timestep time=\"0\"/>\n<timestep time=\"5\"/>\n"
       "<timestep time=\"6\"/>\n<timestep time=\"7\"/>\n</fcd-export>";
-  CHECK(analyse_text(gaps, &net, NULL, &res, &diag) == BUSCA_ERR_PARSE);
+  o = busca_fcd_opts_default();
+  o.from_step = 0;
+  CHECK(analyse_text(gaps, &net, &o, &res, &diag) == BUSCA_ERR_PARSE);
   o = busca_fcd_opts_default();
   o.check_geometry = 0;
-  o.from = 0.0;
+  o.from_time = 0.0;
   CHECK(analyse_text(gaps, &net, &o, &res, &diag) == BUSCA_OK);
-  CHECK(res.timesteps == 3 && res.dt == 1.0);
-  CHECK(res.density == 0.0 && res.flow == 0.0 && isnan(res.speed));
+  /* 5 and 6 s are both in CA step 4 (4.95, 6.6], 7 s in step 5 */
+  CHECK(res.timesteps == 3 && res.steps == 2 && res.dt == 1.0);
+  CHECK(res.obs.density == 0.0 && res.obs.flow == 0.0 && isnan(res.obs.speed));
 }
 
 /* The caller's space-time buffer: rows in window order, extra rows dropped;
@@ -432,7 +471,7 @@ static void test_spacetime_buffer(void) {
   if (!st) return;
   memset(st->road, 7, 24);
   busca_fcd_opts o = busca_fcd_opts_default();
-  o.from = 0.0;
+  o.from_time = 0.0;
   o.spacetime = st;
   CHECK(busca_fcd_analyse(BUSCA_TEST_DATA "/fcd/ring12.xml", &net, &o, &res, &diag) ==
         BUSCA_OK);
@@ -450,6 +489,7 @@ static void test_spacetime_buffer(void) {
   o = busca_fcd_opts_default();
   o.spacetime_out = &grown;
   o.spacetime_max_bytes = 2 * 24;
+  o.from_step = 0;
   CHECK(busca_fcd_analyse(BUSCA_TEST_DATA "/fcd/ring12.xml", &net, &o, &res, &diag) ==
         BUSCA_ERR_RANGE);
   CHECK_HAS(diag.message, "ring12.xml:18: the space-time diagram of more than 2 timesteps");
@@ -458,8 +498,8 @@ static void test_spacetime_buffer(void) {
   memset(&full, 0, sizeof full);
   full.n = 4;
   o = busca_fcd_opts_default();
-  o.on_timestep = keep_timestep;
-  o.timestep_user = &full;
+  o.on_record = keep_record;
+  o.record_user = &full;
   CHECK(busca_fcd_analyse(BUSCA_TEST_DATA "/fcd/ring12.xml", &net, &o, &res, &diag) ==
         BUSCA_ERR_IO);
   CHECK_HAS(diag.message, "cannot keep more");
@@ -527,7 +567,8 @@ static void check_roundtrip(const busca_params *p, const char *path) {
   net.cell_length = BUSCA_CELL_METRES;
   busca_spacetime *st = NULL;
   busca_fcd_opts o = busca_fcd_opts_default();
-  o.from = (double)p->transient * BUSCA_STEP_SECONDS;
+  o.from_step = p->transient + 1; /* the CA's window, in its steps */
+  o.to_step = p->transient + p->steps;
   o.spacetime_out = &st;
   busca_fcd_result res;
   busca_diag diag;
@@ -538,26 +579,32 @@ static void check_roundtrip(const busca_params *p, const char *path) {
     busca_spacetime_destroy(ca.st);
     return;
   }
-  CHECK(res.timesteps == p->steps);
+  const busca_observables *f = &res.obs;
+  CHECK(res.timesteps == p->steps && res.steps == p->steps);
   CHECK_NEAR(res.first_time, (double)(p->transient + 1) * BUSCA_STEP_SECONDS, 0.005);
   CHECK_NEAR(res.dt, BUSCA_STEP_SECONDS, 1e-9);
-  CHECK(res.vehicles == ca.obs.vehicles && res.vehicles_constant);
-  CHECK(res.buses == ca.obs.buses && res.cars == ca.obs.vehicles - ca.obs.buses);
-  CHECK_NEAR(res.density, ca.obs.density, SUM_EPS);
+  /* exact: vehicles, buses, density (counts), load_bus (personNumber) */
+  CHECK(f->vehicles == ca.obs.vehicles && res.vehicles_constant);
+  CHECK(f->buses == ca.obs.buses);
+  CHECK(f->density == ca.obs.density);
+  if (ca.obs.buses > 0) CHECK(f->load_bus == ca.obs.load_bus);
+  else CHECK(isnan(f->load_bus) && isnan(ca.obs.load_bus));
   /* flow = mean over steps of sum(v) / (L N): n records of error <= SPEED_ROUNDING */
   double n = (double)ca.obs.vehicles, L = (double)p->road.cells;
-  CHECK_NEAR(res.flow, ca.obs.flow, SPEED_ROUNDING * ca.obs.density + SUM_EPS);
+  CHECK_NEAR(f->flow, ca.obs.flow, SPEED_ROUNDING * ca.obs.density + SUM_EPS);
   for (int k = 0; k < p->road.lanes; ++k) /* at most n records in a lane, over L */
-    CHECK_NEAR(res.flow_lane[k], ca.obs.flow_lane[k], SPEED_ROUNDING * n / L + SUM_EPS);
-  CHECK_NEAR(res.speed, ca.obs.speed, SPEED_ROUNDING + SUM_EPS);
-  if (ca.obs.buses > 0) CHECK_NEAR(res.speed_bus, ca.obs.speed_bus, SPEED_ROUNDING + SUM_EPS);
-  else CHECK(isnan(res.speed_bus) && isnan(ca.obs.speed_bus));
+    CHECK_NEAR(f->flow_lane[k], ca.obs.flow_lane[k], SPEED_ROUNDING * n / L + SUM_EPS);
+  CHECK_NEAR(f->speed, ca.obs.speed, SPEED_ROUNDING + SUM_EPS);
+  if (ca.obs.buses > 0) CHECK_NEAR(f->speed_bus, ca.obs.speed_bus, SPEED_ROUNDING + SUM_EPS);
+  else CHECK(isnan(f->speed_bus) && isnan(ca.obs.speed_bus));
   if (ca.obs.buses < ca.obs.vehicles)
-    CHECK_NEAR(res.speed_car, ca.obs.speed_car, SPEED_ROUNDING + SUM_EPS);
-  else CHECK(isnan(res.speed_car) && isnan(ca.obs.speed_car));
-  CHECK_NEAR(res.speed_ms, res.speed * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS, 1e-9);
-  CHECK_NEAR(res.flow_veh_h_lane,
-             res.flow * 3600.0 / BUSCA_STEP_SECONDS, 1e-9); /* per cell per step -> veh/h */
+    CHECK_NEAR(f->speed_car, ca.obs.speed_car, SPEED_ROUNDING + SUM_EPS);
+  else CHECK(isnan(f->speed_car) && isnan(ca.obs.speed_car));
+  CHECK_NEAR(obs_value(f, "speed_ms"), f->speed * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS, 1e-9);
+  CHECK_NEAR(obs_value(f, "flow_veh_h_lane"), f->flow * 3600.0 / BUSCA_STEP_SECONDS,
+             1e-9); /* per cell per step -> veh/h */
+  /* not in an FCD: passengers, capacity, vehicle identity */
+  CHECK(f->boarded == -1 && f->t_cap == -1 && f->bus_headways == -1 && f->lane_changes == -1);
   CHECK(ca.obs.flow > 0.05); /* the comparison above is not between zeros */
   CHECK(st != NULL);
   if (st) {
@@ -665,6 +712,7 @@ static void test_constant_memory(void) {
   heap_probe h = {0};
   busca_fcd_opts o = busca_fcd_opts_default();
   o.check_geometry = 0; /* synthetic x,y */
+  o.from_step = 0;       /* from its first timestep, t = 0 */
   o.progress = probe_heap;
   o.progress_user = &h;
   h.base = h.peak = heap_in_use();

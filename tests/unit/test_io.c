@@ -1146,33 +1146,68 @@ static void test_trajectory_writer(void) {
   busca_road_destroy(road);
 }
 
+/* Index of column `name` in the current record of r, or -1. */
+static int field_index(const busca_csv_reader *r, const char *name) {
+  for (size_t i = 0; i < busca_csv_reader_field_count(r); ++i)
+    if (!strcmp(busca_csv_reader_field(r, i), name)) return (int)i;
+  return -1;
+}
+
 static void test_timeseries_writer(void) {
   busca_road *road = tiny_road();
   CHECK(road);
   if (!road) return;
   busca_diag d;
   busca_diag_clear(&d);
-  busca_timeseries_writer *w = busca_timeseries_writer_open("timeseries.csv", 0, -1, &d);
+  busca_timeseries_writer *w =
+      busca_timeseries_writer_open("timeseries.csv", busca_road_def_of(road), 0, -1, &d);
   CHECK(w);
   if (!w) return;
   busca_run_hooks h = busca_timeseries_writer_hooks(w);
   CHECK(h.on_step(h.user, road, &d) == BUSCA_OK); /* step 0: no row */
-  char want[4096] = "step,flow,speed,waiting,full_buses,boarded,spawned\n";
+  busca_step_stats want[5];
   for (int t = 1; t <= 4; ++t) {
     busca_road_step(road);
     CHECK(h.on_step(h.user, road, &d) == BUSCA_OK);
-    const busca_step_stats *s = busca_road_last_step(road);
-    int64_t moved = s->moved[0] + s->moved[1];
-    char fl[32], sp[32], line[128];
-    busca_csv_format_double((double)moved / 40.0, fl);
-    busca_csv_format_double((double)moved / 3.0, sp);
-    snprintf(line, sizeof line, "%d,%s,%s,%d,%d,%d,%d\n", t, fl, sp, (int)s->waiting,
-             (int)s->full_buses, (int)s->boarded, (int)s->spawned);
-    strcat(want, line);
+    want[t] = *busca_road_last_step(road);
   }
   CHECK(busca_timeseries_writer_finish(w, &d) == BUSCA_OK);
-  char *got = slurp("timeseries.csv", NULL);
-  CHECK_STR(got, want);
+  size_t size = 0;
+  char *got = slurp("timeseries.csv", &size);
+  /* header: model,step,time and the result table's observables */
+  char obs[2048], header[2100];
+  busca_csv_obs_header_format(obs, sizeof obs);
+  snprintf(header, sizeof header, "model,step,time,%s\n", obs);
+  CHECK(!strncmp(got, header, strlen(header)));
+  busca_csv_reader *r = busca_csv_reader_open_memory(got, size, "timeseries.csv", &d);
+  int eof = 0;
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+  int c_step = field_index(r, "step"), c_flow = field_index(r, "flow"),
+      c_speed = field_index(r, "speed"), c_wait = field_index(r, "still_waiting"),
+      c_full = field_index(r, "full_buses"), c_board = field_index(r, "boarded"),
+      c_spawn = field_index(r, "spawned"), c_time = field_index(r, "time");
+  CHECK(c_step == 1 && c_time == 2 && c_flow > 0 && c_wait > 0 && c_spawn > 0);
+  for (int t = 1; t <= 4; ++t) {
+    CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && !eof);
+    if (eof) break;
+    const busca_step_stats *s = &want[t];
+    int64_t moved = s->moved[0] + s->moved[1];
+    char fl[32], sp[32], tm[32];
+    busca_csv_format_double((double)moved / 40.0, fl);
+    busca_csv_format_double((double)moved / 3.0, sp);
+    busca_csv_format_double(t * 165 / 100.0, tm);
+    CHECK_STR(busca_csv_reader_field(r, 0), "ca");
+    CHECK(atoi(busca_csv_reader_field(r, (size_t)c_step)) == t);
+    CHECK_STR(busca_csv_reader_field(r, (size_t)c_time), tm);
+    CHECK_STR(busca_csv_reader_field(r, (size_t)c_flow), fl);
+    CHECK_STR(busca_csv_reader_field(r, (size_t)c_speed), sp);
+    CHECK(atoi(busca_csv_reader_field(r, (size_t)c_wait)) == s->waiting);
+    CHECK(atoi(busca_csv_reader_field(r, (size_t)c_full)) == s->full_buses);
+    CHECK(atoi(busca_csv_reader_field(r, (size_t)c_board)) == s->boarded);
+    CHECK(atoi(busca_csv_reader_field(r, (size_t)c_spawn)) == s->spawned);
+  }
+  CHECK(busca_csv_reader_next(r, &eof, &d) == BUSCA_OK && eof);
+  busca_csv_reader_close(r);
   free(got);
   busca_road_destroy(road);
 }
@@ -1202,7 +1237,7 @@ static void test_hook_list(void) {
   int64_t total = p.transient + p.steps;
   busca_spacetime *st = busca_spacetime_create(100, 1, 0, total + 1, &d);
   busca_trajectory_writer *tw = busca_trajectory_writer_open("hook_traj.csv", 0, -1, &d);
-  busca_timeseries_writer *ts = busca_timeseries_writer_open("hook_ts.csv", 0, -1, &d);
+  busca_timeseries_writer *ts = busca_timeseries_writer_open("hook_ts.csv", &p.road, 0, -1, &d);
   counting_hook c = {0, BUSCA_OK};
   busca_run_hooks hc = {&c, count_step};
   busca_hook_list list;
@@ -1283,7 +1318,7 @@ static void bench(void) {
   printf("trajectories: %lld rows, %.1f MB in %.3f s (%.0f MB/s; run alone %.3f s)\n",
          (long long)rows, (double)sb.st_size / 1e6, t_traj, (double)sb.st_size / 1e6 / t_traj,
          t_run);
-  busca_timeseries_writer *ts = busca_timeseries_writer_open("bench_ts.csv", 0, -1, &d);
+  busca_timeseries_writer *ts = busca_timeseries_writer_open("bench_ts.csv", &p.road, 0, -1, &d);
   h = busca_timeseries_writer_hooks(ts);
   t0 = now();
   busca_run_realisation(&p, 0, NULL, &h, 0, &o, &d);
