@@ -494,6 +494,107 @@ busca_fcd_opts busca_fcd_opts_default(void) {
 /* Guard against a front at 5.5 k m computing as a hair below it (m). */
 #define CELL_EPS 1e-6
 
+/* Lane of each vehicle id in one timestep: open addressing on a hash of
+ * the id, ids copied into an arena; emptied (not freed) per timestep, so
+ * memory follows the vehicles of one timestep, not the file. */
+typedef struct idmap {
+  uint64_t *hash; /* 0 = empty slot */
+  uint32_t *at;   /* offset of the id in arena */
+  int8_t *lane;
+  size_t cap, count;
+  char *arena;
+  size_t arena_len, arena_cap;
+} idmap;
+
+static uint64_t id_hash(const char *id) {
+  uint64_t h = 1469598103934665603ull; /* FNV-1a */
+  for (; *id; ++id) h = (h ^ (unsigned char)*id) * 1099511628211ull;
+  return h ? h : 1;
+}
+
+static void idmap_free(idmap *m) {
+  free(m->hash);
+  free(m->at);
+  free(m->lane);
+  free(m->arena);
+  memset(m, 0, sizeof *m);
+}
+
+static void idmap_clear(idmap *m) {
+  if (m->hash) memset(m->hash, 0, m->cap * sizeof *m->hash);
+  m->count = 0;
+  m->arena_len = 0;
+}
+
+/* The slot of id (hash h): its own, or the empty one where it would go. */
+static size_t idmap_slot(const idmap *m, uint64_t h, const char *id) {
+  size_t k = (size_t)h & (m->cap - 1);
+  while (m->hash[k] && (m->hash[k] != h || strcmp(m->arena + m->at[k], id)))
+    k = (k + 1) & (m->cap - 1);
+  return k;
+}
+
+/* Lane of id, or -1 when it is not in the map. */
+static int idmap_get(const idmap *m, const char *id) {
+  if (!m->count) return -1;
+  size_t k = idmap_slot(m, id_hash(id), id);
+  return m->hash[k] ? m->lane[k] : -1;
+}
+
+/* Sets id's lane; 0 when out of memory. */
+static int idmap_put(idmap *m, const char *id, int lane) {
+  if (2 * (m->count + 1) > m->cap) {
+    idmap old = *m;
+    size_t cap = m->cap ? 2 * m->cap : 256;
+    m->hash = calloc(cap, sizeof *m->hash);
+    m->at = malloc(cap * sizeof *m->at);
+    m->lane = malloc(cap);
+    if (!m->hash || !m->at || !m->lane) {
+      free(m->hash);
+      free(m->at);
+      free(m->lane);
+      *m = old;
+      return 0;
+    }
+    m->cap = cap;
+    for (size_t k = 0; k < old.cap; ++k) {
+      if (!old.hash[k]) continue;
+      size_t j = idmap_slot(m, old.hash[k], old.arena + old.at[k]);
+      m->hash[j] = old.hash[k];
+      m->at[j] = old.at[k];
+      m->lane[j] = old.lane[k];
+    }
+    free(old.hash);
+    free(old.at);
+    free(old.lane);
+  }
+  uint64_t h = id_hash(id);
+  size_t k = idmap_slot(m, h, id);
+  if (m->hash[k]) {
+    m->lane[k] = (int8_t)lane;
+    return 1;
+  }
+  size_t len = strlen(id) + 1;
+  if (m->arena_len + len > m->arena_cap) {
+    size_t cap = m->arena_cap ? 2 * m->arena_cap : 4096;
+    while (cap < m->arena_len + len) cap *= 2;
+    char *g = realloc(m->arena, cap);
+    if (!g || cap > UINT32_MAX) {
+      if (g) m->arena = g;
+      return 0;
+    }
+    m->arena = g;
+    m->arena_cap = cap;
+  }
+  memcpy(m->arena + m->arena_len, id, len);
+  m->hash[k] = h;
+  m->at[k] = (uint32_t)m->arena_len;
+  m->lane[k] = (int8_t)lane;
+  m->arena_len += len;
+  m->count++;
+  return 1;
+}
+
 typedef struct analysis {
   busca_fcd_reader *r;
   const busca_net_def *net;
@@ -504,8 +605,10 @@ typedef struct analysis {
   /* the CA step being gathered: sums over its timesteps (rates in cells/step) */
   int64_t g_step, g_samples;
   double g_lane[BUSCA_MAX_LANES], g_bus, g_car;
-  int64_t g_n, g_bus_n, g_car_n, g_load, g_load_n;
+  int64_t g_n, g_bus_n, g_car_n, g_load, g_load_n, g_lane_changes;
   busca_obs_acc *acc;
+  /* vehicle lanes in the previous timestep and this one: lane changes */
+  idmap lanes_prev, lanes_now;
   /* the timestep being read */
   int in_window;
   double prev_time;      /* previous timestep's time (any), NaN before */
@@ -554,9 +657,8 @@ static int64_t step_of(double t) {
 }
 
 /* The gathered CA step as a record: means over its timesteps; into the
- * accumulator and to opts->on_record. An FCD has no passengers, capacity,
- * headways or lane changes (no vehicle is followed from one timestep to the
- * next). */
+ * accumulator and to opts->on_record. An FCD has no passengers, capacity or
+ * headways; lane changes come from following ids. */
 static busca_status flush_step(analysis *a) {
   if (a->g_samples == 0) return BUSCA_OK;
   busca_step_record r;
@@ -571,14 +673,14 @@ static busca_status flush_step(analysis *a) {
   r.cars = (double)a->g_car_n / k;
   r.load_sum = a->g_load;
   r.load_count = a->g_load_n;
-  r.unknown = BUSCA_REC_NO_PASSENGERS | BUSCA_REC_NO_FULL | BUSCA_REC_NO_HEADWAYS |
-              BUSCA_REC_NO_LANE_CHANGES;
+  r.lane_changes = (int32_t)a->g_lane_changes;
+  r.unknown = BUSCA_REC_NO_PASSENGERS | BUSCA_REC_NO_FULL | BUSCA_REC_NO_HEADWAYS;
   busca_obs_acc_add(a->acc, &r);
   a->steps++;
   a->g_samples = 0;
   memset(a->g_lane, 0, sizeof a->g_lane);
   a->g_bus = a->g_car = 0;
-  a->g_n = a->g_bus_n = a->g_car_n = a->g_load = a->g_load_n = 0;
+  a->g_n = a->g_bus_n = a->g_car_n = a->g_load = a->g_load_n = a->g_lane_changes = 0;
   if (!a->opts->on_record) return BUSCA_OK;
   busca_status st = a->opts->on_record(a->opts->record_user, &r, a->diag);
   if (st != BUSCA_OK) a->r->failed = 1;
@@ -679,6 +781,10 @@ static busca_status check_spacing(analysis *a, double t) {
 static busca_status on_timestep(analysis *a, int *stop) {
   busca_status st = finish_timestep(a);
   if (st != BUSCA_OK) return st;
+  idmap swap = a->lanes_prev; /* this timestep's lanes become the previous ones */
+  a->lanes_prev = a->lanes_now;
+  a->lanes_now = swap;
+  idmap_clear(&a->lanes_now);
   double t = busca_fcd_reader_time(a->r);
   if (!isnan(a->prev_time) && !(t > a->prev_time))
     return fail_line(a, BUSCA_ERR_PARSE,
@@ -735,7 +841,11 @@ static busca_status on_vehicle(analysis *a) {
                        v->id, v->x, v->y, off, v->lane, v->pos, a->cells, a->lanes, a->edges,
                        x, y);
   }
+  int before = idmap_get(&a->lanes_prev, v->id);
+  if (!idmap_put(&a->lanes_now, v->id, v->lane_index))
+    return fail_line(a, BUSCA_ERR_NOMEM, "out of memory following vehicle '%.80s'", v->id);
   if (!a->in_window) return BUSCA_OK;
+  if (before >= 0 && before != v->lane_index) a->g_lane_changes++;
   int bus = !strcmp(v->type, "bus");
   a->ts_lane[v->lane_index] += v->speed;
   a->ts_n++;
@@ -867,6 +977,8 @@ busca_status busca_fcd_analyse_reader(busca_fcd_reader *r, const busca_net_def *
   if (st == BUSCA_OK && opts->spacetime_out) st = make_spacetime(&a, &res);
   free(a.grown);
   busca_obs_acc_destroy(a.acc);
+  idmap_free(&a.lanes_prev);
+  idmap_free(&a.lanes_now);
   if (st == BUSCA_OK && out) *out = res;
   return st;
 }

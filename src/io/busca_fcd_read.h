@@ -32,8 +32,9 @@
  * from_step = T_tau+1 of its FCD: `busca run --transient A --steps B --fcd
  * F` is measured by the window A+1 .. A+B (to the 2-decimal rounding of the
  * FCD's speeds). An optional window in seconds (from_time exclusive, to_time
- * inclusive) narrows it further. An FCD has no passengers, capacity,
- * headways or lane changes: those observables are missing. */
+ * inclusive) narrows it further. An FCD has no passengers, capacity or
+ * headways: those observables are missing; lane changes follow each vehicle
+ * id from one timestep to the next (memory: the vehicles of two timesteps). */
 #ifndef BUSCA_FCD_READ_H
 #define BUSCA_FCD_READ_H
 

@@ -44,7 +44,7 @@ roundtrip)
   [ "$(column fcd.csv first_time 1)" = 67.65 ] || fail "first_time $(column fcd.csv first_time 1)"
   [ "$(column fcd.csv dt 1)" = 1.65 ] || fail "dt $(column fcd.csv dt 1)"
   # exact: counts and loads; missing: what an FCD cannot know
-  for c in vehicles buses density load_bus; do
+  for c in vehicles buses density load_bus lane_changes; do
     [ "$(column fcd.csv $c 1)" = "$(column run.csv $c 1)" ] ||
       fail "$c: fcd $(column fcd.csv $c 1) run $(column run.csv $c 1)"
   done
@@ -54,7 +54,7 @@ roundtrip)
   for c in speed speed_bus speed_car; do
     near $c "$(column fcd.csv $c 1)" "$(column run.csv $c 1)" 0.0015000001
   done
-  for c in boarded wait_mean spawned still_waiting full_buses t_cap bus_headways lane_changes; do
+  for c in boarded wait_mean spawned still_waiting full_buses t_cap bus_headways; do
     [ -z "$(column fcd.csv $c 1)" ] || fail "$c is not empty: $(column fcd.csv $c 1)"
   done
   [ -z "$(column fcd.csv flow_lane3 1)" ] || fail "flow_lane3 of a 2-lane ring is not empty"
@@ -78,7 +78,7 @@ for f in fcd:
     r = run[f["step"]]
     assert f["model"] == "ca" and r["model"] == "ca", (f["model"], r["model"])
     assert f["time"] == r["time"], (f["time"], r["time"])
-    for c in ("vehicles", "buses", "density", "load_bus"):
+    for c in ("vehicles", "buses", "density", "load_bus", "lane_changes"):
         assert f[c] == r[c], (f["step"], c, f[c], r[c])
     for c in ("flow", "speed"):
         assert abs(float(f[c]) - float(r[c])) <= 0.0015 + 1e-12, (f["step"], c, f[c], r[c])

@@ -208,7 +208,8 @@ static void test_parse_file(void) {
   CHECK_NEAR(o->speed_car, 4.5, 1e-12);
   /* what an FCD cannot know is missing */
   CHECK(o->boarded == -1 && o->spawned == -1 && o->still_waiting == -1 && isnan(o->wait_mean));
-  CHECK(o->full_buses == -1 && o->t_cap == -1 && o->bus_headways == -1 && o->lane_changes == -1);
+  CHECK(o->full_buses == -1 && o->t_cap == -1 && o->bus_headways == -1);
+  CHECK(o->lane_changes == 0); /* followed by id: a and b keep their lanes */
   CHECK(isnan(o->load_bus)); /* no personNumber in the file */
   /* the time series: one record per CA step (one timestep each here) */
   CHECK(ser.n == 3);
@@ -604,7 +605,9 @@ static void check_roundtrip(const busca_params *p, const char *path) {
   CHECK_NEAR(obs_value(f, "flow_veh_h_lane"), f->flow * 3600.0 / BUSCA_STEP_SECONDS,
              1e-9); /* per cell per step -> veh/h */
   /* not in an FCD: passengers, capacity, vehicle identity */
-  CHECK(f->boarded == -1 && f->t_cap == -1 && f->bus_headways == -1 && f->lane_changes == -1);
+  CHECK(f->boarded == -1 && f->t_cap == -1 && f->bus_headways == -1);
+  /* lane changes: each vehicle followed by its id from timestep to timestep */
+  CHECK(f->lane_changes == ca.obs.lane_changes);
   CHECK(ca.obs.flow > 0.05); /* the comparison above is not between zeros */
   CHECK(st != NULL);
   if (st) {

@@ -224,11 +224,36 @@ static void test_ca_records(void) {
   }
 }
 
+/* README.md's table of output columns names every observable. */
+static void test_readme(void) {
+  FILE *f = fopen(BUSCA_README, "rb");
+  CHECK(f != NULL);
+  if (!f) return;
+  static char text[1 << 20];
+  size_t n = fread(text, 1, sizeof text - 1, f);
+  fclose(f);
+  text[n] = '\0';
+  const char *table = strstr(text, "### Output columns");
+  CHECK(table != NULL);
+  if (!table) return;
+  size_t count = 0;
+  const busca_obs_info *t = busca_obs_table(&count);
+  for (size_t i = 0; i < count; ++i) {
+    char quoted[80];
+    snprintf(quoted, sizeof quoted, "`%s`", t[i].column);
+    int found = strstr(table, quoted) != NULL;
+    if (!found && t[i].lane > 0) found = strstr(table, "`flow_lane1`…`flow_lane4`") != NULL;
+    if (!found) fprintf(stderr, "README.md's output columns lack %s\n", quoted);
+    CHECK(found);
+  }
+}
+
 static const check_case cases[] = {
     {"table", test_table},
     {"window", test_window},
     {"wait_list", test_wait_list},
     {"ca_records", test_ca_records},
+    {"readme", test_readme},
 };
 
 int main(int argc, char **argv) {
