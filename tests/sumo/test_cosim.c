@@ -517,6 +517,61 @@ static void test_replay(void) {
   busca_cosim_log_free(&log);
 }
 
+/* The controller's records (busca_cosim_last_record, as a time series
+ * reads them) into an accumulator of one's own give busca_cosim_result bit
+ * for bit: one observation path. 0.55 s steps (3 substeps per record), two
+ * lanes, capacity, passengers, a window after a transient. */
+typedef struct record_feed {
+  busca_obs_acc *acc;
+  int64_t records;
+} record_feed;
+
+static busca_status feed_record(void *user, const busca_cosim *c, busca_diag *diag) {
+  (void)diag;
+  record_feed *f = user;
+  const busca_step_record *r = busca_cosim_last_record(c);
+  if (r) {
+    busca_obs_acc_add(f->acc, r);
+    f->records++;
+  }
+  return BUSCA_OK;
+}
+
+static void test_records(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(150, 2, 0.55);
+  d.params.road.density = 0.2;
+  d.params.road.alpha = 0.05;
+  d.params.road.capacity = 3;
+  d.params.transient = 30;
+  d.params.steps = 60;
+  d.sigma = 0.5;
+  resolve(&d);
+  record_feed f = {busca_obs_acc_create(150, 2, 31, 90, 92, 0, &diag), 0};
+  CHECK(f.acc != NULL);
+  if (!f.acc) return;
+  busca_cosim_hooks hooks = {&f, feed_record};
+  busca_observables o, mine;
+  CHECK_OK(busca_cosim_run(&d, 0, NULL, NULL, &hooks, &o, &diag), &diag);
+  busca_obs_acc_result(f.acc, &mine);
+  CHECK(f.records == 90);
+  size_t n = 0;
+  const busca_obs_info *t = busca_obs_table(&n);
+  for (size_t i = 0; i < n; ++i) {
+    if (t[i].type == BUSCA_OBS_INT) {
+      CHECK(busca_obs_int(&t[i], &o) == busca_obs_int(&t[i], &mine));
+    } else {
+      double x = busca_obs_double(&t[i], &o, 2), y = busca_obs_double(&t[i], &mine, 2);
+      if (!(x == y || (isnan(x) && isnan(y)))) {
+        fprintf(stderr, "%s: %.17g vs %.17g\n", t[i].column, x, y);
+        failures++;
+      }
+    }
+  }
+  CHECK(o.flow > 0 && o.spawned > 0 && o.load_bus >= 0);
+  busca_obs_acc_destroy(f.acc);
+}
+
 int main(int argc, char **argv) {
   static const struct {
     const char *name;
@@ -526,7 +581,8 @@ int main(int argc, char **argv) {
                {"spacing", test_spacing},   {"long_run", test_long_run},
                {"fcd", test_fcd},           {"reproducible", test_reproducible},
                {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control},
-               {"first_bus_boards", test_first_bus_boards}, {"replay", test_replay}};
+               {"first_bus_boards", test_first_bus_boards}, {"replay", test_replay},
+               {"records", test_records}};
   if (argc != 2) {
     fprintf(stderr, "usage: test_cosim CASE\n");
     return 2;
