@@ -1,7 +1,7 @@
 # The busca command: uses only the modules' public headers.
 file(GLOB BUSCA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_executable(busca ${BUSCA_CLI_SOURCES})
-target_link_libraries(busca PRIVATE busca_io busca_analysis busca_plot)
+target_link_libraries(busca PRIVATE busca_io busca_analysis busca_plot busca_exec_mpi)
 # SUMO_HOME for a run whose environment has none: the SUMO this busca is
 # built with (the directory above its CMake package, e.g. /usr/share/sumo).
 if(SUMO_DIR)
@@ -19,7 +19,8 @@ endif()
 # re-executes it from its own directory, so it is built with busca.
 if(BUSCA_WITH_SUMO AND TARGET busca_sumo_traci)
   add_executable(busca-gui ${BUSCA_CLI_SOURCES})
-  target_link_libraries(busca-gui PRIVATE busca_io busca_analysis busca_plot busca_sumo_traci)
+  target_link_libraries(busca-gui PRIVATE busca_io busca_analysis busca_plot busca_exec_mpi
+                        busca_sumo_traci)
   target_compile_definitions(busca-gui PRIVATE BUSCA_HAVE_SUMO=1 BUSCA_SUMO_GUI=1
                              BUSCA_SUMO_HOME="${BUSCA_SUMO_HOME}")
   add_dependencies(busca busca-gui)

@@ -13,6 +13,8 @@
 #include "cli_sweep.h"
 
 #include "cli.h"
+#include "cli_dist.h"
+#include "cli_shard.h"
 
 #include <errno.h>
 #include <signal.h>
@@ -23,6 +25,7 @@
 #include <unistd.h>
 
 #include "busca_csv.h"
+#include "busca_exec_mpi.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_sweep.h"
@@ -34,6 +37,8 @@ typedef struct options {
   const char *output; /* NULL or "-" = stdout */
   int threads;        /* 0 = online CPUs */
   int no_lockstep;    /* --lockstep no: one realisation at a time */
+  int64_t shard, shards; /* --shard I/N (default 0/1: the whole grid) */
+  int sharded;           /* --shard given: a shard file */
   int resume, quiet, help, dry_run;
 } options;
 
@@ -69,7 +74,8 @@ static void usage(FILE *fp) {
   const busca_param_info *t = busca_params_table(&n);
   fprintf(fp,
           "usage: busca sweep SCENARIO [--threads K] [-o FILE] [--resume] [--quiet]\n"
-          "                            [--dry-run] [--lockstep yes|no]\n"
+          "                            [--dry-run] [--lockstep yes|no] [--shard I/N]\n"
+          "       mpirun -n K busca sweep SCENARIO [-o FILE] ...\n"
           "\n"
           "Runs every grid point x trial of a scenario file and writes one CSV row\n"
           "per realisation, in realisation order (r = point * trials + trial): the\n"
@@ -81,6 +87,11 @@ static void usage(FILE *fp) {
           "                     without -o (or with -o -) rows go to stdout; FILE.partial\n"
           "                     is locked: a second run on the same FILE refuses at once\n"
           "  -j, --threads K    worker threads (default 0 = all %d online CPUs)\n"
+          "      --shard I/N    only realisations r = I, I+N, I+2N, ... (0 <= I < N), for\n"
+          "                     array jobs: FILE is a shard file (the rows plus columns\n"
+          "                     shard = I/N and realisations = the grid's total),\n"
+          "                     resumable like any output; busca merge joins the N\n"
+          "                     files into the unsharded bytes\n"
           "      --resume       continue FILE.partial after its last complete row\n"
           "                     (done automatically when FILE.partial exists and\n"
           "                     belongs to this scenario; --resume makes a\n"
@@ -97,6 +108,12 @@ static void usage(FILE *fp) {
           "SIGTERM stops after the realisations in progress, keeps FILE.partial and\n"
           "exits with 130 (143); run the same command again to continue. A second\n"
           "Ctrl-C stops at once (the next run drops the cut-off last line).\n"
+          "\n"
+          "Started by mpirun (OpenMPI), the realisations are spread over the ranks\n"
+          "(rank 0 hands the next one to whichever rank is free, and computes too),\n"
+          "one realisation at a time per rank: start one rank per core. Only rank 0\n"
+          "writes; FILE has the bytes of a run without mpirun, and a killed job\n"
+          "resumes like any run.\n"
           "\n"
           "scenario file (XML):\n"
           "  <busca-scenario name=\"fd-single-lane\" seed=\"1\" trials=\"50\">\n"
@@ -152,6 +169,7 @@ static const char *option_value(int argc, char **argv, int *i, const char *lng,
 
 static int parse_args(int argc, char **argv, options *o) {
   memset(o, 0, sizeof *o);
+  o->shards = 1;
   int only_positional = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -186,6 +204,14 @@ static int parse_args(int argc, char **argv, options *o) {
         return 0;
       }
       o->no_lockstep = !strcmp(v, "no");
+    } else if ((v = option_value(argc, argv, &i, "--shard", "--shard", &matched)) || matched) {
+      if (!v) return 0;
+      o->sharded = 1;
+      if (!cli_shard_parse(v, &o->shard, &o->shards)) {
+        report("bad value '%s' for --shard: allowed is I/N with 0 <= I < N <= %d", v,
+               CLI_SHARD_MAX);
+        return 0;
+      }
     } else {
       report("unknown option '%s' (see busca sweep --help)", a);
       return 0;
@@ -289,8 +315,8 @@ static busca_status expected_row(void *user, int64_t r, busca_csv_row *row,
 /* Decides where to start from FILE.partial (busca_resume_plan_file); a
  * file of another scenario is started afresh with a warning, or is an
  * error with --resume. Returns 0 after reporting an error. */
-static int plan_resume(const options *o, const busca_scenario *sc, busca_resume *res,
-                       int64_t total, busca_resume_plan *plan) {
+static int plan_resume(const options *o, busca_resume_row_fn expected, void *user,
+                       busca_resume *res, int64_t total, busca_resume_plan *plan) {
   const char *partial = busca_resume_partial(res);
   plan->start = 0;
   plan->offset = -1;
@@ -302,7 +328,7 @@ static int plan_resume(const options *o, const busca_scenario *sc, busca_resume 
   }
   busca_diag d;
   busca_diag_clear(&d);
-  if (busca_resume_plan_file(res, total, expected_row, (void *)sc, plan, &d) == BUSCA_OK)
+  if (busca_resume_plan_file(res, total, expected, user, plan, &d) == BUSCA_OK)
     return 1;
   plan->start = 0;
   plan->offset = -1;
@@ -429,9 +455,10 @@ static int sweep_to(cli *c, const options *o, int64_t start) {
   return BUSCA_SWEEP_EXIT_OK;
 }
 
-/* -o FILE: locks FILE.partial, plans the resume and opens the stream. */
-static int open_output(const options *o, const busca_scenario *sc, int64_t total, cli *c,
-                       busca_resume_plan *plan) {
+/* -o FILE: locks FILE.partial, plans the resume and opens the stream.
+ * `expected` gives row k of the table; a shard file's rows end in suffix. */
+static int open_output(const options *o, busca_resume_row_fn expected, void *user,
+                       const char *suffix, int64_t total, cli *c, busca_resume_plan *plan) {
   busca_diag d;
   busca_diag_clear(&d);
   if (!(c->res = busca_resume_begin(o->output, &d))) {
@@ -439,7 +466,9 @@ static int open_output(const options *o, const busca_scenario *sc, int64_t total
     return 0;
   }
   const char *partial = busca_resume_partial(c->res);
-  if (!plan_resume(o, sc, c->res, total, plan) || !(c->out = busca_resume_open(c->res, plan, &d))) {
+  if ((*suffix && busca_resume_set_suffix(c->res, CLI_SHARD_COLUMNS, suffix, &d) != BUSCA_OK) ||
+      !plan_resume(o, expected, user, c->res, total, plan) ||
+      !(c->out = busca_resume_open(c->res, plan, &d))) {
     if (d.message[0]) report("%s", d.message);
     busca_resume_end(c->res);
     c->res = NULL;
@@ -452,14 +481,135 @@ static int open_output(const options *o, const busca_scenario *sc, int64_t total
   return 1;
 }
 
+/* Shards and mpirun (cli_dist.h) --------------------------------------- */
+
+typedef struct shard_rows {
+  const busca_scenario *sc;
+  int64_t shard, shards;
+} shard_rows;
+
+/* Row k of a shard file: realisation shard + k * shards. */
+static busca_status expected_shard_row(void *user, int64_t k, busca_csv_row *row,
+                                       busca_params *p, busca_diag *d) {
+  const shard_rows *s = user;
+  return expected_row((void *)s->sc, s->shard + k * s->shards, row, p, d);
+}
+
+/* What emit and progress get: the row writer first. */
+typedef struct exec_user {
+  cli_dist_out out;
+  cli *c;
+} exec_user;
+
+static void exec_progress(void *user, int64_t done, int64_t total, double done_cost,
+                          double total_cost, double elapsed) {
+  (void)done_cost;
+  (void)total_cost;
+  on_progress(((exec_user *)user)->c, done, total, elapsed);
+}
+
+/* The CSV header + suffix + newline on fp; 0 or -1. */
+static int write_header_suffix(FILE *fp, const char *suffix) {
+  char header[8192];
+  if (busca_csv_header_format(header, sizeof header) >= sizeof header) return -1;
+  return fputs(header, fp) < 0 || fputs(suffix, fp) < 0 || fputc('\n', fp) == EOF ||
+                 fflush(fp) != 0
+             ? -1
+             : 0;
+}
+
+/* The grid through an executor of busca_exec.h: the MPI ranks when mpirun
+ * started this process (rank 0 alone writes; the others create no file),
+ * otherwise this process; --shard runs its sequence only. */
+static int sweep_exec(const options *o, const busca_scenario *sc) {
+  int mpi = busca_exec_mpi_launched(), rank = mpi ? busca_exec_mpi_rank() : 0;
+  int64_t total = (int64_t)busca_scenario_points(sc) * sc->base.trials;
+  int64_t len = cli_dist_sequence_length(total, o->shard, o->shards);
+  char suffix[96] = "";
+  if (o->sharded) cli_dist_row_suffix(suffix, sizeof suffix, o->shard, o->shards, total);
+  shard_rows sr = {sc, o->shard, o->shards};
+  cli c = {sc, stdout, NULL, "stdout", 0, 0, 0};
+  busca_resume_plan plan = {0, -1};
+  busca_status setup = BUSCA_OK;
+  if (rank == 0) {
+    if (o->output) {
+      if (!open_output(o, expected_shard_row, &sr, suffix, len, &c, &plan))
+        setup = BUSCA_ERR_IO; /* reported */
+    } else if (write_header_suffix(stdout, o->sharded ? CLI_SHARD_COLUMNS : "") != 0) {
+      report("cannot write %s: %s", c.out_name, strerror(errno));
+      setup = BUSCA_ERR_IO;
+    }
+  }
+  busca_diag d;
+  busca_diag_clear(&d);
+  if (mpi) {
+    busca_status agreed = busca_exec_mpi_setup(setup, &d);
+    if (agreed != BUSCA_OK) {
+      if (rank == 0 && setup == BUSCA_OK) report("%s", d.message);
+      busca_resume_end(c.res);
+      return BUSCA_SWEEP_EXIT_FAILURE;
+    }
+  } else if (setup != BUSCA_OK) {
+    return BUSCA_SWEEP_EXIT_FAILURE;
+  }
+  busca_grid grid;
+  cli_dist_ca_grid(sc, &grid);
+  exec_user eu = {{c.out, c.out_name, suffix}, &c};
+  busca_exec_def def;
+  memset(&def, 0, sizeof def);
+  def.grid = &grid;
+  def.start = plan.start;
+  def.shard = o->shard;
+  def.shards = o->shards;
+  def.jobs = o->threads;
+  def.user = &eu;
+  def.emit = cli_dist_emit;
+  def.progress_interval = 0.25;
+  def.cancel = &cli_stop_signal;
+  c.start = plan.start;
+  c.show_progress = rank == 0 && !o->quiet && isatty(STDERR_FILENO);
+  if (c.show_progress) def.progress = exec_progress;
+  busca_exec_summary sum;
+  cli_signals_catch();
+  busca_status st = mpi ? busca_exec_mpi(&def, &sum, &d) : cli_dist_run_serial(&def, &sum, &d);
+  cli_signals_restore();
+  if (rank != 0) return st == BUSCA_OK ? BUSCA_SWEEP_EXIT_OK : BUSCA_SWEEP_EXIT_FAILURE;
+  if (c.progress_shown) fputc('\n', stderr);
+  const char *partial = c.res ? busca_resume_partial(c.res) : NULL;
+  if (st == BUSCA_ERR_INTERRUPTED) {
+    busca_sweep_summary s = {sum.total, sum.next, sum.delivered, sum.jobs, sum.elapsed};
+    int rc = interrupted(partial, &s);
+    busca_resume_end(c.res);
+    return rc;
+  }
+  if (st != BUSCA_OK) {
+    report("%s", d.message[0] ? d.message : busca_status_str(st));
+    busca_resume_end(c.res);
+    return BUSCA_SWEEP_EXIT_FAILURE;
+  }
+  if (c.res && busca_resume_finish(c.res, &d) != BUSCA_OK) {
+    report("%s", d.message);
+    return BUSCA_SWEEP_EXIT_FAILURE;
+  }
+  if (!o->quiet)
+    report("%lld realisation%s%s%s in %.1f s on %d %s%s%s", (long long)sum.delivered,
+           sum.delivered == 1 ? "" : "s", plan.start ? " (resumed)" : "",
+           o->output ? "" : " done", sum.elapsed, sum.jobs,
+           mpi ? (sum.jobs == 1 ? "MPI rank" : "MPI ranks") : (sum.jobs == 1 ? "thread" : "threads"),
+           o->output ? ", written to " : "", o->output ? o->output : "");
+  return BUSCA_SWEEP_EXIT_OK;
+}
+
 static int sweep_scenario(const options *o, const busca_scenario *sc) {
   if (!check_points(sc)) return BUSCA_SWEEP_EXIT_FAILURE;
-  if (o->dry_run) return dry_run(sc);
+  if (o->dry_run) return busca_exec_mpi_rank() == 0 ? dry_run(sc) : BUSCA_SWEEP_EXIT_OK;
+  if (o->sharded || busca_exec_mpi_launched()) return sweep_exec(o, sc);
   int64_t total = (int64_t)busca_scenario_points(sc) * sc->base.trials;
   cli c = {sc, stdout, NULL, "stdout", 0, 0, 0};
   busca_resume_plan plan = {0, -1};
   if (o->output) {
-    if (!open_output(o, sc, total, &c, &plan)) return BUSCA_SWEEP_EXIT_FAILURE;
+    if (!open_output(o, expected_row, (void *)sc, "", total, &c, &plan))
+      return BUSCA_SWEEP_EXIT_FAILURE;
   } else if (busca_csv_write_header(c.out) != BUSCA_OK || fflush(c.out) != 0) {
     report("cannot write %s: %s", c.out_name, strerror(errno));
     return BUSCA_SWEEP_EXIT_FAILURE;

@@ -118,10 +118,14 @@ static busca_status mpi_failed(busca_diag *diag, int code, const char *what) {
   return busca_diag_set(diag, BUSCA_ERR_IO, "MPI %s failed: %s", what, text);
 }
 
-/* Sleeps a little longer on each idle round, up to 1 ms. */
+/* How long an idle round waits: a little longer each round, up to 2 ms
+ * (a rank has its next realisation queued, so this latency costs nothing). */
+static long idle_ns(int rounds) {
+  return rounds < 5 ? 50000L : rounds < 20 ? 500000L : 2000000L;
+}
+
 static void idle(int *rounds) {
-  long ns = *rounds < 10 ? 20000L : *rounds < 100 ? 200000L : 1000000L;
-  struct timespec ts = {0, ns};
+  struct timespec ts = {0, idle_ns(*rounds)};
   nanosleep(&ts, NULL);
   (*rounds)++;
 }
@@ -273,6 +277,7 @@ typedef struct master {
   int64_t start, len; /* sequence indices start..len-1 */
   slot *slots;        /* index i - start */
   pthread_mutex_t lock;
+  pthread_cond_t wake; /* rank 0's thread stored a result */
   int64_t next;       /* next sequence index to hand out */
   int halt;           /* nothing more is handed out */
   int local_running;
@@ -308,6 +313,7 @@ static void *local_thread(void *arg) {
     int64_t i = take(m);
     if (i < 0) {
       m->local_running = 0;
+      pthread_cond_signal(&m->wake);
       pthread_mutex_unlock(&m->lock);
       return NULL;
     }
@@ -317,6 +323,7 @@ static void *local_thread(void *arg) {
     busca_status st = compute(m->def->grid, seq_to_r(m, i), &row, &d);
     pthread_mutex_lock(&m->lock);
     store(m, i, 0, st, row, d.message);
+    pthread_cond_signal(&m->wake);
     pthread_mutex_unlock(&m->lock);
   }
 }
@@ -411,6 +418,7 @@ static busca_status run_master(const busca_exec_def *def, int size, busca_exec_s
     if (i < m.start) done_cost += c;
   }
   pthread_mutex_init(&m.lock, NULL);
+  pthread_cond_init(&m.wake, NULL);
   pthread_t th;
   m.local_running = 1;
   if (pthread_create(&th, NULL, local_thread, &m) != 0) m.local_running = 0;
@@ -525,10 +533,26 @@ static busca_status run_master(const busca_exec_def *def, int size, busca_exec_s
     pthread_mutex_lock(&m.lock);
     int local = m.local_running;
     int more = !m.halt && m.next < m.len;
+    if (local || in_flight || (more && result == BUSCA_OK)) {
+      if (!busy) {
+        /* wait for rank 0's thread (signalled), or poll the other ranks again */
+        int ready = result == BUSCA_OK && !first.message[0] && emitted < m.len &&
+                    m.slots[emitted - m.start].done;
+        if (!ready) {
+          struct timespec ts;
+          clock_gettime(CLOCK_REALTIME, &ts);
+          long ns = ts.tv_nsec + (in_flight ? idle_ns(rounds) : 50000000L);
+          ts.tv_sec += ns / 1000000000L;
+          ts.tv_nsec = ns % 1000000000L;
+          pthread_cond_timedwait(&m.wake, &m.lock, &ts);
+        }
+        rounds++;
+      } else {
+        rounds = 0;
+      }
+    }
     pthread_mutex_unlock(&m.lock);
     if (!local && in_flight == 0 && (!more || result != BUSCA_OK)) break;
-    if (!busy) idle(&rounds);
-    else rounds = 0;
   }
   if (thread_started) pthread_join(th, NULL);
   /* Tell every rank to stop (also after a failure, so that all return). */
@@ -538,6 +562,7 @@ static busca_status run_master(const busca_exec_def *def, int size, busca_exec_s
     if (rc != MPI_SUCCESS && result == BUSCA_OK) result = mpi_failed(diag, rc, "send");
   }
   sum->elapsed = now_seconds() - t0;
+  pthread_cond_destroy(&m.wake);
   pthread_mutex_destroy(&m.lock);
   free_slots(&m);
   free(outstanding);

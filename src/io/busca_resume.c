@@ -32,6 +32,9 @@ struct busca_resume {
   char *path;           /* as given */
   char *target;         /* path after symlinks */
   char *partial;        /* target + ".partial" */
+  char *header_suffix;  /* busca_resume_set_suffix, or NULL */
+  char *row_suffix;
+  size_t suffix_fields; /* columns the suffix adds */
 };
 
 enum { ROW_MAX = 1 << 16, HEADER_MAX = 8192 };
@@ -51,7 +54,8 @@ int busca_resume_is_identity_column(const char *name) {
 /* The row the run writes at realisation r, with empty observables, parsed
  * into fields by a memory reader over buf (caller closes it). */
 static busca_csv_reader *expected_row(busca_resume_row_fn expected, void *user, int64_t r,
-                                      char *buf, size_t size, busca_diag *d) {
+                                      const char *suffix, char *buf, size_t size,
+                                      busca_diag *d) {
   busca_params p;
   busca_observables obs;
   memset(&obs, 0, sizeof obs);
@@ -60,6 +64,11 @@ static busca_csv_reader *expected_row(busca_resume_row_fn expected, void *user, 
   row.params = &p;
   row.obs = &obs;
   size_t len = busca_csv_row_format(&row, buf, size);
+  if (suffix && len < size) {
+    size_t n = strlen(suffix);
+    if (len + n < size) memcpy(buf + len, suffix, n + 1);
+    len += n;
+  }
   if (len >= size) {
     busca_diag_set(d, BUSCA_ERR_RANGE, "row %lld is longer than %zu bytes", (long long)r, size);
     return NULL;
@@ -106,8 +115,10 @@ static void header_free(header_info *h) {
   free(h->identity);
 }
 
-/* Reads the header record of r into h; 0 on failure. */
-static int header_read(busca_csv_reader *r, header_info *h, busca_diag *d) {
+/* Reads the header record of r into h; 0 on failure. The last
+ * `suffix_fields` columns (busca_resume_set_suffix) are identity columns. */
+static int header_read(busca_csv_reader *r, size_t suffix_fields, header_info *h,
+                       busca_diag *d) {
   int eof = 1;
   memset(h, 0, sizeof *h);
   if (busca_csv_reader_next(r, &eof, d) != BUSCA_OK || eof) {
@@ -119,7 +130,8 @@ static int header_read(busca_csv_reader *r, header_info *h, busca_diag *d) {
   h->names = calloc(h->columns, sizeof *h->names);
   int ok = h->identity && h->names;
   for (size_t c = 0; ok && c < h->columns; c++) {
-    h->identity[c] = (unsigned char)busca_resume_is_identity_column(busca_csv_reader_field(r, c));
+    h->identity[c] = (unsigned char)(busca_resume_is_identity_column(busca_csv_reader_field(r, c)) ||
+                                     c + suffix_fields >= h->columns);
     h->names[c] = strdup(busca_csv_reader_field(r, c));
     ok = h->names[c] != NULL;
   }
@@ -128,8 +140,10 @@ static int header_read(busca_csv_reader *r, header_info *h, busca_diag *d) {
 }
 
 /* Checks rows 0..rows-1 of the file against the callback's rows. */
-static busca_status verify_rows(const char *data, size_t size, const char *name, int64_t rows,
-                                busca_resume_row_fn expected, void *user, busca_diag *diag) {
+static busca_status verify_rows(const busca_resume *res, const char *data, size_t size,
+                                int64_t rows, busca_resume_row_fn expected, void *user,
+                                busca_diag *diag) {
+  const char *name = res->partial;
   busca_diag d;
   busca_diag_clear(&d);
   busca_csv_reader *r = busca_csv_reader_open_memory(data, size, name, &d);
@@ -137,7 +151,7 @@ static busca_status verify_rows(const char *data, size_t size, const char *name,
   header_info h;
   char *buf = malloc(ROW_MAX);
   char why[640] = "";
-  int ok = buf && header_read(r, &h, &d);
+  int ok = buf && header_read(r, res->row_suffix ? res->suffix_fields : 0, &h, &d);
   if (!ok) snprintf(why, sizeof why, "%s", buf ? d.message : "out of memory");
   for (int64_t k = 0; ok && k < rows; k++) {
     int eof = 1;
@@ -146,7 +160,7 @@ static busca_status verify_rows(const char *data, size_t size, const char *name,
       ok = 0;
       break;
     }
-    busca_csv_reader *e = expected_row(expected, user, k, buf, ROW_MAX, &d);
+    busca_csv_reader *e = expected_row(expected, user, k, res->row_suffix, buf, ROW_MAX, &d);
     if (!e) {
       snprintf(why, sizeof why, "row %lld: %s", (long long)k + 1, d.message);
       ok = 0;
@@ -181,6 +195,8 @@ static void resume_free(busca_resume *r) {
   free(r->path);
   free(r->target);
   free(r->partial);
+  free(r->header_suffix);
+  free(r->row_suffix);
   free(r);
 }
 
@@ -271,6 +287,31 @@ const char *busca_resume_partial(const busca_resume *r) { return r->partial; }
 
 int busca_resume_found(const busca_resume *r) { return r->found; }
 
+busca_status busca_resume_set_suffix(busca_resume *r, const char *header_suffix,
+                                     const char *row_suffix, busca_diag *diag) {
+  free(r->header_suffix);
+  free(r->row_suffix);
+  r->header_suffix = r->row_suffix = NULL;
+  r->suffix_fields = 0;
+  if (!header_suffix || !*header_suffix) return BUSCA_OK;
+  r->header_suffix = concat(header_suffix, "");
+  r->row_suffix = concat(row_suffix ? row_suffix : "", "");
+  if (!r->header_suffix || !r->row_suffix)
+    return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory");
+  for (const char *c = header_suffix; *c; c++) r->suffix_fields += *c == ',';
+  return BUSCA_OK;
+}
+
+/* The header line the run writes (with the suffix), plus "\n". */
+static busca_status write_header(const busca_resume *r, FILE *fp) {
+  if (!r->header_suffix) return busca_csv_write_header(fp);
+  char header[HEADER_MAX];
+  if (busca_csv_header_format(header, sizeof header) >= sizeof header) return BUSCA_ERR_RANGE;
+  if (fputs(header, fp) == EOF || fputs(r->header_suffix, fp) == EOF || fputc('\n', fp) == EOF)
+    return BUSCA_ERR_IO;
+  return BUSCA_OK;
+}
+
 /* Planning, writing, finishing ------------------------------------------------ */
 
 /* Plans from the mapped contents of the locked file. */
@@ -278,8 +319,11 @@ static busca_status plan_mapped(busca_resume *r, const char *data, size_t size, 
                                 busca_resume_row_fn expected, void *user,
                                 busca_resume_plan *plan, busca_diag *diag) {
   char header[HEADER_MAX];
-  if (busca_csv_header_format(header, sizeof header) >= sizeof header)
+  size_t hl = busca_csv_header_format(header, sizeof header);
+  if (hl >= sizeof header ||
+      (r->header_suffix && hl + strlen(r->header_suffix) >= sizeof header))
     return busca_diag_set(diag, BUSCA_ERR_RANGE, "CSV header longer than %d bytes", HEADER_MAX);
+  if (r->header_suffix) memcpy(header + hl, r->header_suffix, strlen(r->header_suffix) + 1);
   int64_t rows = 0, off = 0;
   busca_status st = busca_csv_scan_complete_rows_memory(data, size, r->partial, header, &rows,
                                                         &off, diag);
@@ -288,7 +332,7 @@ static busca_status plan_mapped(busca_resume *r, const char *data, size_t size, 
   if (rows > total)
     return busca_diag_set(diag, BUSCA_ERR_PARSE, "it has %lld rows, the scenario %lld realisations",
                           (long long)rows, (long long)total);
-  st = verify_rows(data, size, r->partial, rows, expected, user, diag);
+  st = verify_rows(r, data, size, rows, expected, user, diag);
   if (st != BUSCA_OK) return st;
   plan->start = rows;
   plan->offset = off;
@@ -323,7 +367,7 @@ FILE *busca_resume_open(busca_resume *r, const busca_resume_plan *plan, busca_di
     r->direct = busca_atomic_open(r->path, diag);
     if (!r->direct) return NULL;
     r->fp = busca_atomic_file(r->direct);
-    if (busca_csv_write_header(r->fp) != BUSCA_OK || fflush(r->fp) != 0) {
+    if (write_header(r, r->fp) != BUSCA_OK || fflush(r->fp) != 0) {
       int e = busca_atomic_errno(r->direct);
       busca_diag_set(diag, BUSCA_ERR_IO, "cannot write '%s': %s", r->path,
                      strerror(e ? e : EIO));
@@ -341,7 +385,7 @@ FILE *busca_resume_open(busca_resume *r, const busca_resume_plan *plan, busca_di
     busca_diag_set(diag, BUSCA_ERR_IO, "cannot open %s: %s", r->partial, strerror(errno));
     return NULL;
   }
-  if (keep == 0 && (busca_csv_write_header(r->fp) != BUSCA_OK || fflush(r->fp) != 0)) {
+  if (keep == 0 && (write_header(r, r->fp) != BUSCA_OK || fflush(r->fp) != 0)) {
     busca_diag_set(diag, BUSCA_ERR_IO, "cannot write %s: %s", r->partial, strerror(errno));
     return NULL;
   }

@@ -70,6 +70,13 @@ const char *busca_resume_partial(const busca_resume *r);
 /* 1 when TARGET.partial existed with some content before this run. */
 int busca_resume_found(const busca_resume *r);
 
+/* Extra trailing columns (a shard file's ",shard,realisations"): the
+ * header the run writes and expects is the CSV header + header_suffix, and
+ * every row ends in row_suffix (",1/4,300"), which a kept row must match
+ * too. Call before planning; NULL or "" = none. */
+busca_status busca_resume_set_suffix(busca_resume *r, const char *header_suffix,
+                                     const char *row_suffix, busca_diag *diag);
+
 /* Plans the resume of a table of `total` realisations. An empty file, one
  * holding only part of the header, or a direct output gives start 0 and
  * offset -1. Kept rows that all match give their count and the offset

@@ -58,11 +58,14 @@ endforeach()
 
 # Beyond one machine (issue 6.4): resume after kill -9 at random moments,
 # shards + busca merge, busca sweep under mpirun (77 = skipped: no MPI).
-set(BUSCA_DIST_CASES merge merge_errors sigkill)
+set(BUSCA_DIST_CASES merge merge_errors shards sigkill)
+if(BUSCA_HAVE_MPI)
+  list(APPEND BUSCA_DIST_CASES mpi mpi_sigkill)
+endif()
 foreach(case IN LISTS BUSCA_DIST_CASES)
   add_test(NAME dist_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/dist_test.sh ${case} $<TARGET_FILE:busca>
-                   ${CMAKE_SOURCE_DIR} "${MPIEXEC_EXECUTABLE}")
+                   ${CMAKE_SOURCE_DIR} "$<$<BOOL:${BUSCA_HAVE_MPI}>:${MPIEXEC_EXECUTABLE}>")
   set_tests_properties(dist_${case} PROPERTIES LABELS "cli;dist" SKIP_RETURN_CODE 77 TIMEOUT 600
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()

@@ -10,9 +10,9 @@ SRC=$3
 MPIEXEC=${4:-}
 . "$SRC/tests/cli/lib.sh"
 
-# A CA grid of 10 points x 30 trials that takes a few seconds.
+# A CA grid of 10 points x 20 trials that takes a few seconds.
 cat >grid.xml <<'XML'
-<busca-scenario name="dist" seed="3" trials="30">
+<busca-scenario name="dist" seed="3" trials="20">
   <param key="cells" value="800"/>
   <param key="transient" value="1000"/>
   <param key="steps" value="3000"/>
@@ -99,6 +99,129 @@ merge_errors)
   ls out.csv.tmp.* >/dev/null 2>&1 && fail "temporary files left"
   EXPECT_RC=2 expect_error "no shard files given" "$B" merge -o out.csv
   EXPECT_RC=2 expect_error "unknown option '--bogus'" "$B" merge --bogus p-0.csv
+  ;;
+shards)
+  # busca sweep --shard I/N for every I, merged: the unsharded bytes
+  "$B" sweep small.xml --threads 1 -q -o ref.csv || fail "reference sweep"
+  for n in 1 3 4 20; do
+    rm -f part-*.csv
+    i=0
+    while [ $i -lt $n ]; do
+      "$B" sweep small.xml --shard $i/$n -q -o part-$i.csv || fail "shard $i/$n"
+      i=$((i + 1))
+    done
+    [ "$(head -1 part-0.csv)" = "$(head -1 ref.csv),shard,realisations" ] || fail "shard header"
+    [ "$(sed -n 2p part-0.csv | awk -F, '{ print $(NF - 1) "," $NF }')" = "0/$n,18" ] ||
+      fail "shard columns: $(sed -n 2p part-0.csv)"
+    "$B" merge -q part-*.csv -o merged.csv || fail "merge of $n shards"
+    cmp merged.csv ref.csv || fail "$n shards merged differ from the unsharded run"
+    echo "ok: busca sweep --shard I/$n, merged: the unsharded bytes"
+  done
+  # a shard to stdout is the same shard file
+  "$B" sweep small.xml --shard 2/4 -q >stdout.csv || fail "shard to stdout"
+  "$B" sweep small.xml --shard 2/4 -q -o part.csv || fail "shard 2/4"
+  cmp stdout.csv part.csv || fail "shard to stdout differs"
+  # a killed shard resumes; a .partial of another shard is not extended
+  "$B" sweep grid.xml --threads 1 -q -o gref.csv || fail "grid reference"
+  "$B" sweep grid.xml --shard 1/2 -q -o g1.csv &
+  pid=$!
+  sleep 1.5
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  [ -f g1.csv.partial ] && echo "killed shard 1/2 kept $(($(wc -l <g1.csv.partial) - 1)) rows"
+  "$B" sweep grid.xml --shard 1/2 -o g1.csv 2>err.txt || fail "shard rerun: $(cat err.txt)"
+  cat err.txt
+  "$B" sweep grid.xml --shard 0/2 -q -o g0.csv || fail "shard 0/2"
+  "$B" merge -q g0.csv g1.csv -o gm.csv || fail "merge grid shards"
+  cmp gm.csv gref.csv || fail "killed, resumed shard merged differs"
+  echo "ok: a killed shard resumes, merged: the unsharded bytes"
+  sed '$d' part.csv | sed '$d' >other.csv.partial
+  "$B" sweep small.xml --shard 1/4 -o other.csv 2>err.txt || fail "shard over another shard's partial"
+  grep -q "is not a partial run of this scenario" err.txt || fail "no warning: $(cat err.txt)"
+  "$B" sweep small.xml --shard 1/4 -q -o want.csv
+  cmp other.csv want.csv || fail "shard 1/4 extended shard 2/4's rows"
+  echo "ok: $(head -1 err.txt)"
+  EXPECT_RC=2 expect_error "bad value '4/4' for --shard: allowed is I/N with 0 <= I < N" "$B" sweep small.xml --shard 4/4
+  EXPECT_RC=2 expect_error "bad value '1/0' for --shard" "$B" sweep small.xml --shard 1/0
+  EXPECT_RC=2 expect_error "bad value 'x' for --shard" "$B" sweep small.xml --shard x
+  ;;
+mpi)
+  [ -n "$MPIEXEC" ] || { echo "skip: busca built without MPI"; exit 77; }
+  MPI="$MPIEXEC --oversubscribe --bind-to none"
+  "$B" sweep grid.xml --threads 1 -q -o ref.csv || fail "reference sweep"
+  for n in 2 4; do
+    mkdir run$n
+    (cd run$n && $MPI -n $n "$B" sweep ../grid.xml -o out.csv 2>err.txt) ||
+      fail "mpirun -n $n: $(cat run$n/err.txt)"
+    cmp run$n/out.csv ref.csv || fail "mpirun -n $n differs from --threads 1"
+    [ "$(ls run$n)" = "err.txt
+out.csv" ] || fail "mpirun -n $n left other files: $(ls run$n)"
+    [ "$(wc -l <run$n/err.txt)" -eq 1 ] || fail "mpirun -n $n printed: $(cat run$n/err.txt)"
+    echo "ok: mpirun -n $n gives the --threads 1 bytes: $(cat run$n/err.txt)"
+  done
+  # stdout: only rank 0 writes
+  $MPI -n 3 "$B" sweep small.xml -q >stdout.csv || fail "mpirun to stdout"
+  "$B" sweep small.xml --threads 1 -q -o small.csv
+  cmp stdout.csv small.csv || fail "mpirun to stdout differs"
+  # a shard under mpirun is the same shard
+  $MPI -n 2 "$B" sweep small.xml --shard 1/4 -q -o mshard.csv || fail "mpirun --shard"
+  "$B" sweep small.xml --shard 1/4 -q -o shard.csv
+  cmp mshard.csv shard.csv || fail "mpirun --shard 1/4 differs"
+  echo "ok: mpirun to stdout, and with --shard"
+  # rank 0's output is in use: every rank ends, one line names the holder
+  "$B" sweep grid.xml --threads 1 -q -o busy.csv 2>holder.txt &
+  holder=$!
+  sleep 0.5
+  $MPI -n 2 "$B" sweep small.xml -o busy.csv >out.txt 2>err.txt
+  rc=$?
+  kill $holder 2>/dev/null
+  wait $holder 2>/dev/null
+  [ $rc -ne 0 ] || fail "mpirun on an output in use succeeded"
+  grep -q "busy.csv.partial is in use by process $holder" err.txt || fail "no holder named: $(cat err.txt)"
+  echo "ok: output in use: $(grep busca err.txt)"
+  # a failing realisation on some rank: rank 0 prints its one-line error
+  # (dry-run only checks; a bad point is caught before MPI starts)
+  $MPI -n 2 "$B" sweep small.xml --dry-run >dry.txt 2>err.txt || fail "mpirun --dry-run"
+  [ "$(wc -l <dry.txt)" -eq 1 ] || fail "dry-run printed by several ranks: $(cat dry.txt)"
+  ;;
+mpi_sigkill)
+  # kill -9 one rank of mpirun -n 2 at a random moment (OpenMPI ends the
+  # job), rerun under mpirun: the bytes of an uninterrupted run
+  [ -n "$MPIEXEC" ] || { echo "skip: busca built without MPI"; exit 77; }
+  MPI="$MPIEXEC --oversubscribe --bind-to none"
+  t0=$(now_ms)
+  "$B" sweep grid.xml --threads 2 -q -o ref.csv || fail "reference sweep"
+  t=$(($(now_ms) - t0))
+  seed=${BUSCA_TEST_SEED:-$(($(date +%s) % 100000))}
+  echo "reference: $t ms; random delays from seed $seed (BUSCA_TEST_SEED reproduces them)"
+  for frac in $(awk -v s="$seed" 'BEGIN { srand(s); for (i = 0; i < 2; i++) printf "%.3f ", 0.2 + 0.6 * rand() }'); do
+    for victim in 0 1; do
+      rm -f out.csv out.csv.partial
+      $MPI -n 2 "$B" sweep grid.xml -q -o out.csv >/dev/null 2>err.txt &
+      mp=$!
+      # the ranks are mpirun's children; wait until both run
+      k=0
+      while [ "$(pgrep -P $mp | wc -l)" -lt 2 ] && [ $k -lt 200 ]; do sleep 0.05; k=$((k + 1)); done
+      delay=$(awk -v f="$frac" -v t="$t" 'BEGIN { printf "%.3f", f * t / 1000 + 1 }')
+      sleep "$delay"
+      pid=
+      for c in $(pgrep -P $mp); do
+        tr '\0' '\n' </proc/$c/environ 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$victim" && pid=$c
+      done
+      [ -n "$pid" ] && kill -9 "$pid"
+      wait $mp
+      rc=$?
+      kept=none
+      if [ -f out.csv.partial ]; then
+        is_prefix out.csv.partial ref.csv
+        kept="$(($(wc -l <out.csv.partial) - 1)) rows"
+      fi
+      echo "rank $victim killed after $delay s (mpirun exit $rc), out.csv.partial: $kept"
+      $MPI -n 2 "$B" sweep grid.xml -q -o out.csv 2>err.txt || fail "rerun: $(cat err.txt)"
+      cmp out.csv ref.csv || fail "resumed MPI output differs from an uninterrupted run"
+      echo "ok: rerun under mpirun gives the uninterrupted bytes"
+    done
+  done
   ;;
 sigkill)
   # kill -9 a sweep writing -o FILE at random moments, rerun: the same bytes

@@ -6,9 +6,10 @@ set(BUSCA_SWEEP_CASES
 # the command's source is compiled in: the cases run `busca sweep` in process
 add_executable(test_sweep ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_sweep.c
                           ${PROJECT_SOURCE_DIR}/src/cli/cli_sweep.c
-                          ${PROJECT_SOURCE_DIR}/src/cli/cli_common.c)
+                          ${PROJECT_SOURCE_DIR}/src/cli/cli_common.c
+                          ${PROJECT_SOURCE_DIR}/src/cli/cli_dist.c)
 target_include_directories(test_sweep PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
-target_link_libraries(test_sweep busca_io)
+target_link_libraries(test_sweep busca_io busca_exec_mpi)
 foreach(case IN LISTS BUSCA_SWEEP_CASES)
   add_test(NAME sweep_${case} COMMAND test_sweep ${case})
 endforeach()
