@@ -10,12 +10,13 @@ SRC=$3
 MPIEXEC=${4:-}
 . "$SRC/tests/cli/lib.sh"
 
-# A CA grid of 10 points x 20 trials that takes a few seconds.
+# A CA grid of 10 points x 20 trials that takes a few seconds (a minute
+# under ASan).
 cat >grid.xml <<'XML'
 <busca-scenario name="dist" seed="3" trials="20">
-  <param key="cells" value="800"/>
-  <param key="transient" value="1000"/>
-  <param key="steps" value="3000"/>
+  <param key="cells" value="400"/>
+  <param key="transient" value="500"/>
+  <param key="steps" value="2000"/>
   <sweep key="density" values="0.1 0.2 0.35 0.5 0.7"/>
   <sweep key="alpha" values="0.001 0.1"/>
 </busca-scenario>
@@ -147,7 +148,8 @@ shards)
   ;;
 mpi)
   [ -n "$MPIEXEC" ] || { echo "skip: busca built without MPI"; exit 77; }
-  MPI="$MPIEXEC --oversubscribe --bind-to none"
+  # OpenMPI's own allocations are never freed: no leak checks under mpirun
+  MPI="env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
   "$B" sweep grid.xml --threads 1 -q -o ref.csv || fail "reference sweep"
   for n in 2 4; do
     mkdir run$n
@@ -182,13 +184,15 @@ out.csv" ] || fail "mpirun -n $n left other files: $(ls run$n)"
   # a failing realisation on some rank: rank 0 prints its one-line error
   # (dry-run only checks; a bad point is caught before MPI starts)
   $MPI -n 2 "$B" sweep small.xml --dry-run >dry.txt 2>err.txt || fail "mpirun --dry-run"
-  [ "$(wc -l <dry.txt)" -eq 1 ] || fail "dry-run printed by several ranks: $(cat dry.txt)"
+  "$B" sweep small.xml --dry-run >dry1.txt || fail "--dry-run"
+  cmp dry.txt dry1.txt || fail "dry-run under mpirun printed: $(cat dry.txt)"
   ;;
 mpi_sigkill)
   # kill -9 one rank of mpirun -n 2 at a random moment (OpenMPI ends the
   # job), rerun under mpirun: the bytes of an uninterrupted run
   [ -n "$MPIEXEC" ] || { echo "skip: busca built without MPI"; exit 77; }
-  MPI="$MPIEXEC --oversubscribe --bind-to none"
+  # OpenMPI's own allocations are never freed: no leak checks under mpirun
+  MPI="env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
   t0=$(now_ms)
   "$B" sweep grid.xml --threads 2 -q -o ref.csv || fail "reference sweep"
   t=$(($(now_ms) - t0))
