@@ -60,7 +60,7 @@ endforeach()
 # shards + busca merge, busca sweep under mpirun (77 = skipped: no MPI).
 set(BUSCA_DIST_CASES merge merge_errors shards sigkill)
 if(BUSCA_HAVE_MPI)
-  list(APPEND BUSCA_DIST_CASES mpi mpi_sigkill)
+  list(APPEND BUSCA_DIST_CASES mpi mpi_sigkill mpi_sumo)
 endif()
 foreach(case IN LISTS BUSCA_DIST_CASES)
   add_test(NAME dist_${case}

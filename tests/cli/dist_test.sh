@@ -187,6 +187,31 @@ out.csv" ] || fail "mpirun -n $n left other files: $(ls run$n)"
   "$B" sweep small.xml --dry-run >dry1.txt || fail "--dry-run"
   cmp dry.txt dry1.txt || fail "dry-run under mpirun printed: $(cat dry.txt)"
   ;;
+mpi_sumo)
+  # a mixed CA + SUMO grid: mpirun -n 2 and shards give the --jobs 1 bytes
+  [ -n "$MPIEXEC" ] || { echo "skip: busca built without MPI"; exit 77; }
+  [ -x "$(dirname "$B")/busca-sumo" ] || { echo "skip: busca built without SUMO"; exit 77; }
+  MPI="env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
+  cat >mix.xml <<'XML'
+<busca-scenario name="mix" seed="3" trials="2">
+  <param key="cells" value="100"/>
+  <param key="alpha" value="0.05"/>
+  <param key="transient" value="20"/>
+  <param key="steps" value="100"/>
+  <sweep key="model" values="ca Krauss IDM"/>
+  <sweep key="density" values="0.1 0.3"/>
+</busca-scenario>
+XML
+  "$B" sweep mix.xml --jobs 1 -q -o ref.csv || fail "mixed grid, --jobs 1"
+  $MPI -n 2 "$B" sweep mix.xml -o mpi.csv 2>err.txt || fail "mpirun -n 2: $(cat err.txt)"
+  cmp mpi.csv ref.csv || fail "mixed grid under mpirun -n 2 differs from --jobs 1"
+  echo "ok: mixed grid, mpirun -n 2 = --jobs 1: $(tail -1 err.txt)"
+  "$B" sweep mix.xml --shard 0/2 -q -o p0.csv || fail "shard 0/2"
+  $MPI -n 2 "$B" sweep mix.xml --shard 1/2 -q -o p1.csv || fail "shard 1/2 under mpirun"
+  "$B" merge -q p0.csv p1.csv -o merged.csv || fail "merge"
+  cmp merged.csv ref.csv || fail "mixed grid shards merged differ"
+  echo "ok: mixed grid shards (one under mpirun) merged = --jobs 1"
+  ;;
 mpi_sigkill)
   # kill -9 one rank of mpirun -n 2 at a random moment (OpenMPI ends the
   # job), rerun under mpirun: the bytes of an uninterrupted run
