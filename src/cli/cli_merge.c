@@ -45,6 +45,7 @@ static void usage(void) {
       "                     -: stdout)\n"
       "  -q, --quiet        no summary on stderr\n"
       "  -h, --help         this text\n");
+  cli_print_exit_status(stdout);
 }
 
 /* A field of a line: [start, start + len). */
@@ -462,7 +463,7 @@ int cli_merge_main(int argc, char **argv) {
                (!bad && (v = cli_option(CMD, argc, argv, &i, "-o", &bad)))) {
       out = strcmp(v, "-") ? v : NULL;
     } else {
-      if (!bad) cli_error(CMD, "unknown option '%s' (see busca merge --help)", a);
+      if (!bad) cli_unknown_option(CMD, a);
       goto done;
     }
   }

@@ -21,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_sanity.h"
 #include "cli.h"
 #include "cli_spacetime.h"
 
@@ -127,6 +128,7 @@ static void usage(void) {
       "Progress (realisations done, ETA) is shown on stderr when it is a terminal.\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the current realisation, keeps\n"
       "FILE.partial and exits with 130 (143); run the same command to continue.\n");
+  cli_print_exit_status(stdout);
 }
 
 
@@ -282,6 +284,24 @@ static int check_points(sumo_opts *o) {
     return 0;
   }
   o->points = (size_t)busca_experiment_points(o->e);
+  /* refused: no vehicles; warned: a stop spacing that does not divide L... */
+  size_t warned = 0;
+  for (size_t k = 0; k < o->points; k++) {
+    char warn[512], where[512];
+    busca_diag_clear(&diag);
+    busca_status st = busca_params_sanity(busca_experiment_point(o->e, (int64_t)k),
+                                          o->state != NULL, warn, sizeof warn, &diag);
+    if (st != BUSCA_OK || (warn[0] && warned++ == 0)) {
+      busca_experiment_describe_point(o->e, (int64_t)k, where, sizeof where);
+      const char *text = st != BUSCA_OK ? diag.message : warn;
+      if (o->points > 1)
+        cli_error(CMD, "%s%s: point %zu%s: %s", st != BUSCA_OK ? "" : "warning: ",
+                  o->scenario ? o->scenario : "busca sumo", k, where, text);
+      else
+        cli_error(CMD, "%s%s", st != BUSCA_OK ? "" : "warning: ", text);
+      if (st != BUSCA_OK) return 0;
+    }
+  }
   o->first = *busca_experiment_point(o->e, 0);
   o->trials = o->first.trials;
   if (o->state && o->points > 1) {
@@ -316,7 +336,7 @@ static int scan_args(int argc, char **argv, sumo_opts *o) {
     if (argv[i][0] == '-') {
       if (takes_value(argv[i])) i++;
       else if (!is_flag_option(argv[i]) && !strchr(argv[i], '=')) {
-        cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
+        cli_unknown_option(CMD, argv[i]);
         return EXIT_USAGE;
       }
     } else if (o->scenario) {
@@ -351,7 +371,7 @@ static int parse(int argc, char **argv, sumo_opts *o) {
       if (bad) return EXIT_USAGE;
       continue;
     }
-    cli_error(CMD, "unknown option '%s' (see busca sumo --help)", argv[i]);
+    cli_unknown_option(CMD, argv[i]);
     return EXIT_USAGE;
   }
   if (o->out && !strcmp(o->out, "-")) o->out = NULL;
@@ -507,6 +527,13 @@ static int dry_run(const sumo_opts *o) {
          o->scenario ? o->scenario : "busca sumo", o->points, (int)o->trials,
          (long long)o->points * o->trials, sumo_steps, updates, seconds < 10 ? 1 : 0, seconds,
          o->gui ? "sumo-gui over TraCI is slower" : "libsumo");
+  /* every axis's values, in grid order (the last varies fastest) */
+  for (size_t a = 0; o->has_sc && a < o->sc.n_axes; a++) {
+    printf("%s: %zu value%s:", o->sc.axes[a].key, o->sc.axes[a].n_values,
+           o->sc.axes[a].n_values == 1 ? "" : "s");
+    for (size_t v = 0; v < o->sc.axes[a].n_values; v++) printf(" %s", o->sc.axes[a].values[v]);
+    putchar('\n');
+  }
   const char *home = getenv("SUMO_HOME");
   printf("SUMO_HOME=%s%s\n", home ? home : "", sumo_home_origin);
   return fflush(stdout) == 0 ? 0 : EXIT_FAILURE_RUN;

@@ -1,7 +1,8 @@
 # Command-line tests: the busca command as a user runs it (exit codes, one-
 # line errors, no half-written outputs, determinism, stored answers).
 set(BUSCA_CLI_CASES
-  help default_run scenario_run bad_values bad_files no_partial_output
+  help no_args default_run summary numbers did_you_mean exit_codes degenerate
+  scenario_run bad_values bad_files no_partial_output
   determinism state_run outputs spacetime sweep_threads regression full_bus bench_cases
   lockstep)
 foreach(case IN LISTS BUSCA_CLI_CASES)
@@ -69,3 +70,18 @@ foreach(case IN LISTS BUSCA_DIST_CASES)
   set_tests_properties(dist_${case} PROPERTIES LABELS "cli;dist" SKIP_RETURN_CODE 77 TIMEOUT 600
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+
+# The installed tool: cmake --install into a private prefix (binaries,
+# static libraries, headers, busca.pc, busca(1)) and a C program built with
+# pkg-config against it; cpack -G DEB's control fields and contents.
+# Not in sanitizer or fuzzing builds: their libraries need the sanitizer
+# runtime, which an embedding program built with plain pkg-config flags lacks.
+if(NOT BUSCA_SANITIZE AND NOT BUSCA_FUZZ)
+  foreach(case IN ITEMS tree deb)
+    add_test(NAME install_${case}
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${case} ${CMAKE_BINARY_DIR}
+                     ${CMAKE_SOURCE_DIR})
+    set_tests_properties(install_${case} PROPERTIES LABELS install SKIP_RETURN_CODE 77
+                         TIMEOUT 600)
+  endforeach()
+endif()
