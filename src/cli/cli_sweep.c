@@ -17,6 +17,7 @@
 #include "cli_sweep.h"
 
 #include "cli.h"
+#include "cli_shard.h"
 
 #include <errno.h>
 #include <signal.h>
@@ -29,6 +30,7 @@
 #include "busca_csv.h"
 #include "busca_sanity.h"
 #include "busca_exec.h"
+#include "busca_exec_mpi.h"
 #include "busca_experiment.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
@@ -43,6 +45,8 @@ typedef struct options {
   busca_override ov[BUSCA_EXPERIMENT_MAX_OVERRIDES]; /* parameter flags */
   size_t n_ov;
   int no_lockstep;    /* --lockstep no: one realisation at a time */
+  int64_t shard, shards; /* --shard I/N (default 0/1: the whole grid) */
+  int sharded;           /* --shard given: a shard file */
   int resume, quiet, help, dry_run;
 } options;
 
@@ -57,6 +61,9 @@ typedef struct cli {
   int progress_shown;
   int argc; /* the command line, for worker processes */
   char **argv;
+  int mpi, rank;      /* started by mpirun (busca_exec_mpi), this rank */
+  int64_t shard, shards;
+  char suffix[96];    /* a shard file's row suffix ",I/N,total", else "" */
 } cli;
 
 static void report(const char *fmt, ...)
@@ -81,7 +88,9 @@ static void usage(FILE *fp) {
   const busca_param_info *t = busca_params_table(&n);
   fprintf(fp,
           "usage: busca sweep SCENARIO [--jobs K] [-o FILE] [--resume] [--quiet]\n"
-          "                            [--dry-run] [--lockstep yes|no] [PARAMETER FLAGS]\n"
+          "                            [--dry-run] [--lockstep yes|no] [--shard I/N]\n"
+          "                            [PARAMETER FLAGS]\n"
+          "       mpirun -n K busca sweep SCENARIO [-o FILE] ...\n"
           "\n"
           "Runs every grid point x trial of a scenario file and writes one CSV row\n"
           "per realisation, in realisation order (r = point * trials + trial): the\n"
@@ -113,6 +122,11 @@ static void usage(FILE *fp) {
           "                     point together, in SIMD lockstep where the CPU and the\n"
           "                     point allow (one lane, parallel update); no: one\n"
           "                     realisation at a time. The rows are the same bytes.\n"
+          "      --shard I/N    only realisations r = I, I+N, I+2N, ... (0 <= I < N), for\n"
+          "                     array jobs: FILE is a shard file (the rows plus columns\n"
+          "                     shard = I/N and realisations = the grid's total),\n"
+          "                     resumable like any output; busca merge joins the N\n"
+          "                     files into the unsharded bytes\n"
           "  -h, --help         this text\n"
           "\n"
           "Progress (realisations, ETA weighted by cost: a SUMO realisation costs\n"
@@ -120,6 +134,12 @@ static void usage(FILE *fp) {
           "SIGTERM stops after the realisations in progress, keeps FILE.partial and\n"
           "exits with 130 (143); run the same command again to continue. A second\n"
           "Ctrl-C stops at once (the next run drops the cut-off last line).\n"
+          "\n"
+          "Started by mpirun (OpenMPI), the realisations are spread over the ranks\n"
+          "(rank 0 hands the next one to whichever rank is free, and computes too),\n"
+          "one realisation at a time per rank, SUMO ones in the rank's own process:\n"
+          "start one rank per core. Only rank 0 writes; FILE has the bytes of a run\n"
+          "without mpirun, and a killed job resumes like any run.\n"
           "\n"
           "scenario file (XML):\n"
           "  <busca-scenario name=\"fd-single-lane\" seed=\"1\" trials=\"50\">\n"
@@ -217,6 +237,7 @@ static int param_flag(int argc, char **argv, int *i, options *o, int *matched) {
 
 static int parse_args(int argc, char **argv, options *o) {
   memset(o, 0, sizeof *o);
+  o->shards = 1;
   int only_positional = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -256,6 +277,14 @@ static int parse_args(int argc, char **argv, options *o) {
         return 0;
       }
       o->no_lockstep = !strcmp(v, "no");
+    } else if ((v = option_value(argc, argv, &i, "--shard", "--shard", &matched)) || matched) {
+      if (!v) return 0;
+      o->sharded = 1;
+      if (!cli_shard_parse(v, &o->shard, &o->shards)) {
+        report("bad value '%s' for --shard: allowed is I/N with 0 <= I < N <= %d", v,
+               CLI_SHARD_MAX);
+        return 0;
+      }
     } else {
       cli_unknown_option("sweep", a);
       return 0;
@@ -371,8 +400,15 @@ static int dry_run(const options *o, const busca_scenario *sc, const busca_exper
 /* Decides where to start from FILE.partial (busca_resume_plan_file); a
  * file of another scenario is started afresh with a warning, or is an
  * error with --resume. Returns 0 after reporting an error. */
-static int plan_resume(const options *o, busca_experiment *e, busca_resume *res,
-                       int64_t total, busca_resume_plan *plan) {
+/* Row k of the table: realisation shard + k * shards of the experiment. */
+static busca_status expected_row(void *user, int64_t k, busca_csv_row *row, busca_params *p,
+                                 busca_diag *d) {
+  const cli *c = user;
+  return busca_experiment_expected_row(c->e, c->shard + k * c->shards, row, p, d);
+}
+
+static int plan_resume(const options *o, cli *c, busca_resume *res, int64_t total,
+                       busca_resume_plan *plan) {
   const char *partial = busca_resume_partial(res);
   plan->start = 0;
   plan->offset = -1;
@@ -384,8 +420,7 @@ static int plan_resume(const options *o, busca_experiment *e, busca_resume *res,
   }
   busca_diag d;
   busca_diag_clear(&d);
-  if (busca_resume_plan_file(res, total, busca_experiment_expected_row, e, plan, &d) ==
-      BUSCA_OK)
+  if (busca_resume_plan_file(res, total, expected_row, c, plan, &d) == BUSCA_OK)
     return 1;
   plan->start = 0;
   plan->offset = -1;
@@ -402,7 +437,8 @@ static int plan_resume(const options *o, busca_experiment *e, busca_resume *res,
 /* Executor callbacks -------------------------------------------------------- */
 
 static busca_status write_line(cli *c, const char *line, busca_diag *diag) {
-  if (fputs(line, c->out) < 0 || fputc('\n', c->out) < 0 || fflush(c->out) != 0)
+  if (fputs(line, c->out) < 0 || fputs(c->suffix, c->out) < 0 || fputc('\n', c->out) < 0 ||
+      fflush(c->out) != 0)
     return busca_diag_set(diag, BUSCA_ERR_IO, "cannot write %s: %s", c->out_name,
                           strerror(errno));
   return BUSCA_OK;
@@ -479,7 +515,7 @@ static busca_status run(cli *c, const options *o, int64_t start, busca_exec_summ
                         busca_diag *d) {
   busca_status st;
   cli_signals_catch();
-  if (busca_experiment_sumo_points(c->e) == 0) {
+  if (busca_experiment_sumo_points(c->e) == 0 && !c->mpi && !o->sharded) {
     busca_sweep_def def = busca_sweep_def_default();
     def.points = busca_experiment_points(c->e);
     def.trials = busca_experiment_trials(c->e);
@@ -496,20 +532,27 @@ static busca_status run(cli *c, const options *o, int64_t start, busca_exec_summ
     busca_exec_summary es = {s.total, s.next, s.delivered, s.threads, s.elapsed};
     *sum = es;
   } else {
-    char **wargv = worker_argv(c->argc, c->argv);
+    /* MPI: every rank runs its SUMO realisations in its own process */
+    char **wargv = c->mpi ? NULL : worker_argv(c->argc, c->argv);
     busca_grid grid = busca_experiment_grid(c->e);
     busca_exec_def def = busca_exec_def_default();
     def.grid = &grid;
     def.start = start;
+    def.shard = o->shard;
+    def.shards = o->shards;
     def.jobs = o->threads;
     def.user = c;
     def.emit = emit;
     def.progress = on_exec_progress;
     def.cancel = &cli_stop_signal;
     def.worker_argv = wargv;
-    st = wargv ? busca_exec_local(&def, sum, d)
-               : busca_diag_set(d, BUSCA_ERR_IO, "cannot find this program (/proc/self/exe): %s",
-                                strerror(errno));
+    if (c->mpi)
+      st = busca_exec_mpi(&def, sum, d);
+    else
+      st = wargv ? busca_exec_local(&def, sum, d)
+                 : busca_diag_set(d, BUSCA_ERR_IO,
+                                  "cannot find this program (/proc/self/exe): %s",
+                                  strerror(errno));
     free(wargv);
   }
   cli_signals_restore();
@@ -536,8 +579,9 @@ static int sweep_to(cli *c, const options *o, int64_t start) {
   busca_diag d;
   busca_diag_clear(&d);
   c->start = start;
-  c->show_progress = !o->quiet && isatty(STDERR_FILENO);
+  c->show_progress = c->rank == 0 && !o->quiet && isatty(STDERR_FILENO);
   busca_status st = run(c, o, start, &sum, &d);
+  if (c->rank != 0) return st == BUSCA_OK ? BUSCA_SWEEP_EXIT_OK : BUSCA_SWEEP_EXIT_FAILURE;
   const char *partial = c->res ? busca_resume_partial(c->res) : NULL;
   if (st == BUSCA_ERR_INTERRUPTED) {
     int rc = interrupted(partial, &sum);
@@ -561,10 +605,11 @@ static int sweep_to(cli *c, const options *o, int64_t start) {
     return BUSCA_SWEEP_EXIT_FAILURE;
   }
   if (!o->quiet)
-    report("%lld realisation%s%s%s in %.1f s on %d thread%s%s%s", (long long)sum.delivered,
+    report("%lld realisation%s%s%s in %.1f s on %d %s%s%s%s", (long long)sum.delivered,
            sum.delivered == 1 ? "" : "s", start ? " (resumed)" : "",
-           o->output ? "" : " done", sum.elapsed, sum.jobs, sum.jobs == 1 ? "" : "s",
-           o->output ? ", written to " : "", o->output ? o->output : "");
+           o->output ? "" : " done", sum.elapsed, sum.jobs, c->mpi ? "MPI rank" : "thread",
+           sum.jobs == 1 ? "" : "s", o->output ? ", written to " : "",
+           o->output ? o->output : "");
   return BUSCA_SWEEP_EXIT_OK;
 }
 
@@ -577,7 +622,9 @@ static int open_output(const options *o, int64_t total, cli *c, busca_resume_pla
     return 0;
   }
   const char *partial = busca_resume_partial(c->res);
-  if (!plan_resume(o, c->e, c->res, total, plan) ||
+  if ((*c->suffix &&
+       busca_resume_set_suffix(c->res, CLI_SHARD_COLUMNS, c->suffix, &d) != BUSCA_OK) ||
+      !plan_resume(o, c, c->res, total, plan) ||
       !(c->out = busca_resume_open(c->res, plan, &d))) {
     if (d.message[0]) report("%s", d.message);
     busca_resume_end(c->res);
@@ -598,8 +645,9 @@ static int sweep_scenario(const options *o, const busca_scenario *sc, int argc, 
     busca_experiment_destroy(e);
     return BUSCA_SWEEP_EXIT_USAGE;
   }
+  int mpi = busca_exec_mpi_launched(), rank = mpi ? busca_exec_mpi_rank() : 0;
   if (o->dry_run) {
-    int rc = dry_run(o, sc, e);
+    int rc = rank == 0 ? dry_run(o, sc, e) : BUSCA_SWEEP_EXIT_OK;
     busca_experiment_destroy(e);
     return rc;
   }
@@ -612,7 +660,7 @@ static int sweep_scenario(const options *o, const busca_scenario *sc, int argc, 
     return cli_exec_sibling("sweep", BUSCA_SUMO_PROGRAM, argc, argv);
   }
 #endif
-  int64_t total = busca_experiment_total(e);
+  int64_t total = busca_exec_sequence_length(busca_experiment_total(e), o->shard, o->shards);
   cli c;
   memset(&c, 0, sizeof c);
   c.sc = sc;
@@ -621,15 +669,38 @@ static int sweep_scenario(const options *o, const busca_scenario *sc, int argc, 
   c.out_name = "stdout";
   c.argc = argc;
   c.argv = argv;
+  c.mpi = mpi;
+  c.rank = rank;
+  c.shard = o->shard;
+  c.shards = o->shards;
+  if (o->sharded)
+    snprintf(c.suffix, sizeof c.suffix, ",%lld/%lld,%lld", (long long)o->shard,
+             (long long)o->shards, (long long)busca_experiment_total(e));
   busca_resume_plan plan = {0, -1};
   int rc;
-  if (o->output) {
-    if (!open_output(o, total, &c, &plan)) {
-      busca_experiment_destroy(e);
-      return BUSCA_SWEEP_EXIT_FAILURE;
+  /* Under mpirun only rank 0 opens the output; then the ranks agree. */
+  busca_status setup = BUSCA_OK;
+  if (rank == 0) {
+    char header[8192];
+    if (o->output) {
+      if (!open_output(o, total, &c, &plan)) setup = BUSCA_ERR_IO; /* reported */
+    } else if (busca_csv_header_format(header, sizeof header) >= sizeof header ||
+               fputs(header, c.out) < 0 || fputs(o->sharded ? CLI_SHARD_COLUMNS : "", c.out) < 0 ||
+               fputc('\n', c.out) < 0 || fflush(c.out) != 0) {
+      report("cannot write %s: %s", c.out_name, strerror(errno));
+      setup = BUSCA_ERR_IO;
     }
-  } else if (busca_csv_write_header(c.out) != BUSCA_OK || fflush(c.out) != 0) {
-    report("cannot write %s: %s", c.out_name, strerror(errno));
+  }
+  if (mpi) {
+    busca_diag d;
+    busca_diag_clear(&d);
+    if (busca_exec_mpi_setup(setup, &d) != BUSCA_OK) {
+      if (rank == 0 && setup == BUSCA_OK) report("%s", d.message);
+      setup = BUSCA_ERR_IO;
+    }
+  }
+  if (setup != BUSCA_OK) {
+    busca_resume_end(c.res);
     busca_experiment_destroy(e);
     return BUSCA_SWEEP_EXIT_FAILURE;
   }
