@@ -573,6 +573,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   def.car_following = busca_params_models(NULL)[def.params.model];
   def.step_length = def.params.step_length;
   def.sigma = def.params.sigma;
+  def.pickup = def.params.pickup;
   def.work_dir = r > 0 && rc->rest ? rc->rest : rc->dir; /* --keep-files: realisation 0 */
   def.program = o->gui ? "sumo-gui" : NULL;
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;

@@ -312,6 +312,7 @@ busca_status busca_experiment_row(busca_experiment *e, int64_t r, char **row,
       def.car_following = busca_params_models(NULL)[p->model];
       def.step_length = p->step_length;
       def.sigma = p->sigma;
+      def.pickup = p->pickup;
       def.work_dir = e->work_dir;
       st = busca_cosim_run(&def, trial, NULL, NULL, NULL, &obs, diag);
     }

@@ -188,7 +188,7 @@ size_t busca_csv_row_format_unset(const busca_csv_row *row, const unsigned char 
   for (size_t i = 0; i < n; ++i) {
     if (!table[i].column) continue;
     /* a setting that did not take effect in this row's family stays empty */
-    if ((unset && unset[i]) || !busca_params_applies(row->params, &table[i])) value[0] = '\0';
+    if ((unset && unset[i]) || !busca_params_shown(row->params, &table[i])) value[0] = '\0';
     else busca_params_format(row->params, &table[i], value, sizeof value);
     field_str(&o, value);
   }

@@ -377,9 +377,9 @@ static busca_status read_sumo(parse_ctx *pc, const xmlNode *node) {
     char *v = attr_value(a);
     const char *name = (const char *)a->name;
     st = add_sumo_attr(pc, name, v ? v : "", line);
-    /* <sumo sigma= step_length=/> sets the keys sigma and step_length, as
-     * SUMO-side settings (not "given": a CA run of the file is not refused
-     * for them); car_following is the model of a SUMO run of the file
+    /* <sumo sigma= step_length= pickup=/> sets the keys sigma, step_length
+     * and pickup, as SUMO-side settings (not "given": a CA run of the file
+     * is not refused for them); car_following is the model of a SUMO run of the file
      * (busca sumo FILE, or a grid's SUMO default), checked here. */
     if (st == BUSCA_OK) {
       if (!strcmp(name, "car_following")) {
@@ -389,14 +389,15 @@ static busca_status read_sumo(parse_ctx *pc, const xmlNode *node) {
           st = fail(pc, BUSCA_ERR_INVALID, line,
                     "bad value 'ca' for <sumo car_following>: allowed is a SUMO "
                     "car-following model");
-      } else if (!strcmp(name, "sigma") || !strcmp(name, "step_length")) {
+      } else if (!strcmp(name, "sigma") || !strcmp(name, "step_length") ||
+                 !strcmp(name, "pickup")) {
         st = set_fixed(pc, name, v ? v : "", line);
         long idx = find_key(pc, name, line);
         if (idx >= 0) pc->sc->base.given &= ~((uint64_t)1 << idx);
       } else
         st = fail(pc, BUSCA_ERR_INVALID, line,
                   "unknown <sumo> attribute '%s': allowed are car_following, sigma, "
-                  "step_length (the keys model, sigma, step_length)",
+                  "step_length, pickup (the keys model, sigma, step_length, pickup)",
                   name);
     }
     if (v) xmlFree(v);

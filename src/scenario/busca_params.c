@@ -25,6 +25,7 @@ busca_params busca_params_default(void) {
   p.model = 0;
   p.step_length = BUSCA_STEP_SECONDS;
   p.sigma = 0.5;
+  p.pickup = 0;
   p.given = 0;
   return p;
 }
@@ -114,6 +115,12 @@ static entry table_src[] = {
     {{"sigma", "--sigma", "sigma", "SUMO driver imperfection (SUMO only)", "a number in [0, 1]",
       BUSCA_PARAM_DOUBLE, TOP(sigma), 0, 1, 0, 0, BUSCA_FAMILY_SUMO,
       "the CA's randomness is --p-slow"},
+     NO_LIMIT},
+    {{"pickup", "--pickup", "pickup",
+      "who picks passengers up in SUMO: busca (its controller, the CA's rules) or sumo (SUMO's "
+      "persons and onDemand stops; d >= 2)",
+      "busca or sumo", BUSCA_PARAM_PICKUP, TOP(pickup), 0, 1, 0, 0, BUSCA_FAMILY_SUMO,
+      "the CA picks passengers up by its own rules (MODEL.md)"},
      NO_LIMIT},
     {{"transient", "--transient", "transient", "transient steps T_tau before measuring",
       "an integer in [0, 1000000000]", BUSCA_PARAM_INT64, TOP(transient), 0, 1e9, 0, 0,
@@ -214,7 +221,13 @@ int busca_params_applies(const busca_params *p, const busca_param_info *info) {
     return f == BUSCA_FAMILY_CA || p->road.full_bus == BUSCA_FULL_BUS_IGNORE;
   if (!strcmp(info->key, "step_length"))
     return f == BUSCA_FAMILY_SUMO || p->step_length == BUSCA_STEP_SECONDS;
+  if (!strcmp(info->key, "pickup")) return f == BUSCA_FAMILY_SUMO || p->pickup == 0;
   return info->family == BUSCA_FAMILY_BOTH || info->family == f;
+}
+
+int busca_params_shown(const busca_params *p, const busca_param_info *info) {
+  if (!strcmp(info->key, "pickup") && busca_params_family(p) == BUSCA_FAMILY_CA) return 0;
+  return busca_params_applies(p, info);
 }
 
 busca_status busca_params_check_family(const busca_params *p, busca_diag *diag) {
@@ -358,6 +371,14 @@ static busca_status set_value(busca_params *p, const busca_param_info *info, con
       memcpy(field, &f, sizeof f);
       return BUSCA_OK;
     }
+    case BUSCA_PARAM_PICKUP: {
+      int v;
+      if (!strcmp(value, "busca")) v = 0;
+      else if (!strcmp(value, "sumo")) v = 1;
+      else return bad_value(diag, info, value);
+      memcpy(field, &v, sizeof v);
+      return BUSCA_OK;
+    }
     case BUSCA_PARAM_U64:
       return set_u64(p, info, value, diag);
     case BUSCA_PARAM_CAPACITY:
@@ -458,6 +479,12 @@ void busca_params_format(const busca_params *p, const busca_param_info *info, ch
       snprintf(buf, size, "%s", f == BUSCA_FULL_BUS_BRAKE ? "brake" : "ignore");
       return;
     }
+    case BUSCA_PARAM_PICKUP: {
+      int v;
+      memcpy(&v, field, sizeof v);
+      snprintf(buf, size, "%s", v == 1 ? "sumo" : "busca");
+      return;
+    }
   }
   buf[0] = '\0';
 }
@@ -472,6 +499,13 @@ busca_status busca_params_resolve(busca_params *p, busca_diag *diag) {
     return busca_diag_set(diag, BUSCA_ERR_RANGE,
                           "bad value %d for stop_spacing: allowed is an integer in [1, cells=%d]",
                           d->stop_spacing, d->cells);
+  /* pickup = sumo: SUMO's busStops every d cells (busca_ptsim_check says the same) */
+  if (busca_params_family(p) == BUSCA_FAMILY_SUMO && p->pickup == 1 && d->stop_spacing < 2)
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "pickup=sumo needs a stop spacing d >= 2: d = %d (a stop at every "
+                          "cell) has no SUMO counterpart, whose buses brake on the way to every "
+                          "busStop of their route",
+                          d->stop_spacing);
   if (!isnan(p->arrivals)) {
     /* A is per step over the n_stops = ceil(L / d) stop cells; the paper
      * writes A = alpha L / d with L a multiple of d. */

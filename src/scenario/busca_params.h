@@ -9,8 +9,8 @@
  * Families: `model` is "ca" (the cellular automaton) or the name of a SUMO
  * car-following model ("Krauss", "IDM", ...: busca_params_models). Each
  * entry says which family it applies to: CA only (p_slow, update, p_lane
- * other than 0 or 1, full_bus brake), SUMO only (sigma, step_length), or
- * both. A row leaves the columns that do not apply to its family empty; a
+ * other than 0 or 1, full_bus brake), SUMO only (sigma, step_length,
+ * pickup), or both. A row leaves the columns that do not apply to its family empty; a
  * single-family run given a setting it cannot honour refuses it
  * (busca_params_check_family), while a grid with a `model` axis applies
  * CA-only keys to its CA points and SUMO-only keys to its SUMO points.
@@ -18,8 +18,11 @@
  * CSV: `model` has no column of its own: it is the lead columns `model`
  * ("ca" or "sumo") and `car_following` ("nasch" for the CA, the SUMO model
  * otherwise); `step_length` is the lead column `step_length` (1.65 for the
- * CA, whose step is 1.65 s); `sigma` is a parameter column (empty for CA
- * rows). */
+ * CA, whose step is 1.65 s); `sigma` and `pickup` are parameter columns
+ * (empty for CA rows). `pickup` is "busca" (busca's controller applies the
+ * CA's pickup rules to SUMO's buses, the default) or "sumo" (SUMO's own
+ * persons, busStops and onDemand stops, busca_ptsim.h); a CA run accepts
+ * `pickup busca` (what the CA does) and refuses `pickup sumo`. */
 #ifndef BUSCA_PARAMS_H
 #define BUSCA_PARAMS_H
 
@@ -42,6 +45,8 @@ typedef struct busca_params {
   int model;           /* 0 = the CA; k >= 1 = SUMO model busca_params_models()[k] */
   double step_length;  /* SUMO step, s: 1.65 / k in whole ms (default 1.65) */
   double sigma;        /* SUMO driver imperfection in [0, 1] (default 0.5) */
+  int pickup;          /* SUMO: busca_pickup (busca_ptsim.h), 0 = busca's controller
+                          (default), 1 = SUMO's own persons and onDemand stops */
   uint64_t given;      /* bit k: table entry k was set by busca_params_set */
 } busca_params;
 
@@ -57,7 +62,8 @@ typedef enum busca_param_type {
   BUSCA_PARAM_FULL_BUS, /* busca_full_bus: "ignore" | "brake" */
   BUSCA_PARAM_CAPACITY, /* int field, 0 = unlimited: "inf" accepted/printed */
   BUSCA_PARAM_MODEL,    /* int field: index into busca_params_models() */
-  BUSCA_PARAM_STEP      /* double field: a SUMO step length (1.65 / k, whole ms) */
+  BUSCA_PARAM_STEP,     /* double field: a SUMO step length (1.65 / k, whole ms) */
+  BUSCA_PARAM_PICKUP    /* int field: "busca" (0) | "sumo" (1), who picks passengers up */
 } busca_param_type;
 
 /* Which model family a setting applies to. */
@@ -94,8 +100,14 @@ busca_family busca_params_family(const busca_params *p);
 /* 1 when setting `info` takes effect in a run of p's family with p's
  * values: p_lane applies to SUMO when 0 (no lane changes) or 1 (SUMO's own
  * lane changing), full_bus when ignore; sigma and step_length to SUMO
- * only; p_slow and update to the CA only. */
+ * only (step_length to the CA when 1.65, pickup when busca); p_slow and
+ * update to the CA only. */
 int busca_params_applies(const busca_params *p, const busca_param_info *info);
+
+/* 1 when the CSV row of p shows setting `info`: it applies to p's family
+ * (busca_params_applies) and is not pickup on a CA row (the CA has no
+ * pickup choice: the column stays empty there). */
+int busca_params_shown(const busca_params *p, const busca_param_info *info);
 
 /* Refuses a setting that was given (p->given) and does not apply to p's
  * family: BUSCA_ERR_UNSUPPORTED "--p-slow applies to the CA only; SUMO's

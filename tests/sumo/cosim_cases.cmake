@@ -83,7 +83,8 @@ foreach(case IN LISTS BUSCA_PTSIM_CASES)
 endforeach()
 
 # busca sweep on grids of both families (the experiment engine, issue 6)
-foreach(case IN ITEMS mixed_rows jobs_bytes worker_death interrupt flags)
+foreach(case IN ITEMS mixed_rows jobs_bytes worker_death interrupt flags
+                     pickup_rows pickup_mixed pickup_refusals)
   add_test(NAME sumo_engine_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/engine_cli.sh $<TARGET_FILE:busca> ${case}
             ${CMAKE_CURRENT_BINARY_DIR}/engine_cli_${case})

@@ -43,6 +43,29 @@ no_temp_left() {
   [ -z "$left" ] || fail "$1: temporary directories left: $left"
 }
 
+
+# pickup grid (issue 7 pt 4): SUMO's own persons and stops beside busca's
+# controller; small ring, d = 10, step 0.55 s (onDemand stops at 1.65 s
+# halve the buses' speed, see busca_ptsim.h), no transient so that every
+# arrival falls in the window: boarded + still_waiting = spawned
+PU="--cells 200 --density 0.1 --stop-spacing 10 --alpha 0.05 --capacity 20 --transient 0 --steps 300 --seed 4 --trials 1"
+pickup_grid() { # pickup_grid MODELS FILE
+  cat >"$W/$2" <<XML
+<busca-scenario name="pickup" seed="4" trials="1">
+  <param key="cells" value="200"/>
+  <param key="density" value="0.1"/>
+  <param key="stop_spacing" value="10"/>
+  <param key="alpha" value="0.05"/>
+  <param key="capacity" value="20"/>
+  <param key="transient" value="0"/>
+  <param key="steps" value="300"/>
+  <sumo step_length="0.55"/>
+  <sweep key="model" values="$1"/>
+  <sweep key="pickup" values="busca sumo"/>
+</busca-scenario>
+XML
+}
+
 case $CASE in
 mixed_rows)
   # row k of a mixed grid is the row of the single run of point k
@@ -156,6 +179,99 @@ flags)
   "$B" run --sigma 0.2 2>"$W/err" >/dev/null && fail "busca run --sigma accepted"
   grep -q -- "--sigma 0.2 applies to SUMO only; the CA's randomness is --p-slow" "$W/err" ||
     fail "busca run --sigma: $(cat "$W/err")"
+  ;;
+pickup_rows)
+  # busca sumo --pickup sumo: one row, pickup=sumo, sane observables; the
+  # grid over pickup gives the single runs' rows
+  for pu in busca sumo; do
+    "$B" sumo $PU --step-length 0.55 --pickup $pu -o "$W/$pu.csv" 2>"$W/err" ||
+      fail "sumo --pickup $pu: $(cat "$W/err")"
+  done
+  python3 - "$W/busca.csv" "$W/sumo.csv" <<'PY' || fail "pickup rows"
+import csv, math, sys
+(b,), (s,) = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
+assert b["pickup"] == "busca" and s["pickup"] == "sumo", (b["pickup"], s["pickup"])
+for r in (b, s):
+    assert r["model"] == "sumo" and r["car_following"] == "Krauss" and r["step_length"] == "0.55", r
+    spawned, boarded, left = int(r["spawned"]), int(r["boarded"]), int(r["still_waiting"])
+    assert spawned > 50 and boarded > 0, r
+    # every arrival is in the window (transient 0): it boarded or still waits
+    assert boarded + left == spawned, (r["pickup"], boarded, left, spawned)
+    assert 0 < float(r["speed_bus"]) <= 5, r
+    assert 0 <= float(r["wait_mean"]) <= 300 and int(r["wait_max"]) <= 300, r
+    assert 0 <= int(r["full_buses"]) <= int(r["buses"]) == 20, r
+    assert int(r["bus_headways"]) > 0, r
+# the same Bernoulli draws: SUMO queues every success, the CA's sidewalk
+# drops one at an occupied stop cell (MODEL.md step 1)
+assert int(s["spawned"]) >= int(b["spawned"]), (b["spawned"], s["spawned"])
+PY
+  pickup_grid Krauss grid.xml
+  "$B" sweep "$W/grid.xml" -o "$W/grid.csv" --jobs 2 -q 2>"$W/err" || fail "sweep: $(cat "$W/err")"
+  { no_point "$W/busca.csv"; no_point "$W/sumo.csv" | tail -n +2; } >"$W/singles.csv"
+  no_point "$W/grid.csv" >"$W/grid_np.csv"
+  cmp -s "$W/singles.csv" "$W/grid_np.csv" ||
+    fail "pickup grid rows differ from the single runs: $(diff "$W/singles.csv" "$W/grid_np.csv" | head -5)"
+  # resume identity: a .partial of pickup busca is not continued as pickup sumo
+  head -2 "$W/busca.csv" >"$W/r.csv.partial"
+  "$B" sumo $PU --step-length 0.55 --pickup sumo --trials 2 -o "$W/r.csv" --resume 2>"$W/err" &&
+    fail "--resume of a pickup busca .partial as pickup sumo accepted"
+  grep -q "column pickup is 'busca', this scenario has 'sumo'" "$W/err" || fail "resume: $(cat "$W/err")"
+  no_temp_left pickup_rows
+  ;;
+pickup_mixed)
+  # model ca Krauss x pickup busca sumo in one busca sweep: the CA points
+  # leave pickup empty (and equal busca run's row), the SUMO points are
+  # busca sumo's rows
+  pickup_grid "ca Krauss" mixed.xml
+  "$B" sweep "$W/mixed.xml" -o "$W/grid.csv" --jobs 2 -q 2>"$W/err" || fail "sweep: $(cat "$W/err")"
+  [ "$(wc -l <"$W/grid.csv")" -eq 5 ] || fail "mixed pickup grid: not 4 rows"
+  "$B" run $PU -o "$W/ca.csv" 2>"$W/err" || fail "run: $(cat "$W/err")"
+  for pu in busca sumo; do
+    "$B" sumo $PU --step-length 0.55 --pickup $pu -o "$W/$pu.csv" 2>"$W/err" ||
+      fail "sumo --pickup $pu: $(cat "$W/err")"
+  done
+  {
+    no_point "$W/ca.csv"; no_point "$W/ca.csv" | tail -n +2
+    no_point "$W/busca.csv" | tail -n +2; no_point "$W/sumo.csv" | tail -n +2
+  } >"$W/singles.csv"
+  no_point "$W/grid.csv" >"$W/grid_np.csv"
+  cmp -s "$W/singles.csv" "$W/grid_np.csv" ||
+    fail "mixed pickup grid differs from the single runs: $(diff "$W/singles.csv" "$W/grid_np.csv" | head -5)"
+  python3 - "$W/grid.csv" <<'PY' || fail "pickup column"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["pickup"] for r in rows] == ["", "", "busca", "sumo"], [r["pickup"] for r in rows]
+PY
+  no_temp_left pickup_mixed
+  ;;
+pickup_refusals)
+  # a CA run refuses pickup sumo (accepts busca, the CA's own rules, and
+  # leaves the column empty); pickup sumo needs d >= 2; bad values
+  "$B" run --pickup sumo --steps 10 --transient 0 2>"$W/err" >"$W/out" && fail "busca run --pickup sumo accepted"
+  grep -q -- "^busca run: --pickup sumo applies to SUMO only; the CA picks passengers up by its own rules (MODEL.md)$" "$W/err" ||
+    fail "busca run --pickup sumo: $(cat "$W/err")"
+  "$B" run --pickup busca --steps 10 --transient 0 -o "$W/ca.csv" 2>"$W/err" || fail "busca run --pickup busca: $(cat "$W/err")"
+  python3 - "$W/ca.csv" <<'PY' || fail "CA row pickup"
+import csv, sys
+(r,) = csv.DictReader(open(sys.argv[1]))
+assert r["pickup"] == "", r["pickup"]
+PY
+  expect_error 2 "bad value 'bus' for pickup: allowed is busca or sumo" --pickup bus
+  expect_error 2 "pickup=sumo needs a stop spacing d >= 2: d = 1" --pickup sumo --steps 10
+  pickup_grid Krauss grid.xml
+  "$B" sweep "$W/grid.xml" --stop-spacing 1 -q 2>"$W/err" >"$W/out" && fail "sweep with pickup sumo at d = 1 accepted"
+  grep -q "point 1 (model=Krauss, pickup=sumo): pickup=sumo needs a stop spacing d >= 2" "$W/err" ||
+    fail "sweep d = 1: $(cat "$W/err")"
+  pickup_grid ca grid_ca.xml
+  "$B" sweep "$W/grid_ca.xml" --dry-run 2>"$W/err" >"$W/out" || fail "CA grid over pickup: $(cat "$W/err")"
+  cat >"$W/ca_only.xml" <<XML
+<busca-scenario name="ca" seed="4">
+  <param key="stop_spacing" value="10"/>
+  <param key="pickup" value="sumo"/>
+</busca-scenario>
+XML
+  "$B" run "$W/ca_only.xml" 2>"$W/err" >"$W/out" && fail "a CA scenario with pickup sumo accepted"
+  grep -q -- "--pickup sumo applies to SUMO only" "$W/err" || fail "CA scenario: $(cat "$W/err")"
   ;;
 *)
   fail "unknown case $CASE"

@@ -156,7 +156,7 @@ static void test_csv_header(void) {
                "still_waiting,full_buses,t_cap,bus_headways,headway_mean,headway_cv,"
                "lane_changes");
   size_t n_params = busca_params_column_count();
-  CHECK_HAS(h, ",full_bus,sigma,transient,");
+  CHECK_HAS(h, ",full_bus,sigma,pickup,transient,");
   CHECK(count_fields(h) == 5 + n_params + 27);
   /* snprintf semantics: a short buffer still reports the full length. */
   char small[10];
@@ -1463,7 +1463,28 @@ static void test_registry_families(void) {
   CHECK_HAS(d.message, "bad value 'Foo' for model: allowed is ca or a SUMO car-following");
   CHECK(busca_params_set(&bad, "step_length", "0.7", &d) == BUSCA_ERR_RANGE);
   CHECK_HAS(d.message, "bad value '0.7' for step_length: allowed is 1.65 s divided");
-  /* rows: a SUMO row leaves p_slow and update empty, a CA row sigma */
+  /* pickup: busca | sumo; a CA run takes busca (its own rules), refuses sumo;
+   * pickup sumo needs d >= 2 */
+  CHECK(busca_params_set(&bad, "pickup", "bus", &d) == BUSCA_ERR_RANGE);
+  CHECK_STR(d.message, "bad value 'bus' for pickup: allowed is busca or sumo");
+  busca_params pc = busca_params_default();
+  CHECK(busca_params_set(&pc, "--pickup", "busca", &d) == BUSCA_OK);
+  CHECK(busca_params_check_family(&pc, &d) == BUSCA_OK);
+  CHECK(busca_params_set(&pc, "pickup", "sumo", &d) == BUSCA_OK && pc.pickup == 1);
+  CHECK(busca_params_check_family(&pc, &d) == BUSCA_ERR_UNSUPPORTED);
+  CHECK_STR(d.message,
+            "--pickup sumo applies to SUMO only; the CA picks passengers up by its own rules "
+            "(MODEL.md)");
+  CHECK(busca_params_resolve(&pc, &d) == BUSCA_OK); /* d = 1 is the CA's: no check */
+  pc = su;
+  CHECK(busca_params_set(&pc, "pickup", "sumo", &d) == BUSCA_OK);
+  CHECK(busca_params_check_family(&pc, &d) == BUSCA_OK);
+  CHECK(busca_params_resolve(&pc, &d) == BUSCA_ERR_INVALID);
+  CHECK_HAS(d.message, "pickup=sumo needs a stop spacing d >= 2: d = 1");
+  CHECK(busca_params_set(&pc, "stop_spacing", "10", &d) == BUSCA_OK);
+  CHECK(busca_params_resolve(&pc, &d) == BUSCA_OK);
+  /* rows: a SUMO row leaves p_slow and update empty, a CA row sigma and
+   * pickup */
   CHECK(busca_params_resolve(&ca, &d) == BUSCA_OK);
   CHECK(busca_params_resolve(&su, &d) == BUSCA_OK);
   busca_observables o = sample_observables();
@@ -1472,7 +1493,8 @@ static void test_registry_families(void) {
   busca_csv_row rc = {"ca", "nasch", 1.65, 0, 0, &ca, &o};
   busca_csv_row rs = {"sumo", "IDM", 0.55, 0, 0, &su, &o};
   const char *want[][3] = {{"p_slow", "0.3", ""}, {"update", "parallel", ""},
-                           {"sigma", "", "0.5"}, {"p_lane", "1", "0"}};
+                           {"sigma", "", "0.5"}, {"p_lane", "1", "0"},
+                           {"pickup", "", "busca"}};
   for (int k = 0; k < 2; ++k) {
     busca_csv_row_format(k ? &rs : &rc, line, sizeof line);
     for (size_t w = 0; w < sizeof want / sizeof want[0]; ++w) {
