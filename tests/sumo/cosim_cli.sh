@@ -9,7 +9,7 @@ case $CASE in
 help)
   "$B" sumo --help >"$W/help" || fail "--help exit status"
   for w in --car-following --step-length --sigma --state --fcd --spacetime --gui --keep-files \
-    --density --trials; do
+    --density --trials --pickup; do
     grep -q -- "$w" "$W/help" || fail "--help does not mention $w"
   done
   ;;
