@@ -68,6 +68,9 @@ enum { MAX_OVERRIDES = 64, EXIT_USAGE = 2, EXIT_FAILURE_RUN = 1 };
 #define SETUP_SECONDS 0.15
 #define RATE_ONE_LANE 0.6e6
 #define RATE_LANES 0.15e6
+/* pickup = sumo costs SUMO about 1.8x (persons, onDemand stops; measured on
+ * the loaded VM: 3.1 s against 1.8 s, and 6.6 against 3.5 s, L = 500). */
+#define PICKUP_SUMO_FACTOR 1.8
 
 static void usage(void) {
   printf(
@@ -523,7 +526,8 @@ static int dry_run(const sumo_opts *o) {
     double u = (double)busca_road_def_vehicles(&p.road) * substeps * p.trials;
     updates += u;
     sumo_steps += substeps * p.trials;
-    seconds += SETUP_SECONDS * p.trials + u / (p.road.lanes > 1 ? RATE_LANES : RATE_ONE_LANE);
+    seconds += SETUP_SECONDS * p.trials + u / (p.road.lanes > 1 ? RATE_LANES : RATE_ONE_LANE) *
+                                              (p.pickup ? PICKUP_SUMO_FACTOR : 1.0);
   }
   printf("%s: %zu points x %d trials = %lld realisations, %.3g SUMO steps, %.3g "
          "vehicle-updates, about %.*f s on one core (%s)\n",

@@ -26,6 +26,9 @@
 #define SUMO_RATE_ONE_LANE 0.6e6
 #define SUMO_RATE_LANES 0.15e6
 #define CA_RATE 2.0e8
+/* pickup = sumo costs SUMO about 1.8x (persons, onDemand stops; L = 500:
+ * 3.1 s against 1.8 s, 6.6 against 3.5 s CPU). */
+#define PICKUP_SUMO_FACTOR 1.8
 
 struct busca_experiment {
   busca_experiment_def def;
@@ -246,7 +249,8 @@ double busca_experiment_cost(const busca_experiment *e, int64_t r) {
   if (p->model == 0) return vehicles * steps / CA_RATE + 1e-6;
   double substeps = steps * BUSCA_STEP_SECONDS / p->step_length;
   return SUMO_SETUP_SECONDS +
-         vehicles * substeps / (p->road.lanes > 1 ? SUMO_RATE_LANES : SUMO_RATE_ONE_LANE);
+         vehicles * substeps / (p->road.lanes > 1 ? SUMO_RATE_LANES : SUMO_RATE_ONE_LANE) *
+             (p->pickup ? PICKUP_SUMO_FACTOR : 1.0);
 }
 
 static busca_real_kind grid_kind(void *user, int64_t r) {
