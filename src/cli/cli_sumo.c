@@ -68,6 +68,9 @@ enum { MAX_OVERRIDES = 64, EXIT_USAGE = 2, EXIT_FAILURE_RUN = 1 };
 #define SETUP_SECONDS 0.15
 #define RATE_ONE_LANE 0.6e6
 #define RATE_LANES 0.15e6
+/* pickup = sumo costs SUMO about 1.8x (persons, onDemand stops; measured on
+ * the loaded VM: 3.1 s against 1.8 s, and 6.6 against 3.5 s, L = 500). */
+#define PICKUP_SUMO_FACTOR 1.8
 
 static void usage(void) {
   printf(
@@ -95,9 +98,12 @@ static void usage(void) {
       "                         (default Krauss, or the scenario's <sumo car_following>;\n"
       "                         also IDM, EIDM, ACC, CACC, KraussPS, KraussOrig1, KraussX,\n"
       "                         SmartSK, Daniel1, IDMM, PWagner2009, BKerner, Wiedemann,\n"
-      "                         W99). --model, --sigma and --step-length are parameters\n"
-      "                         (above): CSV columns (car_following, sigma, step_length)\n"
-      "                         and part of the resume check. CA-only settings (--p-slow,\n"
+      "                         W99). --model, --sigma, --step-length and --pickup are\n"
+      "                         parameters (above): CSV columns (car_following, sigma,\n"
+      "                         step_length, pickup) and part of the resume check.\n"
+      "                         --pickup sumo: SUMO's own persons, busStops and onDemand\n"
+      "                         stops pick passengers up (d >= 2; use --step-length 0.55\n"
+      "                         or less). CA-only settings (--p-slow,\n"
       "                         --update, --p-lane other than 0 or 1) are refused\n"
       "  --gui                  watch the run in sumo-gui (runs busca-gui, the libtraci\n"
       "                         build, from this program's directory; needs a display,\n"
@@ -520,7 +526,8 @@ static int dry_run(const sumo_opts *o) {
     double u = (double)busca_road_def_vehicles(&p.road) * substeps * p.trials;
     updates += u;
     sumo_steps += substeps * p.trials;
-    seconds += SETUP_SECONDS * p.trials + u / (p.road.lanes > 1 ? RATE_LANES : RATE_ONE_LANE);
+    seconds += SETUP_SECONDS * p.trials + u / (p.road.lanes > 1 ? RATE_LANES : RATE_ONE_LANE) *
+                                              (p.pickup ? PICKUP_SUMO_FACTOR : 1.0);
   }
   printf("%s: %zu points x %d trials = %lld realisations, %.3g SUMO steps, %.3g "
          "vehicle-updates, about %.*f s on one core (%s)\n",
@@ -600,6 +607,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   def.car_following = busca_params_models(NULL)[def.params.model];
   def.step_length = def.params.step_length;
   def.sigma = def.params.sigma;
+  def.pickup = def.params.pickup;
   def.work_dir = r > 0 && rc->rest ? rc->rest : rc->dir; /* --keep-files: realisation 0 */
   def.program = o->gui ? "sumo-gui" : NULL;
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;
