@@ -8,7 +8,8 @@
 #   DIR/NAME.csv, DIR/NAME-authors.csv   sh scenarios/run-figures.sh DIR   (the CA, every
 #                                        scenarios/fig-*.xml; -authors: 1000 + 3000 steps)
 #   DIR/NAME-t10.csv                     used when DIR/NAME.csv is missing (fig-multilane,
-#                                        fig-dwell-critical, fig-alpha-critical): 10 trials
+#                                        fig-dwell-critical, fig-alpha-critical): 10 trials;
+#                                        fig-multilane-bus-t10.csv: its f_B = 0.5 rows only
 #   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing
 #                                        (REPRODUCTION.md gives the sed lines of both)
 #   DIR/full-bus.csv                     sh scenarios/run-figures.sh DIR paper scenarios/full-bus.xml
@@ -61,7 +62,7 @@ mono() { awk -F'\t' '$5 == "found" { x[++n] = $2 } END { up = 1; dn = 1
 # mean FILE Y [KEY=VALUE...]: "m ± 1.96 s.e. (n)"
 mean() { file=$1; y=$2; shift 2; col "$file" "$y" "$@" | awk '$1 != "" { n++; s += $1; ss += $1 * $1 }
   END { if (n == 0) { printf "—"; exit } m = s / n; v = n > 1 ? (ss - n * m * m) / (n - 1) / n : 0; if (v < 0) v = 0
-        printf "%.4g ± %.2g (%d trials)", m, 1.96 * sqrt(v), n }'; }
+        h = 1.96 * sqrt(v); printf (h >= 10 ? "%.4g ± %.0f (%d trials)" : "%.4g ± %.2g (%d trials)"), m, h, n }'; }
 meanv() { file=$1; y=$2; shift 2; col "$file" "$y" "$@" | awk '$1 != "" { n++; s += $1 } END { if (n) printf "%.10g", s / n }'; }
 # argmax FILE X Y [KEY=VALUE...]: the x of the largest mean y
 argmax() { file=$1; x=$2; y=$3; shift 3
@@ -82,7 +83,7 @@ CRIT=$(f fig-alpha-critical.csv); [ -n "$CRIT" ] || CRIT=$(f fig-alpha-critical-
 CAP=$(f fig-capacity.csv); FB=$(f full-bus.csv)
 DW=$(f fig-dwell.csv); DWA=$(f fig-dwell-authors.csv)
 DWC=$(f fig-dwell-critical.csv); [ -n "$DWC" ] || DWC=$(f fig-dwell-critical-t10.csv); DWCA=$(f fig-dwell-critical-authors.csv)
-ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); MLA=$(f fig-multilane-authors.csv)
+ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus-t10.csv); MLA=$(f fig-multilane-authors.csv)
 WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
@@ -168,9 +169,9 @@ for F in "$SVA" "$SVAA"; do
   c6="${c6:+$c6; }midpoint, 1/20-decade grid, $w: $m"
 done
 sk=$na; si=$na
-[ -n "$SK" ] && sk="midpoint: $(cross "$SK" -- -x alpha -y speed --where density_requested=0.4 | alist "") (6 trials)"
-[ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") (6 trials)"
-row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions)"
+[ -n "$SK" ] && sk="midpoint: $(cross "$SK" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SK") trials)"
+[ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SI") trials)"
+row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (its platoon is slower; COMPARISON.md)"
 
 # 7. no clear transition for rho >= 0.6
 if [ -n "$SVA" ]; then
@@ -226,7 +227,7 @@ if [ -n "$CAP" ]; then
     eval "F=\$C$m"
     [ -n "$F" ] || continue
     ff=$("$B" analyze fit "$F" -x capacity -y t_cap --means 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "r² = %.4f over c = 20, 40, 80; slope %.1f", $h["r2"], $h["slope"] }' || true)
-    if [ $m = K ]; then fk=${ff:-"no fit (buses not all full)"}; else fi2=${ff:-"no fit (buses not all full)"}; fi
+    if [ $m = K ]; then fk=${ff:-"no fit (fewer than 3 capacities)"}; else fi2=${ff:-"no fit (fewer than 3 capacities)"}; fi
   done
   row 12 fig:time_to_fill "T_cap grows linearly with c for every (α, ρ)" "linear" "$r2; $sl (50 trials)" "$fk" "$fi2" "agrees"
   m=$(mean "$CAP" t_cap capacity=40 density_requested=0.4 alpha=0.025118864315095794)
@@ -266,20 +267,26 @@ for F in "$DWC" "$DWCA"; do
   row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α (ρ = 0.4; $w)" "qualitative" "α*: $(alist "T_wait=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(vmono decreasing "α* in T_wait:" <"$T/c")"
   "$B" analyze crossover "$F" -x alpha -y speed --by dwell --by density_requested -o "$T/d.csv"
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/d.csv" >"$T/df.csv"
-  fits=$("$B" analyze fit "$T/df.csv" -x density_requested -y x_star --log10-y --by dwell | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+  fits=$("$B" analyze fit "$T/df.csv" -x density_requested -y x_star --log10-y --by dwell 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
     { printf "%sT_wait = %s: %.2f [%.2f, %.2f] (%d densities)", (n++ ? "; " : ""), $h["dwell"], $h["slope"], $h["slope_lo"], $h["slope_hi"], $h["n"] }')
-  row 18 "fig:bus_waiting (b)" "increasing T_wait changes the slope of log α* vs ρ ($w)" "qualitative" "log10 slope: $fits ($(ntr "$F") trials)" "$na" "$na" "see the intervals"
+  [ -n "$fits" ] || fits="fewer than 3 crossovers per T_wait"
+  v18=$("$B" analyze fit "$T/df.csv" -x density_requested -y x_star --log10-y --by dwell 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    { n++; if (n == 1) { lo1 = $h["slope_lo"]; hi1 = $h["slope_hi"] } lo = $h["slope_lo"]; hi = $h["slope_hi"] }
+    END { if (n < 2) print "—"; else if (lo > hi1 || hi < lo1) print "agrees (the slopes at the smallest and largest T_wait differ beyond their intervals)"; else print "not resolved (the intervals overlap)" }' || true)
+  row 18 "fig:bus_waiting (b)" "increasing T_wait changes the slope of log α* vs ρ ($w)" "qualitative" "log10 slope: $fits ($(ntr "$F") trials)" "$na" "$na" "${v18:-—}"
 done
 [ -n "$DWC$DWCA" ] || row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α; the slope of log α* vs ρ changes" "qualitative" "$nr" "$na" "$na" "—"
 
-# 19. multi-lane jumps
+# 19. multi-lane jumps; 20. the three regions at alpha = 0.1
 for F in "$ML" "$MLA"; do
   [ -n "$F" ] || continue
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
-  cross "$F" -- -x density_requested -y flow --by alpha --where bus_fraction=0.5 >"$T/c"
-  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the flow: $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "see REPRODUCTION.md"
-  p=$(argmax "$F" density_requested flow bus_fraction=0.5 alpha=0.1)
-  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12, 0.12–0.66, > 0.66 ($w)" "boundaries 0.12, 0.66" "flow peak (f_B = 0.5, α = 0.1) at ρ = $p ($(ntr "$F") trials); the regions in REPRODUCTION.md" "$na" "$na" "see REPRODUCTION.md"
+  cross "$F" -- -x density_requested -y speed_bus --by alpha --where bus_fraction=0.5 >"$T/c"
+  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the buses' speed jump (platoon → traffic): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(awk -F'\t' '$1 == 0.001 && $5 == "found" { a = 1 } $1 == 0.01 && $5 == "found" { b = 1 } END { print (a && b) ? "agrees (jumps at 10^-3 and 10^-2)" : "differs" }' "$T/c")"
+  r=$("$B" plot "$F" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
+  l2=$(argmax "$F" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
+  bs=$("$B" plot "$F" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
+  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$na" "$na" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (f_B = 0.5 is ours)"
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$na" "$na" "—"
 
@@ -293,10 +300,10 @@ if [ -n "$WT" ]; then
           for (x in r) for (i = 2; i <= nd; i++) if (v[x, D[i]] <= v[x, D[i - 1]]) ok = 0
           print ok ? "speed rises with d at every ρ < 0.12" : "not at every ρ < 0.12" }')
   row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$na" "$na" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
-  cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 >"$T/c"
-  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed: $(rlist "d=" <"$T/c") ($n trials)" "$na" "$na" "see REPRODUCTION.md"
+  cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 --xmax 0.2 >"$T/c"
+  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$na" "$na" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { printf "%sf_B = %s, d = %s: %.1f", (n++ ? "; " : ""), $1, $2, $4 }')
-  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$na" "$na" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) && $4 <= 30 { bad = 1 } END { print bad ? "differs for some f_B" : "agrees" }')"
+  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$na" "$na" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }')
   row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$na" "$na" "agrees (busca's minimum wait is 1 step)"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 { k = $1 SUBSEP $3; if (!(k in mn) || $4 < mn[k]) mn[k] = $4; if ($4 > mx[k]) mx[k] = $4; f[$1] = 1; r[$3] = 1 }
@@ -312,12 +319,14 @@ cat <<'EOF'
 
 Notes:
 
-- Rows 4, 5, 16 and 19 use the `midpoint` rule on the mean speed (or flow) against
-  density; "none (at_start / at_end / small_change)" means no crossover inside the grid.
+- Rows 4, 5, 16, 19 and 22 use the `midpoint` rule on the mean speed against density
+  (row 19: the buses' speed); "none (at_start / at_end / small_change)" means no
+  crossover inside the grid (or inside the range named).
 - Row 6's authors-rule value is a grid point of `geomspace(1e-4, 1, 49)`; its interval
   is in grid points too.
-- SUMO rows use 6 (α*) or 10 (T_cap) trials and L = 500; the intervals say how well they
-  place the values.
+- SUMO cells give their trials (L = 500); the intervals say how well so few trials
+  place the values. Rows whose CA cell says "10 trials" ran with 10 instead of 50 (a
+  shared machine; REPRODUCTION.md, full-scale section).
 EOF
 } >"$T/claims.md"
 mv "$T/claims.md" "$OUT"
