@@ -171,13 +171,19 @@ out.csv" ] || fail "mpirun -n $n left other files: $(ls run$n)"
   cmp mshard.csv shard.csv || fail "mpirun --shard 1/4 differs"
   echo "ok: mpirun to stdout, and with --shard"
   # rank 0's output is in use: every rank ends, one line names the holder
-  "$B" sweep grid.xml --threads 1 -q -o busy.csv 2>holder.txt &
+  # (a long holder, stopped once it holds the lock, so that it cannot finish
+  # before mpirun tries: a fixed delay raced with fast machines)
+  "$B" sweep grid.xml --threads 1 --steps 100000000 -q -o busy.csv 2>holder.txt &
   holder=$!
-  sleep 0.5
+  i=0
+  while [ ! -e busy.csv.partial ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i + 1)); done
+  [ -e busy.csv.partial ] || fail "the holder did not start: $(cat holder.txt)"
+  kill -STOP $holder
   $MPI -n 2 "$B" sweep small.xml -o busy.csv >out.txt 2>err.txt
   rc=$?
-  kill $holder 2>/dev/null
+  kill -KILL $holder 2>/dev/null
   wait $holder 2>/dev/null
+  rm -f busy.csv.partial
   [ $rc -ne 0 ] || fail "mpirun on an output in use succeeded"
   grep -q "busy.csv.partial is in use by process $holder" err.txt || fail "no holder named: $(cat err.txt)"
   echo "ok: output in use: $(grep busca err.txt)"

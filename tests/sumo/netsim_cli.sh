@@ -28,9 +28,10 @@ for a, b in zip(ring, gen):
             assert a[k] == b[k], (k, a[k], b[k])
     empty = [k for k in a if b.get(k) == "" and a[k] != ""]
     # p_slow and update are empty in both (CA-only); the ring row has sigma
+    # and pickup (busca), which a -c run of a scenario of its own leaves empty
     assert set(empty) == {"cells", "lanes", "vmax", "density_requested",
                           "bus_fraction", "arrivals", "stop_spacing", "p_lane",
-                          "full_bus", "sigma"}, empty
+                          "full_bus", "sigma", "pickup"}, empty
 PY
 }
 
