@@ -151,7 +151,7 @@ interrupt)
     [ -n "$(pgrep -P $pid 2>/dev/null)" ] && break
     sleep 0.1
   done
-  sleep 1
+  # at once: on an idle machine the whole grid takes about a second
   kill -INT $pid
   wait $pid
   rc=$?
