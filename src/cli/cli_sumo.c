@@ -45,6 +45,7 @@ int cli_sumo_main(int argc, char **argv) {
 #include "busca_atomic.h"
 #include "busca_cosim.h"
 #include "busca_csv.h"
+#include "busca_net_cache.h"
 #include "busca_resume.h"
 #include "busca_scenario_xml.h"
 #include "busca_statefile.h"
@@ -98,6 +99,11 @@ static void usage(void) {
       "  --keep-files DIR       keep realisation 0's generated network, additional file\n"
       "                         and ring.sumocfg in DIR (plain sumo -c DIR/ring.sumocfg\n"
       "                         runs its vehicles; default: a temporary directory)\n"
+      "  --net-cache DIR        build each ring network (netconvert) once and keep it in\n"
+      "                         DIR for later realisations and runs (default:\n"
+      "                         $XDG_CACHE_HOME/busca, else ~/.cache/busca; safe for\n"
+      "                         concurrent runs; delete the directory to clear it)\n"
+      "  --no-cache             run netconvert for every realisation, keep nothing\n"
       "\n"
       "outputs:\n"
       "  -o FILE                result CSV (default stdout): rows go to FILE.partial,\n"
@@ -135,6 +141,9 @@ typedef struct sumo_opts {
   size_t points;
   int32_t trials;
   const char *scenario, *state, *out, *fcd, *keep;
+  const char *net_cache; /* --net-cache DIR */
+  int no_cache;          /* --no-cache */
+  char cache_dir[PATH_MAX]; /* the network cache used ("" = none) */
   cli_spacetime spacetime;
   const char *car_following;
   double step_length, sigma;
@@ -182,9 +191,9 @@ static int load_scenario(sumo_opts *o) {
 
 static const char *const value_options[] = {"-o",         "--state",         "--fcd",
                                             "--keep-files", "--car-following", "--step-length",
-                                            "--sigma"};
+                                            "--sigma",      "--net-cache"};
 static const char *const flag_options[] = {"--gui", "--quit-on-end", "--resume", "--dry-run",
-                                           "-n"};
+                                           "-n",    "--no-cache"};
 
 static int takes_value(const char *arg) {
   if (strchr(arg, '=')) return 0;
@@ -220,7 +229,17 @@ static int parse_option(int argc, char **argv, int *i, sumo_opts *o, int *bad) {
   v = cli_option(CMD, argc, argv, i, "--sigma", bad);
   if (*bad) return 1;
   if (v) return parse_double("--sigma", v, &o->sigma) ? 1 : (*bad = 1);
-  int *flags[] = {&o->gui, &o->quit_on_end, &o->resume, &o->dry_run, &o->dry_run};
+  v = cli_option(CMD, argc, argv, i, "--net-cache", bad);
+  if (*bad) return 1;
+  if (v) {
+    if (!v[0]) {
+      cli_error(CMD, "bad value '' for --net-cache: allowed is a directory");
+      return *bad = 1;
+    }
+    o->net_cache = v;
+    return 1;
+  }
+  int *flags[] = {&o->gui, &o->quit_on_end, &o->resume, &o->dry_run, &o->dry_run, &o->no_cache};
   for (size_t k = 0; k < sizeof flags / sizeof flags[0]; ++k)
     if (!strcmp(argv[*i], flag_options[k])) {
       *flags[k] = 1;
@@ -328,7 +347,25 @@ static int check_sumo_values(const sumo_opts *o) {
     cli_error(CMD, "--quit-on-end only applies with --gui");
     return 0;
   }
+  if (o->no_cache && o->net_cache) {
+    cli_error(CMD, "--no-cache and --net-cache exclude each other");
+    return 0;
+  }
   return 1;
+}
+
+/* The network cache: --net-cache DIR, else the per-user default
+ * ($XDG_CACHE_HOME/busca, ~/.cache/busca), none with --no-cache or when
+ * neither variable is set. */
+static void choose_cache(sumo_opts *o) {
+  o->cache_dir[0] = '\0';
+  if (o->no_cache) return;
+  if (o->net_cache) {
+    snprintf(o->cache_dir, sizeof o->cache_dir, "%s", o->net_cache);
+    return;
+  }
+  if (busca_net_cache_default_dir(o->cache_dir, sizeof o->cache_dir, NULL) != BUSCA_OK)
+    o->cache_dir[0] = '\0';
 }
 
 /* First pass: help, unknown options, the scenario file. 0, 2 or -1 (help). */
@@ -380,7 +417,9 @@ static int parse(int argc, char **argv, sumo_opts *o) {
   }
   if (o->out && !strcmp(o->out, "-")) o->out = NULL;
   if (!cli_spacetime_check(CMD, &o->spacetime)) return EXIT_USAGE;
-  return check_sumo_values(o) && check_points(o) ? 0 : EXIT_USAGE;
+  if (!check_sumo_values(o) || !check_points(o)) return EXIT_USAGE;
+  choose_cache(o);
+  return 0;
 }
 
 /* ---- --gui: the libtraci build ------------------------------------------------- */
@@ -533,6 +572,7 @@ static int dry_run(const sumo_opts *o) {
          o->gui ? "sumo-gui over TraCI is slower" : "libsumo");
   const char *home = getenv("SUMO_HOME");
   printf("SUMO_HOME=%s%s\n", home ? home : "", sumo_home_origin);
+  printf("network cache=%s\n", o->cache_dir[0] ? o->cache_dir : "(none: built per realisation)");
   return fflush(stdout) == 0 ? 0 : EXIT_FAILURE_RUN;
 }
 
@@ -596,6 +636,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   def.car_following = o->car_following;
   def.step_length = o->step_length;
   def.sigma = o->sigma;
+  def.net_cache = o->cache_dir[0] ? o->cache_dir : NULL;
   def.work_dir = r > 0 && rc->rest ? rc->rest : rc->dir; /* --keep-files: realisation 0 */
   def.program = o->gui ? "sumo-gui" : NULL;
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;

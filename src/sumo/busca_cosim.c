@@ -16,6 +16,7 @@
 
 #include "busca_atomic.h"
 #include "busca_net.h"
+#include "busca_net_cache.h"
 #include "busca_ptsim.h"
 #include "busca_rng.h"
 #include "busca_road.h"
@@ -594,7 +595,7 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
   if (st == BUSCA_OK) {
     order_buses(c);
     depart_speeds(c, tau);
-    st = busca_net_write(&c->net, c->net_path, diag);
+    st = busca_net_write_cached(&c->net, def->net_cache, c->net_path, NULL, diag);
   }
   if (st == BUSCA_OK) st = write_additional(c, tau, diag);
   if (st == BUSCA_OK) st = write_config(c, diag);

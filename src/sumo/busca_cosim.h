@@ -78,6 +78,9 @@ typedef struct busca_cosim_def {
   double step_length;        /* SUMO step, s: 1.65 / k in whole ms (default 1.65) */
   double sigma;              /* SUMO driver imperfection in [0, 1] (default 0.5) */
   const char *work_dir;      /* existing directory for the generated files */
+  const char *net_cache;     /* network cache directory (busca_net_cache.h): the ring
+                                is built once there and copied into work_dir; NULL
+                                (default) runs netconvert into work_dir every time */
   const char *fcd_output;    /* SUMO --fcd-output path, or NULL */
   const char *program;       /* "sumo" (NULL) or "sumo-gui" (libtraci builds) */
   int control;               /* 1: the controller (default); 0: plain SUMO

@@ -49,4 +49,15 @@ foreach(case IN LISTS BUSCA_NET_CASES)
   set_tests_properties(sumo_net_${case} PROPERTIES
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 120)
 endforeach()
+
+# The network cache (busca_net_cache.h): every case in its own fresh directory.
+set(BUSCA_NET_CACHE_CASES name default_dir reuse errors concurrent)
+add_executable(test_net_cache ${CMAKE_CURRENT_SOURCE_DIR}/../unit/test_net_cache.c)
+target_link_libraries(test_net_cache PRIVATE busca_io)
+target_compile_definitions(test_net_cache PRIVATE ${BUSCA_SUMO_TEST_DEFS})
+foreach(case IN LISTS BUSCA_NET_CACHE_CASES)
+  add_test(NAME sumo_net_cache_${case} COMMAND test_net_cache ${case})
+  set_tests_properties(sumo_net_cache_${case} PROPERTIES
+    LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 120)
+endforeach()
 include(${CMAKE_CURRENT_SOURCE_DIR}/cosim_cases.cmake)

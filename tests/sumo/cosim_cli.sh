@@ -9,7 +9,7 @@ case $CASE in
 help)
   "$B" sumo --help >"$W/help" || fail "--help exit status"
   for w in --car-following --step-length --sigma --state --fcd --spacetime --gui --keep-files \
-    --density --trials; do
+    --density --trials --net-cache --no-cache; do
     grep -q -- "$w" "$W/help" || fail "--help does not mention $w"
   done
   ;;
@@ -238,6 +238,38 @@ gui_xvfb)
     fail "libsumo run: $(cat "$W/err")"
   [ "$(wc -l <"$W/gui.csv")" -eq 2 ] || fail "gui.csv: want a header and one row"
   cmp -s "$W/gui.csv" "$W/lib.csv" || fail "sumo-gui row differs: $(diff "$W/gui.csv" "$W/lib.csv")"
+  ;;
+net_cache)
+  # the ring is built once into the cache and reused; rows as without the cache
+  R="--cells 300 --density 0.2 --alpha 0.05 --transient 5 --steps 20 --trials 2"
+  "$B" sumo $R --no-cache -o "$W/none.csv" 2>"$W/err" || fail "--no-cache run: $(cat "$W/err")"
+  [ ! -e "$XDG_CACHE_HOME" ] || fail "--no-cache wrote a cache: $(ls -R "$XDG_CACHE_HOME")"
+  "$B" sumo $R -o "$W/default.csv" 2>"$W/err" || fail "default cache run: $(cat "$W/err")"
+  [ "$(ls "$XDG_CACHE_HOME/busca" | grep -c '^ring-L300-N1-E64-.*\.net\.xml$')" -eq 1 ] ||
+    fail "default cache \$XDG_CACHE_HOME/busca: $(ls "$XDG_CACHE_HOME/busca")"
+  "$B" sumo $R --net-cache "$W/nc" -o "$W/first.csv" 2>"$W/err" || fail "cold cache: $(cat "$W/err")"
+  net=$(ls "$W/nc" | grep '\.net\.xml$')
+  [ -n "$net" ] || fail "--net-cache: no network in $W/nc"
+  touch -d '2000-01-01' "$W/nc/$net"
+  "$B" sumo $R --net-cache "$W/nc" -o "$W/second.csv" --keep-files "$W/keep" 2>"$W/err" ||
+    fail "warm cache: $(cat "$W/err")"
+  [ "$(find "$W/nc" -name "$net" -newermt '2001-01-01' | wc -l)" -eq 0 ] ||
+    fail "the cached network was built again"
+  cmp -s "$W/keep/ring300_1.net.xml" "$W/nc/$net" || fail "--keep-files: not the cached network"
+  for f in default first second; do
+    cmp -s "$W/none.csv" "$W/$f.csv" || fail "$f.csv differs: $(diff "$W/none.csv" "$W/$f.csv")"
+  done
+  # a truncated entry is rebuilt
+  head -c 200 "$W/nc/$net" >"$W/cut" && cat "$W/cut" >"$W/nc/$net"
+  "$B" sumo $R --net-cache "$W/nc" -o "$W/third.csv" 2>"$W/err" || fail "damaged cache: $(cat "$W/err")"
+  cmp -s "$W/none.csv" "$W/third.csv" || fail "third.csv differs"
+  tail -c 8 "$W/nc/$net" | grep -q '</net>' || fail "damaged entry not rebuilt"
+  "$B" sumo $R --net-cache "$W/nc" --dry-run >"$W/dry" 2>"$W/err" || fail "dry run"
+  grep -q "^network cache=$W/nc\$" "$W/dry" || fail "dry run: $(cat "$W/dry")"
+  expect_error 2 "exclude each other" $R --no-cache --net-cache "$W/nc"
+  expect_error 2 "bad value '' for --net-cache" $R --net-cache ""
+  : >"$W/plain"
+  expect_error 1 "cannot create cache directory '$W/plain/sub': Not a directory" $R --net-cache "$W/plain/sub"
   ;;
 *)
   echo "unknown case $CASE" >&2

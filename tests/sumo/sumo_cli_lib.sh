@@ -4,6 +4,7 @@
 # "FAIL: ..." and counts; the script ends with [ "$fails" -eq 0 ].
 rm -rf "$W" && mkdir -p "$W" || exit 1
 export TMPDIR="$W" # busca's work and temporary directories stay in the case's directory
+export XDG_CACHE_HOME="$W/cache" # and so does busca sumo's network cache
 fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 
