@@ -31,6 +31,7 @@ struct busca_atomic {
   int fd;
   int err;      /* errno of the first failed write or close, 0 if none */
   int discard;  /* abort: drop what is still buffered */
+  int no_sync;  /* commit without fsync (busca_atomic_set_sync) */
   char *path;   /* destination as given */
   char *target; /* destination after symlinks */
   char *tmp;    /* REPLACE: temporary file beside target */
@@ -346,9 +347,13 @@ static void sync_directory(const char *path) {
   close(fd);
 }
 
+void busca_atomic_set_sync(busca_atomic *a, int sync) {
+  if (a) a->no_sync = !sync;
+}
+
 busca_status busca_atomic_commit(busca_atomic *a, busca_diag *diag) {
   int bad = ferror(a->fp) || fflush(a->fp) != 0 || a->err;
-  if (!bad && a->kind == REPLACE && fsync(a->fd) != 0 && errno != EINVAL) {
+  if (!bad && a->kind == REPLACE && !a->no_sync && fsync(a->fd) != 0 && errno != EINVAL) {
     a->err = errno;
     bad = 1;
   }
@@ -366,7 +371,7 @@ busca_status busca_atomic_commit(busca_atomic *a, busca_diag *diag) {
     st = busca_diag_set(diag, BUSCA_ERR_IO, "cannot rename '%s' to '%s': %s", a->tmp,
                         a->target, strerror(errno));
   } else if (a->kind == REPLACE) {
-    sync_directory(a->target);
+    if (!a->no_sync) sync_directory(a->target);
     free(a->tmp);
     a->tmp = NULL;
   }

@@ -50,6 +50,12 @@ const char *busca_atomic_path(const busca_atomic *a);
 /* errno of the first failed write on the stream (0 while none failed). */
 int busca_atomic_errno(const busca_atomic *a);
 
+/* sync 0: commit renames without fsync (of the file and of its directory),
+ * for scratch files in a private work directory that nobody reads after a
+ * crash (busca sumo's network, additional file and ring.sumocfg): the rename
+ * keeps them whole for every reader, it is only not durable. Default 1. */
+void busca_atomic_set_sync(busca_atomic *a, int sync);
+
 /* Checks for write errors, flushes, fsyncs, closes and renames the temporary
  * file over the destination; on any failure removes it instead (the old
  * destination stays as it was). Frees a. */

@@ -187,6 +187,7 @@ static busca_status copy_file(const char *from, const char *dest, busca_diag *di
     fclose(in);
     return diag ? diag->status : BUSCA_ERR_IO;
   }
+  busca_atomic_set_sync(out, 0); /* a copy: the cache keeps the network */
   char buf[65536];
   size_t k;
   int ok = 1;

@@ -51,8 +51,9 @@ busca_status busca_net_cache_get(const busca_net_def *def, const char *dir, char
                                  size_t size, int *built, busca_diag *diag);
 
 /* The network of def at dest: from the cache in dir (busca_net_cache_get),
- * copied to dest through busca_atomic (dest is never half-written); dir
- * NULL or empty builds it at dest with busca_net_write. */
+ * copied to dest through busca_atomic (dest is never half-written; not
+ * fsynced: a work directory's copy of what the cache keeps); dir NULL or
+ * empty builds it at dest with busca_net_write. */
 busca_status busca_net_write_cached(const busca_net_def *def, const char *dir, const char *dest,
                                     int *built, busca_diag *diag);
 

@@ -401,6 +401,7 @@ busca_status busca_sumocfg_write(const char *path, const busca_sumocfg_out *cfg,
                                  busca_diag *diag) {
   busca_atomic *a = busca_atomic_open(path, diag);
   if (!a) return diag ? diag->status : BUSCA_ERR_IO;
+  busca_atomic_set_sync(a, !cfg->scratch);
   xmlOutputBufferPtr out = xmlOutputBufferCreateFile(busca_atomic_file(a), NULL);
   xmlTextWriterPtr w = out ? xmlNewTextWriter(out) : NULL;
   if (!w) {

@@ -80,6 +80,8 @@ typedef struct busca_sumocfg_out {
   double time_to_teleport;        /* s; NaN: not written (SUMO's 300 s) */
   int64_t seed;                   /* SUMO's --seed; < 0: not written */
   const char *comment;            /* one line for the header comment, or NULL */
+  int scratch;                    /* 1: a work directory's file, not fsynced
+                                     (busca_atomic_set_sync) */
 } busca_sumocfg_out;
 
 /* Writes the configuration atomically (busca_atomic). */

@@ -12,13 +12,28 @@
  *   run's (same seed, same commands: the same trajectories);
  * - the controller with alpha = 0 (reads, checks, measurement, no stops);
  * - the controller (the coupled run, recording its commands).
- * Wall time of the stepping only (set-up excluded), median of the repeats;
- * overhead against the replay; SUMO steps/s and vehicle-updates/s. Usage:
- * bench_cosim [CA steps, default 1000] [repeats, default 3]. */
+ * An untimed controller run records the commands first (and takes the
+ * first-session costs); each timed repeat runs the four modes in an order
+ * rotated from the last. Wall time of the stepping only (set-up excluded),
+ * median of the repeats;
+ * overhead against the replay (of the medians, and of the minima: on a
+ * loaded machine the minimum is the steadier figure); SUMO steps/s and
+ * vehicle-updates/s.
+ *
+ * Then the set-up of each case: the time to the first step (busca_cosim_create,
+ * which ends with SUMO's first step) without the network cache (netconvert
+ * every time) and with it (warm), against SUMO's own load of the same files
+ * and first step: the `sumo` program on the kept ring.sumocfg (--end one
+ * step), and libsumo in this process (start with the same options, one
+ * step). Minimum and median of the repeats. Usage:
+ * bench_cosim [CA steps, default 1000] [repeats, default 3] [case: 1 or 2, default both]. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "busca_cosim.h"
+#include "busca_spawn.h"
+#include "busca_sumo.h"
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -66,10 +81,100 @@ static double median(double *v, int count) {
   return v[count / 2];
 }
 
+/* ---- set-up ------------------------------------------------------------------ */
+
+/* Seconds of busca_cosim_create (to the first step) and destroy; -1 on error. */
+static double time_create(const busca_cosim_def *def) {
+  busca_diag diag;
+  double t0 = clock_s(CLOCK_MONOTONIC);
+  busca_cosim *c = busca_cosim_create(def, 0, NULL, &diag);
+  double t = clock_s(CLOCK_MONOTONIC) - t0;
+  if (!c) {
+    fprintf(stderr, "bench_cosim: %s\n", diag.message);
+    return -1;
+  }
+  busca_cosim_destroy(c, NULL);
+  return t;
+}
+
+/* SUMO's own load of the files in dir and its first step: the sumo program,
+ * or libsumo in this process (inproc). */
+static double time_sumo_load(const char *dir, int lanes, int inproc) {
+  char cfg[256], net[256], add[256];
+  busca_diag diag;
+  snprintf(cfg, sizeof cfg, "%s/ring.sumocfg", dir);
+  snprintf(net, sizeof net, "%s/ring5120_%d.net.xml", dir, lanes);
+  snprintf(add, sizeof add, "%s/cosim.add.xml", dir);
+  double t0 = clock_s(CLOCK_MONOTONIC);
+  busca_status st;
+  if (inproc) {
+    const char *opts[] = {"-n", net, "-a", add, "--step-length", "1.650", "--time-to-teleport",
+                          "-1", "--no-step-log", "true", "--no-warnings", "true"};
+    st = busca_sumo_start(NULL, (int)(sizeof opts / sizeof opts[0]), opts, &diag);
+    if (st == BUSCA_OK) st = busca_sumo_step(&diag);
+    if (busca_sumo_running()) busca_sumo_close(NULL);
+  } else {
+    char *argv[] = {"sumo", "-c", cfg, "--end", "1.65", "--no-step-log", "true", "--no-warnings",
+                    "true", NULL};
+    st = busca_spawn_run(argv, &diag);
+  }
+  double t = clock_s(CLOCK_MONOTONIC) - t0;
+  if (st != BUSCA_OK) fprintf(stderr, "bench_cosim: %s\n", diag.message);
+  return st == BUSCA_OK ? t : -1;
+}
+
+enum { S_NOCACHE, S_CACHE, S_SUMO, S_LIBSUMO, S_MODES };
+
+static int bench_setup(const char *name, int lanes, double rho, double f_b, double alpha,
+                       int repeats, const char *dir) {
+  busca_cosim_def def = busca_cosim_def_default();
+  busca_diag diag;
+  char cache[256];
+  snprintf(cache, sizeof cache, "%s/cache", dir);
+  def.params.road.cells = 5120;
+  def.params.road.lanes = lanes;
+  def.params.road.density = rho;
+  def.params.road.bus_fraction = f_b;
+  def.params.road.alpha = alpha;
+  def.params.transient = 0;
+  def.params.steps = 1000;
+  def.work_dir = dir;
+  if (busca_params_resolve(&def.params, &diag) != BUSCA_OK) {
+    fprintf(stderr, "bench_cosim: %s\n", diag.message);
+    return 1;
+  }
+  const char *labels[S_MODES] = {"busca, no cache", "busca, warm cache", "sumo program",
+                                 "libsumo in process"};
+  double t[S_MODES][MAX_REPEATS];
+  busca_cosim_def cached = def;
+  cached.net_cache = cache;
+  if (time_create(&cached) < 0) return 1; /* fills the cache */
+  for (int r = 0; r < repeats; ++r) {
+    t[S_NOCACHE][r] = time_create(&def);
+    t[S_CACHE][r] = time_create(&cached);
+    t[S_SUMO][r] = time_sumo_load(dir, lanes, 0);
+    t[S_LIBSUMO][r] = time_sumo_load(dir, lanes, 1);
+    for (int m = 0; m < S_MODES; ++m)
+      if (t[m][r] < 0) return 1;
+  }
+  printf("%s: time to the first step, L=5120, N=%d, rho=%g, f_B=%g, min / median of %d\n", name,
+         lanes, rho, f_b, repeats);
+  double lo[S_MODES];
+  for (int m = 0; m < S_MODES; ++m) {
+    qsort(t[m], (size_t)repeats, sizeof t[m][0], cmp_double);
+    lo[m] = t[m][0];
+  }
+  for (int m = 0; m < S_MODES; ++m)
+    printf("  %-20s %8.3f s %8.3f s   min x%.2f of sumo, x%.2f of libsumo\n", labels[m], lo[m],
+           t[m][repeats / 2], lo[m] / lo[S_SUMO], lo[m] / lo[S_LIBSUMO]);
+  return 0;
+}
+
 enum { PLAIN, REPLAY, ALPHA0, CONTROL, MODES };
 
-/* Each repeat runs the four modes in turn, so that a change of machine load
- * during the benchmark affects them alike; medians over the repeats. */
+/* Each repeat runs the four modes in turn (rotated from one repeat to the
+ * next), so that a change of machine load affects them alike; medians and
+ * minima over the repeats. */
 static int bench(const char *name, int lanes, double rho, double f_b, double alpha,
                  int64_t steps, int repeats, const char *dir) {
   busca_cosim_def def = busca_cosim_def_default();
@@ -83,7 +188,7 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
   def.work_dir = dir;
   const char *labels[MODES] = {"plain SUMO", "replay (reference)", "controller, alpha 0",
                                "controller"};
-  const int order[MODES] = {CONTROL, REPLAY, PLAIN, ALPHA0}; /* the replay needs the log */
+  const int order[MODES] = {REPLAY, CONTROL, PLAIN, ALPHA0};
   double walls[MODES][MAX_REPEATS], cpus[MODES][MAX_REPEATS], wall[MODES], cpu[MODES];
   int n = 0, rc = 1;
   busca_cosim_log log = {0};
@@ -93,26 +198,37 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
     fprintf(stderr, "bench_cosim: out of memory\n");
     goto done;
   }
-  for (int r = 0; r < repeats; ++r) {
-    for (int j = 0; j < MODES; ++j) {
-      int mode = order[j];
+  /* An untimed controller run first records the commands for the replay;
+   * it also takes the costs of a process's first session (page faults of a
+   * growing heap, SUMO's lazy set-up), which would otherwise fall on
+   * whichever mode ran first. The timed repeats then rotate the order. */
+  for (int r = -1; r < repeats; ++r) {
+    for (int j = 0; j < (r < 0 ? 1 : MODES); ++j) {
+      int mode = r < 0 ? CONTROL : order[(j + r) % MODES];
       busca_cosim_def d = def;
       d.params.road.alpha = mode == ALPHA0 ? 0.0 : alpha;
       d.control = mode == ALPHA0 || mode == CONTROL;
-      d.record = mode == CONTROL && r == 0 ? &log : NULL;
+      d.record = r < 0 ? &log : NULL;
       d.replay = mode == REPLAY ? &log : NULL;
       if (busca_params_resolve(&d.params, &diag) != BUSCA_OK) {
         fprintf(stderr, "bench_cosim: %s\n", diag.message);
         goto done;
       }
-      double *o = r == 0 && mode == CONTROL ? odo[0] : r == 0 && mode == REPLAY ? odo[1] : NULL;
-      walls[mode][r] = time_run(&d, steps, &n, o, &cpus[mode][r]);
-      if (walls[mode][r] < 0) goto done;
+      double *o = r < 0 ? odo[0] : r == 0 && mode == REPLAY ? odo[1] : NULL;
+      double w, u;
+      w = time_run(&d, steps, &n, o, &u);
+      if (w < 0) goto done;
+      if (r < 0) continue;
+      walls[mode][r] = w;
+      cpus[mode][r] = u;
     }
   }
+  double wall_min[MODES], cpu_min[MODES];
   for (int mode = 0; mode < MODES; ++mode) {
-    wall[mode] = median(walls[mode], repeats);
+    wall[mode] = median(walls[mode], repeats); /* sorts: [0] is the minimum */
     cpu[mode] = median(cpus[mode], repeats);
+    wall_min[mode] = walls[mode][0];
+    cpu_min[mode] = cpus[mode][0];
   }
   for (int i = 0; i < n; ++i) {
     double diff = fabs(odo[0][i] - odo[1][i]);
@@ -123,12 +239,15 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
          name, lanes, rho, f_b, alpha, n, (long long)steps, repeats);
   printf("  replayed %zu commands; largest odometer difference, coupled vs replay: %.3g m%s\n",
          log.count, worst, worst < 1e-6 ? " (the same run)" : " (NOT the same run)");
-  printf("  %-20s %8s %8s %11s %17s %12s %12s\n", "", "wall s", "CPU s", "SUMO st/s",
-         "M veh-updates/s", "wall extra", "CPU extra");
+  printf("  %-20s %8s %8s %11s %17s %12s %12s %12s %12s\n", "", "wall s", "CPU s", "SUMO st/s",
+         "M veh-updates/s", "wall extra", "CPU extra", "min wall", "min CPU");
   for (int mode = 0; mode < MODES; ++mode)
-    printf("  %-20s %8.3f %8.3f %11.0f %17.2f %+11.1f%% %+11.1f%%\n", labels[mode], wall[mode],
-           cpu[mode], (double)steps / wall[mode], (double)steps * n / wall[mode] / 1e6,
-           100.0 * (wall[mode] / wall[REPLAY] - 1.0), 100.0 * (cpu[mode] / cpu[REPLAY] - 1.0));
+    printf("  %-20s %8.3f %8.3f %11.0f %17.2f %+11.1f%% %+11.1f%% %+11.1f%% %+11.1f%%\n",
+           labels[mode], wall[mode], cpu[mode], (double)steps / wall[mode],
+           (double)steps * n / wall[mode] / 1e6, 100.0 * (wall[mode] / wall[REPLAY] - 1.0),
+           100.0 * (cpu[mode] / cpu[REPLAY] - 1.0),
+           100.0 * (wall_min[mode] / wall_min[REPLAY] - 1.0),
+           100.0 * (cpu_min[mode] / cpu_min[REPLAY] - 1.0));
   rc = 0;
 done:
   busca_cosim_log_free(&log);
@@ -140,8 +259,10 @@ done:
 int main(int argc, char **argv) {
   int64_t steps = argc > 1 ? atoll(argv[1]) : 1000;
   int repeats = argc > 2 ? atoi(argv[2]) : 3;
-  if (steps < 1 || repeats < 1 || repeats > MAX_REPEATS || argc > 3) {
-    fprintf(stderr, "usage: bench_cosim [CA steps >= 1] [repeats 1..%d]\n", MAX_REPEATS);
+  int which = argc > 3 ? atoi(argv[3]) : 0;
+  if (steps < 1 || repeats < 1 || repeats > MAX_REPEATS || argc > 4 || which < 0 || which > 2) {
+    fprintf(stderr, "usage: bench_cosim [CA steps >= 1] [repeats 1..%d] [case 1 or 2]\n",
+            MAX_REPEATS);
     return 2;
   }
   char dir[] = "/tmp/bench_cosim.XXXXXX";
@@ -149,9 +270,25 @@ int main(int argc, char **argv) {
     perror("bench_cosim: mkdtemp");
     return 1;
   }
-  int rc = bench("single lane, all buses", 1, 0.2, 1.0, 0.01, steps, repeats, dir);
-  if (!rc) rc = bench("two lanes, mixed", 2, 0.3, 0.5, 0.1, steps, repeats, dir);
-  char path[64];
+  int rc = 0;
+  if (which != 2) rc = bench("single lane, all buses", 1, 0.2, 1.0, 0.01, steps, repeats, dir);
+  if (!rc && which != 1) rc = bench("two lanes, mixed", 2, 0.3, 0.5, 0.1, steps, repeats, dir);
+  if (!rc && which != 2) rc = bench_setup("single lane, all buses", 1, 0.2, 1.0, 0.01, repeats, dir);
+  if (!rc && which != 1) rc = bench_setup("two lanes, mixed", 2, 0.3, 0.5, 0.1, repeats, dir);
+  char path[256];
+  snprintf(path, sizeof path, "%s/ring.sumocfg", dir);
+  unlink(path);
+  snprintf(path, sizeof path, "%s/cache", dir);
+  DIR *d = opendir(path);
+  for (struct dirent *e; d && (e = readdir(d)) != NULL;) {
+    char f[512];
+    if (e->d_name[0] == '.') continue;
+    snprintf(f, sizeof f, "%s/cache/%s", dir, e->d_name);
+    unlink(f);
+  }
+  if (d) closedir(d);
+  snprintf(path, sizeof path, "%s/cache", dir);
+  rmdir(path);
   snprintf(path, sizeof path, "%s/cosim.add.xml", dir);
   unlink(path);
   snprintf(path, sizeof path, "%s/ring5120_1.net.xml", dir);

@@ -210,6 +210,16 @@ busca_status busca_sumo_read(const busca_sumo_state *out, int *missing,
 busca_status busca_sumo_read_subset(int n, const int *handles, double *distance, int *lane,
                                     int *missing, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
+/* Lane index of the vehicles handles[0..n-1] into lane[h], as
+ * busca_sumo_read_subset reads it, for vehicles that are on registered
+ * edges (all of them on a ring without internal lanes): in getter mode from
+ * each registered lane's vehicle list (Lane::getLastStepVehicleIDs: one call
+ * per lane instead of one per vehicle), in subscription mode as
+ * busca_sumo_read_subset. A listed vehicle on no registered lane gets -1;
+ * *missing (may be NULL) counts them. */
+busca_status busca_sumo_read_lanes(int n, const int *handles, int *lane, int *missing,
+                                   busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
 /* Selects how busca_sumo_read gets values, a busca_sumo_read_mode (default:
  * getters for libsumo, subscriptions for libtraci). */
 busca_status busca_sumo_set_read_mode(int mode, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;

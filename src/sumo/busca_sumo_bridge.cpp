@@ -27,6 +27,7 @@ namespace sumo = libsumo;
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -56,6 +57,12 @@ struct Session {
   Phase phase = Phase::idle;
   std::vector<std::string> vehicles; /* handle -> id */
   std::unordered_map<std::string, int> vehicle_of;
+  std::vector<int> by_id; /* handles in the order of their ids (read_order) */
+  std::vector<std::vector<std::string>> lane_ids; /* edge index -> its lane ids */
+  std::vector<int> seen;                           /* read_lanes: handle -> lane */
+  /* ids "<letters><number>" ("car12", "bus7") -> handle, per prefix (fast_handle) */
+  std::vector<std::pair<std::string, std::vector<int>>> numbered;
+  size_t numbered_for = 0; /* g.vehicles.size() when numbered was built */
   std::vector<int> edge_hint;       /* handle -> last edge */
   std::vector<unsigned> subscribed; /* handle -> variable mask */
   std::vector<std::string> edges;   /* edge index -> id */
@@ -251,6 +258,11 @@ void forget_session() {
   g.stop_end.clear();
   g.vehicles.clear();
   g.vehicle_of.clear();
+  g.by_id.clear();
+  g.lane_ids.clear();
+  g.seen.clear();
+  g.numbered.clear();
+  g.numbered_for = 0;
   g.edge_hint.clear();
   g.subscribed.clear();
   g.edges.clear();
@@ -630,9 +642,30 @@ int read_subscriptions(const busca_sumo_state *out) {
   return missing;
 }
 
+/* The order in which to read the listed vehicles: for the whole fleet in
+ * handle order (the controllers' case) the order of their ids. SUMO finds
+ * a vehicle by id in a std::map; asking in key order walks the tree along
+ * nearly the same path from one call to the next, so its nodes stay in the
+ * cache, where ids in handle order ("bus9", "bus10", ...) jump about the
+ * tree. Only the order of the calls changes, never a value read. */
+const int *read_order(int n, const int *handles) {
+  if (n < 2 || static_cast<size_t>(n) != g.vehicles.size()) return handles;
+  for (int k = 0; k < n; k++)
+    if (handles[k] != k) return handles;
+  if (g.by_id.size() != g.vehicles.size()) {
+    g.by_id.resize(g.vehicles.size());
+    for (size_t h = 0; h < g.by_id.size(); h++) g.by_id[h] = static_cast<int>(h);
+    std::sort(g.by_id.begin(), g.by_id.end(), [](int a, int b) {
+      return g.vehicles[static_cast<size_t>(a)] < g.vehicles[static_cast<size_t>(b)];
+    });
+  }
+  return g.by_id.data();
+}
+
 /* busca_sumo_read_subset with one getter per value. */
 int subset_getters(int n, const int *handles, double *distance, int *lane) {
   int m = 0;
+  handles = read_order(n, handles);
   for (int k = 0; k < n; k++) {
     size_t h = static_cast<size_t>(handles[k]);
     const std::string &id = g.vehicles[h];
@@ -644,6 +677,82 @@ int subset_getters(int n, const int *handles, double *distance, int *lane) {
       if (lane) lane[h] = -1;
       m++;
     }
+  }
+  return m;
+}
+
+/* An id "<prefix><number>" split: the prefix length, and the number (no
+ * leading zeros, at most 7 digits); false for other ids. */
+bool split_numbered(const std::string &id, size_t *prefix, long *number) {
+  size_t n = id.size(), p = n;
+  while (p > 0 && id[p - 1] >= '0' && id[p - 1] <= '9') --p;
+  if (p == 0 || p == n || n - p > 7 || (id[p] == '0' && n - p > 1)) return false;
+  long v = 0;
+  for (size_t k = p; k < n; k++) v = 10 * v + (id[k] - '0');
+  *prefix = p;
+  *number = v;
+  return true;
+}
+
+int handle_of(const std::string &id);
+
+/* Handle of a registered id, -1 if none: busca's numbered ids through a
+ * table (no hashing: read_lanes looks up every vehicle each step), others
+ * through vehicle_of. */
+int fast_handle(const std::string &id) {
+  if (g.numbered_for != g.vehicles.size()) {
+    g.numbered.clear();
+    for (size_t h = 0; h < g.vehicles.size(); h++) {
+      size_t p;
+      long v;
+      if (!split_numbered(g.vehicles[h], &p, &v)) continue;
+      std::string prefix = g.vehicles[h].substr(0, p);
+      size_t k = 0;
+      while (k < g.numbered.size() && g.numbered[k].first != prefix) k++;
+      if (k == g.numbered.size()) {
+        if (k == 8) continue; /* few prefixes only; the rest go through the hash */
+        g.numbered.emplace_back(prefix, std::vector<int>());
+      }
+      std::vector<int> &t = g.numbered[k].second;
+      if (static_cast<size_t>(v) >= t.size()) t.resize(static_cast<size_t>(v) + 1, -1);
+      t[static_cast<size_t>(v)] = static_cast<int>(h);
+    }
+    g.numbered_for = g.vehicles.size();
+  }
+  size_t p;
+  long v;
+  if (split_numbered(id, &p, &v))
+    for (const auto &t : g.numbered)
+      if (t.first.size() == p && id.compare(0, p, t.first) == 0) {
+        if (static_cast<size_t>(v) >= t.second.size()) break;
+        int h = t.second[static_cast<size_t>(v)];
+        if (h >= 0 && g.vehicles[static_cast<size_t>(h)] == id) return h;
+        break;
+      }
+  return handle_of(id);
+}
+
+/* busca_sumo_read_lanes in getter mode: every registered lane's vehicles. */
+int lanes_from_lists(int n, const int *handles, int *lane) {
+  if (g.lane_ids.size() != g.edges.size()) {
+    g.lane_ids.assign(g.edges.size(), {});
+    for (size_t e = 0; e < g.edges.size(); e++) {
+      int k = sumo::Edge::getLaneNumber(g.edges[e]);
+      for (int l = 0; l < k; l++) g.lane_ids[e].push_back(g.edges[e] + "_" + std::to_string(l));
+    }
+  }
+  g.seen.assign(g.vehicles.size(), -1);
+  for (const std::vector<std::string> &lanes : g.lane_ids)
+    for (size_t l = 0; l < lanes.size(); l++)
+      for (const std::string &id : sumo::Lane::getLastStepVehicleIDs(lanes[l])) {
+        int h = fast_handle(id);
+        if (h >= 0) g.seen[static_cast<size_t>(h)] = static_cast<int>(l);
+      }
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    size_t h = static_cast<size_t>(handles[k]);
+    lane[h] = g.seen[h];
+    m += lane[h] < 0;
   }
   return m;
 }
@@ -1088,6 +1197,23 @@ busca_status busca_sumo_read_subset(int n, const int *handles, double *distance,
     int m = g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS
                 ? subset_subscriptions(n, handles, distance, lane)
                 : subset_getters(n, handles, distance, lane);
+    if (missing) *missing = m;
+  });
+}
+
+busca_status busca_sumo_read_lanes(int n, const int *handles, int *lane, int *missing,
+                                   busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_read_lanes", [&] {
+    require_running();
+    if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
+    if (n > 0) {
+      require_out(handles, "handles");
+      require_out(lane, "lane");
+    }
+    for (int k = 0; k < n; k++) vehicle(handles[k]); /* checks every handle first */
+    int m = g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS
+                ? subset_subscriptions(n, handles, nullptr, lane)
+                : lanes_from_lists(n, handles, lane);
     if (missing) *missing = m;
   });
 }

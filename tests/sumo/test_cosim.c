@@ -6,6 +6,7 @@
 #include "busca_cosim.h"
 #include "busca_fcd_read.h"
 #include "busca_statefile.h"
+#include "busca_sumo.h"
 
 #include <errno.h>
 #include <math.h>
@@ -515,6 +516,50 @@ static void test_replay(void) {
   busca_cosim_log_free(&log);
 }
 
+/* Lanes from the lanes' vehicle lists (busca_sumo_read_lanes, what the
+ * controller reads) are SUMO's getLaneIndex of every vehicle, at every step
+ * of a run with lane changes on three lanes. */
+static void test_lanes_bulk(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(300, 3, 0.55);
+  d.params.road.density = 0.35;
+  d.params.road.bus_fraction = 0.2;
+  d.params.road.alpha = 0.1;
+  d.sigma = 0.5;
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, NULL, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    return;
+  }
+  int n = busca_cosim_vehicle_count(c), changed = 0, bad = 0;
+  int *h = calloc((size_t)n, sizeof *h), *a = calloc((size_t)n, sizeof *a),
+      *b = calloc((size_t)n, sizeof *b), *prev = calloc((size_t)n, sizeof *prev);
+  CHECK(h && a && b && prev);
+  for (int i = 0; h && i < n; ++i) h[i] = i;
+  for (int k = 0; h && a && b && prev && k < 80; ++k) {
+    int m1 = -1, m2 = -1;
+    CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    CHECK_OK(busca_sumo_read_subset(n, h, NULL, a, &m1, &diag), &diag);
+    CHECK_OK(busca_sumo_read_lanes(n, h, b, &m2, &diag), &diag);
+    CHECK(m1 == 0 && m2 == 0);
+    for (int i = 0; i < n; ++i) {
+      bad += a[i] != b[i];
+      changed += k > 0 && a[i] != prev[i];
+      prev[i] = a[i];
+    }
+  }
+  printf("%d vehicles, %d lane changes seen\n", n, changed);
+  CHECK_EQ(bad, 0);
+  CHECK(changed > 0);
+  free(h);
+  free(a);
+  free(b);
+  free(prev);
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+}
+
 int main(int argc, char **argv) {
   static const struct {
     const char *name;
@@ -524,7 +569,8 @@ int main(int argc, char **argv) {
                {"spacing", test_spacing},   {"long_run", test_long_run},
                {"fcd", test_fcd},           {"reproducible", test_reproducible},
                {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control},
-               {"first_bus_boards", test_first_bus_boards}, {"replay", test_replay}};
+               {"first_bus_boards", test_first_bus_boards}, {"replay", test_replay},
+               {"lanes_bulk", test_lanes_bulk}};
   if (argc != 2) {
     fprintf(stderr, "usage: test_cosim CASE\n");
     return 2;
