@@ -37,14 +37,13 @@ static int dispatch(int argc, char **argv) {
   }
   if (!strcmp(cmd, "run")) return cli_run_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "sweep")) return cli_sweep_main(argc - 1, argv + 1);
+  if (!strcmp(cmd, "_worker")) return cli_sweep_worker_main(argc - 2, argv + 2);
   if (!strcmp(cmd, "merge")) return cli_merge_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "bench")) return cli_bench_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "net")) return cli_net_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "plot")) return cli_plot_main(argc - 1, argv + 1);
   if (!strcmp(cmd, "analyze")) return cli_analyze_main(argc - 1, argv + 1);
-#ifdef BUSCA_HAVE_SUMO
-  if (!strcmp(cmd, "sumo")) return cli_sumo_main(argc - 1, argv + 1);
-#endif
+  if (!strcmp(cmd, "sumo")) return cli_sumo_main(argc - 1, argv + 1); /* busca-sumo's */
   if (!strcmp(cmd, "fcd")) return cli_fcd_main(argc - 1, argv + 1);
   fprintf(stderr,
           "busca: unknown command '%s': allowed are run, sweep, merge, bench, net, plot, analyze, sumo, fcd\n",

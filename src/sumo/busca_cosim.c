@@ -125,12 +125,8 @@ static int substeps_of(double step_length) {
 }
 
 busca_status busca_cosim_check_step_length(double step_length, busca_diag *diag) {
-  if (substeps_of(step_length)) return BUSCA_OK;
-  return busca_diag_set(diag, BUSCA_ERR_RANGE,
-                        "bad step length %g s: allowed is 1.65 s divided by a whole number, in "
-                        "whole milliseconds (1.65, 0.825, 0.55, 0.33, 0.275, 0.165, 0.15, 0.11, "
-                        "0.075, 0.066, 0.055, 0.05, ..., 0.001)",
-                        step_length);
+  /* the rule and its message live in the parameter table */
+  return busca_params_check_step_length(step_length, diag);
 }
 
 busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag) {
@@ -143,9 +139,8 @@ busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag)
   if (st != BUSCA_OK) return st;
   st = busca_cosim_check_step_length(def->step_length, diag);
   if (st != BUSCA_OK) return st;
-  if (!(def->sigma >= 0 && def->sigma <= 1))
-    return busca_diag_set(diag, BUSCA_ERR_RANGE, "bad sigma %g: allowed is a number in [0, 1]",
-                          def->sigma);
+  st = busca_params_check_value("sigma", def->sigma, diag); /* the table's range */
+  if (st != BUSCA_OK) return st;
   if (!def->work_dir || !def->work_dir[0])
     return busca_diag_set(diag, BUSCA_ERR_INVALID, "no work directory for the SUMO files");
   if (def->params.road.lanes > BUSCA_MAX_LANES)

@@ -14,11 +14,17 @@ help)
   done
   ;;
 bad_values)
-  expect_error 2 "bad step length 0 s" --step-length 0
-  expect_error 2 "bad step length 1 s" --step-length 1.0
+  expect_error 2 "bad value '0' for step_length: allowed is 1.65 s divided" --step-length 0
+  expect_error 2 "bad value '1.0' for step_length" --step-length 1.0
   expect_error 2 "unknown car-following model 'Foo'" --car-following Foo
   expect_error 2 "allowed is a number in \[0, 1\]" --sigma 2
-  expect_error 2 "bad value 'x' for --sigma" --sigma x
+  expect_error 2 "bad value 'x' for sigma: allowed is a number in" --sigma x
+  # CA-only settings are refused, naming what SUMO uses instead (issue 6)
+  expect_error 2 "busca sumo: --p-slow 0.3 applies to the CA only; SUMO's randomness is --sigma" --p-slow 0.3
+  expect_error 2 "--update sequential applies to the CA only" --update sequential
+  expect_error 2 "--p-lane 0.5 applies to the CA only; SUMO takes p_lane 0" --lanes 2 --bus-fraction 0.5 --p-lane 0.5
+  expect_error 2 "model ca is the cellular automaton" --model ca
+  expect_error 2 "bad value 'Foo' for model" --model Foo
   expect_error 2 "unknown option '--nope'" --nope
   expect_error 2 "density" --density 2
   expect_error 2 "unknown <sumo> attribute 'car_follow'" "$D/bad_sumo_attr.xml"
@@ -201,7 +207,9 @@ outputs)
     "$B" sumo $R -o "$W/null" --fcd "$W/null" 2>"$W/err" || fail "device: $(cat "$W/err")"
     [ -c "$W/null" ] || fail "the null node is no longer a device"
   fi
-  ls "$W" "$W/data" | grep -q 'tmp\|partial' && fail "temporary files left: $(ls "$W" "$W/data")"
+  # names only (ls of two directories prints their paths, which may hold "tmp")
+  left=$(find "$W" -mindepth 1 \( -name '*tmp*' -o -name '*partial*' \) -print)
+  [ -z "$left" ] || fail "temporary files left: $left"
   # the first run is stopped (SIGSTOP) while it holds the lock
   "$B" sumo $R --trials 6 -o "$W/two.csv" 2>"$W/first.err" &
   first=$!
@@ -223,6 +231,8 @@ gui)
   (unset DISPLAY && expect_error 2 "xvfb-run" --gui --cells 100 --steps 2) || fails=$((fails + 1))
   # a busca without busca-gui beside it says what it looked for
   cp "$B" "$W/busca"
+  # (busca hands `busca sumo` to busca-sumo beside it: that one goes too)
+  [ ! -e "$(dirname "$B")/busca-sumo" ] || cp "$(dirname "$B")/busca-sumo" "$W/busca-sumo"
   "$W/busca" sumo --gui --cells 100 --steps 2 >"$W/out" 2>"$W/err"
   [ $? = 1 ] && grep -q "$W/busca-gui" "$W/err" && [ "$(wc -l <"$W/err")" -eq 1 ] ||
     fail "missing busca-gui: $(cat "$W/err")"
