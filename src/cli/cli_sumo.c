@@ -332,18 +332,16 @@ static int check_sumo_values(const sumo_opts *o) {
   return 1;
 }
 
-/* The network cache: --net-cache DIR, else the per-user default
- * ($XDG_CACHE_HOME/busca, ~/.cache/busca), none with --no-cache or when
- * neither variable is set. */
+/* The network cache: --net-cache DIR, none with --no-cache, else
+ * $BUSCA_NET_CACHE or the per-user default ($XDG_CACHE_HOME/busca,
+ * ~/.cache/busca; none when neither variable is set). The choice goes into
+ * BUSCA_NET_CACHE for the worker processes of the grid. */
 static void choose_cache(sumo_opts *o) {
   o->cache_dir[0] = '\0';
-  if (o->no_cache) return;
-  if (o->net_cache) {
-    snprintf(o->cache_dir, sizeof o->cache_dir, "%s", o->net_cache);
-    return;
-  }
-  if (busca_net_cache_default_dir(o->cache_dir, sizeof o->cache_dir, NULL) != BUSCA_OK)
+  if (o->net_cache) snprintf(o->cache_dir, sizeof o->cache_dir, "%s", o->net_cache);
+  else if (!o->no_cache && !busca_net_cache_env_dir(o->cache_dir, sizeof o->cache_dir))
     o->cache_dir[0] = '\0';
+  setenv("BUSCA_NET_CACHE", o->cache_dir, 1);
 }
 
 /* First pass: help, unknown options, the scenario file. 0, 2 or -1 (help). */

@@ -17,6 +17,7 @@
 
 #ifdef BUSCA_HAVE_SUMO
 #include "busca_cosim.h"
+#include "busca_net_cache.h"
 #endif
 
 /* --dry-run cost model, measured on the 2-core VM (Release, libsumo): a SUMO
@@ -313,6 +314,11 @@ busca_status busca_experiment_row(busca_experiment *e, int64_t r, char **row,
       def.step_length = p->step_length;
       def.sigma = p->sigma;
       def.work_dir = e->work_dir;
+      static char cache[4096]; /* the network cache of this process (busca_net_cache.h) */
+      static int cache_known;
+      if (!cache_known && !busca_net_cache_env_dir(cache, sizeof cache)) cache[0] = '\0';
+      cache_known = 1;
+      def.net_cache = cache[0] ? cache : NULL;
       st = busca_cosim_run(&def, trial, NULL, NULL, NULL, &obs, diag);
     }
 #else

@@ -35,6 +35,15 @@ busca_status busca_net_cache_default_dir(char *buf, size_t size, busca_diag *dia
   return BUSCA_OK;
 }
 
+int busca_net_cache_env_dir(char *buf, size_t size) {
+  const char *env = getenv("BUSCA_NET_CACHE");
+  if (env) {
+    int n = snprintf(buf, size, "%s", env);
+    return env[0] && n > 0 && (size_t)n < size;
+  }
+  return busca_net_cache_default_dir(buf, size, NULL) == BUSCA_OK;
+}
+
 /* ---- the key --------------------------------------------------------------- */
 
 static uint64_t fnv(uint64_t h, const void *data, size_t n) {

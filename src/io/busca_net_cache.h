@@ -40,6 +40,12 @@ extern "C" {
  * set (then run without a cache), BUSCA_ERR_RANGE when buf is too small. */
 busca_status busca_net_cache_default_dir(char *buf, size_t size, busca_diag *diag);
 
+/* The directory a process uses unless told otherwise: $BUSCA_NET_CACHE
+ * when set (empty: no cache; busca sumo sets it for the worker processes it
+ * starts, from --net-cache / --no-cache), else busca_net_cache_default_dir.
+ * Returns 1 with the directory in buf, 0 for no cache. */
+int busca_net_cache_env_dir(char *buf, size_t size);
+
 /* The cache file name (no directory) of a checked definition. */
 busca_status busca_net_cache_name(const busca_net_def *def, char *buf, size_t size,
                                   busca_diag *diag);

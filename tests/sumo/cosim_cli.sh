@@ -276,6 +276,25 @@ net_cache)
   tail -c 8 "$W/nc/$net" | grep -q '</net>' || fail "damaged entry not rebuilt"
   "$B" sumo $R --net-cache "$W/nc" --dry-run >"$W/dry" 2>"$W/err" || fail "dry run"
   grep -q "^network cache=$W/nc\$" "$W/dry" || fail "dry run: $(cat "$W/dry")"
+  # the engine's SUMO workers (busca sweep --jobs 2) use BUSCA_NET_CACHE; empty: no cache
+  cat >"$W/g.xml" <<XML
+<busca-scenario name="g" seed="5" trials="2">
+  <param key="model" value="Krauss"/>
+  <param key="cells" value="120"/>
+  <param key="transient" value="5"/>
+  <param key="steps" value="10"/>
+  <sweep key="density" from="0.1" to="0.2" step="0.1"/>
+</busca-scenario>
+XML
+  BUSCA_NET_CACHE="$W/eng" "$B" sweep "$W/g.xml" -o "$W/g.csv" --jobs 2 -q 2>"$W/err" ||
+    fail "sweep with BUSCA_NET_CACHE: $(cat "$W/err")"
+  ls "$W/eng" 2>/dev/null | grep -q '^ring-L120-N1-.*\.net\.xml$' ||
+    fail "the workers did not use BUSCA_NET_CACHE: $(ls "$W/eng" 2>&1)"
+  rm -rf "$XDG_CACHE_HOME"
+  BUSCA_NET_CACHE= "$B" sweep "$W/g.xml" -o "$W/g0.csv" --jobs 2 -q 2>"$W/err" ||
+    fail "sweep without a cache: $(cat "$W/err")"
+  [ ! -e "$XDG_CACHE_HOME" ] || fail "BUSCA_NET_CACHE= still cached: $(ls -R "$XDG_CACHE_HOME")"
+  cmp -s "$W/g.csv" "$W/g0.csv" || fail "sweep rows differ with and without the cache"
   expect_error 2 "exclude each other" $R --no-cache --net-cache "$W/nc"
   expect_error 2 "bad value '' for --net-cache" $R --net-cache ""
   : >"$W/plain"
