@@ -368,10 +368,11 @@ static int parse(int argc, char **argv, netsim_opts *o) {
     if (r == 0) r = parse_other(argc, argv, &i, o);
     if (r < 0) return EXIT_USAGE;
     if (r == 0) {
-      cli_error(CMD, argv[i][0] == '-' ? "unknown option '%s' (see busca sumo -c x --help)"
-                                       : "unexpected argument '%s': with -c or --net the "
-                                         "scenario is SUMO's, not a busca scenario file",
-                argv[i]);
+      if (argv[i][0] == '-')
+        cli_unknown_option("sumo -c", argv[i]);
+      else
+        cli_error(CMD, "unexpected argument '%s': with -c or --net the scenario is SUMO's, "
+                       "not a busca scenario file", argv[i]);
       return EXIT_USAGE;
     }
   }
@@ -403,6 +404,15 @@ static void put_double(FILE *fp, double x) {
   if (isnan(x)) return;
   char b[BUSCA_CSV_DOUBLE_MAX];
   busca_csv_format_double(x, b);
+  fputs(b, fp);
+}
+
+/* A measured value: at most 10 significant digits, as the result CSV's. */
+static void put_measured(FILE *fp, double x) {
+  fputc(',', fp);
+  if (isnan(x)) return;
+  char b[BUSCA_CSV_DOUBLE_MAX];
+  busca_csv_format_measured(x, b);
   fputs(b, fp);
 }
 
@@ -458,7 +468,7 @@ static int write_row(const run_info *ri, int32_t trial, double dt, const busca_o
   put_int(fp, t->places);
   put_int(fp, t->passed);
   put_int(fp, t->stop_events);
-  put_double(fp, t->dwell_mean);
+  put_measured(fp, t->dwell_mean);
   put_int(fp, t->teleports);
   put_int(fp, t->collisions);
   put_int(fp, t->buses_departed);
@@ -483,18 +493,18 @@ static void write_stops(const run_info *ri, const busca_netsim *ns, int32_t tria
     put_int(fp, s.boarded);
     put_int(fp, s.still_waiting);
     put_int(fp, s.passed);
-    put_double(fp, s.wait_mean);
-    put_double(fp, s.wait_median);
-    put_double(fp, s.wait_q1);
-    put_double(fp, s.wait_q3);
+    put_measured(fp, s.wait_mean);
+    put_measured(fp, s.wait_median);
+    put_measured(fp, s.wait_q1);
+    put_measured(fp, s.wait_q3);
     if (s.wait_max >= 0) put_int(fp, s.wait_max);
     else fputc(',', fp);
     put_int(fp, s.bus_passings);
     put_int(fp, s.headways);
-    put_double(fp, s.headway_mean);
-    put_double(fp, s.headway_cv);
+    put_measured(fp, s.headway_mean);
+    put_measured(fp, s.headway_cv);
     put_int(fp, s.stop_events);
-    put_double(fp, s.dwell_mean);
+    put_measured(fp, s.dwell_mean);
     fputc('\n', fp);
   }
 }

@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "busca_csv.h"
+#include "busca_sanity.h"
 #include "busca_exec.h"
 #include "busca_experiment.h"
 #include "busca_resume.h"
@@ -140,6 +141,7 @@ static void usage(FILE *fp) {
     fprintf(fp, "  %-13s %s; %s\n", t[k].key, t[k].help, t[k].allowed);
   fprintf(fp, "\nparameter flags (override the file at every point):\n");
   cli_print_param_flags();
+  cli_print_exit_status(fp);
 }
 
 static int parse_threads(const char *flag, const char *s, int *out) {
@@ -255,7 +257,7 @@ static int parse_args(int argc, char **argv, options *o) {
       }
       o->no_lockstep = !strcmp(v, "no");
     } else {
-      report("unknown option '%s' (see busca sweep --help)", a);
+      cli_unknown_option("sweep", a);
       return 0;
     }
   }
@@ -295,6 +297,33 @@ static void format_duration(double s, char *buf, size_t size) {
   else snprintf(buf, size, "%lldh%02lldm", t / 3600, (t / 60) % 60);
 }
 
+/* Refusals and warnings of every point (busca_sanity.h): a road without
+ * vehicles is refused naming the point; the first warning is printed with
+ * the number of points warned (--dry-run lists them all). 0 after a
+ * refusal. */
+static int check_sanity(const busca_scenario *sc, const busca_experiment *e) {
+  int64_t points = busca_experiment_points(e), warned = 0;
+  char first[1536] = "";
+  for (int64_t k = 0; k < points; k++) {
+    busca_diag d;
+    busca_diag_clear(&d);
+    char warn[512], where[512];
+    if (busca_params_sanity(busca_experiment_point(e, k), 0, warn, sizeof warn, &d) !=
+        BUSCA_OK) {
+      busca_experiment_describe_point(e, k, where, sizeof where);
+      report("%s: point %lld%s: %s", sc->source, (long long)k, where, d.message);
+      return 0;
+    }
+    if (warn[0] && warned++ == 0) {
+      busca_experiment_describe_point(e, k, where, sizeof where);
+      snprintf(first, sizeof first, "point %lld%s: %s", (long long)k, where, warn);
+    }
+  }
+  if (warned)
+    report("warning: %s%s", first, warned > 1 ? " (and more points: see --dry-run)" : "");
+  return 1;
+}
+
 static int jobs_of(const options *o) {
   return o->threads > 0 ? o->threads : busca_sweep_online_cpus();
 }
@@ -324,6 +353,16 @@ static int dry_run(const options *o, const busca_scenario *sc, const busca_exper
          "CA-step vehicle-updates, about %s on one core, %s on %d jobs\n",
          sc->source, (long long)points, (int)busca_experiment_trials(e), (long long)total,
          (long long)(total - sumo), (long long)sumo, updates, one, all, jobs);
+  /* the warnings of every point */
+  for (int64_t k = 0; k < points; k++) {
+    char warn[512], where[512];
+    if (busca_params_sanity(busca_experiment_point(e, k), 0, warn, sizeof warn, NULL) !=
+            BUSCA_OK ||
+        !warn[0])
+      continue;
+    busca_experiment_describe_point(e, k, where, sizeof where);
+    printf("warning: point %lld%s: %s\n", (long long)k, where, warn);
+  }
   return fflush(stdout) == 0 ? BUSCA_SWEEP_EXIT_OK : BUSCA_SWEEP_EXIT_FAILURE;
 }
 
@@ -554,7 +593,11 @@ static int open_output(const options *o, int64_t total, cli *c, busca_resume_pla
 
 static int sweep_scenario(const options *o, const busca_scenario *sc, int argc, char **argv) {
   busca_experiment *e = make_experiment(o, sc);
-  if (!e) return BUSCA_SWEEP_EXIT_FAILURE;
+  if (!e) return BUSCA_SWEEP_EXIT_USAGE; /* a refused point of the scenario: 2 */
+  if (!check_sanity(sc, e)) {
+    busca_experiment_destroy(e);
+    return BUSCA_SWEEP_EXIT_USAGE;
+  }
   if (o->dry_run) {
     int rc = dry_run(o, sc, e);
     busca_experiment_destroy(e);
@@ -614,7 +657,8 @@ int cli_sweep_main(int argc, char **argv) {
     return fflush(stdout) == 0 ? BUSCA_SWEEP_EXIT_OK : BUSCA_SWEEP_EXIT_FAILURE;
   }
   busca_scenario sc;
-  if (!read_scenario(&o, &sc)) return BUSCA_SWEEP_EXIT_FAILURE;
+  /* the scenario named is missing or wrong: 2, as a bad flag */
+  if (!read_scenario(&o, &sc)) return BUSCA_SWEEP_EXIT_USAGE;
   int rc = sweep_scenario(&o, &sc, argc, argv);
   busca_scenario_free(&sc);
   return rc;
