@@ -3,7 +3,7 @@
 # CMakeLists.txt (SUMO_HOME, LSan suppressions for SUMO's own leaks).
 set(BUSCA_COSIM_CASES
   board board_coarse too_close full spacing long_run routes fcd reproducible errors no_control
-  first_bus_boards replay records)
+  first_bus_boards replay records lanes_bulk)
 
 add_executable(test_cosim ${CMAKE_CURRENT_SOURCE_DIR}/test_cosim.c)
 target_link_libraries(test_cosim PRIVATE busca_sumo busca_io)
@@ -15,7 +15,7 @@ foreach(case IN LISTS BUSCA_COSIM_CASES)
 endforeach()
 
 set(BUSCA_COSIM_CLI_CASES help bad_values run_outputs scenario grid grid_resume grid_errors outputs
-    fcd_loads gui)
+    fcd_loads gui net_cache)
 foreach(case IN LISTS BUSCA_COSIM_CLI_CASES)
   add_test(NAME sumo_cli_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cosim_cli.sh $<TARGET_FILE:busca> ${case}

@@ -9,7 +9,7 @@ case $CASE in
 help)
   "$B" sumo --help >"$W/help" || fail "--help exit status"
   for w in --car-following --step-length --sigma --state --fcd --spacetime --gui --keep-files \
-    --density --trials --pickup; do
+    --density --trials --pickup --net-cache --no-cache; do
     grep -q -- "$w" "$W/help" || fail "--help does not mention $w"
   done
   ;;
@@ -249,6 +249,57 @@ gui_xvfb)
     fail "libsumo run: $(cat "$W/err")"
   [ "$(wc -l <"$W/gui.csv")" -eq 2 ] || fail "gui.csv: want a header and one row"
   cmp -s "$W/gui.csv" "$W/lib.csv" || fail "sumo-gui row differs: $(diff "$W/gui.csv" "$W/lib.csv")"
+  ;;
+net_cache)
+  # the ring is built once into the cache and reused; rows as without the cache
+  R="--cells 300 --density 0.2 --alpha 0.05 --transient 5 --steps 20 --trials 2"
+  "$B" sumo $R --no-cache -o "$W/none.csv" 2>"$W/err" || fail "--no-cache run: $(cat "$W/err")"
+  [ ! -e "$XDG_CACHE_HOME" ] || fail "--no-cache wrote a cache: $(ls -R "$XDG_CACHE_HOME")"
+  "$B" sumo $R -o "$W/default.csv" 2>"$W/err" || fail "default cache run: $(cat "$W/err")"
+  [ "$(ls "$XDG_CACHE_HOME/busca" | grep -c '^ring-L300-N1-E64-.*\.net\.xml$')" -eq 1 ] ||
+    fail "default cache \$XDG_CACHE_HOME/busca: $(ls "$XDG_CACHE_HOME/busca")"
+  "$B" sumo $R --net-cache "$W/nc" -o "$W/first.csv" 2>"$W/err" || fail "cold cache: $(cat "$W/err")"
+  net=$(ls "$W/nc" | grep '\.net\.xml$')
+  [ -n "$net" ] || fail "--net-cache: no network in $W/nc"
+  touch -d '2000-01-01' "$W/nc/$net"
+  "$B" sumo $R --net-cache "$W/nc" -o "$W/second.csv" --keep-files "$W/keep" 2>"$W/err" ||
+    fail "warm cache: $(cat "$W/err")"
+  [ "$(find "$W/nc" -name "$net" -newermt '2001-01-01' | wc -l)" -eq 0 ] ||
+    fail "the cached network was built again"
+  cmp -s "$W/keep/ring300_1.net.xml" "$W/nc/$net" || fail "--keep-files: not the cached network"
+  for f in default first second; do
+    cmp -s "$W/none.csv" "$W/$f.csv" || fail "$f.csv differs: $(diff "$W/none.csv" "$W/$f.csv")"
+  done
+  # a truncated entry is rebuilt
+  head -c 200 "$W/nc/$net" >"$W/cut" && cat "$W/cut" >"$W/nc/$net"
+  "$B" sumo $R --net-cache "$W/nc" -o "$W/third.csv" 2>"$W/err" || fail "damaged cache: $(cat "$W/err")"
+  cmp -s "$W/none.csv" "$W/third.csv" || fail "third.csv differs"
+  tail -c 8 "$W/nc/$net" | grep -q '</net>' || fail "damaged entry not rebuilt"
+  "$B" sumo $R --net-cache "$W/nc" --dry-run >"$W/dry" 2>"$W/err" || fail "dry run"
+  grep -q "^network cache=$W/nc\$" "$W/dry" || fail "dry run: $(cat "$W/dry")"
+  # the engine's SUMO workers (busca sweep --jobs 2) use BUSCA_NET_CACHE; empty: no cache
+  cat >"$W/g.xml" <<XML
+<busca-scenario name="g" seed="5" trials="2">
+  <param key="model" value="Krauss"/>
+  <param key="cells" value="120"/>
+  <param key="transient" value="5"/>
+  <param key="steps" value="10"/>
+  <sweep key="density" from="0.1" to="0.2" step="0.1"/>
+</busca-scenario>
+XML
+  BUSCA_NET_CACHE="$W/eng" "$B" sweep "$W/g.xml" -o "$W/g.csv" --jobs 2 -q 2>"$W/err" ||
+    fail "sweep with BUSCA_NET_CACHE: $(cat "$W/err")"
+  ls "$W/eng" 2>/dev/null | grep -q '^ring-L120-N1-.*\.net\.xml$' ||
+    fail "the workers did not use BUSCA_NET_CACHE: $(ls "$W/eng" 2>&1)"
+  rm -rf "$XDG_CACHE_HOME"
+  BUSCA_NET_CACHE= "$B" sweep "$W/g.xml" -o "$W/g0.csv" --jobs 2 -q 2>"$W/err" ||
+    fail "sweep without a cache: $(cat "$W/err")"
+  [ ! -e "$XDG_CACHE_HOME" ] || fail "BUSCA_NET_CACHE= still cached: $(ls -R "$XDG_CACHE_HOME")"
+  cmp -s "$W/g.csv" "$W/g0.csv" || fail "sweep rows differ with and without the cache"
+  expect_error 2 "exclude each other" $R --no-cache --net-cache "$W/nc"
+  expect_error 2 "bad value '' for --net-cache" $R --net-cache ""
+  : >"$W/plain"
+  expect_error 1 "cannot create cache directory '$W/plain/sub': Not a directory" $R --net-cache "$W/plain/sub"
   ;;
 *)
   echo "unknown case $CASE" >&2
