@@ -6,6 +6,7 @@
 #include "busca_cosim.h"
 #include "busca_fcd_read.h"
 #include "busca_statefile.h"
+#include "busca_sumo.h"
 
 #include <errno.h>
 #include <math.h>
@@ -331,20 +332,22 @@ static void test_fcd(void) {
   net.cells = 200;
   net.lanes = 2;
   busca_fcd_opts opts = busca_fcd_opts_default();
-  opts.from = 1.65 * 40;
+  opts.from_step = 41; /* the controller's window: CA steps 41 .. 140 */
   busca_fcd_result r;
   CHECK_OK(busca_fcd_analyse(fcd, &net, &opts, &r, &diag), &diag);
+  const busca_observables *f = &r.obs;
   printf("controller flow %.6f (lanes %.6f %.6f), FCD flow %.6f (lanes %.6f %.6f); %lld "
-         "timesteps of %.3f s, vehicles %lld..%lld\n",
-         o.flow, o.flow_lane[0], o.flow_lane[1], r.flow, r.flow_lane[0], r.flow_lane[1],
-         (long long)r.timesteps, r.dt, (long long)r.vehicles_min, (long long)r.vehicles);
-  CHECK(r.timesteps == 300 && fabs(r.dt - 0.55) < 1e-9);
-  CHECK(r.vehicles_constant && r.vehicles == o.vehicles);
+         "timesteps of %.3f s in %lld CA steps, vehicles %lld..%lld\n",
+         o.flow, o.flow_lane[0], o.flow_lane[1], f->flow, f->flow_lane[0], f->flow_lane[1],
+         (long long)r.timesteps, r.dt, (long long)r.steps, (long long)r.vehicles_min,
+         (long long)f->vehicles);
+  CHECK(r.timesteps == 300 && r.steps == 100 && fabs(r.dt - 0.55) < 1e-9);
+  CHECK(r.vehicles_constant && f->vehicles == o.vehicles && f->density == o.density);
   /* 0.005 m/s rounding per record is 0.0015 cells/step; flows average it away */
-  CHECK(fabs(r.flow - o.flow) < 2e-4);
-  CHECK(fabs(r.flow_lane[0] - o.flow_lane[0]) < 2e-4);
-  CHECK(fabs(r.flow_lane[1] - o.flow_lane[1]) < 2e-4);
-  CHECK(fabs(r.speed_bus - o.speed_bus) < 2e-3);
+  CHECK(fabs(f->flow - o.flow) < 2e-4);
+  CHECK(fabs(f->flow_lane[0] - o.flow_lane[0]) < 2e-4);
+  CHECK(fabs(f->flow_lane[1] - o.flow_lane[1]) < 2e-4);
+  CHECK(fabs(f->speed_bus - o.speed_bus) < 2e-3);
 }
 
 /* Same seed and trial: the same numbers (SUMO seeded from them too). */
@@ -515,6 +518,105 @@ static void test_replay(void) {
   busca_cosim_log_free(&log);
 }
 
+/* The controller's records (busca_cosim_last_record, as a time series
+ * reads them) into an accumulator of one's own give busca_cosim_result bit
+ * for bit: one observation path. 0.55 s steps (3 substeps per record), two
+ * lanes, capacity, passengers, a window after a transient. */
+typedef struct record_feed {
+  busca_obs_acc *acc;
+  int64_t records;
+} record_feed;
+
+static busca_status feed_record(void *user, const busca_cosim *c, busca_diag *diag) {
+  (void)diag;
+  record_feed *f = user;
+  const busca_step_record *r = busca_cosim_last_record(c);
+  if (r) {
+    busca_obs_acc_add(f->acc, r);
+    f->records++;
+  }
+  return BUSCA_OK;
+}
+
+static void test_records(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(150, 2, 0.55);
+  d.params.road.density = 0.2;
+  d.params.road.alpha = 0.05;
+  d.params.road.capacity = 3;
+  d.params.transient = 30;
+  d.params.steps = 60;
+  d.sigma = 0.5;
+  resolve(&d);
+  record_feed f = {busca_obs_acc_create(150, 2, 31, 90, 92, 0, &diag), 0};
+  CHECK(f.acc != NULL);
+  if (!f.acc) return;
+  busca_cosim_hooks hooks = {&f, feed_record};
+  busca_observables o, mine;
+  CHECK_OK(busca_cosim_run(&d, 0, NULL, NULL, &hooks, &o, &diag), &diag);
+  busca_obs_acc_result(f.acc, &mine);
+  CHECK(f.records == 90);
+  size_t n = 0;
+  const busca_obs_info *t = busca_obs_table(&n);
+  for (size_t i = 0; i < n; ++i) {
+    if (t[i].type == BUSCA_OBS_INT) {
+      CHECK(busca_obs_int(&t[i], &o) == busca_obs_int(&t[i], &mine));
+    } else {
+      double x = busca_obs_double(&t[i], &o, 2), y = busca_obs_double(&t[i], &mine, 2);
+      if (!(x == y || (isnan(x) && isnan(y)))) {
+        fprintf(stderr, "%s: %.17g vs %.17g\n", t[i].column, x, y);
+        failures++;
+      }
+    }
+  }
+  CHECK(o.flow > 0 && o.spawned > 0 && o.load_bus >= 0);
+  busca_obs_acc_destroy(f.acc);
+}
+
+/* Lanes from the lanes' vehicle lists (busca_sumo_read_lanes, what the
+ * controller reads) are SUMO's getLaneIndex of every vehicle, at every step
+ * of a run with lane changes on three lanes. */
+static void test_lanes_bulk(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(300, 3, 0.55);
+  d.params.road.density = 0.35;
+  d.params.road.bus_fraction = 0.2;
+  d.params.road.alpha = 0.1;
+  d.sigma = 0.5;
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, NULL, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    return;
+  }
+  int n = busca_cosim_vehicle_count(c), changed = 0, bad = 0;
+  int *h = calloc((size_t)n, sizeof *h), *a = calloc((size_t)n, sizeof *a),
+      *b = calloc((size_t)n, sizeof *b), *prev = calloc((size_t)n, sizeof *prev);
+  CHECK(h && a && b && prev);
+  for (int i = 0; h && i < n; ++i) h[i] = i;
+  for (int k = 0; h && a && b && prev && k < 80; ++k) {
+    int m1 = -1, m2 = -1;
+    CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    CHECK_OK(busca_sumo_read_subset(n, h, NULL, a, &m1, &diag), &diag);
+    CHECK_OK(busca_sumo_read_lanes(n, h, b, &m2, &diag), &diag);
+    CHECK(m1 == 0 && m2 == 0);
+    for (int i = 0; i < n; ++i) {
+      bad += a[i] != b[i];
+      changed += k > 0 && a[i] != prev[i];
+      prev[i] = a[i];
+    }
+  }
+  printf("%d vehicles, %d lane changes seen\n", n, changed);
+  CHECK_EQ(bad, 0);
+  CHECK(changed > 0);
+  free(h);
+  free(a);
+  free(b);
+  free(prev);
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+}
+
 int main(int argc, char **argv) {
   static const struct {
     const char *name;
@@ -524,7 +626,9 @@ int main(int argc, char **argv) {
                {"spacing", test_spacing},   {"long_run", test_long_run},
                {"fcd", test_fcd},           {"reproducible", test_reproducible},
                {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control},
-               {"first_bus_boards", test_first_bus_boards}, {"replay", test_replay}};
+               {"first_bus_boards", test_first_bus_boards}, {"replay", test_replay},
+               {"records", test_records},
+               {"lanes_bulk", test_lanes_bulk}};
   if (argc != 2) {
     fprintf(stderr, "usage: test_cosim CASE\n");
     return 2;
