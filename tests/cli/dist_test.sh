@@ -149,7 +149,10 @@ shards)
 mpi)
   [ -n "$MPIEXEC" ] || { echo "skip: busca built without MPI"; exit 77; }
   # OpenMPI's own allocations are never freed: no leak checks under mpirun
-  MPI="env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
+  # OpenMPI's session directory in the work directory: concurrent mpiruns
+  # race to create the shared /tmp/ompi.HOST.UID
+  mkdir -p "$WORK/.ompi"
+  MPI="env OMPI_MCA_orte_tmpdir_base=$WORK/.ompi ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
   "$B" sweep grid.xml --threads 1 -q -o ref.csv || fail "reference sweep"
   for n in 2 4; do
     mkdir run$n
@@ -197,7 +200,10 @@ mpi_sumo)
   # a mixed CA + SUMO grid: mpirun -n 2 and shards give the --jobs 1 bytes
   [ -n "$MPIEXEC" ] || { echo "skip: busca built without MPI"; exit 77; }
   [ -x "$(dirname "$B")/busca-sumo" ] || { echo "skip: busca built without SUMO"; exit 77; }
-  MPI="env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
+  # OpenMPI's session directory in the work directory: concurrent mpiruns
+  # race to create the shared /tmp/ompi.HOST.UID
+  mkdir -p "$WORK/.ompi"
+  MPI="env OMPI_MCA_orte_tmpdir_base=$WORK/.ompi ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
   cat >mix.xml <<'XML'
 <busca-scenario name="mix" seed="3" trials="2">
   <param key="cells" value="100"/>
@@ -223,7 +229,10 @@ mpi_sigkill)
   # job), rerun under mpirun: the bytes of an uninterrupted run
   [ -n "$MPIEXEC" ] || { echo "skip: busca built without MPI"; exit 77; }
   # OpenMPI's own allocations are never freed: no leak checks under mpirun
-  MPI="env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
+  # OpenMPI's session directory in the work directory: concurrent mpiruns
+  # race to create the shared /tmp/ompi.HOST.UID
+  mkdir -p "$WORK/.ompi"
+  MPI="env OMPI_MCA_orte_tmpdir_base=$WORK/.ompi ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 $MPIEXEC --oversubscribe --bind-to none"
   t0=$(now_ms)
   "$B" sweep grid.xml --threads 2 -q -o ref.csv || fail "reference sweep"
   t=$(($(now_ms) - t0))

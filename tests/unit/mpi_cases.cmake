@@ -17,8 +17,13 @@ if(BUSCA_HAVE_MPI)
       add_test(NAME exec_mpi_${case}_n${n}
                COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${n} --oversubscribe
                        ${MPIEXEC_PREFLAGS} $<TARGET_FILE:test_exec_mpi> ${case})
+      # a session directory of its own: concurrent mpiruns (ctest -j) race
+      # to create the shared /tmp/ompi.HOST.UID ("File exists", orte_init
+      # fails), and a test writes only below its own directory
+      set(session ${CMAKE_CURRENT_BINARY_DIR}/mpi-sessions/${case}_n${n})
+      file(MAKE_DIRECTORY ${session})
       set_tests_properties(exec_mpi_${case}_n${n} PROPERTIES LABELS mpi TIMEOUT 120
-                           ENVIRONMENT "${BUSCA_MPI_ENV}")
+                           ENVIRONMENT "${BUSCA_MPI_ENV};OMPI_MCA_orte_tmpdir_base=${session}")
     endforeach()
   endforeach()
 endif()
