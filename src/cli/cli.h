@@ -79,10 +79,6 @@ extern volatile sig_atomic_t cli_stop_signal;
 void cli_signals_catch(void);
 void cli_signals_restore(void);
 
-/* 1 if an explicit state loads onto a road of parameters p (checked before
- * any output is written); 0 with diag otherwise. */
-int cli_state_fits(const busca_params *p, const busca_state *state, busca_diag *diag);
-
 /* The commands. */
 int cli_run_main(int argc, char **argv);
 int cli_bench_main(int argc, char **argv);

@@ -152,14 +152,6 @@ void cli_signals_restore(void) {
   sigaction(SIGTERM, &old_term, NULL);
 }
 
-int cli_state_fits(const busca_params *p, const busca_state *state, busca_diag *diag) {
-  busca_road *road = busca_road_create(&p->road, diag);
-  if (!road) return 0;
-  busca_status st = busca_state_apply(state, road, diag);
-  busca_road_destroy(road);
-  return st == BUSCA_OK;
-}
-
 /* Did you mean ---------------------------------------------------------------- */
 
 /* Each command's own options (parameter flags are added for run and sumo):

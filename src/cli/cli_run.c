@@ -530,7 +530,7 @@ int cli_run_main(int argc, char **argv) {
   busca_state state;
   memset(&state, 0, sizeof state);
   if (o.state && (busca_statefile_read(o.state, &state, &diag) != BUSCA_OK ||
-                  !cli_state_fits(&o.params, &state, &diag))) {
+                  busca_state_fits(&o.params, &state, &diag) != BUSCA_OK)) {
     cli_error(CMD, "%s", diag.message);
     busca_state_free(&state);
     return 1;

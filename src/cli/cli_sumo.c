@@ -787,7 +787,7 @@ static int run_command(const sumo_opts *o) {
   busca_state state;
   memset(&state, 0, sizeof state);
   if (o->state && (busca_statefile_read(o->state, &state, &diag) != BUSCA_OK ||
-                   !cli_state_fits(&o->first, &state, &diag))) {
+                   busca_state_fits(&o->first, &state, &diag) != BUSCA_OK)) {
     cli_error(CMD, "%s", diag.message);
     busca_state_free(&state);
     return EXIT_FAILURE_RUN;

@@ -3,6 +3,15 @@
 
 #include <stdio.h>
 
+busca_status busca_state_fits(const busca_params *p, const busca_state *state,
+                              busca_diag *diag) {
+  busca_road *road = busca_road_create(&p->road, diag);
+  if (!road) return diag ? diag->status : BUSCA_ERR_INVALID;
+  busca_status st = busca_state_apply(state, road, diag);
+  busca_road_destroy(road);
+  return st;
+}
+
 busca_status busca_state_apply(const busca_state *state, busca_road *road,
                                busca_diag *diag) {
   busca_road_clear(road);

@@ -46,6 +46,12 @@ typedef struct busca_state {
 busca_status busca_state_apply(const busca_state *state, busca_road *road,
                                busca_diag *diag);
 
+/* Checks that an explicit state loads onto a road of resolved params `p`
+ * (before any output is written): BUSCA_OK, or the error of
+ * busca_state_apply naming the file, line and bad value. */
+busca_status busca_state_fits(const busca_params *p, const busca_state *state,
+                              busca_diag *diag);
+
 /* Called once after set-up (time 0) and after every step. A non-OK status
  * stops the run and is returned by busca_run_realisation. */
 typedef struct busca_run_hooks {
