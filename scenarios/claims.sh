@@ -16,6 +16,12 @@
 #   DIR/sumo/sumo-alpha-star-M.csv       busca sumo scenarios/sumo-alpha-star.xml --car-following M
 #   DIR/sumo/sumo-capacity-M.csv         busca sumo scenarios/sumo-capacity.xml --car-following M
 #                                        (M = Krauss, IDM)
+#   DIR/sumo/sumo-native-alpha-star-Krauss.csv   busca sweep scenarios/sumo-native-alpha-star.xml
+#   DIR/sumo/sumo-native-capacity-Krauss.csv     busca sweep scenarios/sumo-native-capacity.xml
+#                                        (pickup = sumo: SUMO's own persons and stops, Krauss,
+#                                        step 0.55 s, d = 2; the SUMO-native column)
+#   DIR/sumo/sumo-waiting-time-Krauss.csv        busca sweep scenarios/sumo-waiting-time.xml
+#                                        (periodic stops, busca's controller, Krauss, L = 512)
 #   DIR/platoon/platoon-*.csv            sh scenarios/sumo-platoon.sh DIR/platoon
 # A claim whose CSV is missing says "not run". Intervals: 95 % bootstrap over trials for
 # crossovers (busca analyze crossover, 1000 replicates, seed 1), Student-t for fits,
@@ -71,7 +77,8 @@ argmax() { file=$1; x=$2; y=$3; shift 3
 # vmono EXPECTED TEXT <cross lines: "agrees (TEXT EXPECTED)" when the found x* go that way
 vmono() { m=$(mono); if [ "$m" = "too few" ]; then echo "— (fewer than 2 crossovers)"; elif [ "$m" = "$1" ]; then echo "agrees ($2 $m)"; else echo "differs ($2 $m)"; fi; }
 ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; next } { print $c; exit }' "$1"; }
-row() { printf '| %s | %s | %s | %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$8"; }
+# row N FIGURE CLAIM PAPER CA KRAUSS IDM VERDICT [NATIVE]: NATIVE (SUMO-native) goes before VERDICT
+row() { printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "${9:-—}" "$8"; }
 nr="not run"
 na="—"
 
@@ -88,6 +95,8 @@ WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.cs
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
 CK=$(f sumo/sumo-capacity-Krauss.csv); CI=$(f sumo/sumo-capacity-IDM.csv)
+SN=$(f sumo/sumo-native-alpha-star-Krauss.csv); CN=$(f sumo/sumo-native-capacity-Krauss.csv)
+WK=$(f sumo/sumo-waiting-time-Krauss.csv)
 PK=$(f platoon/platoon-Krauss-1.65-0.5.csv); PI=$(f platoon/platoon-IDM-1.65-0.csv)
 
 {
@@ -107,11 +116,15 @@ trials (`busca analyze crossover`, 1000 replicates); fits are Student-t interval
 3 decimals and its interval as [E_lo, E_hi]. "Window" is T_τ + T: the paper's stated
 3000 + 3000, or the authors' data's 1000 + 3000 ("authors window").
 
-SUMO-native (`pickup = sumo`, SUMO's own persons and stops) is not in this table: it is
-not on the command line yet, so no grid of it was run (COMPARISON.md has single trials).
+SUMO-native is SUMO's own public transport (`pickup = sumo`: SUMO's persons, busStops
+and onDemand stops, `personCapacity`, `boardingDuration`), Krauss σ = 0.5 at a SUMO step
+of 0.55 s (at 1.65 s its buses brake for empty onDemand stops; COMPARISON.md). It needs
+stops every d ≥ 2 cells, so its α* and T_cap problems have stops every d = 2 cells (α per
+stop cell, half the CA's arrivals per unit road) where the CA has d = 1, and a SUMO stop
+keeps a queue of persons where a CA cell holds one passenger.
 
-| # | figure | claim | paper | CA (busca) | SUMO Krauss | SUMO IDM | verdict |
-| --- | --- | --- | --- | --- | --- | --- | --- |
+| # | figure | claim | paper | CA (busca) | SUMO Krauss | SUMO IDM | SUMO-native | verdict |
+| --- | --- | --- | --- | --- | --- | --- | --- | --- |
 EOF
 
 # 1. NaSch critical density
@@ -171,7 +184,9 @@ done
 sk=$na; si=$na
 [ -n "$SK" ] && sk="midpoint: $(cross "$SK" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SK") trials)"
 [ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SI") trials)"
-row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (its platoon is slower; COMPARISON.md)"
+sn=$na
+[ -n "$SN" ] && sn="midpoint: $(cross "$SN" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SN") trials; d = 2)"
+row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (its platoon is slower; COMPARISON.md)" "$sn"
 
 # 7. no clear transition for rho >= 0.6
 if [ -n "$SVA" ]; then
@@ -229,14 +244,21 @@ if [ -n "$CAP" ]; then
     ff=$("$B" analyze fit "$F" -x capacity -y t_cap --means 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "r² = %.4f over c = 20, 40, 80; slope %.1f", $h["r2"], $h["slope"] }' || true)
     if [ $m = K ]; then fk=${ff:-"no fit (fewer than 3 capacities)"}; else fi2=${ff:-"no fit (fewer than 3 capacities)"}; fi
   done
-  row 12 fig:time_to_fill "T_cap grows linearly with c for every (α, ρ)" "linear" "$r2; $sl (50 trials)" "$fk" "$fi2" "agrees"
+  fn=$na
+  if [ -n "$CN" ]; then
+    fn=$("$B" analyze fit "$CN" -x capacity -y t_cap --means 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "r² = %.4f over c = 20, 40, 80; slope %.1f [%.1f, %.1f]", $h["r2"], $h["slope"], $h["slope_lo"], $h["slope_hi"] }' || true)
+    fn="${fn:-no fit (fewer than 3 capacities)} ($(ntr "$CN") trials; d = 2)"
+  fi
+  row 12 fig:time_to_fill "T_cap grows linearly with c for every (α, ρ)" "linear" "$r2; $sl (50 trials)" "$fk" "$fi2" "agrees" "$fn"
   m=$(mean "$CAP" t_cap capacity=40 density_requested=0.4 alpha=0.025118864315095794)
   mk=$na; mi=$na
   [ -n "$CK" ] && mk=$(mean "$CK" t_cap capacity=40)
   [ -n "$CI" ] && mi=$(mean "$CI" t_cap capacity=40)
+  mn=$na
+  [ -n "$CN" ] && mn="$(mean "$CN" t_cap capacity=40); filled in $(col "$CN" t_cap capacity=40 | grep -c .) of $(col "$CN" trial capacity=40 | grep -c .) trials; d = 2"
   fb=""
   [ -n "$FB" ] && fb="; full_bus = brake (the authors' rule): $(mean "$FB" t_cap capacity=40 density_requested=0.4 alpha=0.025118864315095794 transient=9000 full_bus=brake)"
-  row 13 fig:std_capacity "T_cap at c = 40, ρ = 0.4, α = 10^-1.6" "≈ 3000 (one diagram); the authors' code: 2365 ± 24 (30 trials)" "$m$fb" "$mk" "$mi" "CA agrees with the authors' code; the paper's 3000 is one realisation read by eye"
+  row 13 fig:std_capacity "T_cap at c = 40, ρ = 0.4, α = 10^-1.6" "≈ 3000 (one diagram); the authors' code: 2365 ± 24 (30 trials)" "$m$fb" "$mk" "$mi" "CA agrees with the authors' code; the paper's 3000 is one realisation read by eye" "$mn"
 fi
 if [ -n "$FB" ]; then
   a=$(mean "$FB" speed capacity=40 density_requested=0.4 alpha=0.025118864315095794 transient=9000 full_bus=ignore)
@@ -294,18 +316,29 @@ done
 if [ -n "$WT" ]; then
   n=$(col "$WT" trials | head -1)
   # 21: larger d faster below 0.12
-  t=$("$B" plot "$WT" -x density_requested -y speed --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 < 0.12 { v[$2, $1] = $3; r[$2] = 1; d[$1] = 1 }
+  w21() { "$B" plot "$1" -x density_requested -y speed --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 < 0.12 { v[$2, $1] = $3; r[$2] = 1; d[$1] = 1 }
     END { ok = 1; nd = 0; for (k in d) D[++nd] = k + 0
           for (i = 2; i <= nd; i++) for (j = i; j > 1 && D[j] < D[j - 1]; j--) { t = D[j]; D[j] = D[j - 1]; D[j - 1] = t }
           for (x in r) for (i = 2; i <= nd; i++) if (v[x, D[i]] <= v[x, D[i - 1]]) ok = 0
-          print ok ? "speed rises with d at every ρ < 0.12" : "not at every ρ < 0.12" }')
-  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$na" "$na" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
+          print ok ? "speed rises with d at every ρ < 0.12" : "not at every ρ < 0.12" }'; }
+  t=$(w21 "$WT")
+  # the SUMO Krauss cells (busca's controller; L = 512, f_B = 1, d <= 64: sumo-waiting-time.xml)
+  k21=$na; k22=$na; k23=$na; k24=$na; k25=$na
+  if [ -n "$WK" ]; then
+    nk=$(col "$WK" trials | head -1)
+    k21="$(w21 "$WK") (L = 512; $nk trials)"
+    cross "$WK" -- -x density_requested -y speed --by stop_spacing --xmax 0.2 >"$T/k"
+    k22="ρ* for ρ ≤ 0.2: $(rlist "d=" <"$T/k") (L = 512; $nk trials)"
+    k23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$WK" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, 'NR > 1 && ($1 == 1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials; censored)"
+    k24="$("$B" plot "$WK" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials)"
+  fi
+  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$k21" "$na" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
   cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 --xmax 0.2 >"$T/c"
-  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$na" "$na" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
+  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$na" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { printf "%sf_B = %s, d = %s: %.1f", (n++ ? "; " : ""), $1, $2, $4 }')
-  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$na" "$na" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
+  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$na" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }')
-  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$na" "$na" "agrees (busca's minimum wait is 1 step)"
+  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$k24" "$na" "agrees (busca's minimum wait is 1 step)"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 { k = $1 SUBSEP $3; if (!(k in mn) || $4 < mn[k]) mn[k] = $4; if ($4 > mx[k]) mx[k] = $4; f[$1] = 1; r[$3] = 1 }
     END { for (b in f) { last = ""; for (x in r) { k = b SUBSEP x; if ((k in mn) && mn[k] > 0 && mx[k] / mn[k] > 1.5 && (last == "" || x + 0 > last + 0)) last = x }
           printf "%sf_B = %s: %s", (n++ ? "; " : ""), b, (last == "" ? "none" : last) } }')
@@ -324,8 +357,12 @@ Notes:
   crossover inside the grid (or inside the range named).
 - Row 6's authors-rule value is a grid point of `geomspace(1e-4, 1, 49)`; its interval
   is in grid points too.
-- SUMO cells give their trials (L = 500); the intervals say how well so few trials
-  place the values. Rows whose CA cell says "10 trials" ran with 10 instead of 50 (a
+- SUMO cells give their trials (L = 500; rows 21–24: L = 512, f_B = 1, d ≤ 64, a
+  reduced `scenarios/sumo-waiting-time.xml`, busca's controller, Krauss); the intervals
+  say how well so few trials place the values. Rows 21–26's verdicts are the CA's.
+- SUMO-native cells (rows 6, 12, 13) have stops every d = 2 cells (d = 1 has no SUMO
+  counterpart) and a SUMO step of 0.55 s; T_cap counts only the trials in which every
+  bus filled (the cell says how many). Rows whose CA cell says "10 trials" ran with 10 instead of 50 (a
   shared machine; REPRODUCTION.md, full-scale section).
 EOF
 } >"$T/claims.md"
