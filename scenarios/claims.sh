@@ -329,8 +329,9 @@ if [ -n "$WT" ]; then
   if [ -n "$WK" ]; then
     nk=$(col "$WK" trials | head -1)
     k21="$(w21 "$WK") (L = 512; $nk trials)"
-    cross "$WK" -- -x density_requested -y speed --by stop_spacing --xmax 0.2 >"$T/k"
-    k22="ρ* for ρ ≤ 0.2: $(rlist "d=" <"$T/k") (L = 512; $nk trials)"
+    # --xmax 0.26: the grid is 0.04 here, and a plateau takes 3 points (0.18, 0.22, 0.26)
+    cross "$WK" -- -x density_requested -y speed --by stop_spacing --xmax 0.26 >"$T/k"
+    k22="ρ* for ρ ≤ 0.26: $(rlist "d=" <"$T/k") (L = 512; $nk trials)"
     k23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$WK" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, 'NR > 1 && ($1 == 1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials; censored)"
     k24="$("$B" plot "$WK" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials)"
   fi
