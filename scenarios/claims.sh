@@ -246,10 +246,19 @@ if [ -n "$CAP" ]; then
   done
   fn=$na
   if [ -n "$CN" ]; then
-    fn=$("$B" analyze fit "$CN" -x capacity -y t_cap --means 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "r² = %.4f over c = 20, 40, 80; slope %.1f [%.1f, %.1f]", $h["r2"], $h["slope"], $h["slope_lo"], $h["slope_hi"] }' || true)
-    per=$(for cc in 20 40 80; do nf=$(col "$CN" t_cap capacity=$cc | grep -c . || true); nt=$(col "$CN" trial capacity=$cc | grep -c . || true)
-      if [ "$nf" -gt 0 ]; then printf '%sc = %s: %s, filled in %s of %s' "${sep:-}" $cc "$(mean "$CN" t_cap capacity=$cc)" $nf $nt; else printf '%sc = %s: not filled in %s of %s' "${sep:-}" $cc $nt $nt; fi; sep="; "; done)
-    fn="${fn:-no fit (T_cap at fewer than 3 capacities)}; $per (window $(col "$CN" transient | head -1) + $(col "$CN" steps | head -1); d = 2)"
+    # the capacities of the file; the fit takes those at or below the largest c at which
+    # every trial filled all its buses (a trial with no T_cap would bias a mean)
+    cs=$(col "$CN" capacity | sort -g -u)
+    per=""; cmax=""; nfull=0; stop=""
+    for cc in $cs; do
+      nf=$(col "$CN" t_cap capacity=$cc | grep -c . || true); nt=$(col "$CN" trial capacity=$cc | grep -c . || true)
+      if [ "$nf" -gt 0 ]; then per="${per:+$per; }c = $cc: $(mean "$CN" t_cap capacity=$cc | sed 's/ ([0-9]* trials)//'), filled in $nf of $nt"; else per="${per:+$per; }c = $cc: not filled in $nt of $nt"; fi
+      if [ "$nf" -eq "$nt" ] && [ -z "$stop" ]; then cmax=$cc; nfull=$((nfull + 1)); else stop=1; fi
+    done
+    stop=""
+    fn=""
+    [ "$nfull" -ge 3 ] && fn=$("$B" analyze fit "$CN" -x capacity -y t_cap --means --xmax "$cmax" 2>/dev/null | awk -F, -v c="$cmax" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "r² = %.4f over c ≤ %s; slope %.1f [%.1f, %.1f]", $h["r2"], c, $h["slope"], $h["slope_lo"], $h["slope_hi"] }' || true)
+    fn="${fn:-no fit (T_cap at fewer than 3 capacities)}; $per ($(ntr "$CN") trials; window $(col "$CN" transient | head -1) + $(col "$CN" steps | head -1); d = 2)"
   fi
   row 12 fig:time_to_fill "T_cap grows linearly with c for every (α, ρ)" "linear" "$r2; $sl (50 trials)" "$fk" "$fi2" "agrees" "$fn"
   m=$(mean "$CAP" t_cap capacity=40 density_requested=0.4 alpha=0.025118864315095794)
