@@ -180,7 +180,8 @@ static const struct {
      0},
     {"sumo",
      "-o -c --car-following --sigma --step-length --fcd --state --gui --quit-on-end "
-     "--keep-files --dry-run --resume --spacetime --spacetime-bin --spacetime-scale --help",
+     "--keep-files --dry-run --resume --spacetime --spacetime-bin --spacetime-scale "
+     "--timeseries --net-cache --no-cache --help",
      1},
     {"sumo -c",
      "-o -c --net --routes --additional --lines --bus-types --stops --rates --arrivals-per-hour "

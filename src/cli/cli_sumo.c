@@ -52,6 +52,7 @@ int cli_sumo_main(int argc, char **argv) {
 #include "busca_atomic.h"
 #include "busca_cosim.h"
 #include "busca_csv.h"
+#include "busca_outputs.h"
 #include "busca_experiment.h"
 #include "busca_net_cache.h"
 #include "busca_resume.h"
@@ -133,6 +134,10 @@ static void usage(void) {
       "                         (cell k has its front at 5.5 k m; lanes from 1; one point)\n"
       "  --fcd FILE             SUMO's own --fcd-output of realisation 0 (buses with\n"
       "                         personNumber, their passengers on board)\n"
+      "  --timeseries FILE      realisation 0 per CA step: model,step,time and the result\n"
+      "                         table's observables over that step, the columns of busca\n"
+      "                         run --timeseries and busca fcd --timeseries (the series\n"
+      "                         overlay: busca plot a.csv b.csv -x step -y flow --by model)\n"
       "  -h, --help             this help\n");
   cli_spacetime_usage("realisation 0 (a vehicle in its nearest cell, once per CA step)");
   printf(
@@ -153,7 +158,7 @@ typedef struct sumo_opts {
   busca_params first; /* point 0, resolved */
   size_t points;
   int32_t trials;
-  const char *scenario, *state, *out, *fcd, *keep;
+  const char *scenario, *state, *out, *fcd, *keep, *timeseries;
   const char *net_cache; /* --net-cache DIR */
   int no_cache;          /* --no-cache */
   char cache_dir[PATH_MAX]; /* the network cache used ("" = none) */
@@ -192,7 +197,8 @@ static int load_scenario(sumo_opts *o) {
 }
 
 static const char *const value_options[] = {"-o",         "--state",         "--fcd",
-                                            "--keep-files", "--car-following", "--net-cache"};
+                                            "--keep-files", "--car-following", "--timeseries",
+                                            "--net-cache"};
 static const char *const flag_options[] = {"--gui", "--quit-on-end", "--resume", "--dry-run",
                                            "-n",    "--no-cache"};
 
@@ -215,7 +221,8 @@ static int is_flag_option(const char *arg) {
 static int parse_option(int argc, char **argv, int *i, sumo_opts *o, int *bad) {
   int r = cli_spacetime_option(CMD, argc, argv, i, &o->spacetime);
   if (r) return r < 0 ? (*bad = 1) : 1;
-  const char **files[] = {&o->out, &o->state, &o->fcd, &o->keep, &o->car_following};
+  const char **files[] = {&o->out, &o->state, &o->fcd, &o->keep, &o->car_following,
+                          &o->timeseries};
   for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k) {
     const char *v = cli_option(CMD, argc, argv, i, value_options[k], bad);
     if (*bad) return 1;
@@ -593,21 +600,36 @@ typedef struct progress_ctx {
   double done, total, steps; /* realisations (this session), CA steps of one */
 } progress_ctx;
 
-static busca_status progress_hook(void *user, const busca_cosim *c, busca_diag *diag) {
-  (void)diag;
-  progress_ctx *p = user;
-  cli_progress_update(&p->progress, p->what,
-                      p->done + (double)busca_cosim_time(c) / (p->steps > 0 ? p->steps : 1),
-                      p->total);
-  return BUSCA_OK;
+/* After each CA step: progress, and realisation 0's time series. */
+typedef struct step_ctx {
+  progress_ctx *prog;
+  busca_series_writer *series;
+} step_ctx;
+
+static busca_status step_hook(void *user, const busca_cosim *c, busca_diag *diag) {
+  step_ctx *s = user;
+  progress_ctx *p = s->prog;
+  if (p->progress.enabled)
+    cli_progress_update(&p->progress, p->what,
+                        p->done + (double)busca_cosim_time(c) / (p->steps > 0 ? p->steps : 1),
+                        p->total);
+  const busca_step_record *r = s->series ? busca_cosim_last_record(c) : NULL;
+  return r ? busca_series_writer_add(s->series, r, diag) : BUSCA_OK;
 }
 
 typedef struct first_outputs {
   char fcd_tmp[PATH_MAX];
   busca_spacetime *st;
+  busca_series_writer *series; /* --timeseries of realisation 0 */
 } first_outputs;
 
 static busca_status finish_first(const sumo_opts *o, first_outputs *f, busca_diag *diag) {
+  if (f->series) {
+    busca_series_writer *w = f->series;
+    f->series = NULL;
+    busca_status st = busca_series_writer_finish(w, diag);
+    if (st != BUSCA_OK) return st;
+  }
   if (o->fcd) {
     busca_status st = busca_atomic_install(f->fcd_tmp, o->fcd, diag);
     f->fcd_tmp[0] = '\0';
@@ -651,10 +673,11 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   def.program = o->gui ? "sumo-gui" : NULL;
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;
   prog->steps = (double)(def.params.transient + def.params.steps);
-  busca_cosim_hooks hooks = {prog, progress_hook};
+  step_ctx sc = {prog, r == 0 ? f->series : NULL};
+  busca_cosim_hooks hooks = {&sc, step_hook};
   busca_observables obs;
   st = busca_cosim_run(&def, trial, rc->state, r == 0 ? f->st : NULL,
-                       prog->progress.enabled ? &hooks : NULL, &obs, diag);
+                       prog->progress.enabled || sc.series ? &hooks : NULL, &obs, diag);
   if (st == BUSCA_OK && r == 0) st = finish_first(o, f, diag);
   if (st != BUSCA_OK) return st;
   busca_csv_row row = busca_experiment_csv_row(&def.params, point, trial, &obs);
@@ -677,6 +700,11 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
       st = busca_diag_set(diag, BUSCA_ERR_RANGE, "work directory path too long: '%s'", rc->dir);
     else if (busca_atomic_check(o->fcd, diag) != BUSCA_OK)
       st = diag->status;
+  }
+  if (st == BUSCA_OK && rc->start == 0 && o->timeseries) {
+    f.series = busca_series_writer_open(o->timeseries, busca_params_models(NULL)[o->first.model],
+                                        o->first.road.cells, o->first.road.lanes, 0, -1, diag);
+    if (!f.series) st = diag->status;
   }
   if (rc->start == 0 && o->spacetime.path) {
     f.st = busca_spacetime_create(o->first.road.cells, o->first.road.lanes, 0,
@@ -701,6 +729,7 @@ static busca_status run_all(run_ctx *rc, busca_diag *diag) {
   cli_signals_restore();
   cli_progress_done(&prog.progress);
   if (f.fcd_tmp[0]) unlink(f.fcd_tmp);
+  busca_series_writer_abort(f.series); /* not finished: realisation 0 did not complete */
   busca_spacetime_destroy(f.st);
   return st;
 }
@@ -736,7 +765,8 @@ static FILE *open_output(const sumo_opts *o, busca_resume *res, int64_t total,
   if (plan.start > 0)
     cli_error(CMD, "resuming %s after %lld of %lld realisations%s", partial,
               (long long)plan.start, (long long)total,
-              o->fcd || o->spacetime.path ? " (--fcd and --spacetime are of realisation 0: not "
+              o->fcd || o->spacetime.path || o->timeseries
+                  ? " (--fcd, --timeseries and --spacetime are of realisation 0: not "
                                        "written again)" : "");
   *start = plan.start;
   return fp;
@@ -749,6 +779,17 @@ static int run_grid(const sumo_opts *o, const busca_state *state, const char *di
   const char *partial = res ? busca_resume_partial(res) : NULL;
   run_ctx rc = {o, state, dir, rest, NULL, partial ? partial : res ? o->out : "stdout", 0, 0, 0};
   rc.total = (int64_t)o->points * o->trials;
+  /* realisation 0's outputs fail before the result file is opened */
+  const char *first[] = {o->fcd, o->timeseries};
+  for (size_t k = 0; k < sizeof first / sizeof first[0]; ++k) {
+    busca_diag d;
+    busca_diag_clear(&d);
+    if (first[k] && busca_atomic_check(first[k], &d) != BUSCA_OK) {
+      cli_error(CMD, "%s", d.message);
+      busca_resume_end(res);
+      return EXIT_FAILURE_RUN;
+    }
+  }
   rc.out = open_output(o, res, rc.total, &rc.start);
   if (!rc.out) {
     busca_resume_end(res);

@@ -15,7 +15,7 @@ foreach(case IN LISTS BUSCA_COSIM_CASES)
 endforeach()
 
 set(BUSCA_COSIM_CLI_CASES help bad_values run_outputs scenario grid grid_resume grid_errors outputs
-    fcd_loads gui net_cache)
+    fcd_loads timeseries gui net_cache)
 foreach(case IN LISTS BUSCA_COSIM_CLI_CASES)
   add_test(NAME sumo_cli_${case}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cosim_cli.sh $<TARGET_FILE:busca> ${case}

@@ -9,7 +9,7 @@ case $CASE in
 help)
   "$B" sumo --help >"$W/help" || fail "--help exit status"
   for w in --car-following --step-length --sigma --state --fcd --spacetime --gui --keep-files \
-    --density --trials --pickup --net-cache --no-cache; do
+    --density --trials --pickup --net-cache --no-cache --timeseries; do
     grep -q -- "$w" "$W/help" || fail "--help does not mention $w"
   done
   ;;
@@ -223,6 +223,32 @@ outputs)
   wait $first || fail "the first run failed: $(cat "$W/first.err")"
   [ "$(wc -l <"$W/two.csv")" -eq 7 ] && [ -z "$(sort "$W/two.csv" | uniq -d)" ] ||
     fail "the first run's table: $(wc -l <"$W/two.csv") lines"
+  ;;
+timeseries)
+  # busca sumo --timeseries: realisation 0 per CA step in the columns of busca
+  # run --timeseries (model = the car-following model), one row per step of
+  # the run; the window's mean of the per-step flows is the result row's flow
+  A="--cells 200 --density 0.1 --alpha 0.05 --transient 10 --steps 40"
+  "$B" sumo $A --trials 2 --timeseries "$W/s.csv" -o "$W/r.csv" 2>"$W/err" ||
+    fail "run: $(cat "$W/err")"
+  "$B" run $A --timeseries "$W/c.csv" -o "$W/cr.csv" 2>"$W/err" || fail "CA: $(cat "$W/err")"
+  [ "$(head -1 "$W/s.csv")" = "$(head -1 "$W/c.csv")" ] || fail "headers differ"
+  [ "$(wc -l <"$W/s.csv")" -eq 51 ] || fail "rows: $(wc -l <"$W/s.csv")"
+  python3 - "$W/s.csv" "$W/r.csv" <<'PY' || fail "series against the row"
+import csv, sys
+t = list(csv.DictReader(open(sys.argv[1])))
+row = next(csv.DictReader(open(sys.argv[2])))
+assert {r["model"] for r in t} == {"Krauss"}, {r["model"] for r in t}
+assert [int(r["step"]) for r in t] == list(range(1, 51))
+w = [float(r["flow"]) for r in t if int(r["step"]) > 10]
+assert abs(sum(w) / len(w) - float(row["flow"])) <= 1e-9 * float(row["flow"]), (sum(w) / len(w), row["flow"])
+PY
+  # an unwritable series: exit 1, one line with the reason, nothing left
+  "$B" sumo $A --timeseries "$W/no/dir/s.csv" -o "$W/x.csv" 2>"$W/err" && fail "accepted"
+  grep -q "No such file or directory" "$W/err" || fail "no reason: $(cat "$W/err")"
+  [ ! -e "$W/x.csv" ] || fail "a result file was written"
+  left=$(find "$W" -mindepth 1 \( -name '*tmp*' -o -name '*partial*' \) -print)
+  [ -z "$left" ] || fail "temporary files left: $left"
   ;;
 gui)
   # `busca sumo --gui` runs busca-gui (libtraci) from busca's directory; without
