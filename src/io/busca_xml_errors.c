@@ -6,11 +6,13 @@
 
 #include "busca_xml_errors.h"
 
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #include <libxml/globals.h>
+#include <libxml/parser.h>
 
 /* Removes trailing newlines and blanks, and turns inner line breaks and
  * tabs into spaces. */
@@ -69,7 +71,15 @@ static void on_generic(void *user, const char *fmt, ...) {
   }
 }
 
+/* libxml2 initialises its globals lazily on first use; two threads doing
+ * that at once each make a global mutex and one leaks (LeakSanitizer saw it
+ * when the first parses of a process ran on two threads). Every reader and
+ * writer comes through here first, so the initialisation happens once. */
+static pthread_once_t xml_once = PTHREAD_ONCE_INIT;
+static void xml_init(void) { xmlInitParser(); }
+
 void busca_xml_errors_begin(busca_xml_errors *x) {
+  pthread_once(&xml_once, xml_init);
   x->old_generic = xmlGenericError;
   x->old_generic_ctx = xmlGenericErrorContext;
   x->old_structured = xmlStructuredError;
