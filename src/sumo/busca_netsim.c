@@ -972,13 +972,15 @@ static busca_status occupied(busca_netsim *n, const place *p, int64_t t, int *fo
 }
 
 /* MODEL.md step 1 at the start of CA step t, as busca_cosim's spawn: one
- * Bernoulli draw per place in natural order, always drawn. */
+ * Bernoulli draw per place in natural order, always drawn; a success is a
+ * passenger only at a place on the route of a bus that has departed (a
+ * busStop no bus of the run passes, or none yet, stays empty). */
 static busca_status spawn(busca_netsim *n, int64_t t, busca_diag *diag) {
   sort_order(n);
   busca_status st = BUSCA_OK;
   for (int32_t k = 0; k < n->n_places && st == BUSCA_OK; ++k) {
     place *p = &n->places[n->order[k]];
-    if (!busca_rng_bernoulli(&n->rng, p->threshold)) continue;
+    if (!busca_rng_bernoulli(&n->rng, p->threshold) || !p->on_route) continue;
     if (cell_model(n, p)) {
       if (p->appeared >= 0) continue;
       int busy = 0;
@@ -1749,12 +1751,33 @@ int64_t busca_netsim_time(const busca_netsim *n) { return n->step; }
 double busca_netsim_step_length(const busca_netsim *n) { return n->dt; }
 
 busca_status busca_netsim_check_served(const busca_netsim *n, busca_diag *diag) {
+  if (n->totals.buses_departed == 0 && (n->def.n_bus_types || n->def.n_lines)) {
+    /* name the choice: --lines A,B [of --bus-types T] */
+    char what[256] = "";
+    size_t len = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+      const char *const *names = pass ? n->def.bus_types : n->def.lines;
+      size_t count = pass ? n->def.n_bus_types : n->def.n_lines;
+      if (!count) continue;
+      len += (size_t)snprintf(what + len, sizeof what - len, "%s%s ",
+                              len ? " of " : "", pass ? "--bus-types" : "--lines");
+      for (size_t j = 0; j < count && len < sizeof what; ++j)
+        len += (size_t)snprintf(what + len, sizeof what - len, "%s%s", j ? "," : "", names[j]);
+      if (len >= sizeof what) len = sizeof what - 1;
+    }
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "no buses: no vehicle of %s departed in the %.0f s run (%d vehicles "
+                          "did)",
+                          what, (double)n->step * BUSCA_STEP_SECONDS, busca_sumo_vehicle_count());
+  }
   if (n->totals.buses_departed == 0)
     return busca_diag_set(diag, BUSCA_ERR_INVALID,
                           "no buses: none of the scenario's buses departed in the %.0f s run "
                           "(%d vehicles did)",
                           (double)n->step * BUSCA_STEP_SECONDS, busca_sumo_vehicle_count());
-  for (int32_t k = 0; k < n->n_places; ++k) {
+  /* with --bus-types / --lines the other buses' stops are expected */
+  int chosen = n->def.n_bus_types > 0 || n->def.n_lines > 0;
+  for (int32_t k = 0; k < n->n_places && !chosen; ++k) {
     const place *p = &n->places[n->order[k]];
     if (!p->on_route) {
       return busca_diag_set(diag, BUSCA_ERR_INVALID,

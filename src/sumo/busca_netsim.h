@@ -15,7 +15,9 @@
  *   "LANE@POS" by lane id, then position), which fixes the random draws.
  * - Arrivals: once per CA step (1.65 s of simulated time), at its start,
  *   one Bernoulli(alpha) draw per place in that order, always drawn (alpha
- *   per place from `rates`, else def.alpha). BUSCA_NETSIM_CELL (the CA's
+ *   per place from `rates`, else def.alpha); a success is a passenger only
+ *   at a place on the route of a bus that has departed (a busStop no bus
+ *   passes stays empty). BUSCA_NETSIM_CELL (the CA's
  *   sidewalk cell, and the only model of lane cells): a place holds at most
  *   one passenger, and none appears while a vehicle stands beside it (its
  *   front within half a cell, 2.75 m, of the place on the place's lane or
@@ -144,8 +146,9 @@ busca_status busca_netsim_destroy(busca_netsim *n, busca_diag *diag);
 int64_t busca_netsim_time(const busca_netsim *n);
 double busca_netsim_step_length(const busca_netsim *n);
 
-/* Checks at the end of a run: a bus departed, and every busStop place lies
- * on the route of some bus that departed. */
+/* Checks at the end of a run: a bus departed, and (unless bus_types or
+ * lines choose the buses) every busStop place lies on the route of some
+ * bus that departed. */
 busca_status busca_netsim_check_served(const busca_netsim *n, busca_diag *diag);
 
 /* The row's observables so far; lanes (may be NULL) receives the number of

@@ -93,6 +93,17 @@ PY
   [ -s "$W/keep/scenario.sumocfg" ] || fail "no scenario.sumocfg kept"
   (cd "$W/keep" && sumo -c scenario.sumocfg --no-step-log >"$W/plain" 2>&1) ||
     fail "plain sumo -c scenario.sumocfg: $(tail -3 "$W/plain")"
+  # --net/--routes/--additional: the kept .sumocfg runs in plain SUMO too,
+  # from another directory, to the run's end with the run's seed
+  "$B" sumo --net "$N/cross.net.xml" --routes "$N/cross.rou.xml" --additional "$N/cross.add.xml" \
+    --step-length 0.55 --replace-stops --transient 0 --steps 100 --keep-files "$W/kept" \
+    -o "$W/n.csv" 2>"$W/err" || fail "--net run: $(cat "$W/err")"
+  grep -q '<end value="166.650"/>' "$W/kept/scenario.sumocfg" ||
+    fail "kept --net config: no end at 101 CA steps: $(cat "$W/kept/scenario.sumocfg")"
+  (cd "$W" && sumo -c kept/scenario.sumocfg --no-step-log --duration-log.statistics >"$W/plain2" 2>&1) ||
+    fail "plain sumo -c kept/scenario.sumocfg: $(tail -3 "$W/plain2")"
+  grep -q "Simulation ended at time: 166.65" "$W/plain2" ||
+    fail "plain SUMO did not run to the end: $(cat "$W/plain2")"
   # per-stop rates (per hour), a reference stop for the row's headways
   printf 'stop,rate\nshared,300\n' >"$W/rates.csv"
   "$B" sumo -c "$N/cross.sumocfg" --alpha 0 --rates "$W/rates.csv" --headway-stop shared \
@@ -129,6 +140,8 @@ errors)
     --net "$N/cross.net.xml" --routes "$N/cross.rou.xml" --additional "$W/unused.add.xml" \
     --transient 100 --steps 10 -o "$W/unused.csv"
   [ ! -e "$W/unused.csv" ] || fail "a failed run left its CSV"
+  expect_error 1 "no buses: no vehicle of --lines Z,Y departed" -c "$N/cross.sumocfg" \
+    --lines Z,Y --transient 0 --steps 20
   expect_error 1 "has no <busStop>" --net "$N/cross.net.xml" --routes "$N/cross.rou.xml" --steps 5
   printf '<configuration><input><net-file value="%s"/><route-files value="%s"/><additional-files value="%s"/></input><time><step-length value="0.1"/></time></configuration>\n' \
     "$N/cross.net.xml" "$N/cross.rou.xml" "$N/cross.add.xml" >"$W/step.sumocfg"
@@ -161,7 +174,15 @@ assert len(stops) == 10 and stops[0]["stop"] == "s01_ErnstRuskaUfer", [s["stop"]
 assert sum(int(s["boarded"]) for s in stops) == int(row["boarded"])
 assert all(int(s["bus_passings"]) > 0 for s in stops), [(s["stop"], s["bus_passings"]) for s in stops]
 assert {s["line"] for s in stops} == {"1", "2"}
+# --arrivals-per-hour 60: alpha = 60 x 1.65 / 3600 per stop and CA step
+assert row["alpha"] == "0.0275" and {s["alpha"] for s in stops} == {"0.0275"}, row["alpha"]
 PY
+  # the kept .sumocfg (SUMO's own network by its absolute path) runs in plain SUMO
+  "$B" sumo -c "$S/adlershof/adlershof.sumocfg" --transient 0 --steps 100 --keep-files "$W/keep" \
+    -o "$W/k.csv" 2>"$W/err" || fail "adlershof --keep-files: $(cat "$W/err")"
+  (cd "$W/keep" && sumo -c scenario.sumocfg --duration-log.statistics >"$W/plain" 2>&1) ||
+    fail "plain sumo -c scenario.sumocfg: $(tail -3 "$W/plain")"
+  grep -q "Simulation ended at time: 166.65" "$W/plain" || fail "plain SUMO: $(cat "$W/plain")"
   ;;
 interrupt)
   # SIGINT or SIGTERM: exit 128 + signal, no output at all (not even a partial one)

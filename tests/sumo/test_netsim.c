@@ -496,13 +496,287 @@ static void test_lanes(void) {
   finish(n, &s);
 }
 
+/* ---- --lines: only the chosen line's buses are buses --------------------------------- */
+
+static void at_b1_and_shared(busca_netsim *n) {
+  busca_netsim_place_add_passenger(n, (size_t)place(n, "b1"));
+  busca_netsim_place_add_passenger(n, (size_t)place(n, "shared"));
+}
+
+static void test_lines(void) {
+  scenario s;
+  if (!scenario_make(&s,
+                     BUS_A("A1", "0")
+                     BUS_B("B1", "0"),
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  static const char *const only_a[] = {"A"};
+  d.lines = only_a;
+  d.n_lines = 1;
+  d.alpha = 0.05;
+  d.steps = 150;
+  busca_netsim *n = run(&s, &d, NULL, NULL, at_b1_and_shared);
+  if (!n) return;
+  /* B1 is a car now: one bus, A1 */
+  CHECK_EQ(busca_netsim_bus_count(n), 1);
+  busca_netsim_bus a;
+  CHECK(bus_by_id(n, "A1", &a));
+  CHECK(!bus_by_id(n, "B1", &a));
+  bus_by_id(n, "A1", &a);
+  print_bus("line A", &a);
+  busca_netsim_place_stats b1, sh;
+  busca_netsim_place_get(n, (size_t)place(n, "b1"), &b1);
+  busca_netsim_place_get(n, (size_t)place(n, "shared"), &sh);
+  printf("b1: spawned %lld waiting %lld passings %lld; shared: boarded %lld passings %lld\n",
+         (long long)b1.spawned, (long long)b1.still_waiting, (long long)b1.bus_passings,
+         (long long)sh.boarded, (long long)sh.bus_passings);
+  /* b1 is on no chosen bus's route: nobody appears there, nobody is served
+   * (B1 passes it as a car), and that is no error with --lines */
+  CHECK_EQ(b1.spawned, 0);
+  CHECK_EQ(b1.bus_passings, 0);
+  CHECK_EQ(busca_netsim_place_waiting(n, (size_t)place(n, "b1")), 1);
+  CHECK(sh.boarded >= 1 && sh.bus_passings == 1 && strcmp(sh.line, "A") == 0);
+  busca_observables o;
+  busca_netsim_result(n, &o, NULL);
+  CHECK_EQ(o.buses, 1);
+  busca_diag diag;
+  CHECK_OK(busca_netsim_check_served(n, &diag), &diag);
+  finish(n, &s);
+}
+
+/* ---- --bus-types: the named types are the buses ------------------------------------ */
+
+static void test_bus_types(void) {
+  scenario s;
+  if (!scenario_make(&s,
+                     BUS_A("A1", "0")
+                     "  <flow id=\"cars\" type=\"car\" from=\"WJ\" to=\"JE\" begin=\"0\" "
+                     "end=\"30\" period=\"10\"/>\n",
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  static const char *const cars[] = {"car"};
+  d.bus_types = cars;
+  d.n_bus_types = 1;
+  d.alpha = 0.05;
+  d.steps = 150;
+  busca_netsim *n = run(&s, &d, NULL, NULL, one_at_shared);
+  if (!n) return;
+  busca_netsim_totals t;
+  busca_netsim_totals_get(n, &t);
+  busca_netsim_bus a;
+  printf("%lld buses departed (of type car)\n", (long long)t.buses_departed);
+  /* the three cars (0, 10, 20 s) are the buses, the vClass-bus A1 is not */
+  CHECK_EQ(t.buses_departed, 3);
+  CHECK_EQ(busca_netsim_bus_count(n), 3);
+  CHECK(!bus_by_id(n, "A1", &a));
+  CHECK(bus_by_id(n, "cars.0", &a));
+  busca_observables o;
+  busca_netsim_result(n, &o, NULL);
+  CHECK(o.boarded >= 1);
+  finish(n, &s);
+}
+
+/* ---- --sigma overrides the scenario's vTypes ------------------------------------------ */
+
+typedef struct speed_ctx {
+  double lo, hi;
+} speed_ctx;
+
+/* A1's speed over CA steps 2..12 (on WJ, at most 160 m before J's signal). */
+static busca_status track_speed(busca_netsim *n, void *user) {
+  speed_ctx *c = user;
+  busca_netsim_bus a;
+  int64_t t = busca_netsim_time(n);
+  if (t < 2 || t > 12 || !bus_by_id(n, "A1", &a) || isnan(a.speed)) return BUSCA_OK;
+  if (a.speed < c->lo) c->lo = a.speed;
+  if (a.speed > c->hi) c->hi = a.speed;
+  return BUSCA_OK;
+}
+
+static void sigma_case(double sigma, speed_ctx *c) {
+  scenario s;
+  c->lo = INFINITY;
+  c->hi = -INFINITY;
+  /* a dawdling bus type (sigma 1), alone on the road */
+  if (!scenario_make(&s,
+                     "  <vType id=\"dawdler\" vClass=\"bus\" length=\"12\" minGap=\"1\" "
+                     "accel=\"1.2\" decel=\"4.0\" maxSpeed=\"13.89\" sigma=\"1\"/>\n"
+                     "  <vehicle id=\"A1\" type=\"dawdler\" depart=\"0\" line=\"A\" "
+                     "departSpeed=\"max\"><route edges=\"WJ JE\"/></vehicle>\n",
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  d.sigma = sigma;
+  d.steps = 13;
+  busca_netsim *n = run(&s, &d, track_speed, c, NULL);
+  if (!n) return;
+  printf("sigma %g: A1's speed %.3f .. %.3f m/s in CA steps 2..12\n", sigma, c->lo, c->hi);
+  finish(n, &s);
+}
+
+static void test_sigma(void) {
+  speed_ctx own, zero;
+  sigma_case(NAN, &own); /* the vType's sigma = 1: it dawdles */
+  sigma_case(0, &zero);  /* --sigma 0: it keeps its speed */
+  CHECK(own.hi - own.lo > 0.05);
+  CHECK(zero.hi - zero.lo < 1e-6 && zero.lo > 10);
+}
+
+/* ---- insertion delays are normal events ---------------------------------------------- */
+
+typedef struct insert_ctx {
+  size_t after_first; /* buses registered after CA step 1 */
+} insert_ctx;
+
+static busca_status count_buses(busca_netsim *n, void *user) {
+  insert_ctx *c = user;
+  if (busca_netsim_time(n) == 1) c->after_first = busca_netsim_bus_count(n);
+  return BUSCA_OK;
+}
+
+static void test_insertion_delay(void) {
+  scenario s;
+  /* four buses due at t = 0 at the start of the one-lane WJ: SUMO inserts
+   * one when the one before has moved off its 13 m (length + minGap) */
+  if (!scenario_make(&s,
+                     BUS_A("A1", "0")
+                     BUS_A("A2", "0")
+                     BUS_A("A3", "0")
+                     BUS_A("A4", "0"),
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  d.alpha = 0.1;
+  d.steps = 200;
+  insert_ctx ctx = {0};
+  busca_netsim *n = run(&s, &d, count_buses, &ctx, NULL);
+  if (!n) return;
+  busca_netsim_totals t;
+  busca_netsim_totals_get(n, &t);
+  printf("after CA step 1: %zu buses in; at the end %lld departed, %lld arrived\n",
+         ctx.after_first, (long long)t.buses_departed, (long long)t.buses_arrived);
+  CHECK(ctx.after_first < 4);
+  CHECK_EQ(t.buses_departed, 4);
+  CHECK_EQ(t.buses_arrived, 4);
+  CHECK_EQ(t.teleports, 0);
+  busca_observables o;
+  busca_netsim_result(n, &o, NULL);
+  CHECK(o.boarded > 0);
+  finish(n, &s);
+}
+
+/* ---- headways and the CV at a stop ---------------------------------------------------- */
+
+static void test_headways(void) {
+  scenario s;
+  /* a bus every 33 s (200 SUMO steps: departures fall on the step grid) on
+   * line A, exact speeds (no dawdling, speedFactor 1), nobody waiting:
+   * headway 33 / 1.65 = 20 CA steps at a1, before the signal, CV 0 */
+  if (!scenario_make(&s,
+                     "  <vType id=\"exact\" vClass=\"bus\" length=\"12\" minGap=\"1\" "
+                     "accel=\"1.2\" decel=\"4.0\" maxSpeed=\"13.89\" sigma=\"0\" "
+                     "speedFactor=\"1\" speedDev=\"0\"/>\n"
+                     "  <route id=\"rA\" edges=\"WJ JE\"/>\n"
+                     "  <flow id=\"A\" type=\"exact\" line=\"A\" route=\"rA\" begin=\"0\" "
+                     "end=\"400\" period=\"33\" departSpeed=\"max\"/>\n",
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  d.steps = 300;
+  busca_netsim *n = run(&s, &d, NULL, NULL, NULL);
+  if (!n) return;
+  busca_netsim_place_stats a1, sh;
+  busca_netsim_place_get(n, (size_t)place(n, "a1"), &a1);
+  busca_netsim_place_get(n, (size_t)place(n, "shared"), &sh);
+  printf("a1: %lld passings, headway %.6f CV %.3g; shared (after the signal): %lld, %.4f CV %.3g\n",
+         (long long)a1.bus_passings, a1.headway_mean, a1.headway_cv, (long long)sh.bus_passings,
+         sh.headway_mean, sh.headway_cv);
+  CHECK(a1.bus_passings >= 13);
+  CHECK_EQ(a1.headways, a1.bus_passings - 1);
+  CHECK_NEAR(a1.headway_mean, 20, 1e-6);
+  CHECK(a1.headway_cv < 1e-6);
+  CHECK(sh.headway_cv > a1.headway_cv); /* the signal at J spreads them */
+  /* the row's headways are the first place's (a1) */
+  busca_observables o;
+  busca_netsim_result(n, &o, NULL);
+  CHECK_EQ(o.bus_headways, a1.headways);
+  CHECK(o.headway_mean == a1.headway_mean && o.headway_cv == a1.headway_cv);
+  finish(n, &s);
+}
+
+/* ---- arrivals: Bernoulli(alpha) per place and CA step, only on bus routes ------------- */
+
+static void test_arrivals(void) {
+  scenario s;
+  /* line A only: b1 is on no bus's route */
+  if (!scenario_make(&s,
+                     BUS_A("A1", "400"),
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  d.alpha = 0.3;
+  d.steps = 400; /* 660 s: A1 departs at 400 s, so nobody boards before */
+  busca_netsim *n = run(&s, &d, NULL, NULL, NULL);
+  if (!n) return;
+  busca_netsim_place_stats a1, b1;
+  busca_netsim_place_get(n, (size_t)place(n, "a1"), &a1);
+  busca_netsim_place_get(n, (size_t)place(n, "b1"), &b1);
+  /* a1 is open from A1's departure, CA step 243 (400 s): 157 steps of 0.3 */
+  long from = (long)ceil(400 / 1.65);
+  double mean = (double)(d.steps - from + 1) * 0.3, sd = sqrt(mean * 0.7);
+  printf("a1: %lld arrivals (%.1f +- %.1f expected), b1: %lld\n", (long long)a1.spawned, mean,
+         sd, (long long)b1.spawned);
+  CHECK(fabs((double)a1.spawned - mean) < 5 * sd);
+  CHECK_EQ(b1.spawned, 0);
+  busca_diag diag;
+  busca_status st = busca_netsim_check_served(n, &diag);
+  CHECK(st != BUSCA_OK);
+  if (st != BUSCA_OK) CHECK_HAS(diag.message, "busStop b1 (lane SJ_0) is on no bus's route");
+  finish(n, &s);
+}
+
+/* ---- the CA's cell: nobody appears beside a standing bus ------------------------------ */
+
+static void test_cell_blocked(void) {
+  scenario s;
+  if (!scenario_make(&s,
+                     BUS_A("A1", "0"),
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  d.waiting = BUSCA_NETSIM_CELL;
+  d.alpha = 1; /* a passenger at every free cell and step */
+  d.dwell = 5;
+  d.steps = 150;
+  busca_netsim *n = run(&s, &d, NULL, NULL, NULL);
+  if (!n) return;
+  busca_netsim_bus a;
+  bus_by_id(n, "A1", &a);
+  print_bus("bus", &a);
+  busca_netsim_place_stats a1, sh;
+  busca_netsim_place_get(n, (size_t)place(n, "a1"), &a1);
+  busca_netsim_place_get(n, (size_t)place(n, "shared"), &sh);
+  /* one boarding at each stop: while the bus stands 5 CA steps beside the
+   * cell, nobody new appears there (a queue would keep it forever) */
+  CHECK_EQ(a1.boarded, 1);
+  CHECK_EQ(sh.boarded, 1);
+  CHECK_EQ(a.boarded, 2);
+  CHECK(fabs(a1.dwell_mean - 5) <= 0.5);
+  finish(n, &s);
+}
+
 int main(int argc, char **argv) {
   static const check_case cases[] = {
       {"first_bus", test_first_bus},   {"full_bus", test_full_bus},
       {"too_late", test_too_late},     {"dwell", test_dwell},
       {"dwell_cell", test_dwell_cell}, {"route_end", test_route_end},
       {"scheduled", test_scheduled},   {"teleports", test_teleports},
-      {"lanes", test_lanes}};
+      {"lanes", test_lanes},           {"lines", test_lines},
+      {"bus_types", test_bus_types},   {"sigma", test_sigma},
+      {"insertion_delay", test_insertion_delay}, {"headways", test_headways},
+      {"arrivals", test_arrivals},     {"cell_blocked", test_cell_blocked}};
   if (argc == 2) {
     snprintf(case_dir, sizeof case_dir, "%s/netsim_%s", BUSCA_TEST_TMP, argv[1]);
     if (mkdir(case_dir, 0777) != 0 && errno != EEXIST) {
