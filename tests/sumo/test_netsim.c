@@ -398,6 +398,8 @@ static void two_at_a1(busca_netsim *n) {
   for (int k = 0; k < 2; ++k) busca_netsim_place_add_passenger(n, (size_t)place(n, "a1"));
 }
 
+static void one_at_a1(busca_netsim *n);
+
 static int scheduled_case(int replace, int dwell, void (*before)(busca_netsim *),
                           busca_netsim_bus *out) {
   scenario s;
@@ -431,10 +433,21 @@ static void test_scheduled(void) {
   printf("two passengers: stood %d CA steps\n", longer);
   CHECK(a.boarded == 2 && longer >= 19 && longer <= 21);
   CHECK(fabs(a.leave_time - a.stand_time - 33) < 1);
+  /* one passenger of 1 CA step: boarded, and the bus still keeps its 20 s */
+  int one = scheduled_case(0, 1, one_at_a1, &a);
+  printf("one passenger: stood %d CA steps, boarded %lld\n", one, (long long)a.boarded);
+  CHECK(a.boarded == 1 && one >= 12 && one <= 13);
   /* --replace-stops: nobody waits, the bus does not stop */
   int replaced = scheduled_case(1, 1, NULL, &a);
   printf("replaced: stood %d CA steps\n", replaced);
   CHECK(replaced == 0);
+  /* --replace-stops with two passengers of 1 CA step each: it stands for
+   * them (2 CA steps), not for the scheduled 20 s */
+  int replaced2 = scheduled_case(1, 1, two_at_a1, &a);
+  printf("replaced, two passengers: stood %d CA steps, boarded %lld\n", replaced2,
+         (long long)a.boarded);
+  CHECK(a.boarded == 2 && replaced2 >= 2 && replaced2 <= 3);
+  CHECK(fabs(a.leave_time - a.stand_time - 2 * 1.65) < 0.5);
 }
 
 /* ---- teleports are counted, not errors --------------------------------------------- */
@@ -767,6 +780,40 @@ static void test_cell_blocked(void) {
   finish(n, &s);
 }
 
+/* ---- waits: mean, median and quartiles (type 7) of a stop's boardings ---------------- */
+
+static void test_waits(void) {
+  scenario s;
+  if (!scenario_make(&s,
+                     BUS_A("A1", "0"),
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  d.dwell = 2;
+  d.steps = 80;
+  busca_netsim *n = run(&s, &d, NULL, NULL, three_at_a1);
+  if (!n) return;
+  busca_netsim_place_stats a1;
+  busca_netsim_place_get(n, (size_t)place(n, "a1"), &a1);
+  /* three waiting from CA step 0, boarded in steps b, b + 2, b + 4 */
+  printf("a1: boarded %lld, waits mean %g median %g q1 %g q3 %g max %lld\n",
+         (long long)a1.boarded, a1.wait_mean, a1.wait_median, a1.wait_q1, a1.wait_q3,
+         (long long)a1.wait_max);
+  CHECK_EQ(a1.boarded, 3);
+  double b = (double)a1.wait_max - 4;
+  CHECK(b >= 1);
+  CHECK_NEAR(a1.wait_mean, b + 2, 1e-12);
+  CHECK_NEAR(a1.wait_median, b + 2, 1e-12);
+  CHECK_NEAR(a1.wait_q1, b + 1, 1e-12);
+  CHECK_NEAR(a1.wait_q3, b + 3, 1e-12);
+  /* the row's waits are the same three */
+  busca_observables o;
+  busca_netsim_result(n, &o, NULL);
+  CHECK_EQ(o.boarded, 3);
+  CHECK_NEAR(o.wait_mean, b + 2, 1e-12);
+  finish(n, &s);
+}
+
 int main(int argc, char **argv) {
   static const check_case cases[] = {
       {"first_bus", test_first_bus},   {"full_bus", test_full_bus},
@@ -776,7 +823,8 @@ int main(int argc, char **argv) {
       {"lanes", test_lanes},           {"lines", test_lines},
       {"bus_types", test_bus_types},   {"sigma", test_sigma},
       {"insertion_delay", test_insertion_delay}, {"headways", test_headways},
-      {"arrivals", test_arrivals},     {"cell_blocked", test_cell_blocked}};
+      {"arrivals", test_arrivals},     {"cell_blocked", test_cell_blocked},
+      {"waits", test_waits}};
   if (argc == 2) {
     snprintf(case_dir, sizeof case_dir, "%s/netsim_%s", BUSCA_TEST_TMP, argv[1]);
     if (mkdir(case_dir, 0777) != 0 && errno != EEXIST) {
