@@ -77,11 +77,13 @@ static void usage(void) {
       "                         given, else of any type); stops no chosen bus passes stay\n"
       "                         empty\n"
       "  --headway-stop ID      the row's headway columns at this stop (default: the first\n"
-      "                         stop in natural id order)\n"
+      "                         stop in natural id order; with --sidewalk lanes a cell\n"
+      "                         LANE@POS as in --stops)\n"
       "  --bus-lane-changes yes|no, --car-lane-changes yes|no\n"
       "                         no: lane-change mode 0 (the CA's buses never change lanes;\n"
       "                         default yes: as the scenario)\n"
-      "\n"
+      "\n");
+  printf(
       "SUMO side:\n"
       "  --step-length S        override the scenario's step (1.65 s if it sets none); it\n"
       "                         must divide 1.65 s into whole milliseconds (1.65, 0.825,\n"

@@ -1750,7 +1750,40 @@ busca_status busca_netsim_destroy(busca_netsim *n, busca_diag *diag) {
 int64_t busca_netsim_time(const busca_netsim *n) { return n->step; }
 double busca_netsim_step_length(const busca_netsim *n) { return n->dt; }
 
+/* The row's headway place (slot): --headway-stop's (lane cells exist only
+ * once a bus's route has made them, so it is looked up again), else the
+ * first in natural order; -1 if none. */
+static int32_t headway_place(const busca_netsim *n) {
+  if (n->ref_place >= 0) return n->ref_place;
+  if (n->def.headway_stop) {
+    for (int32_t i = 0; i < n->n_places; ++i)
+      if (!strcmp(n->places[i].id, n->def.headway_stop)) return i;
+    return -1;
+  }
+  if (n->n_places == 0) return -1;
+  sort_order((busca_netsim *)n);
+  return n->order[0];
+}
+
 busca_status busca_netsim_check_served(const busca_netsim *n, busca_diag *diag) {
+  if (n->def.headway_stop && headway_place(n) < 0)
+    return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                          "--headway-stop %s: no such place: with --sidewalk lanes a cell is "
+                          "LANE@POS on a lane of a bus route, POS a multiple of 5.5 m (as in "
+                          "--stops)",
+                          n->def.headway_stop);
+  /* lane cells named in the rates (busStops are checked at set-up) */
+  for (size_t j = 0; n->def.sidewalk == BUSCA_NETSIM_LANES && j < n->def.n_rates; ++j) {
+    int found = 0;
+    for (int32_t i = 0; i < n->n_places && !found; ++i)
+      found = !strcmp(n->places[i].id, n->def.rates[j].place);
+    if (!found)
+      return busca_diag_set(diag, BUSCA_ERR_INVALID,
+                            "arrival rates: no place '%s': with --sidewalk lanes a cell is "
+                            "LANE@POS on a lane of a bus route, POS a multiple of 5.5 m (as in "
+                            "--stops)",
+                            n->def.rates[j].place);
+  }
   if (n->totals.buses_departed == 0 && (n->def.n_bus_types || n->def.n_lines)) {
     /* name the choice: --lines A,B [of --bus-types T] */
     char what[256] = "";
@@ -1806,11 +1839,7 @@ void busca_netsim_result(const busca_netsim *n, busca_observables *o, int *lanes
     full += n->buses[i].active && bus_full(n, &n->buses[i]);
   o->full_buses = full;
   o->t_cap = n->t_cap;
-  int32_t ref = n->ref_place;
-  if (ref < 0 && n->n_places > 0) {
-    sort_order((busca_netsim *)n);
-    ref = n->order[0];
-  }
+  int32_t ref = headway_place(n);
   if (ref >= 0) {
     headway_stats(&n->places[ref], &o->bus_headways, &o->headway_mean, &o->headway_cv);
   } else {

@@ -146,9 +146,10 @@ busca_status busca_netsim_destroy(busca_netsim *n, busca_diag *diag);
 int64_t busca_netsim_time(const busca_netsim *n);
 double busca_netsim_step_length(const busca_netsim *n);
 
-/* Checks at the end of a run: a bus departed, and (unless bus_types or
- * lines choose the buses) every busStop place lies on the route of some
- * bus that departed. */
+/* Checks at the end of a run: headway_stop and the rates' places exist
+ * (lane cells exist only once a bus route made them), a bus departed, and
+ * (unless bus_types or lines choose the buses) every busStop place lies on
+ * the route of some bus that departed. */
 busca_status busca_netsim_check_served(const busca_netsim *n, busca_diag *diag);
 
 /* The row's observables so far; lanes (may be NULL) receives the number of

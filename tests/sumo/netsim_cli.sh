@@ -93,6 +93,29 @@ PY
   [ -s "$W/keep/scenario.sumocfg" ] || fail "no scenario.sumocfg kept"
   (cd "$W/keep" && sumo -c scenario.sumocfg --no-step-log >"$W/plain" 2>&1) ||
     fail "plain sumo -c scenario.sumocfg: $(tail -3 "$W/plain")"
+  # --sidewalk lanes: the row's headways are those of the --headway-stop cell
+  "$B" sumo -c "$N/cross.sumocfg" --sidewalk lanes --alpha 0.002 --transient 0 --steps 300 \
+    --headway-stop WJ_0@198 --stops "$W/cells.csv" -o "$W/cells_row.csv" 2>"$W/err" ||
+    fail "lanes run: $(cat "$W/err")"
+  python3 - "$W/cells_row.csv" "$W/cells.csv" <<'PY' || fail "lanes: the row's headways are not WJ_0@198's"
+import csv, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+cell = [s for s in csv.DictReader(open(sys.argv[2])) if s["stop"] == "WJ_0@198"][0]
+assert row["sidewalk"] == "lanes" and row["waiting"] == "cell", row
+assert int(cell["headways"]) > 0, cell
+for k in ("headways", "headway_mean", "headway_cv"):
+    assert row["bus_" + k if k == "headways" else k] == cell[k], (k, row, cell)
+PY
+  # the same seed and trial give the same row (a second run of trial 0)
+  "$B" sumo -c "$N/cross.sumocfg" --alpha 0.05 --transient 100 --steps 400 --trials 1 \
+    -o "$W/again.csv" 2>"$W/err" || fail "second run: $(cat "$W/err")"
+  python3 - "$W/c.csv" "$W/again.csv" <<'PY' || fail "trial 0 is not reproduced"
+import csv, sys
+a = next(csv.DictReader(open(sys.argv[1])))
+b = next(csv.DictReader(open(sys.argv[2])))
+diff = [k for k in a if a[k] != b[k] and k != "trials"]
+assert not diff, [(k, a[k], b[k]) for k in diff]
+PY
   # --net/--routes/--additional: the kept .sumocfg runs in plain SUMO too,
   # from another directory, to the run's end with the run's seed
   "$B" sumo --net "$N/cross.net.xml" --routes "$N/cross.rou.xml" --additional "$N/cross.add.xml" \
@@ -142,6 +165,15 @@ errors)
   [ ! -e "$W/unused.csv" ] || fail "a failed run left its CSV"
   expect_error 1 "no buses: no vehicle of --lines Z,Y departed" -c "$N/cross.sumocfg" \
     --lines Z,Y --transient 0 --steps 20
+  expect_error 1 "--headway-stop nosuch: no such busStop" -c "$N/cross.sumocfg" --headway-stop nosuch \
+    --steps 5
+  # lane cells exist once a bus's route made them: checked at the end of the run
+  expect_error 1 "--headway-stop WJ_0@200.5: no such place" -c "$N/cross.sumocfg" --sidewalk lanes \
+    --headway-stop WJ_0@200.5 --transient 0 --steps 30 -o "$W/hw.csv"
+  [ ! -e "$W/hw.csv" ] || fail "a failed run left its CSV"
+  printf 'stop,alpha\nWJ_0@198,0.5\nJE_0@1,0.5\n' >"$W/cell_rates.csv"
+  expect_error 1 "arrival rates: no place 'JE_0@1'" -c "$N/cross.sumocfg" --sidewalk lanes \
+    --rates "$W/cell_rates.csv" --transient 0 --steps 30
   expect_error 1 "has no <busStop>" --net "$N/cross.net.xml" --routes "$N/cross.rou.xml" --steps 5
   printf '<configuration><input><net-file value="%s"/><route-files value="%s"/><additional-files value="%s"/></input><time><step-length value="0.1"/></time></configuration>\n' \
     "$N/cross.net.xml" "$N/cross.rou.xml" "$N/cross.add.xml" >"$W/step.sumocfg"
