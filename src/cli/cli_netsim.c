@@ -448,6 +448,9 @@ typedef struct run_info {
   const netsim_opts *o;
   const char *car_following, *scenario;
   FILE *rows, *stops;
+  int64_t collisions;       /* vehicles in collisions, all realisations */
+  int32_t first_collision;  /* the first realisation with some, -1 */
+  double step_length;       /* SUMO's step of that realisation, s */
 } run_info;
 
 static int write_row(const run_info *ri, int32_t trial, double dt, const busca_observables *obs,
@@ -545,7 +548,7 @@ static busca_netsim_def make_def(const netsim_opts *o, const busca_sumocfg *sc) 
 }
 
 /* One realisation: its row (and stop rows) into the open outputs. */
-static busca_status run_trial(const run_info *ri, const busca_netsim_def *d0, int32_t trial,
+static busca_status run_trial(run_info *ri, const busca_netsim_def *d0, int32_t trial,
                               const char *fcd_tmp, busca_diag *diag) {
   busca_netsim_def d = *d0;
   d.fcd_output = trial == 0 ? fcd_tmp : NULL;
@@ -569,6 +572,11 @@ static busca_status run_trial(const run_info *ri, const busca_netsim_def *d0, in
     int lanes = 1;
     busca_netsim_result(ns, &obs, &lanes);
     busca_netsim_totals_get(ns, &t);
+    if (t.collisions > 0 && ri->first_collision < 0) {
+      ri->first_collision = trial;
+      ri->step_length = busca_netsim_step_length(ns);
+    }
+    ri->collisions += t.collisions;
     if (!write_row(ri, trial, busca_netsim_step_length(ns), &obs, lanes, &t))
       st = busca_diag_set(diag, BUSCA_ERR_IO, "cannot format the result row");
     write_stops(ri, ns, trial);
@@ -662,7 +670,8 @@ static int run_command(netsim_opts *o) {
     return EXIT_RUN;
   }
   char cf[64];
-  run_info ri = {o, models_label(&sc, cf, sizeof cf), o->config ? o->config : o->net, NULL, NULL};
+  run_info ri = {o,    models_label(&sc, cf, sizeof cf), o->config ? o->config : o->net, NULL,
+                 NULL, 0, -1, 0};
   busca_netsim_def d = make_def(o, &sc);
   outputs out;
   st = busca_netsim_def_check(&d, &diag);
@@ -676,6 +685,13 @@ static int run_command(netsim_opts *o) {
       st = run_trial(&ri, &d, k, o->fcd ? out.fcd_tmp : NULL, &diag);
     if (st != BUSCA_OK && cli_stop_signal) st = BUSCA_ERR_INTERRUPTED;
     st = close_outputs(o, &out, st, &diag);
+    /* counted, not an error (column collisions), but rarely wanted: SUMO's
+     * vehicles collide when their tau is below the step length */
+    if (st == BUSCA_OK && ri.collisions > 0)
+      cli_error(CMD, "warning: %lld vehicles were in collisions (from realisation %d on; column "
+                     "collisions): vehicle types need a tau of at least the step length, %g s; "
+                     "try a shorter --step-length (0.55, 0.33, ...)",
+                (long long)ri.collisions, (int)ri.first_collision, ri.step_length);
   }
   busca_sumocfg_free(&sc);
   if (st == BUSCA_ERR_INTERRUPTED) {

@@ -106,6 +106,14 @@ assert int(cell["headways"]) > 0, cell
 for k in ("headways", "headway_mean", "headway_cv"):
     assert row["bus_" + k if k == "headways" else k] == cell[k], (k, row, cell)
 PY
+  # collisions are counted, not errors, with one warning line: the test
+  # scenario's vTypes have SUMO's tau of 1 s, below a step of 1.65 s
+  "$B" sumo -c "$N/cross.sumocfg" --step-length 1.65 --transient 10 --steps 300 \
+    -o "$W/coll.csv" 2>"$W/err" || fail "1.65 s run: $(cat "$W/err")"
+  grep -q "^busca sumo: warning: [0-9]* vehicles were in collisions (from realisation 0 on; column collisions): vehicle types need a tau of at least the step length, 1.65 s" "$W/err" &&
+    [ "$(wc -l <"$W/err")" -eq 1 ] || fail "collision warning: $(cat "$W/err")"
+  python3 -c 'import csv,sys; r=next(csv.DictReader(open(sys.argv[1]))); assert int(r["collisions"]) > 0, r' \
+    "$W/coll.csv" || fail "no collisions counted at 1.65 s"
   # the same seed and trial give the same row (a second run of trial 0)
   "$B" sumo -c "$N/cross.sumocfg" --alpha 0.05 --transient 100 --steps 400 --trials 1 \
     -o "$W/again.csv" 2>"$W/err" || fail "second run: $(cat "$W/err")"
