@@ -43,7 +43,7 @@ set_tests_properties(sumo_netsim_network PROPERTIES
 
 set(BUSCA_NETSIM_CASES
   first_bus full_bus too_late dwell dwell_cell route_end scheduled teleports lanes lines
-  bus_types sigma insertion_delay headways arrivals cell_blocked waits)
+  bus_types sigma insertion_delay headways arrivals cell_blocked waits full_queue)
 add_executable(test_netsim ${CMAKE_CURRENT_SOURCE_DIR}/test_netsim.c)
 target_link_libraries(test_netsim PRIVATE busca_sumo busca_io)
 target_compile_definitions(test_netsim PRIVATE ${BUSCA_SUMO_TEST_DEFS}

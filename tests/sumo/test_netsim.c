@@ -814,6 +814,37 @@ static void test_waits(void) {
   finish(n, &s);
 }
 
+/* ---- a queue and a bus that fills up: it leaves the rest waiting ---------------------- */
+
+static void test_full_queue(void) {
+  scenario s;
+  if (!scenario_make(&s,
+                     BUS_A("A1", "0"),
+                     NULL))
+    return;
+  busca_netsim_def d = def_for(&s);
+  d.capacity = 2;
+  d.dwell = 2;
+  d.steps = 80;
+  busca_netsim *n = run(&s, &d, NULL, NULL, three_at_a1);
+  if (!n) return;
+  busca_netsim_bus a;
+  bus_by_id(n, "A1", &a);
+  print_bus("bus", &a);
+  long a1 = place(n, "a1");
+  /* two boardings of 2 CA steps, then full: it leaves the third waiting and
+   * passes shared without stopping (not counted as passing) */
+  CHECK(a.boarded == 2 && a.load == 2 && a.stand_place == a1 && a.passed == 0);
+  CHECK(fabs(a.leave_time - a.stand_time - 2 * 2 * 1.65) <= 2 * d.step_length + 1e-6);
+  CHECK_EQ(busca_netsim_place_waiting(n, (size_t)a1), 1);
+  busca_observables o;
+  busca_netsim_result(n, &o, NULL);
+  CHECK_EQ(o.still_waiting, 1);
+  CHECK(!a.active);
+  CHECK_EQ(o.full_buses, 0); /* A1 has arrived at E: no bus in the network */
+  finish(n, &s);
+}
+
 int main(int argc, char **argv) {
   static const check_case cases[] = {
       {"first_bus", test_first_bus},   {"full_bus", test_full_bus},
@@ -824,7 +855,7 @@ int main(int argc, char **argv) {
       {"bus_types", test_bus_types},   {"sigma", test_sigma},
       {"insertion_delay", test_insertion_delay}, {"headways", test_headways},
       {"arrivals", test_arrivals},     {"cell_blocked", test_cell_blocked},
-      {"waits", test_waits}};
+      {"waits", test_waits},           {"full_queue", test_full_queue}};
   if (argc == 2) {
     snprintf(case_dir, sizeof case_dir, "%s/netsim_%s", BUSCA_TEST_TMP, argv[1]);
     if (mkdir(case_dir, 0777) != 0 && errno != EEXIST) {
