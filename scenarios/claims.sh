@@ -4,7 +4,9 @@
 #
 #   sh scenarios/claims.sh DIR [OUT]        (OUT default: scenarios/CLAIMS.md)
 #
-# DIR holds the CSVs, under the names the run scripts give them:
+# DIR holds the CSVs, under the names the run scripts give them (DIR may also be the
+# repo's scenarios/results/, with ca/NAME.csv.gz, sumo/NAME.csv.gz, sumo/platoon/*.csv.gz:
+# results-stage.sh unpacks it into a temp dir of the layout below):
 #   DIR/NAME.csv, DIR/NAME-authors.csv   sh scenarios/run-figures.sh DIR   (the CA, every
 #                                        scenarios/fig-*.xml; -authors: 1000 + 3000 steps)
 #   DIR/NAME-t10.csv                     used when DIR/NAME.csv is missing (fig-multilane,
@@ -29,11 +31,12 @@
 # Environment: BUSCA (default ./build/src/cli/busca).
 set -eu
 [ $# -ge 1 ] || { echo "usage: sh scenarios/claims.sh DIR [OUT]" >&2; exit 2; }
-D=$1
 OUT=${2:-$(dirname "$0")/CLAIMS.md}
 B=${BUSCA:-./build/src/cli/busca}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+. "$(dirname "$0")/results-stage.sh"
+D=$(stage_results "$1" "$T/in")
 
 # --- helpers -----------------------------------------------------------------------
 # f NAME: the CSV DIR/NAME if it exists, else nothing

@@ -5,16 +5,18 @@
 #
 #   sh scenarios/figures.sh DIR [FIGDIR]       (FIGDIR default: scenarios/figures)
 #
+# DIR may also be the repo's scenarios/results/ (ca/NAME.csv.gz; results-stage.sh).
 # One figure per paper figure and window: FIGDIR/full-NAME.svg and
 # FIGDIR/full-NAME-authors.svg. A figure whose CSV is missing is skipped (and said so).
 # Environment: BUSCA (default ./build/src/cli/busca).
 set -eu
 [ $# -ge 1 ] || { echo "usage: sh scenarios/figures.sh DIR [FIGDIR]" >&2; exit 2; }
-D=$1
 G=${2:-$(dirname "$0")/figures}
 B=${BUSCA:-./build/src/cli/busca}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+. "$(dirname "$0")/results-stage.sh"
+D=$(stage_results "$1" "$T/in")
 mkdir -p "$G"
 ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; next } { print $c; exit }' "$1"; }
 skip() { echo "figures.sh: $1 missing, skipped" >&2; }
