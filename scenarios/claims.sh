@@ -12,6 +12,12 @@
 #   DIR/NAME-t10.csv                     used when DIR/NAME.csv is missing (fig-multilane,
 #                                        fig-dwell-critical, fig-alpha-critical): 10 trials;
 #                                        fig-multilane-bus-t10.csv: its f_B = 0.5 rows only
+#   DIR/fig-multilane-bus[-authors].csv  used when DIR/fig-multilane[-authors].csv is missing:
+#                                        fig-multilane.xml with f_B = 0.5 only (REPRODUCTION.md)
+#   DIR/NAME-crossover.csv               used when DIR/NAME.csv is missing (NAME =
+#                                        fig-alpha-critical[-authors], fig-dwell-critical[-authors]):
+#                                        busca analyze crossover DIR/NAME.csv -x alpha -y speed
+#                                        --by bus_fraction (or dwell) --by density_requested
 #   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing
 #                                        (REPRODUCTION.md gives the sed lines of both)
 #   DIR/full-bus.csv                     sh scenarios/run-figures.sh DIR paper scenarios/full-bus.xml
@@ -80,6 +86,21 @@ argmax() { file=$1; x=$2; y=$3; shift 3
 # vmono EXPECTED TEXT <cross lines: "agrees (TEXT EXPECTED)" when the found x* go that way
 vmono() { m=$(mono); if [ "$m" = "too few" ]; then echo "— (fewer than 2 crossovers)"; elif [ "$m" = "$1" ]; then echo "agrees ($2 $m)"; else echo "differs ($2 $m)"; fi; }
 ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; next } { print $c; exit }' "$1"; }
+# xtab NAME KEY: the crossover table of the alpha grid NAME (fig-alpha-critical: KEY =
+# bus_fraction; fig-dwell-critical: KEY = dwell), i.e. busca analyze crossover -x alpha
+# -y speed --by KEY --by density_requested (midpoint rule), from the rows DIR/NAME.csv if
+# they are there, else the committed table DIR/NAME-crossover.csv (scenarios/results/ca/
+# keeps only the tables of these two grids: their rows are 6-12 MB gzipped). Prints the
+# table's path, or nothing. The rows below select from the whole table, so both give
+# the same bytes.
+xtab() { if [ -f "$D/$1.csv" ]; then
+    "$B" analyze crossover "$D/$1.csv" -x alpha -y speed --by "$2" --by density_requested -o "$T/$1-crossover.csv" && echo "$T/$1-crossover.csv"
+  elif [ -f "$D/$1-crossover.csv" ]; then echo "$D/$1-crossover.csv"; fi; }
+# xsel TABLE KEY VALUE: the rows of a crossover table with KEY = VALUE, as cross prints
+# them (KEY dropped from the group)
+xsel() { awk -F, -v k="$2" -v v="$3" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; nk = h["x"] - 1; next }
+    ($h[k] - v) ^ 2 <= 1e-10 * v ^ 2 { g = ""; n = 0; for (i = 1; i <= nk; i++) if (i != h[k]) g = g (n++ ? "," : "") $i
+      printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\n", g, $h["x_star"], $h["x_star_lo"], $h["x_star_hi"], $h["status"], $h["trials"], $h["change"] }' "$1"; }
 # row N FIGURE CLAIM PAPER CA KRAUSS IDM VERDICT [NATIVE]: NATIVE (SUMO-native) goes before VERDICT
 row() { printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "${9:-—}" "$8"; }
 nr="not run"
@@ -89,11 +110,12 @@ FD=$(f fig-fundamental-single.csv); FDA=$(f fig-fundamental-single-authors.csv)
 MX=$(f fig-mixed-single.csv); MXA=$(f fig-mixed-single-authors.csv)
 SVA=$(f fig-speed-vs-alpha.csv); SVAA=$(f fig-speed-vs-alpha-authors.csv)
 ASA=$(f fig-alpha-star-authors.csv)
-CRIT=$(f fig-alpha-critical.csv); [ -n "$CRIT" ] || CRIT=$(f fig-alpha-critical-t10.csv); CRITA=$(f fig-alpha-critical-authors.csv)
+CRIT=$(xtab fig-alpha-critical bus_fraction); [ -n "$CRIT" ] || CRIT=$(xtab fig-alpha-critical-t10 bus_fraction); CRITA=$(xtab fig-alpha-critical-authors bus_fraction)
 CAP=$(f fig-capacity.csv); FB=$(f full-bus.csv)
 DW=$(f fig-dwell.csv); DWA=$(f fig-dwell-authors.csv)
-DWC=$(f fig-dwell-critical.csv); [ -n "$DWC" ] || DWC=$(f fig-dwell-critical-t10.csv); DWCA=$(f fig-dwell-critical-authors.csv)
-ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus-t10.csv); MLA=$(f fig-multilane-authors.csv)
+DWC=$(xtab fig-dwell-critical dwell); [ -n "$DWC" ] || DWC=$(xtab fig-dwell-critical-t10 dwell); DWCA=$(xtab fig-dwell-critical-authors dwell)
+ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus-t10.csv)
+MLA=$(f fig-multilane-authors.csv); [ -n "$MLA" ] || MLA=$(f fig-multilane-bus-authors.csv)
 WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
@@ -227,8 +249,8 @@ fi
 # 10. lower f_B shifts the crossover to higher densities
 for F in "$CRIT" "$CRITA"; do
   [ -n "$F" ] || continue
-  case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
-  cross "$F" -- -x alpha -y speed --by bus_fraction --where density_requested=0.4 >"$T/c"
+  case $F in *-authors-crossover.csv) w="authors window" ;; *) w="paper window" ;; esac
+  xsel "$F" density_requested 0.4 >"$T/c"
   row 10 "fig:lambda_crossovers (b)" "lower f_B shifts the crossover to higher densities (so at fixed ρ, α* is lower for lower f_B) ($w)" "qualitative" "α* at ρ = 0.4: $(alist "f_B=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(vmono increasing "α* in f_B:" <"$T/c")"
 done
 [ -n "$CRIT$CRITA" ] || row 10 "fig:lambda_crossovers (b)" "lower f_B shifts the crossover to higher densities" "qualitative" "$nr" "$na" "$na" "—"
@@ -298,10 +320,10 @@ fi
 # 17. shorter waits -> transitions at higher alpha; 18. slope changes with T_wait
 for F in "$DWC" "$DWCA"; do
   [ -n "$F" ] || continue
-  case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
-  cross "$F" -- -x alpha -y speed --by dwell --where density_requested=0.4 >"$T/c"
+  case $F in *-authors-crossover.csv) w="authors window" ;; *) w="paper window" ;; esac
+  xsel "$F" density_requested 0.4 >"$T/c"
   row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α (ρ = 0.4; $w)" "qualitative" "α*: $(alist "T_wait=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(vmono decreasing "α* in T_wait:" <"$T/c")"
-  "$B" analyze crossover "$F" -x alpha -y speed --by dwell --by density_requested -o "$T/d.csv"
+  cp "$F" "$T/d.csv"
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/d.csv" >"$T/df.csv"
   fits=$("$B" analyze fit "$T/df.csv" -x density_requested -y x_star --log10-y --by dwell 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
     { printf "%sT_wait = %s: %.2f [%.2f, %.2f] (%d densities)", (n++ ? "; " : ""), $h["dwell"], $h["slope"], $h["slope_lo"], $h["slope_hi"], $h["n"] }')

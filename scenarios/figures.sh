@@ -40,10 +40,16 @@ for w in "" -authors; do
     "$B" plot "$sva" -x alpha -y speed --by density_requested --logx \
       --title "fig:lambda_crossovers (a), f_{B} = 1, L = 500, $win steps ($(ntr "$sva") trials)" -o "$G/full-speed-vs-alpha$w.svg"
   else skip "$sva"; fi
+  # the alpha* grids: from their rows, else from the committed crossover table
+  # (NAME-crossover.csv: the same busca analyze crossover, written by it)
   crit=$D/fig-alpha-critical$w.csv
+  [ -f "$crit" ] || crit=$D/fig-alpha-critical$w-crossover.csv
   [ -f "$crit" ] || [ -n "$w" ] || crit=$D/fig-alpha-critical-t10.csv   # the 10-trial run
   if [ -f "$crit" ]; then
-    "$B" analyze crossover "$crit" -x alpha -y speed --by bus_fraction --by density_requested -o "$T/s.csv"
+    case $crit in
+      *-crossover.csv) cp "$crit" "$T/s.csv" ;;
+      *) "$B" analyze crossover "$crit" -x alpha -y speed --by bus_fraction --by density_requested -o "$T/s.csv" ;;
+    esac
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/s.csv" >"$T/sf.csv"
     "$B" plot "$T/sf.csv" -x density_requested -y x_star --by bus_fraction --logy --raw \
       --ylabel "α* (midpoint of the speed drop)" \
@@ -55,20 +61,29 @@ for w in "" -authors; do
       --title "fig:bus_waiting (a), f_{B} = 1, α = 10^{-2}, L = 500, $win steps ($(ntr "$dw") trials)" -o "$G/full-bus-waiting-a$w.svg"
   else skip "$dw"; fi
   dwc=$D/fig-dwell-critical$w.csv
+  [ -f "$dwc" ] || dwc=$D/fig-dwell-critical$w-crossover.csv
   [ -f "$dwc" ] || [ -n "$w" ] || dwc=$D/fig-dwell-critical-t10.csv   # the 10-trial run
   if [ -f "$dwc" ]; then
-    "$B" analyze crossover "$dwc" -x alpha -y speed --by dwell --by density_requested -o "$T/d.csv"
+    case $dwc in
+      *-crossover.csv) cp "$dwc" "$T/d.csv" ;;
+      *) "$B" analyze crossover "$dwc" -x alpha -y speed --by dwell --by density_requested -o "$T/d.csv" ;;
+    esac
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/d.csv" >"$T/df.csv"
     "$B" plot "$T/df.csv" -x density_requested -y x_star --by dwell --logy --raw \
       --ylabel "α* (midpoint of the speed drop)" \
       --title "fig:bus_waiting (b), f_{B} = 1, L = 500, $win steps ($(ntr "$dwc") trials)" -o "$G/full-bus-waiting-b$w.svg"
   else skip "$dwc"; fi
-  ml=$D/fig-multilane$w.csv
-  [ -f "$ml" ] || [ -n "$w" ] || ml=$D/fig-multilane-t10.csv   # the 10-trial run
-  mlf=$ml
-  if [ ! -f "$ml" ] && [ -z "$w" ] && [ -f "$D/fig-multilane-bus-t10.csv" ] && [ -f "$D/fig-multilane-nasch-t10.csv" ]; then
-    ml=$D/fig-multilane-bus-t10.csv; mlf="$ml $D/fig-multilane-nasch-t10.csv"   # f_B = 0.5, and one f_B = 0 curve
-  fi
+  # fig-multilane.xml whole, or in two parts: f_B = 0.5 with its three alpha (-bus) and
+  # f_B = 0 once (-nasch: alpha = 10^-3; without buses alpha does nothing); for the paper
+  # window, the 10-trial runs (-t10) when the 50-trial ones are missing
+  ml=$D/fig-multilane$w.csv; mlf=$ml
+  for v in "$w" "$w-t10"; do
+    [ "$v" != -authors-t10 ] || continue
+    [ -f "$ml" ] || { ml=$D/fig-multilane$v.csv; mlf=$ml; }
+    if [ ! -f "$ml" ] && [ -f "$D/fig-multilane-bus$v.csv" ] && [ -f "$D/fig-multilane-nasch$v.csv" ]; then
+      ml=$D/fig-multilane-bus$v.csv; mlf="$ml $D/fig-multilane-nasch$v.csv"
+    fi
+  done
   if [ -f "$ml" ]; then
     # shellcheck disable=SC2086
     "$B" plot $mlf -x density_requested -y flow --by bus_fraction --by alpha --dashed bus_fraction=0 \
