@@ -91,3 +91,12 @@ foreach(case IN ITEMS mixed_rows jobs_bytes worker_death interrupt flags
   set_tests_properties(sumo_engine_${case} PROPERTIES
     LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300)
 endforeach()
+
+# The controller's rows and per-step records on six configurations, byte for
+# byte against tests/data/sumo/cosim_golden.txt (skipped, 77, on another SUMO
+# version). `sh cosim_golden.sh BUSCA DIR GOLDEN --write` makes it afresh.
+add_test(NAME sumo_cosim_golden
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cosim_golden.sh $<TARGET_FILE:busca>
+          ${CMAKE_CURRENT_BINARY_DIR}/cosim_golden ${CMAKE_CURRENT_SOURCE_DIR}/../data/sumo/cosim_golden.txt)
+set_tests_properties(sumo_cosim_golden PROPERTIES
+  LABELS sumo ENVIRONMENT "${BUSCA_SUMO_TEST_ENV}" TIMEOUT 300 SKIP_RETURN_CODE 77)
