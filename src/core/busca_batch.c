@@ -21,9 +21,9 @@ busca_isa busca_isa_detect(void) {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
       __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
-      __builtin_cpu_supports("avx512cd"))
+      __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("popcnt"))
     return BUSCA_ISA_AVX512;
-  if (__builtin_cpu_supports("avx2")) return BUSCA_ISA_AVX2;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt")) return BUSCA_ISA_AVX2;
 #endif
   return BUSCA_ISA_SCALAR;
 }
@@ -64,6 +64,7 @@ static void group_free(busca_batch_group *g) {
   free(g->pbits);
   free(g->boarded);
   free(g->bmask);
+  free(g->list);
 }
 
 /* What the vector kernel covers: one lane, parallel update, the one-word
@@ -90,6 +91,7 @@ static int group_alloc(busca_batch *b, busca_batch_group *g) {
   g->pbits = aligned((size_t)W * (size_t)b->pstride, &failed);
   g->boarded = aligned(3 * rows * W * sizeof(int32_t), &failed);
   g->bmask = aligned((rows + 4) * sizeof(uint16_t), &failed);
+  g->list = aligned(((size_t)W * (size_t)b->L + 2 * W) * sizeof(int32_t), &failed);
   return !failed;
 }
 

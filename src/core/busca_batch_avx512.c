@@ -20,7 +20,7 @@
 #define K_HI 8, 9, 10, 11, 12, 13, 14, 15
 #include "busca_batch_vec.h"
 
-#define TARGET_ISA "avx512f,avx512bw,avx512dq,avx512vl,avx512cd"
+#define TARGET_ISA "avx512f,avx512bw,avx512dq,avx512vl,avx512cd,popcnt"
 #define KT static inline __attribute__((always_inline, target(TARGET_ISA)))
 #define KERNEL_TARGET __attribute__((target(TARGET_ISA)))
 #define KERNEL_NAME busca_batch_step_avx512
@@ -47,6 +47,13 @@ KT vq k_gather_u64(const uint64_t *base, vh index) {
 
 KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {
   _mm512_i32scatter_epi32(base, (__m512i)index, _mm512_set1_epi32((int)value), 4);
+}
+
+/* The lanes of v in m, packed to the front, stored at dst (VW entries
+ * written); returns their number. */
+KT int32_t k_compress_store(int32_t *dst, vi v, uint32_t m) {
+  _mm512_storeu_si512(dst, _mm512_maskz_compress_epi32((__mmask16)m, (__m512i)v));
+  return __builtin_popcount(m);
 }
 
 KT uint32_t k_movemask(vi mask) { return _mm512_movepi32_mask((__m512i)mask); }

@@ -45,6 +45,8 @@ typedef struct busca_batch_group {
   uint8_t *pbits;   /* [W][pstride] */
   int32_t *boarded; /* this step's boardings: (lane, cell, new load) triples */
   uint16_t *bmask;  /* [n + 4]: the boarding lanes of each row (board_all) */
+  int32_t *list;    /* [W L + 2 W]: packed entries (cell | flag << 25 | lane << 26):
+                     * the step's spawned passengers, then the rows' events */
   int32_t n_boarded;
 } busca_batch_group;
 

@@ -10,6 +10,7 @@
  *   k_gather_u16, k_gather_u32, k_gather_f64 (VW lanes), k_gather_u64 (VW/2 lanes);
  *   k_any(mask), k_movemask(mask), k_anyq(mask64), k_nonzero(v) (the
  *   movemask of v != 0), k_min, k_max (lane-wise signed 32-bit);
+ *   k_compress_store(dst, v, m)      the lanes of v in mask m packed at dst;
  *   VW                 lanes per vector (16, or 8: a row in two halves);
  *   K_LANES, K_LO, K_HI the lists 0 .. VW-1, 0 .. VW/2-1, VW/2 .. VW-1;
  * and the vector types vi, vu, vf (VW x 32 bits), vq, vl, vd (VW/2 x 64
@@ -22,7 +23,14 @@
  * lane draws from its own stream exactly what its member draws alone (the
  * spawn draws, then one slowdown bit per vehicle in reverse index order;
  * the refill of all 16 buffers falls on the same rows since every member
- * has the same n). Boarding, rare, runs in scalar code per lane. */
+ * has the same n). What concerns single passengers (bookings, boardings,
+ * withdrawals) goes through packed lists (`list`, entries of ENTRY_*):
+ * the vector code appends the lanes concerned without a branch, a scalar
+ * loop then walks the list, so that no branch follows a coin toss per row
+ * or round. */
+
+/* A list entry: the cell, a flag, the lane (busca_batch_internal.h). */
+enum { ENTRY_CELL = (1 << 25) - 1, ENTRY_FLAG = 1 << 25, ENTRY_LANE_SHIFT = 26 };
 
 /* ---- lane-wise helpers ------------------------------------------------------ */
 
@@ -245,6 +253,8 @@ KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stam
   const vq skip_at = (vq){0} + b->spawn_skip;
   const vi lanes = {K_LANES};
   const vi pbase = (lanes + lane0) * b->pstride, sbase = (lanes + lane0) * L;
+  const vi tag = (lanes + lane0) << ENTRY_LANE_SHIFT;
+  int32_t ne = 0; /* entries in g->list */
   k_streams st;
   streams_load(&st, g, lane0);
   vi pos = (vi){0}, base = (vi){0};
@@ -264,43 +274,25 @@ KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stam
       vi stamped = stamps ? (vi)k_gather_u32(g->stamp, sbase + x) == (vi){0} + (int32_t)occupied
                           : (vi){0};
       uint32_t m = k_movemask(found & ~waiting & ~stamped);
-      while (m) {
-        int lj = __builtin_ctz(m);
-        m &= m - 1;
-        int32_t c = x[lj], lane = lane0 + lj;
-        uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
-        bits[c >> 3] = (uint8_t)(bits[c >> 3] | 1u << (c & 7));
-        int32_t y = c < BUSCA_BATCH_MIRROR ? c + L : c;
-        bits[y >> 3] = (uint8_t)(bits[y >> 3] | 1u << (y & 7));
-        busca_road *r = b->roads[gi * 16 + lane];
-        r->side[c] = r->t;
-        r->waiting++;
-        r->stats.spawned++;
-      }
+      ne += k_compress_store(g->list + ne, x | tag, m);
       pos = v_sel(hit, j + 1, pos); /* the next gap starts after the success */
       base = v_sel(hit, (vi){0}, base);
     }
     active &= pos + base < n_stops;
   }
   streams_store(&st, g, lane0);
-}
-
-/* A candidate of this step's spawn under a vehicle (lanes `m` at cells x)
- * was never eligible: its booking is undone. */
-KT void withdraw(busca_batch *b, busca_batch_group *g, int32_t lane0, uint32_t m, vi x) {
-  const int32_t gi = (int32_t)(g - b->group);
-  while (m) {
-    int j = __builtin_ctz(m);
-    m &= m - 1;
-    int32_t c = x[j], lane = lane0 + j;
+  /* the bookings: a lane's candidates are distinct cells, so that none of
+   * them could have changed a later round's "no passenger there" */
+  for (int32_t e = 0; e < ne; ++e) {
+    int32_t c = g->list[e] & ENTRY_CELL, lane = (int32_t)((uint32_t)g->list[e] >> ENTRY_LANE_SHIFT);
     uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
-    bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
-    int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
-    bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
+    bits[c >> 3] = (uint8_t)(bits[c >> 3] | 1u << (c & 7));
+    int32_t y = c < BUSCA_BATCH_MIRROR ? c + L : c;
+    bits[y >> 3] = (uint8_t)(bits[y >> 3] | 1u << (y & 7));
     busca_road *r = b->roads[gi * 16 + lane];
-    r->side[c] = -1;
-    r->waiting--;
-    r->stats.spawned--;
+    r->side[c] = r->t;
+    r->waiting++;
+    r->stats.spawned++;
   }
 }
 
@@ -321,7 +313,8 @@ KT vi boards(const busca_batch_group *g, const k_rules *k, int32_t lane0, int32_
   return board;
 }
 
-/* Every boarding of the step, before the rows (busca_batch_internal.h):
+/* Every boarding of the step, before the rows (busca_batch_internal.h;
+ * not needed by the buses-only loop without limits, see part_step):
  * the boarding lanes of each row as a 16-bit mask, then the boardings one
  * by one from those masks four rows (64 bits) at a time, so that the
  * branches follow words rather than rows (a boarding in about every other
@@ -354,8 +347,7 @@ KT void board_all(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_
       bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
       int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
       bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
-      int32_t load = g->load[at] + 1;
-      if (!limited) g->load[at] = load; /* limited: the row's phase 3 does it */
+      int32_t load = g->load[at] + 1; /* the row's phase 3 raises it */
       rec[0] = lane;
       rec[1] = c;
       rec[2] = load;
@@ -390,6 +382,8 @@ KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, v
       v_store(g->load + i, ld);
       vi dw = v_load(g->dwell + i);
       v_store(g->dwell + i, v_sel(board, (vi){0} + (k->tw - 1), dw));
+    } else {
+      v_store(g->load + i, v_load(g->load + i) - board);
     }
   }
   *vp_out = vp;
@@ -401,9 +395,14 @@ KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, v
 KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32_t lane0,
                   int64_t *moved_bus, int64_t *moved_car, int32_t *crossings, int kinds,
                   int limited) {
-  /* only buses without capacity: after its boarding a bus has no waiting
-   * passenger at its own cell, so one there is a candidate to withdraw;
-   * without spawning (alpha = 0) nothing needs the stamps either */
+  /* only buses without capacity: every passenger beside a vehicle at the
+   * start of the step is gone after phase 3 (boarded, or a candidate of
+   * this step's spawn that was never eligible: withdrawn), so the rows
+   * mask those cells out of their look-ahead (`occ`, the cells of the
+   * vehicles ahead at the start of the step, from the headways) and list
+   * them; the boardings' and withdrawals' books and bits follow the rows,
+   * and board_all is not needed. Without spawning (alpha = 0) nothing
+   * needs the stamps either. */
   const double alpha = b->def.alpha;
   const int tentative = kinds == K_BUSES && !limited && alpha > 0.0 && alpha < 1.0;
   const int stamps = alpha >= 1.0 || (alpha > 0.0 && !tentative);
@@ -428,19 +427,29 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
       E = i + 1;
     }
   }
-  if (kinds != K_CARS) board_all(b, g, &k, lane0, kinds, limited);
+  /* occ of row 0: bit k iff a vehicle stood k cells ahead of it at the
+   * start of the step (bit 0: itself), for k <= 2 vmax; row i's follows
+   * from row i + 1's and the headway, as the rows go down from n - 1 */
+  vu occ = (vu){0} + 1;
+  if (tentative) {
+    vi x0 = v_load(ROW(g->cell, 0)), active = all;
+    for (int32_t i = 1; i < n && k_any(active); ++i) {
+      vi ahead = v_load(ROW(g->cell, i)) - x0;
+      ahead += (ahead <= 0) & L;
+      active &= ahead <= 2 * k.vmax;
+      occ |= ((vu)active & 1) << (vu)(ahead & 31);
+    }
+  }
+  if (kinds != K_CARS && !tentative) board_all(b, g, &k, lane0, kinds, limited);
   for (int32_t i = 0; i < E; ++i) {
-    vi x = v_load(ROW(g->cell, i)), vp, ld;
+    vi vp, ld;
     vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
     vi v = phase3(g, &k, lane0, i, bus, &vp, &ld, kinds, limited);
     v_store(ROW(g->speed, i), v);
     v_store(ROW(g->vprev, i), vp);
-    if (tentative) { /* before the rows that look across the ring's end */
-      vu w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
-      uint32_t m = k_nonzero((vi)(w & 1));
-      if (m) withdraw(b, g, lane0, m, x);
-    }
   }
+  const vi tag = (lanes + lane0) << ENTRY_LANE_SHIFT;
+  int32_t ne = 0; /* entries in g->list: passengers beside a vehicle (tentative) */
   vq bits[2];
   memcpy(&bits[0], g->bits + lane0, sizeof(vq));
   memcpy(&bits[1], g->bits + lane0 + VW / 2, sizeof(vq));
@@ -464,10 +473,11 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     v = lim;
     if (kinds == K_BUSES || (kinds == K_MIXED && k_any(bus))) {
       w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
-      if (tentative) {
-        uint32_t m = k_nonzero((vi)(w & 1));
-        if (m) withdraw(b, g, lane0, m, x);
-        w &= (vu){0} + 0xfffffffeu; /* withdrawn: bit 0 also serves pb_next at v = 0 */
+      if (tentative) { /* flag: the bus boards it (pb), else withdrawn */
+        vi flag = v_load(ROW(g->pb, i)) & ENTRY_FLAG;
+        ne += k_compress_store(g->list + ne, x | tag | flag, k_nonzero((vi)(w & 1)));
+        occ = (occ << (vu)v_min(gap + 1, (vi){0} + 31)) | 1;
+        w &= ~occ; /* bit 0 also serves pb_next at v = 0 */
       }
       vi ahead = (vi)(w >> 1) & k.look_mask;
       vi none = ahead == 0;
@@ -507,6 +517,28 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     }
   }
 #undef ROW
+  if (tentative) { /* the listed passengers leave the sidewalk */
+    const int32_t gi = (int32_t)(g - b->group);
+    int32_t *rec = g->boarded + 3 * g->n_boarded;
+    for (int32_t e = 0; e < ne; ++e) {
+      int32_t en = g->list[e], c = en & ENTRY_CELL;
+      int32_t lane = (int32_t)((uint32_t)en >> ENTRY_LANE_SHIFT), boarding = (en & ENTRY_FLAG) != 0;
+      uint8_t *pb8 = g->pbits + (size_t)lane * (size_t)b->pstride;
+      pb8[c >> 3] = (uint8_t)(pb8[c >> 3] & ~(1u << (c & 7)));
+      int32_t y = c < BUSCA_BATCH_MIRROR ? c + L : c;
+      pb8[y >> 3] = (uint8_t)(pb8[y >> 3] & ~(1u << (y & 7)));
+      rec[0] = lane; /* a boarding's record (the load: never full here) */
+      rec[1] = c;
+      rec[2] = 0;
+      rec += 3 * boarding;
+      busca_road *r = b->roads[gi * 16 + lane]; /* a withdrawal's books */
+      int32_t withdrawn = !boarding;
+      r->side[c] = withdrawn ? -1 : r->side[c];
+      r->waiting -= withdrawn;
+      r->stats.spawned -= withdrawn;
+    }
+    g->n_boarded = (int32_t)((rec - g->boarded) / 3);
+  }
   bits_join(&kb, bits);
   memcpy(g->bits + lane0, &bits[0], sizeof(vq));
   memcpy(g->bits + lane0 + VW / 2, &bits[1], sizeof(vq));

@@ -20,6 +20,7 @@ set(BUSCA_CORE_CASES
   invariants
   kernels_agree
   batch_agree
+  batch_agree_buses
   trials_rows
   determinism
   floor_guard

@@ -660,62 +660,90 @@ static busca_road_def random_lockstep_def(busca_rng *g) {
   return d;
 }
 
-/* Members of a batch against roads stepped alone with the same streams, on
- * every path the CPU offers (scalar, AVX2, AVX-512: forced through the
- * testing hook, so a CPU without AVX-512 is covered too), for batch sizes
- * with full groups and members left over, and defs outside the vector
- * kernel (several lanes, sequential) that take the scalar path. */
+/* Members of a batch of def d with K members against roads stepped alone
+ * with the same streams, on every path the CPU offers (scalar, AVX2,
+ * AVX-512: forced through the testing hook, so a CPU without AVX-512 is
+ * covered too). Counts the runs that took a vector path. */
+static void batch_agrees(const busca_road_def *dp, int32_t K, int c, int *vector_cases) {
+  const busca_road_def d = *dp;
+  busca_isa best = busca_isa_detect();
+  for (int isa = BUSCA_ISA_SCALAR; isa <= (int)best; ++isa) {
+    busca_diag diag;
+    busca_batch *b = busca_batch_create(&d, K, &diag);
+    CHECK(b != NULL);
+    if (!b) continue;
+    CHECK_OK(busca_batch_force_isa(b, (busca_isa)isa, &diag), &diag);
+    *vector_cases += busca_batch_isa(b) != BUSCA_ISA_SCALAR;
+    busca_batch_seed(b, 5, 100);
+    CHECK_OK(busca_batch_place_random(b, &diag), &diag);
+    busca_road **alone = calloc((size_t)K, sizeof *alone);
+    for (int32_t k = 0; k < K; ++k) {
+      alone[k] = make(d);
+      busca_road_seed(alone[k], 5, 100 + (uint64_t)k);
+      CHECK(busca_road_place_random(alone[k], NULL) == BUSCA_OK);
+    }
+    int agree = 1, t;
+    for (t = 0; t < 160 && agree; ++t) {
+      busca_batch_step(b);
+      for (int32_t k = 0; k < K; ++k) {
+        busca_road_step(alone[k]);
+        /* every 7th step through the views (sync), else the counts only */
+        int same = t % 7 == 3 ? same_roads(busca_batch_member(b, k), alone[k])
+                              : same_stats(busca_batch_last_step(b, k),
+                                           busca_road_last_step(alone[k]));
+        if (!same) {
+          fprintf(stderr, "  case %d (%s, K=%d): member %d differs at step %d\n", c,
+                  busca_isa_name((busca_isa)isa), K, k, t + 1);
+          describe(&d);
+          agree = 0;
+          break;
+        }
+      }
+    }
+    for (int32_t k = 0; agree && k < K; ++k) agree = same_roads(busca_batch_member(b, k), alone[k]);
+    CHECK(agree);
+    for (int32_t k = 0; k < K; ++k) busca_road_destroy(alone[k]);
+    free(alone);
+    busca_batch_destroy(b);
+  }
+}
+
+/* batch_agrees for random defs, batch sizes with full groups and members
+ * left over, and defs outside the vector kernel (several lanes,
+ * sequential) that take the scalar path. */
 static void test_batch_agree(void) {
   busca_rng g;
   busca_rng_seed(&g, 77, 1);
   const int32_t sizes[] = {16, 17, 35, 3};
-  busca_isa best = busca_isa_detect();
   int vector_cases = 0;
   int cases = getenv("BUSCA_TEST_CASES") ? atoi(getenv("BUSCA_TEST_CASES")) : 90;
   for (int c = 0; c < cases; ++c) {
     busca_road_def d = c % 10 == 9 ? random_def(&g) : random_lockstep_def(&g);
-    int32_t K = sizes[c % 4];
-    for (int isa = BUSCA_ISA_SCALAR; isa <= (int)best; ++isa) {
-      busca_diag diag;
-      busca_batch *b = busca_batch_create(&d, K, &diag);
-      CHECK(b != NULL);
-      if (!b) continue;
-      CHECK_OK(busca_batch_force_isa(b, (busca_isa)isa, &diag), &diag);
-      vector_cases += busca_batch_isa(b) != BUSCA_ISA_SCALAR;
-      busca_batch_seed(b, 5, 100);
-      CHECK_OK(busca_batch_place_random(b, &diag), &diag);
-      busca_road **alone = calloc((size_t)K, sizeof *alone);
-      for (int32_t k = 0; k < K; ++k) {
-        alone[k] = make(d);
-        busca_road_seed(alone[k], 5, 100 + (uint64_t)k);
-        CHECK(busca_road_place_random(alone[k], NULL) == BUSCA_OK);
-      }
-      int agree = 1, t;
-      for (t = 0; t < 160 && agree; ++t) {
-        busca_batch_step(b);
-        for (int32_t k = 0; k < K; ++k) {
-          busca_road_step(alone[k]);
-          /* every 7th step through the views (sync), else the counts only */
-          int same = t % 7 == 3 ? same_roads(busca_batch_member(b, k), alone[k])
-                                : same_stats(busca_batch_last_step(b, k),
-                                             busca_road_last_step(alone[k]));
-          if (!same) {
-            fprintf(stderr, "  case %d (%s, K=%d): member %d differs at step %d\n", c,
-                    busca_isa_name((busca_isa)isa), K, k, t + 1);
-            describe(&d);
-            agree = 0;
-            break;
-          }
-        }
-      }
-      for (int32_t k = 0; agree && k < K; ++k) agree = same_roads(busca_batch_member(b, k), alone[k]);
-      CHECK(agree);
-      for (int32_t k = 0; k < K; ++k) busca_road_destroy(alone[k]);
-      free(alone);
-      busca_batch_destroy(b);
-    }
+    batch_agrees(&d, sizes[c % 4], c, &vector_cases);
   }
-  if (best != BUSCA_ISA_SCALAR) CHECK(vector_cases >= 60);
+  if (busca_isa_detect() != BUSCA_ISA_SCALAR) CHECK(vector_cases >= 60);
+}
+
+/* The vector kernel's loop for buses only without capacity or dwell
+ * (passengers beside a vehicle listed, not cleared before the rows; the
+ * look-ahead masked by the vehicles' cells): many alpha, d, vmax, a_dec,
+ * p_slow, densities up to jams, and rings down to 2 vmax + 1 cells. */
+static void test_batch_agree_buses(void) {
+  busca_rng g;
+  busca_rng_seed(&g, 78, 2);
+  int vector_cases = 0;
+  int cases = getenv("BUSCA_TEST_CASES") ? atoi(getenv("BUSCA_TEST_CASES")) : 40;
+  for (int c = 0; c < cases; ++c) {
+    busca_road_def d = random_lockstep_def(&g);
+    d.bus_fraction = 1.0;
+    d.capacity = 0;
+    d.dwell = 1;
+    d.alpha = (double[]){0.01, 0.1, 0.3, 0.001, 0.6}[busca_rng_below(&g, 5)];
+    if (c % 3 == 0) d.cells = 2 * d.vmax + 1 + (int)busca_rng_below(&g, 40);
+    if (c % 4 == 1) d.density = 0.6 + 0.35 * busca_rng_uniform(&g);
+    batch_agrees(&d, c % 2 ? 16 : 32, c, &vector_cases);
+  }
+  if (busca_isa_detect() != BUSCA_ISA_SCALAR) CHECK(vector_cases >= cases);
 }
 
 /* busca_run_trials: rows identical, bit for bit, to busca_run_realisation
@@ -1009,6 +1037,7 @@ static const check_case cases[] = {
     {"invariants", test_invariants},
     {"kernels_agree", test_kernels_agree},
     {"batch_agree", test_batch_agree},
+    {"batch_agree_buses", test_batch_agree_buses},
     {"trials_rows", test_trials_rows},
     {"determinism", test_determinism},
     {"floor_guard", test_floor_guard},
