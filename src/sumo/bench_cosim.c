@@ -10,10 +10,14 @@
  *   coupled run: the same SUMO run, with no controller. The reference.
  *   The odometers of every vehicle at the end are compared with the coupled
  *   run's (same seed, same commands: the same trajectories);
+ * - replay + reads: the replay, reading after each SUMO step what any
+ *   controller of these rows must read (every vehicle's odometer, one
+ *   Vehicle::getDistance each, and with two lanes the lanes' vehicle lists,
+ *   as the controller reads them): the floor of the controller's overhead;
  * - the controller with alpha = 0 (reads, checks, measurement, no stops);
  * - the controller (the coupled run, recording its commands).
  * An untimed controller run records the commands first (and takes the
- * first-session costs); each timed repeat runs the four modes in an order
+ * first-session costs); each timed repeat runs the five modes in an order
  * rotated from the last. Wall time of the stepping only (set-up excluded),
  * median of the repeats;
  * overhead against the replay (of the medians, and of the minima: on a
@@ -57,7 +61,7 @@ static int cmp_double(const void *a, const void *b) {
 /* Wall and CPU time (s) of `steps` CA steps after set-up, -1 on error;
  * odo (n entries, or NULL) receives the odometers at the end. */
 static double time_run(const busca_cosim_def *def, int64_t steps, int *n, double *odo,
-                       double *cpu) {
+                       double *cpu, int reads) {
   busca_diag diag;
   busca_cosim *c = busca_cosim_create(def, 0, NULL, &diag);
   if (!c) {
@@ -65,14 +69,35 @@ static double time_run(const busca_cosim_def *def, int64_t steps, int *n, double
     return -1;
   }
   *n = busca_cosim_vehicle_count(c);
+  int *handles = reads ? malloc(sizeof *handles * (size_t)(*n + 1)) : NULL;
+  int *lane = reads ? malloc(sizeof *lane * (size_t)(*n + 1)) : NULL;
+  double *dist = reads ? malloc(sizeof *dist * (size_t)(*n + 1)) : NULL;
+  if (reads && (!handles || !lane || !dist)) {
+    fprintf(stderr, "bench_cosim: out of memory\n");
+    free(handles);
+    free(lane);
+    free(dist);
+    busca_cosim_destroy(c, NULL);
+    return -1;
+  }
+  for (int i = 0; reads && i < *n; ++i) handles[i] = i; /* registered in vehicle order */
   double t0 = clock_s(CLOCK_MONOTONIC), u0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
   busca_status st = BUSCA_OK;
-  for (int64_t k = 0; k < steps && st == BUSCA_OK; ++k) st = busca_cosim_step(c, &diag);
+  for (int64_t k = 0; k < steps && st == BUSCA_OK; ++k) {
+    st = busca_cosim_step(c, &diag); /* one SUMO step: the step length is 1.65 s */
+    if (st == BUSCA_OK && reads)
+      st = busca_sumo_read_subset(*n, handles, dist, NULL, NULL, &diag);
+    if (st == BUSCA_OK && reads && def->params.road.lanes > 1)
+      st = busca_sumo_read_lanes_fleet(lane, NULL, &diag);
+  }
   double wall = clock_s(CLOCK_MONOTONIC) - t0;
   *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - u0;
   if (st == BUSCA_OK && odo) st = busca_cosim_odometers(c, odo, &diag);
   if (st != BUSCA_OK) fprintf(stderr, "bench_cosim: %s\n", diag.message);
   busca_cosim_destroy(c, NULL);
+  free(handles);
+  free(lane);
+  free(dist);
   return st == BUSCA_OK ? wall : -1;
 }
 
@@ -170,9 +195,9 @@ static int bench_setup(const char *name, int lanes, double rho, double f_b, doub
   return 0;
 }
 
-enum { PLAIN, REPLAY, ALPHA0, CONTROL, MODES };
+enum { PLAIN, REPLAY, READS, ALPHA0, CONTROL, MODES };
 
-/* Each repeat runs the four modes in turn (rotated from one repeat to the
+/* Each repeat runs the five modes in turn (rotated from one repeat to the
  * next), so that a change of machine load affects them alike; medians and
  * minima over the repeats. */
 static int bench(const char *name, int lanes, double rho, double f_b, double alpha,
@@ -186,9 +211,9 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
   def.params.transient = 0;
   def.params.steps = steps;
   def.work_dir = dir;
-  const char *labels[MODES] = {"plain SUMO", "replay (reference)", "controller, alpha 0",
-                               "controller"};
-  const int order[MODES] = {REPLAY, CONTROL, PLAIN, ALPHA0};
+  const char *labels[MODES] = {"plain SUMO", "replay (reference)", "replay + reads (floor)",
+                               "controller, alpha 0", "controller"};
+  const int order[MODES] = {REPLAY, CONTROL, READS, PLAIN, ALPHA0};
   double walls[MODES][MAX_REPEATS], cpus[MODES][MAX_REPEATS], wall[MODES], cpu[MODES];
   int n = 0, rc = 1;
   busca_cosim_log log = {0};
@@ -209,14 +234,14 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
       d.params.road.alpha = mode == ALPHA0 ? 0.0 : alpha;
       d.control = mode == ALPHA0 || mode == CONTROL;
       d.record = r < 0 ? &log : NULL;
-      d.replay = mode == REPLAY ? &log : NULL;
+      d.replay = mode == REPLAY || mode == READS ? &log : NULL;
       if (busca_params_resolve(&d.params, &diag) != BUSCA_OK) {
         fprintf(stderr, "bench_cosim: %s\n", diag.message);
         goto done;
       }
       double *o = r < 0 ? odo[0] : r == 0 && mode == REPLAY ? odo[1] : NULL;
       double w, u;
-      w = time_run(&d, steps, &n, o, &u);
+      w = time_run(&d, steps, &n, o, &u, mode == READS);
       if (w < 0) goto done;
       if (r < 0) continue;
       walls[mode][r] = w;
@@ -239,10 +264,10 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
          name, lanes, rho, f_b, alpha, n, (long long)steps, repeats);
   printf("  replayed %zu commands; largest odometer difference, coupled vs replay: %.3g m%s\n",
          log.count, worst, worst < 1e-6 ? " (the same run)" : " (NOT the same run)");
-  printf("  %-20s %8s %8s %11s %17s %12s %12s %12s %12s\n", "", "wall s", "CPU s", "SUMO st/s",
+  printf("  %-22s %8s %8s %11s %17s %12s %12s %12s %12s\n", "", "wall s", "CPU s", "SUMO st/s",
          "M veh-updates/s", "wall extra", "CPU extra", "min wall", "min CPU");
   for (int mode = 0; mode < MODES; ++mode)
-    printf("  %-20s %8.3f %8.3f %11.0f %17.2f %+11.1f%% %+11.1f%% %+11.1f%% %+11.1f%%\n",
+    printf("  %-22s %8.3f %8.3f %11.0f %17.2f %+11.1f%% %+11.1f%% %+11.1f%% %+11.1f%%\n",
            labels[mode], wall[mode], cpu[mode], (double)steps / wall[mode],
            (double)steps * n / wall[mode] / 1e6, 100.0 * (wall[mode] / wall[REPLAY] - 1.0),
            100.0 * (cpu[mode] / cpu[REPLAY] - 1.0),

@@ -68,6 +68,7 @@ struct busca_cosim {
   /* sidewalk */
   int64_t *appeared;
   uint64_t *waiting_bits; /* bit x set iff appeared[x] >= 0 (bus_look's quick test) */
+  int64_t n_waiting;      /* cells x with appeared[x] >= 0 */
   int32_t *claimed;
   uint8_t *occupied;
   busca_rng rng;
@@ -200,9 +201,12 @@ static const char *veh_name(const busca_cosim *c, int32_t i, char *buf, size_t s
   return buf;
 }
 
-/* waiting_bits mirrors the sidewalk: bit x iff a passenger waits at cell x. */
+/* waiting_bits mirrors the sidewalk: bit x iff a passenger waits at cell x;
+ * n_waiting counts them. */
 static void set_waiting(busca_cosim *c, int x, int on) {
   uint64_t bit = 1ull << (x & 63);
+  int was = (c->waiting_bits[x >> 6] & bit) != 0;
+  c->n_waiting += on - was;
   if (on) c->waiting_bits[x >> 6] |= bit;
   else c->waiting_bits[x >> 6] &= ~bit;
 }
@@ -814,9 +818,12 @@ static busca_status check_counters(busca_cosim *c, busca_diag *diag) {
 static busca_status read_vehicles(busca_cosim *c, busca_diag *diag) {
   int missing = 0, off = 0;
   busca_status st = busca_sumo_read_subset(c->n, c->handles, c->dist, NULL, &missing, diag);
-  /* lanes from the lanes' vehicle lists: one call per lane, not per vehicle */
+  /* lanes from the lanes' vehicle lists: one call per lane, not per vehicle
+   * (lanes above 0 only when the registered vehicles are all of the ring's) */
   if (st == BUSCA_OK && c->lanes > 1)
-    st = busca_sumo_read_lanes(c->n, c->handles, c->lane, &off, diag);
+    st = busca_sumo_vehicle_count() == c->n
+             ? busca_sumo_read_lanes_fleet(c->lane, &off, diag)
+             : busca_sumo_read_lanes(c->n, c->handles, c->lane, &off, diag);
   if (st != BUSCA_OK) return st;
   if (missing || off) return lost_vehicle(c, "left the network", diag);
   for (int32_t i = 0; i < c->n; ++i) {
@@ -1157,9 +1164,7 @@ static busca_status record_end(busca_cosim *c, busca_diag *diag) {
   r->cars = c->n - c->n_bus;
   r->waits = c->rec_waits;
   r->crossing_times = c->rec_crossings;
-  int64_t waiting = 0, full = 0, load = 0;
-  for (int x = 0; x < c->cells; ++x) waiting += c->appeared[x] >= 0;
-  if (c->pt) waiting = busca_ptsim_waiting(c->pt);
+  int64_t waiting = c->pt ? busca_ptsim_waiting(c->pt) : c->n_waiting, full = 0, load = 0;
   for (int32_t i = 0; i < c->n; ++i)
     if (c->kind[i] == BUSCA_BUS) {
       full += bus_full(c, i);

@@ -220,6 +220,18 @@ busca_status busca_sumo_read_subset(int n, const int *handles, double *distance,
 busca_status busca_sumo_read_lanes(int n, const int *handles, int *lane, int *missing,
                                    busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
 
+/* busca_sumo_read_lanes for every registered vehicle (lane[h] for handles
+ * 0..busca_sumo_vehicle_count()-1) of a simulation that runs registered
+ * vehicles only (the ring). In getter mode from the vehicle lists of lanes
+ * 1, 2, ... of every registered edge and the vehicle count of each lane 0
+ * (one call per lane; the vehicles of lane 0, most of them on a ring with
+ * buses, are not listed), the unlisted vehicles in lane 0; when the counts
+ * do not add up to the registered vehicles, or a listed vehicle is not
+ * registered, exactly as busca_sumo_read_lanes. In subscription mode as
+ * busca_sumo_read_lanes. */
+busca_status busca_sumo_read_lanes_fleet(int *lane, int *missing,
+                                         busca_diag *diag) BUSCA_SUMO_NOEXCEPT;
+
 /* Selects how busca_sumo_read gets values, a busca_sumo_read_mode (default:
  * getters for libsumo, subscriptions for libtraci). */
 busca_status busca_sumo_set_read_mode(int mode, busca_diag *diag) BUSCA_SUMO_NOEXCEPT;

@@ -757,6 +757,40 @@ int lanes_from_lists(int n, const int *handles, int *lane) {
   return m;
 }
 
+/* busca_sumo_read_lanes_fleet in getter mode: the vehicle lists of lanes
+ * 1, 2, ... and the vehicle count of lane 0, the unlisted vehicles in lane
+ * 0; the full lists (lanes_from_lists) when the counts do not add up to the
+ * fleet or a listed vehicle is not registered. */
+int lanes_of_fleet(int *lane) {
+  if (g.lane_ids.size() != g.edges.size()) {
+    g.lane_ids.assign(g.edges.size(), {});
+    for (size_t e = 0; e < g.edges.size(); e++) {
+      int k = sumo::Edge::getLaneNumber(g.edges[e]);
+      for (int l = 0; l < k; l++) g.lane_ids[e].push_back(g.edges[e] + "_" + std::to_string(l));
+    }
+  }
+  size_t n = g.vehicles.size(), counted = 0;
+  bool unknown = false;
+  std::fill(lane, lane + n, 0);
+  for (const std::vector<std::string> &lanes : g.lane_ids)
+    for (size_t l = 0; l < lanes.size(); l++) {
+      if (l == 0) {
+        counted += static_cast<size_t>(sumo::Lane::getLastStepVehicleNumber(lanes[0]));
+        continue;
+      }
+      for (const std::string &id : sumo::Lane::getLastStepVehicleIDs(lanes[l])) {
+        int h = fast_handle(id);
+        if (h < 0) unknown = true;
+        else lane[h] = static_cast<int>(l);
+        counted++;
+      }
+    }
+  if (counted == n && !unknown) return 0;
+  std::vector<int> all(n);
+  for (size_t h = 0; h < n; h++) all[h] = static_cast<int>(h);
+  return lanes_from_lists(static_cast<int>(n), all.data(), lane);
+}
+
 /* The same from subscription results (over libtraci they come with the step's
  * answer: no round trip per vehicle). A vehicle subscribed in this call is
  * read with getters once. */
@@ -1214,6 +1248,23 @@ busca_status busca_sumo_read_lanes(int n, const int *handles, int *lane, int *mi
     int m = g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS
                 ? subset_subscriptions(n, handles, nullptr, lane)
                 : lanes_from_lists(n, handles, lane);
+    if (missing) *missing = m;
+  });
+}
+
+busca_status busca_sumo_read_lanes_fleet(int *lane, int *missing, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_read_lanes_fleet", [&] {
+    require_running();
+    int n = static_cast<int>(g.vehicles.size());
+    if (n > 0) require_out(lane, "lane");
+    int m = 0;
+    if (g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS) {
+      std::vector<int> all(static_cast<size_t>(n));
+      for (int h = 0; h < n; h++) all[static_cast<size_t>(h)] = h;
+      m = subset_subscriptions(n, all.data(), nullptr, lane);
+    } else {
+      m = lanes_of_fleet(lane);
+    }
     if (missing) *missing = m;
   });
 }

@@ -573,9 +573,10 @@ static void test_records(void) {
   busca_obs_acc_destroy(f.acc);
 }
 
-/* Lanes from the lanes' vehicle lists (busca_sumo_read_lanes, what the
- * controller reads) are SUMO's getLaneIndex of every vehicle, at every step
- * of a run with lane changes on three lanes. */
+/* Lanes from the lanes' vehicle lists (busca_sumo_read_lanes, and
+ * busca_sumo_read_lanes_fleet, what the controller reads) are SUMO's
+ * getLaneIndex of every vehicle, at every step of a run with lane changes on
+ * three lanes. */
 static void test_lanes_bulk(void) {
   busca_diag diag;
   busca_cosim_def d = small_def(300, 3, 0.55);
@@ -601,6 +602,9 @@ static void test_lanes_bulk(void) {
     CHECK_OK(busca_sumo_read_subset(n, h, NULL, a, &m1, &diag), &diag);
     CHECK_OK(busca_sumo_read_lanes(n, h, b, &m2, &diag), &diag);
     CHECK(m1 == 0 && m2 == 0);
+    for (int i = 0; i < n; ++i) bad += a[i] != b[i];
+    CHECK_OK(busca_sumo_read_lanes_fleet(b, &m2, &diag), &diag);
+    CHECK(m2 == 0);
     for (int i = 0; i < n; ++i) {
       bad += a[i] != b[i];
       changed += k > 0 && a[i] != prev[i];
