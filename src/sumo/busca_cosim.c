@@ -731,12 +731,14 @@ static void record_crossing(busca_cosim *c, double when) {
 static busca_status spawn_ptsim(busca_cosim *c, int64_t t, busca_diag *diag) {
   int d = c->p.road.stop_spacing;
   busca_status st = BUSCA_OK;
+  busca_rng rng = c->rng; /* a local copy: its state stays in registers */
   for (int x = 0; x < c->cells && st == BUSCA_OK; x += d) {
-    if (!busca_rng_bernoulli(&c->rng, c->alpha_threshold)) continue;
+    if (!busca_rng_bernoulli(&rng, c->alpha_threshold)) continue;
     st = busca_ptsim_arrive(c->pt, x / d, t, diag);
     c->totals.spawned++;
     c->rec.spawned++;
   }
+  c->rng = rng;
   return st;
 }
 
@@ -745,14 +747,17 @@ static void spawn(busca_cosim *c, int64_t t) {
   for (int32_t i = 0; i < c->n; ++i)
     if (c->lane[i] == 0) c->occupied[nearest_cell(c, c->s[i])] = 1;
   int d = c->p.road.stop_spacing;
+  busca_rng rng = c->rng; /* a local copy: its state stays in registers */
+  uint64_t threshold = c->alpha_threshold;
   for (int x = 0; x < c->cells; x += d) {
-    if (!busca_rng_bernoulli(&c->rng, c->alpha_threshold)) continue;
+    if (!busca_rng_bernoulli(&rng, threshold)) continue;
     if (c->appeared[x] >= 0 || c->occupied[x]) continue;
     c->appeared[x] = t;
     set_waiting(c, x, 1);
     c->totals.spawned++;
     c->rec.spawned++;
   }
+  c->rng = rng;
 }
 
 static busca_status lost_vehicle(busca_cosim *c, const char *what, busca_diag *diag) {

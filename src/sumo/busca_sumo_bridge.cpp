@@ -198,6 +198,15 @@ const std::string &vehicle(int handle) {
   return g.vehicles[static_cast<size_t>(handle)];
 }
 
+/* Checks every handle first (as vehicle() does, without its call per
+ * handle: the bulk reads check the whole fleet every step). */
+void check_handles(int n, const int *handles) {
+  int size = static_cast<int>(g.vehicles.size());
+  for (int k = 0; k < n; k++)
+    if (handles[k] < 0 || handles[k] >= size) vehicle(handles[k]); /* throws */
+}
+
+
 const std::string &edge(int index) {
   if (index < 0 || index >= static_cast<int>(g.edges.size()))
     throw Error{BUSCA_ERR_RANGE, "edge index " + std::to_string(index) + " not in 0.." +
@@ -1227,7 +1236,7 @@ busca_status busca_sumo_read_subset(int n, const int *handles, double *distance,
     require_running();
     if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
     if (n > 0) require_out(handles, "handles");
-    for (int k = 0; k < n; k++) vehicle(handles[k]); /* checks every handle first */
+    check_handles(n, handles);
     int m = g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS
                 ? subset_subscriptions(n, handles, distance, lane)
                 : subset_getters(n, handles, distance, lane);
@@ -1244,7 +1253,7 @@ busca_status busca_sumo_read_lanes(int n, const int *handles, int *lane, int *mi
       require_out(handles, "handles");
       require_out(lane, "lane");
     }
-    for (int k = 0; k < n; k++) vehicle(handles[k]); /* checks every handle first */
+    check_handles(n, handles);
     int m = g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS
                 ? subset_subscriptions(n, handles, nullptr, lane)
                 : lanes_from_lists(n, handles, lane);
