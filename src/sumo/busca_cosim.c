@@ -173,9 +173,12 @@ static int nearest_cell(const busca_cosim *c, double s) {
   return x >= c->cells ? x - c->cells : x;
 }
 
-/* Ring distance from a ahead to b, in [0, ring). */
+/* Ring distance from a ahead to b, in [0, ring). For a, b in [0, ring)
+ * (positions), |b - a| < ring and fmod would return b - a unchanged: it is
+ * called only otherwise. */
 static double ahead(const busca_cosim *c, double a, double b) {
-  double g = fmod(b - a, c->ring);
+  double g = b - a;
+  if (!(g < c->ring && g > -c->ring)) g = fmod(g, c->ring);
   return g < 0 ? g + c->ring : g;
 }
 

@@ -730,14 +730,15 @@ int fast_handle(const std::string &id) {
   }
   size_t p;
   long v;
+  /* a table whose prefix has the id's length and first letter; the id
+   * compared in full at the end (no prefix compare first) */
   if (split_numbered(id, &p, &v))
-    for (const auto &t : g.numbered)
-      if (t.first.size() == p && id.compare(0, p, t.first) == 0) {
-        if (static_cast<size_t>(v) >= t.second.size()) break;
-        int h = t.second[static_cast<size_t>(v)];
-        if (h >= 0 && g.vehicles[static_cast<size_t>(h)] == id) return h;
-        break;
-      }
+    for (const auto &t : g.numbered) {
+      if (t.first.size() != p || t.first[0] != id[0] || static_cast<size_t>(v) >= t.second.size())
+        continue;
+      int h = t.second[static_cast<size_t>(v)];
+      if (h >= 0 && g.vehicles[static_cast<size_t>(h)] == id) return h;
+    }
   return handle_of(id);
 }
 
