@@ -77,6 +77,12 @@ argmax() { file=$1; x=$2; y=$3; shift 3
 # vmono EXPECTED TEXT <cross lines: "agrees (TEXT EXPECTED)" when the found x* go that way
 vmono() { m=$(mono); if [ "$m" = "too few" ]; then echo "— (fewer than 2 crossovers)"; elif [ "$m" = "$1" ]; then echo "agrees ($2 $m)"; else echo "differs ($2 $m)"; fi; }
 ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; next } { print $c; exit }' "$1"; }
+# g12 FILE OUT: the rows of FILE whose alpha is on the authors' grid (1/12 decade)
+g12() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next }
+  { e = 12 * log($h["alpha"]) / log(10); if ((e - int(e < 0 ? e - 0.5 : e + 0.5)) ^ 2 < 1e-8) print }' "$1" >"$2"; }
+# fine M FILE: row 6's cell of a SUMO fine pass at rho = 0.4 (midpoint; authors' rule on its 1/12 points)
+fine6() { g12 "$1" "$T/g.csv"
+  echo "midpoint: $(cross "$1" -- -x alpha -y speed --where density_requested=0.4 | alist ""); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(ntr "$1") trials; fine pass)"; }
 # row N FIGURE CLAIM PAPER CA KRAUSS IDM VERDICT [NATIVE]: NATIVE (SUMO-native) goes before VERDICT
 row() { printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "${9:-—}" "$8"; }
 nr="not run"
@@ -94,6 +100,10 @@ ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "
 WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
+# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model
+FK=$(f sumo/sumo-alpha-star-fine-Krauss.csv); FI=$(f sumo/sumo-alpha-star-fine-IDM.csv)
+MK=$(f sumo/sumo-multilane-Krauss.csv); MI=$(f sumo/sumo-multilane-IDM.csv)
+WI=$(f sumo/sumo-waiting-time-IDM.csv)
 CK=$(f sumo/sumo-capacity-Krauss.csv); CI=$(f sumo/sumo-capacity-IDM.csv)
 SN=$(f sumo/sumo-native-alpha-star-Krauss.csv); CN=$(f sumo/sumo-native-capacity-Krauss.csv)
 WK=$(f sumo/sumo-waiting-time-Krauss.csv)
@@ -184,6 +194,8 @@ done
 sk=$na; si=$na
 [ -n "$SK" ] && sk="midpoint: $(cross "$SK" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SK") trials)"
 [ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SI") trials)"
+[ -n "$FK" ] && sk=$(fine6 "$FK")
+[ -n "$FI" ] && si=$(fine6 "$FI")
 sn=$na
 [ -n "$SN" ] && sn="midpoint: $(cross "$SN" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SN") trials; d = 2)"
 row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (its platoon is slower; COMPARISON.md). SUMO-native: no platoon; its drop is an overload collapse (queues outgrow boarding; COMPARISON.md)" "$sn"
@@ -201,20 +213,37 @@ if [ -n "$ASA" ]; then
   sk=$na; si=$na
   if [ -n "$SK" ]; then cross "$SK" -- -x alpha -y speed --by density_requested >"$T/k8"; sk="$(alist "ρ=" <"$T/k8")"; fi
   if [ -n "$SI" ]; then cross "$SI" -- -x alpha -y speed --by density_requested >"$T/i8"; si="$(alist "ρ=" <"$T/i8")"; fi
+  for m in K I; do
+    eval "F=\$F$m"
+    [ -n "$F" ] || continue
+    cross "$F" -- -x alpha -y speed --by density_requested >"$T/f8"
+    g12 "$F" "$T/g.csv"
+    cross "$T/g.csv" -- -x alpha -y speed --by density_requested --rule authors >"$T/a8"
+    c="midpoint, fine pass: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($(ntr "$F") trials); $(vmono increasing "α* in ρ:" <"$T/f8")"
+    if [ $m = K ]; then sk=$c; else si=$c; fi
+  done
   row 8 "fig:lambda_crossovers (b)" "α* increases monotonically with ρ (f_B = 1)" "monotonic" "midpoint, authors' grid and window: $(alist "ρ=" <"$T/c8")" "$sk" "$si" "CA $(vmono increasing "α* in ρ:" <"$T/c8")"
   "$B" analyze crossover "$ASA" -x alpha -y speed --by density_requested -o "$T/s.csv"
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/s.csv" >"$T/sf.csv"
   fit=$("$B" analyze fit "$T/sf.csv" -x density_requested -y x_star --log10-y --xmax 0.56 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
     { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities ≤ 0.56)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"] }')
   [ -n "$fit" ] || fit="fewer than 3 crossovers found"
+  if [ -n "$FK$FI" ]; then
+    # the CA over the densities of the SUMO fine pass (0.2-0.6; the CA has none at 0.6)
+    f2=$("$B" analyze fit "$T/sf.csv" -x density_requested -y x_star --log10-y --xmin 0.199 --xmax 0.601 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+      { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities 0.2–0.6)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"] }' || true)
+    [ -n "$f2" ] && fit="$fit; over SUMO's range: $f2"
+  fi
   fk=$na; fi2=$na
   for m in K I; do
-    eval "F=\$S$m"
+    eval "F=\$F$m"
+    [ -n "$F" ] || eval "F=\$S$m"
     [ -n "$F" ] || continue
     "$B" analyze crossover "$F" -x alpha -y speed --by density_requested -o "$T/s$m.csv"
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/s$m.csv" >"$T/sf$m.csv"
-    ff=$("$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
-      { l = log(10); printf "slope %.2f [%.2f, %.2f] (%d densities)", $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["n"] }' || true)
+    rr=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { r = $h["density_requested"]; if (lo == "" || r < lo) lo = r; if (hi == "" || r > hi) hi = r } END { print lo "–" hi }' "$T/sf$m.csv")
+    ff=$("$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y 2>/dev/null | awk -F, -v rr="$rr" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+      { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities, ρ = %s)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"], rr }' || true)
     [ -n "$ff" ] || ff="fewer than 3 crossovers found"
     if [ $m = K ]; then fk=$ff; else fi2=$ff; fi
   done
@@ -311,15 +340,29 @@ done
 [ -n "$DWC$DWCA" ] || row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α; the slope of log α* vs ρ changes" "qualitative" "$nr" "$na" "$na" "—"
 
 # 19. multi-lane jumps; 20. the three regions at alpha = 0.1
+# ml20 FILE: row 20's numbers (car speed at low rho, lane-2 flow peak, where the buses slow)
+ml20() { r=$("$B" plot "$1" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
+  l2=$(argmax "$1" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
+  bs=$("$B" plot "$1" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
+  echo "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs"; }
+mk19=$na; mi19=$na; mk20=$na; mi20=$na
+for m in K I; do
+  eval "F=\$M$m"
+  [ -n "$F" ] || continue
+  cross "$F" -- -x density_requested -y speed_bus --by alpha --where bus_fraction=0.5 >"$T/m"
+  c19="ρ*: $(rlist "α=" <"$T/m") ($(ntr "$F") trials; L = 250, 1000 + 3000, ρ grid 0.08)"
+  c20="$(ml20 "$F") ($(ntr "$F") trials; L = 250)"
+  if [ $m = K ]; then mk19=$c19; mk20=$c20; else mi19=$c19; mi20=$c20; fi
+done
 for F in "$ML" "$MLA"; do
   [ -n "$F" ] || continue
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
   cross "$F" -- -x density_requested -y speed_bus --by alpha --where bus_fraction=0.5 >"$T/c"
-  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the buses' speed jump (platoon → traffic): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$na" "$na" "$(awk -F'\t' '$1 == 0.001 && $5 == "found" { a = 1 } $1 == 0.01 && $5 == "found" { b = 1 } END { print (a && b) ? "agrees (jumps at 10^-3 and 10^-2)" : "differs" }' "$T/c")"
+  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the buses' speed jump (platoon → traffic): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$mk19" "$mi19" "$(awk -F'\t' '$1 == 0.001 && $5 == "found" { a = 1 } $1 == 0.01 && $5 == "found" { b = 1 } END { print (a && b) ? "agrees (jumps at 10^-3 and 10^-2)" : "differs" }' "$T/c")"
   r=$("$B" plot "$F" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
   l2=$(argmax "$F" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
   bs=$("$B" plot "$F" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
-  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$na" "$na" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (f_B = 0.5 is ours)"
+  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$mk20" "$mi20" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (f_B = 0.5 is ours)"
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$na" "$na" "—"
 
@@ -335,22 +378,25 @@ if [ -n "$WT" ]; then
   t=$(w21 "$WT")
   # the SUMO Krauss cells (busca's controller; L = 512, f_B = 1, d <= 64: sumo-waiting-time.xml)
   k21=$na; k22=$na; k23=$na; k24=$na; k25=$na
-  if [ -n "$WK" ]; then
-    nk=$(col "$WK" trials | head -1)
-    k21="$(w21 "$WK") (L = 512; $nk trials)"
+  i21=$na; i22=$na; i23=$na; i24=$na
+  # wcells FILE: the SUMO cells of rows 21-24 into c21..c24
+  wcells() {
+    nk=$(col "$1" trials | head -1)
+    c21="$(w21 "$1") (L = 512; $nk trials)"
     # --xmax 0.26: the grid is 0.04 here, and a plateau takes 3 points (0.18, 0.22, 0.26)
-    cross "$WK" -- -x density_requested -y speed --by stop_spacing --xmax 0.26 >"$T/k"
-    k22="ρ* for ρ ≤ 0.26: $(rlist "d=" <"$T/k") (L = 512; $nk trials)"
-    k23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$WK" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, 'NR > 1 && ($1 == 1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials; censored)"
-    k24="$("$B" plot "$WK" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials)"
-  fi
-  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$k21" "$na" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
+    cross "$1" -- -x density_requested -y speed --by stop_spacing --xmax 0.26 >"$T/k"
+    c22="ρ* for ρ ≤ 0.26: $(rlist "d=" <"$T/k") (L = 512; $nk trials)"
+    c23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$1" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, 'NR > 1 && ($1 == 1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials; censored)"
+    c24="$("$B" plot "$1" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials)"; }
+  if [ -n "$WK" ]; then wcells "$WK"; k21=$c21; k22=$c22; k23=$c23; k24=$c24; fi
+  if [ -n "$WI" ]; then wcells "$WI"; i21=$c21; i22=$c22; i23=$c23; i24=$c24; fi
+  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
   cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 --xmax 0.2 >"$T/c"
-  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$na" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
+  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { printf "%sf_B = %s, d = %s: %.1f", (n++ ? "; " : ""), $1, $2, $4 }')
-  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$na" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
+  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }')
-  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$k24" "$na" "agrees (busca's minimum wait is 1 step)"
+  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 { k = $1 SUBSEP $3; if (!(k in mn) || $4 < mn[k]) mn[k] = $4; if ($4 > mx[k]) mx[k] = $4; f[$1] = 1; r[$3] = 1 }
     END { for (b in f) { last = ""; for (x in r) { k = b SUBSEP x; if ((k in mn) && mn[k] > 0 && mx[k] / mn[k] > 1.5 && (last == "" || x + 0 > last + 0)) last = x }
           printf "%sf_B = %s: %s", (n++ ? "; " : ""), b, (last == "" ? "none" : last) } }')

@@ -1,0 +1,17 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- fig:fd_multi_alpha in SUMO, the f_B = 0 baseline (no buses, so alpha
+     does nothing) of sumo-multilane.xml, with its reductions: two lanes,
+     p_lane = 1, L = 250, window 1000 + 3000, rho = 0.02 ... 0.82 in steps
+     of 0.08, 2 trials; Krauss sigma = 0.5 (this file) and IDM (the model
+     flag), SUMO step 1.65 s. -->
+<busca-scenario name="sumo-multilane-nasch" seed="1" trials="2">
+  <param key="cells" value="250"/>
+  <param key="lanes" value="2"/>
+  <param key="p_lane" value="1"/>
+  <param key="transient" value="1000"/>
+  <param key="steps" value="3000"/>
+  <param key="bus_fraction" value="0"/>
+  <param key="alpha" value="0.01"/>
+  <sweep key="density" from="0.02" to="0.82" step="0.08"/>
+  <sumo car_following="Krauss"/>
+</busca-scenario>
