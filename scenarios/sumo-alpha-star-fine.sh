@@ -26,7 +26,11 @@ TABLE='Krauss 0.2 -44 -33
 Krauss 0.3 -41 -28
 Krauss 0.4 -38 -25
 Krauss 0.5 -32 -22
-Krauss 0.6 -29 -19'
+Krauss 0.6 -29 -19
+IDM 0.2 -46 -35
+IDM 0.3 -43 -33
+IDM 0.4 -41 -31
+IDM 0.5 -38 -28'
 [ -n "${FINE_TABLE:-}" ] && TABLE=$FINE_TABLE
 echo "$TABLE" | while read -r m r lo hi; do
   [ -n "$m" ] || continue
@@ -55,4 +59,18 @@ echo "$TABLE" | while read -r m r lo hi; do
 </busca-scenario>
 XML
   echo "$f"
+done
+[ $# -ge 1 ] || exit 0
+D=$1
+mkdir -p "$D/sumo/fine"
+echo "$TABLE" | while read -r m r lo hi; do
+  [ -n "$m" ] || continue
+  nice -n 19 "$B" sweep "$S/sumo-alpha-star-fine-$m-$r.xml" --jobs 2 -o "$D/sumo/fine/fine-$m-$r.csv"
+done
+# join: one header, then every file's rows, in the table's order
+for m in $(echo "$TABLE" | awk '{ print $1 }' | uniq); do
+  first=1
+  for r in $(echo "$TABLE" | awk -v m="$m" '$1 == m { print $2 }'); do
+    if [ $first = 1 ]; then cat "$D/sumo/fine/fine-$m-$r.csv"; first=0; else tail -n +2 "$D/sumo/fine/fine-$m-$r.csv"; fi
+  done >"$D/sumo/sumo-alpha-star-fine-$m.csv"
 done

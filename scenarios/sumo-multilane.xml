@@ -9,9 +9,9 @@
      10^-1; the f_B = 0 baseline is sumo-multilane-nasch.xml. REDUCED (a
      SUMO two-lane realisation costs about 4 times a one-lane one per
      vehicle): L = 250 instead of 500, the authors' window 1000 + 3000
-     instead of 3000 + 3000, rho = 0.02 ... 0.82 in steps of 0.08 (11
-     values, every fourth point of the CA's 0.02 grid; no 0.9, 0.98),
-     2 trials.
+     instead of 3000 + 3000, rho = 0.02 ... 0.1 in steps of 0.02, then
+     0.14, 0.18, then to 0.82 in steps of 0.08 (15 values of the CA's 0.02
+     grid; no 0.9, 0.98), 2 trials.
      The CA's rows of the same grid: busca sweep FILE (which ignores the
      sumo element) with 50 trials. Plot: x = density_requested, y = flow
      or speed_bus, one series per (bus_fraction, alpha). -->
@@ -23,6 +23,6 @@
   <param key="steps" value="3000"/>
   <param key="bus_fraction" value="0.5"/>
   <sweep key="alpha" values="0.001 0.01 0.1"/>
-  <sweep key="density" from="0.02" to="0.82" step="0.08"/>
+  <sweep key="density" values="0.02 0.04 0.06 0.08 0.1 0.14 0.18 0.26 0.34 0.42 0.5 0.58 0.66 0.74 0.82"/>
   <sumo car_following="Krauss"/>
 </busca-scenario>
