@@ -229,7 +229,16 @@ row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-
 if [ -n "$SVA" ]; then
   cross "$SVA" -- -x alpha -y speed --by density_requested >"$T/c"
   t=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s (change %.3f)", (n++ ? "; " : ""), $1, $5, $7 }' "$T/c")
-  row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$na" "$na" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "differs" : "agrees" }' "$T/c")"
+  s7=$na; i7=$na
+  for m in K I; do
+    eval "F=\$F$m"
+    [ -n "$F" ] || continue
+    cross "$F" -- -x alpha -y speed --by density_requested >"$T/f7"
+    c=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s%s (change %.3f)", (n++ ? "; " : ""), $1, $5, ($5 == "found" ? sprintf(" at 10^%.3f", log($2) / log(10)) : ""), $7 }' "$T/f7")
+    [ -n "$c" ] && c="$c ($(ntr "$F") trials; fine pass)"
+    if [ $m = K ]; then s7=${c:-$na}; else i7=${c:-$na}; fi
+  done
+  row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$s7" "$i7" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "differs" : "agrees" }' "$T/c")"
 fi
 
 # 8. alpha* increases monotonically with rho; 9. slope
@@ -389,7 +398,7 @@ for F in "$ML" "$MLA"; do
   bs=$("$B" plot "$F" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
   row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$mk20" "$mi20" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (f_B = 0.5 is ours)"
 done
-[ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$na" "$na" "—"
+[ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$mk19${MK:+; $mk20}" "$mi19${MI:+; $mi20}" "—"
 
 # 21-26. periodic stops
 if [ -n "$WT" ]; then

@@ -3,8 +3,8 @@
      explains it): IDM, rho = 0.4, f_B = 1, one lane, L = 500, window
      1000 + 3000, busca's controller, SUMO step 1.65 s. log10 alpha from
      -41/12 to -31/12 every 1/12 decade (placed from
-     sumo-alpha-star-coarse.xml). REDUCED: 4 trials. -->
-<busca-scenario name="sumo-alpha-star-fine-IDM-0.4" seed="1" trials="4">
+     sumo-alpha-star-coarse.xml). REDUCED: 3 trials. -->
+<busca-scenario name="sumo-alpha-star-fine-IDM-0.4" seed="1" trials="3">
   <param key="cells" value="500"/>
   <param key="lanes" value="1"/>
   <param key="bus_fraction" value="1"/>

@@ -12,7 +12,8 @@
 # 1/4 decade, 2 trials) to cover the drop of its mean speed and 2/12 decade of each
 # plateau: log10 alpha from LO/12 to HI/12 in steps of 1/12 decade, the authors' grid
 # (geomspace(1e-4, 1, 49) continued), so both rules apply. REDUCED: 4 trials per point
-# (TRIALS=...; a SUMO realisation here costs 1-3 s of CPU, and the machine was shared
+# for Krauss, 3 for IDM (TRIALS=... sets the default; a SUMO realisation here costs
+# 1-3 s of CPU, and the machine was shared
 # by six sessions). Within one realisation near alpha* the platoon forms at a random
 # time in the window, so a trial's speed there is anywhere between the two plateaus.
 # The rows of a model are joined into one CSV (analyses group by density_requested).
@@ -21,19 +22,21 @@ set -eu
 S=$(dirname "$0")
 B=${BUSCA:-./build/src/cli/busca}
 TRIALS=${TRIALS:-4}
-# model rho LO HI   (log10 alpha, in 12ths of a decade)
+# model rho LO HI [TRIALS]   (log10 alpha, in 12ths of a decade; IDM: 3 trials, for time)
 TABLE='Krauss 0.2 -44 -33
 Krauss 0.3 -41 -28
 Krauss 0.4 -38 -25
 Krauss 0.5 -32 -22
 Krauss 0.6 -29 -19
-IDM 0.2 -46 -35
-IDM 0.3 -43 -33
-IDM 0.4 -41 -31
-IDM 0.5 -38 -28'
+IDM 0.2 -46 -35 3
+IDM 0.3 -43 -33 3
+IDM 0.4 -41 -31 3
+IDM 0.5 -38 -28 3
+IDM 0.6 -33 -23 3'
 [ -n "${FINE_TABLE:-}" ] && TABLE=$FINE_TABLE
-echo "$TABLE" | while read -r m r lo hi; do
+echo "$TABLE" | while read -r m r lo hi nt; do
   [ -n "$m" ] || continue
+  nt=${nt:-$TRIALS}
   v=""; k=$lo
   while [ "$k" -le "$hi" ]; do
     v="$v $(awk -v k="$k" 'BEGIN { printf "10^%.10g", k / 12 }')"
@@ -46,8 +49,8 @@ echo "$TABLE" | while read -r m r lo hi; do
      explains it): $m, rho = $r, f_B = 1, one lane, L = 500, window
      1000 + 3000, busca's controller, SUMO step 1.65 s. log10 alpha from
      $lo/12 to $hi/12 every 1/12 decade (placed from
-     sumo-alpha-star-coarse.xml). REDUCED: $TRIALS trials. -->
-<busca-scenario name="sumo-alpha-star-fine-$m-$r" seed="1" trials="$TRIALS">
+     sumo-alpha-star-coarse.xml). REDUCED: $nt trials. -->
+<busca-scenario name="sumo-alpha-star-fine-$m-$r" seed="1" trials="$nt">
   <param key="cells" value="500"/>
   <param key="lanes" value="1"/>
   <param key="bus_fraction" value="1"/>
@@ -63,7 +66,7 @@ done
 [ $# -ge 1 ] || exit 0
 D=$1
 mkdir -p "$D/sumo/fine"
-echo "$TABLE" | while read -r m r lo hi; do
+echo "$TABLE" | while read -r m r lo hi nt; do
   [ -n "$m" ] || continue
   nice -n 19 "$B" sweep "$S/sumo-alpha-star-fine-$m-$r.xml" --jobs 2 -o "$D/sumo/fine/fine-$m-$r.csv"
 done

@@ -1,0 +1,16 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- alpha*(rho) in SUMO, fine pass (written by sumo-alpha-star-fine.sh, which
+     explains it): IDM, rho = 0.6, f_B = 1, one lane, L = 500, window
+     1000 + 3000, busca's controller, SUMO step 1.65 s. log10 alpha from
+     -33/12 to -23/12 every 1/12 decade (placed from
+     sumo-alpha-star-coarse.xml). REDUCED: 3 trials. -->
+<busca-scenario name="sumo-alpha-star-fine-IDM-0.6" seed="1" trials="3">
+  <param key="cells" value="500"/>
+  <param key="lanes" value="1"/>
+  <param key="bus_fraction" value="1"/>
+  <param key="transient" value="1000"/>
+  <param key="steps" value="3000"/>
+  <param key="density" value="0.6"/>
+  <sweep key="alpha" values="10^-2.75 10^-2.666666667 10^-2.583333333 10^-2.5 10^-2.416666667 10^-2.333333333 10^-2.25 10^-2.166666667 10^-2.083333333 10^-2 10^-1.916666667"/>
+  <param key="model" value="IDM"/>
+</busca-scenario>
