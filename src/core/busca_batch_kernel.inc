@@ -29,8 +29,11 @@
  * loop then walks the list, so that no branch follows a coin toss per row
  * or round. */
 
-/* A list entry: the cell, a flag, the lane (busca_batch_internal.h). */
-enum { ENTRY_CELL = (1 << 25) - 1, ENTRY_FLAG = 1 << 25, ENTRY_LANE_SHIFT = 26 };
+/* A spawn list entry: the cell and the lane (busca_batch_internal.h); a
+ * row event: the vehicle's place in the group's arrays (row * 16 + lane,
+ * < 2^29) and a flag. */
+enum { ENTRY_CELL = (1 << 25) - 1, ENTRY_LANE_SHIFT = 26, EVENT_AT = (1 << 29) - 1,
+       EVENT_BOARDS = 1 << 29 };
 
 /* ---- lane-wise helpers ------------------------------------------------------ */
 
@@ -239,6 +242,27 @@ KT vi first_success(const busca_batch *b, vi found, const vq *u) {
   return k;
 }
 
+/* The lanes' sidewalks as local pointers, for the scalar passes over a
+ * list (byte stores alias everything: these do not reload). */
+typedef struct k_lanes {
+  uint8_t *pbits[16];
+  int64_t *side[16];
+  int32_t *waits[16];
+  int32_t count[16], boarded[16];
+  int64_t t;
+} k_lanes;
+
+KT void lanes_of(const busca_batch *b, busca_batch_group *g, k_lanes *kl) {
+  const int32_t gi = (int32_t)(g - b->group);
+  for (int32_t j = 0; j < 16; ++j) {
+    kl->pbits[j] = g->pbits + (size_t)j * (size_t)b->pstride;
+    kl->side[j] = b->roads[gi * 16 + j]->side;
+    kl->waits[j] = b->roads[gi * 16 + j]->waits;
+    kl->count[j] = kl->boarded[j] = 0;
+  }
+  kl->t = b->roads[gi * 16]->t;
+}
+
 /* MODEL.md step 1 for lanes lane0 .. lane0 + VW - 1: busca_step_spawn's
  * loop in lockstep, one uniform per lane and round as each member draws
  * alone (the gap being drawn starts at stop `pos`, `base` is the block tried
@@ -283,16 +307,21 @@ KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stam
   streams_store(&st, g, lane0);
   /* the bookings: a lane's candidates are distinct cells, so that none of
    * them could have changed a later round's "no passenger there" */
+  k_lanes kl;
+  lanes_of(b, g, &kl);
+  const int32_t *restrict list = g->list;
   for (int32_t e = 0; e < ne; ++e) {
-    int32_t c = g->list[e] & ENTRY_CELL, lane = (int32_t)((uint32_t)g->list[e] >> ENTRY_LANE_SHIFT);
-    uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
+    int32_t c = list[e] & ENTRY_CELL, lane = (int32_t)((uint32_t)list[e] >> ENTRY_LANE_SHIFT);
+    uint8_t *bits = kl.pbits[lane];
     bits[c >> 3] = (uint8_t)(bits[c >> 3] | 1u << (c & 7));
-    int32_t y = c < BUSCA_BATCH_MIRROR ? c + L : c;
-    bits[y >> 3] = (uint8_t)(bits[y >> 3] | 1u << (y & 7));
-    busca_road *r = b->roads[gi * 16 + lane];
-    r->side[c] = r->t;
-    r->waiting++;
-    r->stats.spawned++;
+    if (c < BUSCA_BATCH_MIRROR) bits[(c + L) >> 3] = (uint8_t)(bits[(c + L) >> 3] | 1u << ((c + L) & 7));
+    kl.side[lane][c] = kl.t;
+    kl.count[lane]++;
+  }
+  for (int32_t j = 0; j < VW; ++j) { /* waiting and spawned rise together */
+    busca_road *r = b->roads[gi * 16 + lane0 + j];
+    r->waiting += kl.count[lane0 + j];
+    r->stats.spawned += kl.count[lane0 + j];
   }
 }
 
@@ -347,7 +376,8 @@ KT void board_all(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_
       bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
       int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
       bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
-      int32_t load = g->load[at] + 1; /* the row's phase 3 raises it */
+      int32_t load = g->load[at] + 1;
+      if (!limited) g->load[at] = load; /* limited: the row's phase 3 does it */
       rec[0] = lane;
       rec[1] = c;
       rec[2] = load;
@@ -382,8 +412,6 @@ KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, v
       v_store(g->load + i, ld);
       vi dw = v_load(g->dwell + i);
       v_store(g->dwell + i, v_sel(board, (vi){0} + (k->tw - 1), dw));
-    } else {
-      v_store(g->load + i, v_load(g->load + i) - board);
     }
   }
   *vp_out = vp;
@@ -448,7 +476,6 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     v_store(ROW(g->speed, i), v);
     v_store(ROW(g->vprev, i), vp);
   }
-  const vi tag = (lanes + lane0) << ENTRY_LANE_SHIFT;
   int32_t ne = 0; /* entries in g->list: passengers beside a vehicle (tentative) */
   vq bits[2];
   memcpy(&bits[0], g->bits + lane0, sizeof(vq));
@@ -474,8 +501,9 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     if (kinds == K_BUSES || (kinds == K_MIXED && k_any(bus))) {
       w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
       if (tentative) { /* flag: the bus boards it (pb), else withdrawn */
-        vi flag = v_load(ROW(g->pb, i)) & ENTRY_FLAG;
-        ne += k_compress_store(g->list + ne, x | tag | flag, k_nonzero((vi)(w & 1)));
+        vi flag = v_load(ROW(g->pb, i)) & EVENT_BOARDS;
+        ne += k_compress_store(g->list + ne, (lanes + (lane0 + i * 16)) | flag,
+                               k_nonzero((vi)(w & 1)));
         occ = (occ << (vu)v_min(gap + 1, (vi){0} + 31)) | 1;
         w &= ~occ; /* bit 0 also serves pb_next at v = 0 */
       }
@@ -517,27 +545,34 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     }
   }
 #undef ROW
-  if (tentative) { /* the listed passengers leave the sidewalk */
+  if (tentative) { /* the listed passengers leave the sidewalk, booked */
     const int32_t gi = (int32_t)(g - b->group);
-    int32_t *rec = g->boarded + 3 * g->n_boarded;
-    for (int32_t e = 0; e < ne; ++e) {
-      int32_t en = g->list[e], c = en & ENTRY_CELL;
-      int32_t lane = (int32_t)((uint32_t)en >> ENTRY_LANE_SHIFT), boarding = (en & ENTRY_FLAG) != 0;
-      uint8_t *pb8 = g->pbits + (size_t)lane * (size_t)b->pstride;
+    k_lanes kl;
+    lanes_of(b, g, &kl);
+    const int32_t *restrict list = g->list, *restrict cell = g->cell, *restrict speed = g->speed;
+    int32_t *restrict load = g->load;
+    for (int32_t e = 0; e < ne; ++e) { /* without a branch on the kind */
+      int32_t en = list[e], at = en & EVENT_AT, boarding = (en & EVENT_BOARDS) != 0;
+      int32_t lane = at & 15, c = cell[at] - speed[at]; /* its cell before the move */
+      c += (c >> 31) & L;
+      load[at] += boarding;
+      uint8_t *pb8 = kl.pbits[lane];
       pb8[c >> 3] = (uint8_t)(pb8[c >> 3] & ~(1u << (c & 7)));
-      int32_t y = c < BUSCA_BATCH_MIRROR ? c + L : c;
-      pb8[y >> 3] = (uint8_t)(pb8[y >> 3] & ~(1u << (y & 7)));
-      rec[0] = lane; /* a boarding's record (the load: never full here) */
-      rec[1] = c;
-      rec[2] = 0;
-      rec += 3 * boarding;
-      busca_road *r = b->roads[gi * 16 + lane]; /* a withdrawal's books */
-      int32_t withdrawn = !boarding;
-      r->side[c] = withdrawn ? -1 : r->side[c];
-      r->waiting -= withdrawn;
-      r->stats.spawned -= withdrawn;
+      if (c < BUSCA_BATCH_MIRROR) pb8[(c + L) >> 3] = (uint8_t)(pb8[(c + L) >> 3] & ~(1u << ((c + L) & 7)));
+      int64_t *side = kl.side[lane] + c;
+      /* the slot after the lane's boardings: at most one event per vehicle */
+      kl.waits[lane][kl.boarded[lane]] = (int32_t)(kl.t - *side);
+      *side = -1;
+      kl.boarded[lane] += boarding;
+      kl.count[lane] += 1 - boarding; /* withdrawn */
     }
-    g->n_boarded = (int32_t)((rec - g->boarded) / 3);
+    for (int32_t j = lane0; j < lane0 + VW; ++j) { /* never full: no capacity */
+      busca_road *r = b->roads[gi * 16 + j];
+      r->stats.boarded += kl.boarded[j];
+      r->total_boarded += kl.boarded[j];
+      r->waiting -= kl.boarded[j] + kl.count[j];
+      r->stats.spawned -= kl.count[j];
+    }
   }
   bits_join(&kb, bits);
   memcpy(g->bits + lane0, &bits[0], sizeof(vq));
