@@ -63,7 +63,6 @@ static void group_free(busca_batch_group *g) {
   free(g->stamp);
   free(g->pbits);
   free(g->boarded);
-  free(g->bmask);
   free(g->list);
 }
 
@@ -90,7 +89,6 @@ static int group_alloc(busca_batch *b, busca_batch_group *g) {
   g->stamp = aligned((size_t)W * (size_t)b->L * sizeof(uint32_t), &failed);
   g->pbits = aligned((size_t)W * (size_t)b->pstride, &failed);
   g->boarded = aligned(3 * rows * W * sizeof(int32_t), &failed);
-  g->bmask = aligned((rows + 4) * sizeof(uint16_t), &failed);
   g->list = aligned(((size_t)W * (size_t)b->L + 2 * W) * sizeof(int32_t), &failed);
   return !failed;
 }

@@ -23,6 +23,8 @@
 #ifndef BUSCA_BATCH_INTERNAL_H
 #define BUSCA_BATCH_INTERNAL_H
 
+#include <string.h>
+
 #include "busca_batch.h"
 #include "busca_road_internal.h"
 
@@ -44,7 +46,6 @@ typedef struct busca_batch_group {
   uint32_t *stamp;  /* [W][L] */
   uint8_t *pbits;   /* [W][pstride] */
   int32_t *boarded; /* this step's boardings: (lane, cell, new load) triples */
-  uint16_t *bmask;  /* [n + 4]: the boarding lanes of each row (board_all) */
   int32_t *list;    /* [W L + 2 W]: packed entries (cell | flag << 25 | lane << 26):
                      * the step's spawned passengers, then the rows' events */
   int32_t n_boarded;
@@ -87,8 +88,22 @@ void busca_batch_book_boardings(busca_batch *b, busca_batch_group *g);
 void busca_batch_end_step(busca_batch *b, busca_batch_group *g, const int64_t *moved_bus,
                           const int64_t *moved_car, const int32_t *crossings);
 
-/* What busca_road_step does around a kernel (busca_step.c). */
-void busca_road_begin_step(busca_road *r);
-void busca_road_end_step(busca_road *r);
+/* What busca_road_step does around a kernel (inline: the batch calls
+ * them for every member and step). */
+static inline void busca_road_begin_step(busca_road *r) {
+  r->t++;
+  busca_step_stats *s = &r->stats;
+  const int32_t *waits = s->waits;
+  memset(s, 0, sizeof *s);
+  s->waits = waits;
+  s->step = r->t;
+}
+
+static inline void busca_road_end_step(busca_road *r) {
+  busca_step_stats *s = &r->stats;
+  r->total_spawned += s->spawned;
+  s->full_buses = r->full_buses;
+  s->waiting = r->waiting;
+}
 
 #endif

@@ -343,46 +343,37 @@ KT vi boards(const busca_batch_group *g, const k_rules *k, int32_t lane0, int32_
 }
 
 /* Every boarding of the step, before the rows (busca_batch_internal.h;
- * not needed by the buses-only loop without limits, see part_step):
- * the boarding lanes of each row as a 16-bit mask, then the boardings one
- * by one from those masks four rows (64 bits) at a time, so that the
- * branches follow words rather than rows (a boarding in about every other
- * row made the per-row branch a coin toss): the passenger's bits go, the
- * record is kept for the road's books, the load rises. */
+ * not needed by the buses-only loop without limits, see part_step): the
+ * boarding vehicles listed row by row (their places in the arrays), then
+ * the list walked without a branch on the outcome: the passenger's bits
+ * go, the record is kept for the road's books, the load rises. */
 KT void board_all(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lane0,
                   int kinds, int limited) {
-  const int32_t n = b->n;
-  const vi all = (vi){0} - 1;
-  uint16_t *bm = g->bmask;
-  uint32_t any = 0;
+  const int32_t n = b->n, L = b->L;
+  const vi all = (vi){0} - 1, lanes = {K_LANES};
+  int32_t *restrict list = g->list;
+  int32_t ne = 0;
   for (int32_t i = 0; i < n; ++i) {
     vi bus = kinds == K_BUSES ? all : v_load(g->kind + i * 16 + lane0);
     uint32_t m = k_movemask(boards(g, k, lane0, i, bus, limited));
-    bm[i] = (uint16_t)m;
-    any |= m;
+    ne += k_compress_store(list + ne, lanes + (lane0 + i * 16), m);
   }
-  if (!any) return;
-  memset(bm + n, 0, 4 * sizeof *bm);
-  int32_t *rec = g->boarded + 3 * g->n_boarded;
-  for (int32_t i0 = 0; i0 < n; i0 += 4) {
-    uint64_t w;
-    memcpy(&w, bm + i0, sizeof w);
-    while (w) {
-      int bit = __builtin_ctzll(w);
-      w &= w - 1;
-      int32_t i = i0 + (bit >> 4), j = bit & 15, lane = lane0 + j;
-      int32_t at = i * 16 + lane, c = g->cell[at];
-      uint8_t *bits = g->pbits + (size_t)lane * (size_t)b->pstride;
-      bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
-      int32_t y = c < BUSCA_BATCH_MIRROR ? c + b->L : c;
-      bits[y >> 3] = (uint8_t)(bits[y >> 3] & ~(1u << (y & 7)));
-      int32_t load = g->load[at] + 1;
-      if (!limited) g->load[at] = load; /* limited: the row's phase 3 does it */
-      rec[0] = lane;
-      rec[1] = c;
-      rec[2] = load;
-      rec += 3;
-    }
+  if (!ne) return;
+  k_lanes kl;
+  lanes_of(b, g, &kl);
+  const int32_t *restrict cell = g->cell;
+  int32_t *restrict load = g->load, *restrict rec = g->boarded + 3 * g->n_boarded;
+  for (int32_t e = 0; e < ne; ++e) {
+    int32_t at = list[e], lane = at & 15, c = cell[at];
+    uint8_t *bits = kl.pbits[lane];
+    bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
+    if (c < BUSCA_BATCH_MIRROR) bits[(c + L) >> 3] = (uint8_t)(bits[(c + L) >> 3] & ~(1u << ((c + L) & 7)));
+    int32_t ld = load[at] + 1;
+    if (!limited) load[at] = ld; /* limited: the row's phase 3 does it */
+    rec[0] = lane;
+    rec[1] = c;
+    rec[2] = ld;
+    rec += 3;
   }
   g->n_boarded = (int32_t)((rec - g->boarded) / 3);
 }

@@ -99,22 +99,6 @@ static void sort_ring_order(busca_road *r) {
   r->kinds_stale = 1;
 }
 
-void busca_road_begin_step(busca_road *r) {
-  r->t++;
-  busca_step_stats *s = &r->stats;
-  const int32_t *waits = s->waits;
-  memset(s, 0, sizeof *s);
-  s->waits = waits;
-  s->step = r->t;
-}
-
-void busca_road_end_step(busca_road *r) {
-  busca_step_stats *s = &r->stats;
-  r->total_spawned += s->spawned;
-  s->full_buses = r->full_buses;
-  s->waiting = r->waiting;
-}
-
 void busca_road_step(busca_road *r) {
   busca_kernel kernel = busca_road_kernel(r);
   /* the lanes kernel keeps its own records; the others need the arrays */
