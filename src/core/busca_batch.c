@@ -60,9 +60,7 @@ static void group_free(busca_batch_group *g) {
   free(g->vprev);
   free(g->rng);
   free(g->bits);
-  free(g->stamp);
   free(g->pbits);
-  free(g->boarded);
   free(g->list);
 }
 
@@ -86,9 +84,7 @@ static int group_alloc(busca_batch *b, busca_batch_group *g) {
   g->vprev = aligned(rows * row, &failed);
   g->rng = aligned(4 * W * sizeof(uint64_t), &failed);
   g->bits = aligned(W * sizeof(uint64_t), &failed);
-  g->stamp = aligned((size_t)W * (size_t)b->L * sizeof(uint32_t), &failed);
   g->pbits = aligned((size_t)W * (size_t)b->pstride, &failed);
-  g->boarded = aligned(3 * rows * W * sizeof(int32_t), &failed);
   g->list = aligned(((size_t)W * (size_t)b->L + 2 * W) * sizeof(int32_t), &failed);
   return !failed;
 }
@@ -245,9 +241,7 @@ static int sync_in(busca_batch *b, int32_t gi) {
   g->left = r0->slow_bits.left;
   for (int32_t j = 0; j < W; ++j) {
     busca_road *r = b->roads[gi * W + j];
-    uint32_t *stamp = g->stamp + (size_t)j * (size_t)L;
     uint8_t *bits = g->pbits + (size_t)j * (size_t)b->pstride;
-    for (int32_t x = 0; x < L; ++x) stamp[x] = (uint32_t)r->t - 1u;
     memset(bits, 0, (size_t)b->pstride);
     for (int32_t x = 0; x < L; ++x)
       if (r->side[x] >= 0) pbit_set(bits, L, x, 1);
@@ -259,7 +253,6 @@ static int sync_in(busca_batch *b, int32_t gi) {
       g->dwell[i * W + j] = r->dwell[i];
       g->kind[i * W + j] = r->kind[i] == BUSCA_BUS ? -1 : 0;
       g->pb[i * W + j] = r->side8[x] ? -1 : 0;
-      stamp[x] = (uint32_t)r->t;
     }
     for (int w = 0; w < 4; ++w) g->rng[w * W + j] = r->rng.s[w];
     g->bits[j] = r->slow_bits.bits;
@@ -272,21 +265,20 @@ static int sync_in(busca_batch *b, int32_t gi) {
 
 /* ---- the scalar pieces of a vector step -------------------------------------- */
 
-/* MODEL.md step 1 for member road r on lane j, as busca_step_spawn, with
- * lane 1's occupancy from the stamps; no branch on the outcome. */
+/* MODEL.md step 1 for member road r on lane j, as busca_step_spawn, but
+ * without looking at the vehicles: a candidate beside one is withdrawn by
+ * the rows (busca_batch_kernel.inc); no branch on the outcome. */
 static void spawn_lane(busca_batch *b, busca_batch_group *g, busca_road *r, int32_t j) {
   double alpha = r->def.alpha;
   if (!(alpha > 0.0)) return;
   const int32_t d = r->def.stop_spacing, L = b->L;
-  const uint32_t occupied = (uint32_t)r->t - 1u; /* at the end of the last step */
-  const uint32_t *stamp = g->stamp + (size_t)j * (size_t)L;
   uint8_t *bits = g->pbits + (size_t)j * (size_t)b->pstride;
   busca_rng rng;
   for (int w = 0; w < 4; ++w) rng.s[w] = g->rng[w * W + j];
   int64_t next = alpha >= 1.0 ? 0 : busca_geometric_draw(&r->spawn_gaps, &rng, r->n_stops);
   while (next < r->n_stops) {
     int32_t x = (int32_t)next * d;
-    int32_t ok = (r->side[x] < 0) & (stamp[x] != occupied);
+    int32_t ok = r->side[x] < 0;
     r->side[x] = ok ? r->t : r->side[x]; /* side8 is rebuilt when leaving */
     pbit_or(bits, L, x, ok);
     r->waiting += ok;
@@ -306,25 +298,9 @@ void busca_batch_begin_step(busca_batch *b, busca_batch_group *g, int vector_spa
   }
 }
 
-void busca_batch_book_boardings(busca_batch *b, busca_batch_group *g) {
-  int32_t gi = (int32_t)(g - b->group);
-  for (int32_t e = 0; e < g->n_boarded; ++e) {
-    const int32_t *rec = g->boarded + 3 * e;
-    busca_road *r = b->roads[gi * W + rec[0]];
-    int32_t x = rec[1];
-    r->waits[r->stats.boarded++] = (int32_t)(r->t - r->side[x]);
-    r->side[x] = -1;
-    r->waiting--;
-    r->total_boarded++;
-    if (busca_is_full(rec[2], r->def.capacity)) r->full_buses++;
-  }
-  g->n_boarded = 0;
-}
-
 void busca_batch_end_step(busca_batch *b, busca_batch_group *g, const int64_t *moved_bus,
                           const int64_t *moved_car, const int32_t *crossings) {
   int32_t gi = (int32_t)(g - b->group);
-  busca_batch_book_boardings(b, g);
   for (int32_t j = 0; j < W; ++j) {
     busca_road *r = b->roads[gi * W + j];
     busca_step_stats *s = &r->stats;
@@ -372,16 +348,10 @@ busca_status busca_batch_force_isa(busca_batch *b, busca_isa isa, busca_diag *di
   return BUSCA_OK;
 }
 
-/* The stamps compare 32-bit step numbers: renewed every 2^30 steps. */
-static int stamps_expire(const busca_batch *b, int32_t gi) {
-  return ((uint64_t)b->roads[gi * W]->t & ((1u << 30) - 1u)) == 0;
-}
-
 void busca_batch_step(busca_batch *b) {
   busca_isa isa = busca_batch_isa(b);
   for (int32_t gi = 0; gi < b->groups; ++gi) {
     busca_batch_group *g = &b->group[gi];
-    if (isa != BUSCA_ISA_SCALAR && g->in_vector && stamps_expire(b, gi)) sync_out(b, gi);
     if (isa != BUSCA_ISA_SCALAR && (g->in_vector || sync_in(b, gi))) {
       if (isa == BUSCA_ISA_AVX512) busca_batch_step_avx512(b, g);
       else busca_batch_step_avx2(b, g);

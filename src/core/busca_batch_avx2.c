@@ -1,7 +1,7 @@
 /* busca_batch_avx2.c - the batch kernel for AVX2: the code of AVX-512
  * (busca_batch_kernel.inc) on 8 lanes, each 16-member row in two halves,
- * gathers in hardware, the stamps stored one by one (AVX2 has no
- * scatter). Runs only when busca_isa_detect finds AVX2. */
+ * gathers in hardware, compress stores from a permutation table. Runs
+ * only when busca_isa_detect finds AVX2. */
 #include <string.h>
 
 #include "busca_batch_internal.h"

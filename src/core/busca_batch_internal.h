@@ -6,20 +6,20 @@
  * the vector kernel; a group then holds its members' vehicle state
  * interleaved ([vehicle][lane], one 64-byte row per vehicle index, the
  * members' ring orders side by side), their random streams and slowdown
- * buffers lane by lane, and two structures the scalar kernels do without:
- * - stamp[lane][cell]: the last step at whose end a vehicle stood there
- *   (spawning's "no vehicle beside" is stamp == t - 1: one scatter per
- *   row instead of an occupancy grid to clear);
+ * buffers lane by lane, and structures the scalar kernels do without:
  * - pbits[lane]: the sidewalk as bits (cells 0..31 repeated past L), for the
  *   passenger look-ahead as one 32-bit gather per row;
  * - pb[row][lane]: -1 when a passenger waits beside the vehicle at the
- *   start of the step (known from the previous step's look-ahead: nothing
- *   can appear beside a vehicle, and only it can board there).
+ *   end of the last step (known from its look-ahead); a passenger beside
+ *   it that pb does not know is one of this step's spawn candidates, booked
+ *   without looking at the vehicles (no occupancy is kept) and withdrawn;
+ * - list: packed entries (compress stores) of the step's spawn bookings,
+ *   then of the passengers that leave in phase 3 (boarded or withdrawn),
+ *   whose bits and books follow the rows (busca_batch_kernel.inc).
  * While a group is `in_vector` its roads' vehicle arrays, streams, occ and
  * sidewalk byte maps are stale (vehicles_stale: the views call
  * busca_batch_sync_member); the sidewalk, counts, totals and step counts
- * of the roads are kept exact. A step's boardings clear their pbits before
- * the rows and are booked on the roads after them (boarded[]). */
+ * of the roads are exact after every step. */
 #ifndef BUSCA_BATCH_INTERNAL_H
 #define BUSCA_BATCH_INTERNAL_H
 
@@ -43,12 +43,9 @@ typedef struct busca_batch_group {
   uint64_t *rng;    /* [4][W]: xoshiro256** state word s, lane j */
   uint64_t *bits;   /* [W]: slowdown bits left (busca_bits.bits) */
   int32_t left;     /* busca_bits.left, the same for every lane */
-  uint32_t *stamp;  /* [W][L] */
   uint8_t *pbits;   /* [W][pstride] */
-  int32_t *boarded; /* this step's boardings: (lane, cell, new load) triples */
   int32_t *list;    /* [W L + 2 W]: packed entries (cell | flag << 25 | lane << 26):
                      * the step's spawned passengers, then the rows' events */
-  int32_t n_boarded;
 } busca_batch_group;
 
 /* The geometric search of busca_geometric_draw in integers, for the vector
@@ -84,7 +81,6 @@ void busca_batch_step_avx2(busca_batch *b, busca_batch_group *g);
 /* Begins the step of every member; spawns with scalar code unless
  * `vector_spawn` (the kernel then spawns itself; alpha in (0, 1)). */
 void busca_batch_begin_step(busca_batch *b, busca_batch_group *g, int vector_spawn);
-void busca_batch_book_boardings(busca_batch *b, busca_batch_group *g);
 void busca_batch_end_step(busca_batch *b, busca_batch_group *g, const int64_t *moved_bus,
                           const int64_t *moved_car, const int32_t *crossings);
 

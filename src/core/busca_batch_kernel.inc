@@ -248,7 +248,7 @@ typedef struct k_lanes {
   uint8_t *pbits[16];
   int64_t *side[16];
   int32_t *waits[16];
-  int32_t count[16], boarded[16];
+  int32_t count[16], boarded[16], full[16];
   int64_t t;
 } k_lanes;
 
@@ -258,7 +258,7 @@ KT void lanes_of(const busca_batch *b, busca_batch_group *g, k_lanes *kl) {
     kl->pbits[j] = g->pbits + (size_t)j * (size_t)b->pstride;
     kl->side[j] = b->roads[gi * 16 + j]->side;
     kl->waits[j] = b->roads[gi * 16 + j]->waits;
-    kl->count[j] = kl->boarded[j] = 0;
+    kl->count[j] = kl->boarded[j] = kl->full[j] = 0;
   }
   kl->t = b->roads[gi * 16]->t;
 }
@@ -266,17 +266,15 @@ KT void lanes_of(const busca_batch *b, busca_batch_group *g, k_lanes *kl) {
 /* MODEL.md step 1 for lanes lane0 .. lane0 + VW - 1: busca_step_spawn's
  * loop in lockstep, one uniform per lane and round as each member draws
  * alone (the gap being drawn starts at stop `pos`, `base` is the block tried
- * in it). A success is a candidate cell: no passenger there and, with
- * `stamps`, no vehicle at the end of the last step; booked at once.
- * Without stamps the rows withdraw the candidates a vehicle stands on. */
-KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stamps) {
+ * in it). A success is a candidate cell where no passenger waits, booked
+ * after the rounds; the rows withdraw the candidates a vehicle stands on. */
+KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0) {
   const int32_t gi = (int32_t)(g - b->group), L = b->L, B = BUSCA_GEOMETRIC_BLOCK;
   const busca_road *r0 = b->roads[gi * 16];
   const int32_t n_stops = r0->n_stops, d = r0->def.stop_spacing;
-  const uint32_t occupied = (uint32_t)r0->t - 1u;
   const vq skip_at = (vq){0} + b->spawn_skip;
   const vi lanes = {K_LANES};
-  const vi pbase = (lanes + lane0) * b->pstride, sbase = (lanes + lane0) * L;
+  const vi pbase = (lanes + lane0) * b->pstride;
   const vi tag = (lanes + lane0) << ENTRY_LANE_SHIFT;
   int32_t ne = 0; /* entries in g->list */
   k_streams st;
@@ -295,9 +293,7 @@ KT void spawn_part(busca_batch *b, busca_batch_group *g, int32_t lane0, int stam
       vi x = (j * d) & found; /* cell 0 where no candidate: a harmless read */
       vu word = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
       vi waiting = (vi)(word & 1) != 0;
-      vi stamped = stamps ? (vi)k_gather_u32(g->stamp, sbase + x) == (vi){0} + (int32_t)occupied
-                          : (vi){0};
-      uint32_t m = k_movemask(found & ~waiting & ~stamped);
+      uint32_t m = k_movemask(found & ~waiting);
       ne += k_compress_store(g->list + ne, x | tag, m);
       pos = v_sel(hit, j + 1, pos); /* the next gap starts after the success */
       base = v_sel(hit, (vi){0}, base);
@@ -333,59 +329,16 @@ typedef struct k_rules {
   int32_t L, vmax, a_dec, K, S_const, look_mask, p_none, capacity, tw, full_brakes;
 } k_rules;
 
-/* The lanes of row i whose bus boards this step (MODEL.md step 3: a
- * passenger beside, the bus below capacity). */
-KT vi boards(const busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, vi bus,
-             int limited) {
-  vi board = v_load(g->pb + i * 16 + lane0) & bus;
-  if (limited && k->capacity > 0) board &= ~(v_load(g->load + i * 16 + lane0) >= k->capacity);
-  return board;
-}
-
-/* Every boarding of the step, before the rows (busca_batch_internal.h;
- * not needed by the buses-only loop without limits, see part_step): the
- * boarding vehicles listed row by row (their places in the arrays), then
- * the list walked without a branch on the outcome: the passenger's bits
- * go, the record is kept for the road's books, the load rises. */
-KT void board_all(busca_batch *b, busca_batch_group *g, const k_rules *k, int32_t lane0,
-                  int kinds, int limited) {
-  const int32_t n = b->n, L = b->L;
-  const vi all = (vi){0} - 1, lanes = {K_LANES};
-  int32_t *restrict list = g->list;
-  int32_t ne = 0;
-  for (int32_t i = 0; i < n; ++i) {
-    vi bus = kinds == K_BUSES ? all : v_load(g->kind + i * 16 + lane0);
-    uint32_t m = k_movemask(boards(g, k, lane0, i, bus, limited));
-    ne += k_compress_store(list + ne, lanes + (lane0 + i * 16), m);
-  }
-  if (!ne) return;
-  k_lanes kl;
-  lanes_of(b, g, &kl);
-  const int32_t *restrict cell = g->cell;
-  int32_t *restrict load = g->load, *restrict rec = g->boarded + 3 * g->n_boarded;
-  for (int32_t e = 0; e < ne; ++e) {
-    int32_t at = list[e], lane = at & 15, c = cell[at];
-    uint8_t *bits = kl.pbits[lane];
-    bits[c >> 3] = (uint8_t)(bits[c >> 3] & ~(1u << (c & 7)));
-    if (c < BUSCA_BATCH_MIRROR) bits[(c + L) >> 3] = (uint8_t)(bits[(c + L) >> 3] & ~(1u << ((c + L) & 7)));
-    int32_t ld = load[at] + 1;
-    if (!limited) load[at] = ld; /* limited: the row's phase 3 does it */
-    rec[0] = lane;
-    rec[1] = c;
-    rec[2] = ld;
-    rec += 3;
-  }
-  g->n_boarded = (int32_t)((rec - g->boarded) / 3);
-}
-
-/* Phase 3 of row i in registers: acceleration, dwell, loading (booked
- * already by board_all). Returns v; sets *vp, *ld (load after boarding). */
+/* Phase 3 of row i in registers: acceleration, dwell, loading (the
+ * passenger's books follow the rows). Returns v; sets *vp, *ld (the load
+ * after boarding, limited only: else it rises with the books) and *bd
+ * (the boarding lanes: a passenger beside, the bus below capacity). */
 KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, vi bus,
-             vi *vp_out, vi *ld_out, int kinds, int limited) {
+             vi *vp_out, vi *ld_out, vi *bd_out, int kinds, int limited) {
   i = i * 16 + lane0; /* from here on: the offset of the row's part */
   vi vp = v_load(g->speed + i);
   vi v = v_min(vp + 1, (vi){0} + k->vmax);
-  vi ld = (vi){0};
+  vi ld = (vi){0}, board = (vi){0};
   if (limited) {
     ld = v_load(g->load + i);
     vi dw = v_load(g->dwell + i);
@@ -395,11 +348,11 @@ KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, v
     v_store(g->dwell + i, dw);
   }
   if (kinds != K_CARS) { /* without branches: boardings are no rarity */
-    vi board = v_load(g->pb + i) & bus;
+    board = v_load(g->pb + i) & bus;
     if (limited && k->capacity > 0) board &= ~(ld >= k->capacity);
     v &= ~board;
     if (limited) {
-      ld -= board; /* + 1 where boarding (board_all kept the old load) */
+      ld -= board; /* + 1 where boarding */
       v_store(g->load + i, ld);
       vi dw = v_load(g->dwell + i);
       v_store(g->dwell + i, v_sel(board, (vi){0} + (k->tw - 1), dw));
@@ -407,6 +360,7 @@ KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, v
   }
   *vp_out = vp;
   *ld_out = ld;
+  *bd_out = board;
   return v;
 }
 
@@ -414,24 +368,23 @@ KT vi phase3(busca_batch_group *g, const k_rules *k, int32_t lane0, int32_t i, v
 KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32_t lane0,
                   int64_t *moved_bus, int64_t *moved_car, int32_t *crossings, int kinds,
                   int limited) {
-  /* only buses without capacity: every passenger beside a vehicle at the
-   * start of the step is gone after phase 3 (boarded, or a candidate of
-   * this step's spawn that was never eligible: withdrawn), so the rows
-   * mask those cells out of their look-ahead (`occ`, the cells of the
-   * vehicles ahead at the start of the step, from the headways) and list
-   * them; the boardings' and withdrawals' books and bits follow the rows,
-   * and board_all is not needed. Without spawning (alpha = 0) nothing
-   * needs the stamps either. */
+  /* The passengers beside a vehicle at the start of the step that leave
+   * in its phase 3 (`gone`: boarded, or a candidate of this step's spawn,
+   * booked without looking at the vehicles and never eligible: withdrawn,
+   * told apart from one already there by pb) are masked out of the rows'
+   * look-ahead and listed; their bits and books follow the rows. Row i's
+   * mask (bit k: a passenger k cells ahead leaves) follows from row
+   * i + 1's and the headway, as the rows go down from n - 1; row n - 1's
+   * from the rows ahead of it across the ring's end, the E done early.
+   * Cars only without spawning: nothing to list. */
   const double alpha = b->def.alpha;
-  const int tentative = kinds == K_BUSES && !limited && alpha > 0.0 && alpha < 1.0;
-  const int stamps = alpha >= 1.0 || (alpha > 0.0 && !tentative);
+  const int listed = kinds != K_CARS || alpha > 0.0;
+  const int all_leave = kinds == K_BUSES && !limited;
   const k_rules k = *kr;
   const int32_t n = b->n, L = b->L;
-  const busca_road *r0 = b->roads[(g - b->group) * 16];
-  const uint32_t t = (uint32_t)r0->t;
-  const uint64_t thr = r0->thr_slow;
+  const uint64_t thr = b->roads[(g - b->group) * 16]->thr_slow;
   const vi lanes = {K_LANES};
-  const vi pbase = (lanes + lane0) * b->pstride, sbase = (lanes + lane0) * L;
+  const vi pbase = (lanes + lane0) * b->pstride;
   const vi all = (vi){0} - 1;
 #define ROW(a, i) ((a) + (i) * 16 + lane0)
   /* rows within the look-ahead of the last vehicle, in any lane */
@@ -446,28 +399,24 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
       E = i + 1;
     }
   }
-  /* occ of row 0: bit k iff a vehicle stood k cells ahead of it at the
-   * start of the step (bit 0: itself), for k <= 2 vmax; row i's follows
-   * from row i + 1's and the headway, as the rows go down from n - 1 */
-  vu occ = (vu){0} + 1;
-  if (tentative) {
-    vi x0 = v_load(ROW(g->cell, 0)), active = all;
-    for (int32_t i = 1; i < n && k_any(active); ++i) {
-      vi ahead = v_load(ROW(g->cell, i)) - x0;
-      ahead += (ahead <= 0) & L;
-      active &= ahead <= 2 * k.vmax;
-      occ |= ((vu)active & 1) << (vu)(ahead & 31);
-    }
-  }
-  if (kinds != K_CARS && !tentative) board_all(b, g, &k, lane0, kinds, limited);
+  vi bd_early[2 * BUSCA_BATCH_VMAX]; /* E <= 2 vmax: the boardings of rows < E */
+  vu gone = (vu){0}; /* relative to row 0's cell until row n - 1 shifts it */
+  const vi x0 = v_load(ROW(g->cell, 0));
   for (int32_t i = 0; i < E; ++i) {
-    vi vp, ld;
+    vi vp, ld, bd;
     vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
-    vi v = phase3(g, &k, lane0, i, bus, &vp, &ld, kinds, limited);
+    vi v = phase3(g, &k, lane0, i, bus, &vp, &ld, &bd, kinds, limited);
     v_store(ROW(g->speed, i), v);
     v_store(ROW(g->vprev, i), vp);
+    bd_early[i] = bd;
+    if (listed) { /* as in the rows below */
+      vi ahead = v_load(ROW(g->cell, i)) - x0;
+      ahead += (ahead >> 31) & L;
+      vi goes = all_leave ? all : ~v_load(ROW(g->pb, i)) | bd;
+      gone |= ((vu)(goes & (ahead < 32)) & 1) << (vu)(ahead & 31);
+    }
   }
-  int32_t ne = 0; /* entries in g->list: passengers beside a vehicle (tentative) */
+  int32_t ne = 0; /* entries in g->list: the passengers that leave */
   vq bits[2];
   memcpy(&bits[0], g->bits + lane0, sizeof(vq));
   memcpy(&bits[1], g->bits + lane0 + VW / 2, sizeof(vq));
@@ -475,29 +424,35 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
   vi sum_bus = (vi){0}, sum_car = (vi){0}, sum_cross = (vi){0};
   vi leader_old = v_load(ROW(g->cell, 0));
   for (int32_t i = n - 1; i >= 0; --i) {
-    vi x = v_load(ROW(g->cell, i)), v, vp, ld;
+    vi x = v_load(ROW(g->cell, i)), v, vp, ld, bd;
     vi bus = kinds == K_BUSES ? all : kinds == K_CARS ? (vi){0} : v_load(ROW(g->kind, i));
     if (i >= E) {
-      v = phase3(g, &k, lane0, i, bus, &vp, &ld, kinds, limited);
+      v = phase3(g, &k, lane0, i, bus, &vp, &ld, &bd, kinds, limited);
     } else {
       v = v_load(ROW(g->speed, i));
       vp = v_load(ROW(g->vprev, i));
       ld = limited ? v_load(ROW(g->load, i)) : (vi){0};
+      bd = bd_early[i];
     }
     vi gap = leader_old - x - 1;
     gap += (gap >> 31) & L;
     vi lim = v_min(v, gap);
-    vu w = (vu){0}; /* the sidewalk from cell x on, when a bus needs it */
+    vu w = (vu){0}; /* the sidewalk from cell x on, without the passengers that leave */
     v = lim;
-    if (kinds == K_BUSES || (kinds == K_MIXED && k_any(bus))) {
+    if (listed) {
       w = (vu)k_gather_bytes(g->pbits, pbase + (x >> 3)) >> (vu)(x & 7);
-      if (tentative) { /* flag: the bus boards it (pb), else withdrawn */
-        vi flag = v_load(ROW(g->pb, i)) & EVENT_BOARDS;
-        ne += k_compress_store(g->list + ne, (lanes + (lane0 + i * 16)) | flag,
-                               k_nonzero((vi)(w & 1)));
-        occ = (occ << (vu)v_min(gap + 1, (vi){0} + 31)) | 1;
-        w &= ~occ; /* bit 0 also serves pb_next at v = 0 */
-      }
+      /* a passenger beside the vehicle stays iff pb knew it and it does not
+       * board: the mask takes every other vehicle's cell, without waiting
+       * for the row's read (a cell without a passenger can go in it); with
+       * buses only and no limits every one leaves (as a constant: faster) */
+      vi goes = all_leave ? all : ~v_load(ROW(g->pb, i)) | bd;
+      vi leaves = ((vi)(w & 1) != 0) & goes;
+      ne += k_compress_store(g->list + ne, (lanes + (lane0 + i * 16)) | (bd & EVENT_BOARDS),
+                             k_movemask(leaves));
+      gone = (gone << (vu)v_min(gap + 1, (vi){0} + 31)) | ((vu)goes & 1);
+      w &= ~gone; /* bit 0 also serves pb_next at v = 0 */
+    }
+    if (kinds == K_BUSES || (kinds == K_MIXED && k_any(bus))) {
       vi ahead = (vi)(w >> 1) & k.look_mask;
       vi none = ahead == 0;
       vi p = v_sel(none, (vi){0} + k.p_none, v_ctz_small(ahead | (none & 1)) + 1);
@@ -524,7 +479,6 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     sum_cross -= cross & bus;
     v_store(ROW(g->cell, i), to);
     v_store(ROW(g->pb, i), pb_next);
-    if (stamps) k_scatter_u32(g->stamp, sbase + to, t);
     leader_old = x;
     if ((i & (BUSCA_BATCH_FLUSH - 1)) == 0) {
       for (int j = 0; j < VW; ++j) {
@@ -536,7 +490,7 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
     }
   }
 #undef ROW
-  if (tentative) { /* the listed passengers leave the sidewalk, booked */
+  if (ne) { /* the listed passengers leave the sidewalk, booked */
     const int32_t gi = (int32_t)(g - b->group);
     k_lanes kl;
     lanes_of(b, g, &kl);
@@ -546,7 +500,8 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
       int32_t en = list[e], at = en & EVENT_AT, boarding = (en & EVENT_BOARDS) != 0;
       int32_t lane = at & 15, c = cell[at] - speed[at]; /* its cell before the move */
       c += (c >> 31) & L;
-      load[at] += boarding;
+      if (!limited) load[at] += boarding; /* limited: phase 3 raised it */
+      kl.full[lane] += boarding & (k.capacity > 0 && load[at] >= k.capacity); /* busca_is_full */
       uint8_t *pb8 = kl.pbits[lane];
       pb8[c >> 3] = (uint8_t)(pb8[c >> 3] & ~(1u << (c & 7)));
       if (c < BUSCA_BATCH_MIRROR) pb8[(c + L) >> 3] = (uint8_t)(pb8[(c + L) >> 3] & ~(1u << ((c + L) & 7)));
@@ -557,8 +512,9 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
       kl.boarded[lane] += boarding;
       kl.count[lane] += 1 - boarding; /* withdrawn */
     }
-    for (int32_t j = lane0; j < lane0 + VW; ++j) { /* never full: no capacity */
+    for (int32_t j = lane0; j < lane0 + VW; ++j) {
       busca_road *r = b->roads[gi * 16 + j];
+      r->full_buses += kl.full[j];
       r->stats.boarded += kl.boarded[j];
       r->total_boarded += kl.boarded[j];
       r->waiting -= kl.boarded[j] + kl.count[j];
@@ -588,7 +544,7 @@ KT void group_step(busca_batch *b, busca_batch_group *g, int kinds, int limited)
   busca_batch_begin_step(b, g, vector_spawn);
   if (vector_spawn)
     for (int32_t lane0 = 0; lane0 < 16; lane0 += VW)
-      spawn_part(b, g, lane0, !(kinds == K_BUSES && !limited)); /* see part_step */
+      spawn_part(b, g, lane0);
   int64_t moved_bus[16] = {0}, moved_car[16] = {0};
   int32_t crossings[16] = {0};
   if (b->n > 0)

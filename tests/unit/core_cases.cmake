@@ -21,6 +21,7 @@ set(BUSCA_CORE_CASES
   kernels_agree
   batch_agree
   batch_agree_buses
+  batch_agree_passengers
   trials_rows
   determinism
   floor_guard

@@ -746,6 +746,26 @@ static void test_batch_agree_buses(void) {
   if (busca_isa_detect() != BUSCA_ISA_SCALAR) CHECK(vector_cases >= cases);
 }
 
+/* The same for the other loops with passengers (mixed traffic, cars only,
+ * capacity, T_wait > 1, the authors' full-bus rule), where a passenger may
+ * stay beside a vehicle: withdrawn candidates told apart by pb. */
+static void test_batch_agree_passengers(void) {
+  busca_rng g;
+  busca_rng_seed(&g, 79, 3);
+  int vector_cases = 0;
+  int cases = getenv("BUSCA_TEST_CASES") ? atoi(getenv("BUSCA_TEST_CASES")) : 40;
+  for (int c = 0; c < cases; ++c) {
+    busca_road_def d = random_lockstep_def(&g);
+    d.bus_fraction = (double[]){0.5, 0.0, 1.0, 0.2}[c % 4];
+    d.alpha = (double[]){0.01, 0.1, 0.3, 1.0, 0.001}[busca_rng_below(&g, 5)];
+    if (c % 4 == 2 && d.capacity == 0 && d.dwell == 1) d.capacity = 1 + (int)busca_rng_below(&g, 4);
+    if (c % 3 == 0) d.cells = 2 * d.vmax + 1 + (int)busca_rng_below(&g, 40);
+    if (c % 5 == 1) d.density = 0.6 + 0.35 * busca_rng_uniform(&g);
+    batch_agrees(&d, 16, c, &vector_cases);
+  }
+  if (busca_isa_detect() != BUSCA_ISA_SCALAR) CHECK(vector_cases >= cases);
+}
+
 /* busca_run_trials: rows identical, bit for bit, to busca_run_realisation
  * of each trial (the batch with members left over, or trial by trial). */
 static busca_status count_hook(void *user, const busca_road *road, busca_diag *diag) {
@@ -1038,6 +1058,7 @@ static const check_case cases[] = {
     {"kernels_agree", test_kernels_agree},
     {"batch_agree", test_batch_agree},
     {"batch_agree_buses", test_batch_agree_buses},
+    {"batch_agree_passengers", test_batch_agree_passengers},
     {"trials_rows", test_trials_rows},
     {"determinism", test_determinism},
     {"floor_guard", test_floor_guard},
