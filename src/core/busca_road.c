@@ -107,6 +107,9 @@ static int lanes_alloc(busca_road *r) {
   r->lv = xcalloc(cap, sizeof *r->lv, &failed);
   r->slow_rev = xcalloc(cap + 8, 1, &failed);
   r->slow_stream = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
+  r->cand = xcalloc(cap / 64 + 2, sizeof(uint64_t), &failed);
+  r->brake_cap = xcalloc((size_t)(r->def.vmax + 1) * (size_t)(r->look + 2), 1, &failed);
+  if (r->brake_cap) busca_brake_caps(r);
   r->o8_stale = r->kinds_stale = 1;
   r->lv_valid = 0;
   if (failed) {
@@ -116,7 +119,10 @@ static int lanes_alloc(busca_road *r) {
     free(r->lv);
     free(r->slow_rev);
     free(r->slow_stream);
-    r->o8 = r->o8_next = r->slow_rev = NULL;
+    free(r->cand);
+    free(r->brake_cap);
+    r->o8 = r->o8_next = r->slow_rev = r->brake_cap = NULL;
+    r->cand = NULL;
     r->by_kind = NULL;
     r->lv = NULL;
     r->slow_stream = NULL;
@@ -154,6 +160,9 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->side = xcalloc((size_t)r->L, sizeof(int64_t), &failed);
   r->side8 = xcalloc((size_t)r->L + BUSCA_SIDE_PAD, 1, &failed);
   r->waits = xcalloc((size_t)r->L, sizeof(int32_t), &failed);
+  r->K = def->vmax / def->a_dec;
+  r->S_const = def->a_dec * r->K * (r->K + 1) / 2;
+  r->look = 2 * def->vmax < r->L - 1 ? 2 * def->vmax : r->L - 1;
   if (r->N > 1 && r->L >= BUSCA_LANES_MIN_CELLS && !lanes_alloc(r)) failed = 1;
   if (failed) {
     busca_road_destroy(r);
@@ -166,9 +175,6 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->thr_alpha = busca_rng_threshold(def->alpha);
   if (def->alpha > 0.0 && def->alpha < 1.0) busca_geometric_init(&r->spawn_gaps, def->alpha);
   r->n_stops = (r->L + def->stop_spacing - 1) / def->stop_spacing;
-  r->K = def->vmax / def->a_dec;
-  r->S_const = def->a_dec * r->K * (r->K + 1) / 2;
-  r->look = 2 * def->vmax < r->L - 1 ? 2 * def->vmax : r->L - 1;
   r->stats.waits = r->waits;
   busca_road_seed(r, 0, 0);
   busca_road_clear(r);
@@ -199,6 +205,8 @@ void busca_road_destroy(busca_road *r) {
   free(r->lv);
   free(r->slow_rev);
   free(r->slow_stream);
+  free(r->cand);
+  free(r->brake_cap);
   free(r);
 }
 

@@ -37,9 +37,13 @@ struct busca_road {
   int32_t *order;   /* processing order (shuffled on multi-lane roads), with
                        BUSCA_ORDER_PAD entries of valid indices past cap, read
                        by the lanes kernel's prefetch ahead of the walk */
-  int32_t *scratch; /* L*N entries, for placement and re-sorting */
+  int32_t *scratch; /* L*N entries, for placement and re-sorting; in a step
+                       of the lanes kernel, each vehicle's rank in the
+                       shuffled order */
 
-  int32_t *occ;        /* [lane * L + cell] -> vehicle index, or -1 */
+  int32_t *occ;        /* [lane * L + cell] -> vehicle index, or -1; while
+                          stale, the lanes kernel's scratch (the index in each
+                          occupied cell during phase 3) */
   int64_t *side;       /* sidewalk appearance step, -1 empty */
   uint8_t *side8; /* 1 iff side[x] >= 0; cells 0..look-1 mirrored at L.. */
 
@@ -63,6 +67,9 @@ struct busca_road {
   int32_t *by_kind;       /* vehicle indices, buses first, then cars */
   uint8_t *slow_rev;      /* this step's slowdown bits by reverse index */
   uint64_t *slow_stream;  /* the bits drawn for them */
+  uint64_t *cand;         /* lane-change candidates by rank (lanes kernel) */
+  uint8_t *brake_cap;     /* [v_prev * (look + 2) + p]: the speed cap of the bus
+                             rule for a passenger at distance p (look + 1: none) */
   int kinds_stale;        /* by_kind must be rebuilt */
 
   busca_rng rng;
@@ -100,6 +107,9 @@ enum { BUSCA_STALE_BATCH = 1, BUSCA_STALE_LANES = 2 };
  * (busca_batch.c) or the lanes kernel's records (busca_step_lanes.c). */
 void busca_batch_sync_member(struct busca_batch *b, int32_t member);
 void busca_lanes_sync_out(struct busca_road *r);
+
+/* Fills r->brake_cap from the rules (busca_step_lanes.c). */
+void busca_brake_caps(struct busca_road *r);
 static inline void busca_road_sync_vehicles(struct busca_road *r) {
   if (r->vehicles_stale == BUSCA_STALE_BATCH) busca_batch_sync_member(r->batch, r->member);
   else if (r->vehicles_stale == BUSCA_STALE_LANES) busca_lanes_sync_out(r);

@@ -12,9 +12,10 @@
  * kernel, so the same trajectories (tests/unit/test_core.c, kernels_agree).
  *
  * Parallel update, in passes that each do one thing with few branches:
- * phase 3 in the shuffled order (acceleration, loading, the new speed
- * published in the map at the vehicle's turn, so that the safety rule sees
- * "already updated if earlier in the order", lane changes); the slowdown
+ * phase 3 without a walk in the shuffled order (new speeds and a test that
+ * finds the few cars that may change lanes in any order, in index order;
+ * then only those in rank order, the safety rule's "already updated if
+ * earlier in the order" decided by rank: see "Phase 3" below); the slowdown
  * bits of every vehicle that did not change lanes, in reverse index order as
  * the reference draws them; then deceleration and movement, buses and cars
  * in separate loops (by_kind), into the next step's maps. Sequential
@@ -22,7 +23,7 @@
  * next one starts. Never allocates. */
 #include "busca_step_internal.h"
 
-enum { M = BUSCA_O8_MIRROR, PREFETCH = BUSCA_ORDER_PAD };
+enum { M = BUSCA_O8_MIRROR };
 
 typedef int32_t busca_v4i __attribute__((vector_size(16)));
 
@@ -50,9 +51,10 @@ static inline int32_t gap_ahead(const uint8_t *row, int32_t x, int32_t vmax) {
 }
 
 /* Empty cells between x and the nearest vehicle behind it, at most vmax:
- * vmax means none within vmax cells. */
-static inline int32_t gap_behind(const uint8_t *row, int32_t x, int32_t vmax) {
-  if (vmax <= 7) { /* byte 7 is cell x - 1 */
+ * vmax means none within vmax cells; `small` as in gap_ahead_k. */
+static inline __attribute__((always_inline)) int32_t gap_behind_k(const uint8_t *row, int32_t x,
+                                                                  int32_t vmax, int small) {
+  if (small) { /* byte 7 is cell x - 1 */
     uint64_t w = busca_load_word(row + x - 8) | ((uint64_t)1 << (8 * (7 - vmax)));
     return __builtin_clzll(w) >> 3;
   }
@@ -61,6 +63,10 @@ static inline int32_t gap_behind(const uint8_t *row, int32_t x, int32_t vmax) {
     if (w) return busca_min32(off + (__builtin_clzll(w) >> 3), vmax);
   }
   return vmax;
+}
+
+static inline int32_t gap_behind(const uint8_t *row, int32_t x, int32_t vmax) {
+  return gap_behind_k(row, x, vmax, vmax <= 7);
 }
 
 /* True headway ahead of x (cells x+1 .. x+L-1), L - 1 when the lane holds
@@ -181,89 +187,263 @@ static __attribute__((noinline)) void board(busca_road *r, busca_lane_vehicle *v
   v->dwell = r->def.dwell - 1;
 }
 
-/* Two lanes, p_l = 1 (no draw): the whole lane-change rule for car i (own
- * row `own`, the other `oth`) with selects only; 1 when it changes. */
-static inline int32_t changes_two(const uint8_t *own, const uint8_t *oth, int32_t L, int32_t x,
-                                  int32_t v, int32_t vmax, int32_t a_dec, int small) {
-  int32_t dx = gap_ahead_k(own, x, vmax, small);
-  int32_t h = gap_ahead_k(oth, x, vmax, small);
-  int32_t g = gap_behind(oth, x, vmax);
-  int32_t c = x - 1 - g;
-  c += (c >> 31) & L;
-  int32_t safe = (g >= vmax) | (g + v >= oth[c] - 1 - a_dec);
-  return (v > dx) & (h > dx) & (oth[x] == 0) & safe;
+/* MODEL.md's vmax = 5, a_dec = 2 as constants (as the ring kernel's). */
+static inline busca_rules paper_rules(busca_rules k) {
+  k.vmax = 5;
+  k.a_dec = 2;
+  k.K = 2;
+  k.S_const = 6;
+  k.look = 10;
+  k.p_none = 11;
+  k.mask0 = ~(uint64_t)0;
+  k.mask1 = 0xffff;
+  return k;
 }
 
-/* Moves car i beside x from lane l to lane 1 - l (the rule said so). */
-static void change_two(busca_road *r, int32_t i, int32_t l, int32_t x, int32_t v) {
-  uint8_t *own = row_of(r->o8, r->o8_stride, l), *oth = row_of(r->o8, r->o8_stride, 1 - l);
-  cell_put(own, r->L, x, 0);
-  cell_put(oth, r->L, x, (uint8_t)(v + 1));
-  r->lv[i].lane = (uint8_t)(1 - l);
-  r->lane_count[l]--;
-  r->lane_count[1 - l]++;
-  r->changed[i] = 1;
-  r->stats.lane_changes++;
+static inline int paper_applies(const busca_rules *k) {
+  return k->vmax == 5 && k->a_dec == 2 && k->look == 10;
 }
 
 /* ---- parallel ------------------------------------------------------------ */
 
-/* The lane rows of the current and the next step's maps. */
-typedef struct rows {
-  uint8_t *now[BUSCA_MAX_LANES], *next[BUSCA_MAX_LANES];
-} rows;
+/* Phase 3 of the parallel update, without walking every vehicle in the
+ * shuffled order. Acceleration and loading give each vehicle a new speed
+ * that no other vehicle's turn can change; what the order decides is only
+ * the lane changes, and a car's change depends on the others only through
+ * the occupancy near it and the speed of its trailing vehicle in the target
+ * lane (the new one when that vehicle came earlier in the order, the old
+ * one otherwise). So:
+ * 1. every vehicle in index order: the new speed; its index in its cell
+ *    (r->occ as scratch); and for a car, whether a change (or, with a lane-
+ *    change draw, an incentive v > dx) is possible at all in any order: its
+ *    bit set at its rank in r->cand. dx at its turn is at least dlo, the
+ *    empty cells ahead in its lane with the adjacent lanes' vehicles counted
+ *    too (only those can move in). With two lanes and p_l = 1 (no draws),
+ *    also: the cell beside must be empty (its occupant could only move into
+ *    the car's cell) and hhi > dlo, hhi the headway in the other lane
+ *    counting only cells occupied in both lanes (neither occupant can
+ *    leave), an upper bound of that lane's headway at the car's turn;
+ * 2. the candidates in rank order, each with MODEL.md's rule on the maps as
+ *    they stand (the earlier candidates' changes applied; no other vehicle
+ *    can have changed), the trailing vehicle's speed chosen by rank.
+ * The draws come in the reference's order: only cars with v > dx at their
+ * turn draw, and every one of them is a candidate. */
 
-static rows rows_of(busca_road *r) {
-  rows w;
-  for (int32_t l = 0; l < BUSCA_MAX_LANES; ++l) {
-    int32_t m = l < r->N ? l : 0;
-    w.now[l] = row_of(r->o8, r->o8_stride, m);
-    w.next[l] = row_of(r->o8_next, r->o8_stride, m);
-  }
-  return w;
+/* High bit of each byte of w set iff the byte is nonzero (bytes <= 0x80). */
+static inline uint64_t nonzero_bytes(uint64_t w) {
+  return ((w + 0x7f7f7f7f7f7f7f7fu) | w) & 0x8080808080808080u;
 }
 
-/* Phase 3 for every vehicle in processing order (shuffled with several
- * lanes, index order on one): acceleration, loading (rare: the only
- * branch on the vehicle), the new speed published, lane changes tried. */
-static inline __attribute__((always_inline)) void phase_three_all(busca_road *r,
-                                                                  const busca_rules *k,
-                                                                  int small, int limited,
-                                                                  int two_sure) {
-  const int32_t n = r->n, vmax = k->vmax, cap = k->capacity, lanes = r->N;
-  const rows w = rows_of(r);
+/* Step 1's test for a car at x with new speed v, own row `own`, adjacent
+ * rows lo and hi (the same row twice at an edge). */
+static inline __attribute__((always_inline)) int32_t may_change(const uint8_t *own,
+                                                                const uint8_t *lo,
+                                                                const uint8_t *hi, int32_t x,
+                                                                int32_t v, int32_t vmax,
+                                                                int small, int tight) {
+  if (!small) {
+    int32_t dlo = busca_min32(gap_ahead_k(own, x, vmax, 0),
+                              busca_min32(gap_ahead_k(lo, x, vmax, 0), gap_ahead_k(hi, x, vmax, 0)));
+    return v > dlo;
+  }
+  const uint64_t stop = (uint64_t)0x80 << (8 * vmax);
+  uint64_t no = nonzero_bytes(busca_load_word(own + x + 1));
+  uint64_t nl = nonzero_bytes(busca_load_word(lo + x + 1));
+  uint64_t nh = tight ? nl : nonzero_bytes(busca_load_word(hi + x + 1));
+  int32_t dlo = __builtin_ctzll(no | nl | nh | stop) >> 3;
+  if (!tight) return v > dlo;
+  int32_t hhi = __builtin_ctzll((no & nl) | stop) >> 3;
+  return (v > dlo) & (hhi > dlo) & (lo[x] == 0);
+}
+
+/* Step 1 for the buses (all in lane 0), then for the cars; `multi`: several
+ * lanes. */
+static inline __attribute__((always_inline)) void speeds_buses(busca_road *r,
+                                                               const busca_rules *k,
+                                                               int limited, int multi) {
+  const int32_t vmax = k->vmax, cap = k->capacity, n_bus = r->n_bus;
   busca_lane_vehicle *restrict lv = r->lv;
-  const int32_t *restrict order = r->order;
+  const int32_t *restrict list = r->by_kind;
+  int32_t *restrict at = r->occ;
   const uint8_t *side8 = r->side8; /* boarding writes it: not restrict */
-  memset(r->changed, 0, (size_t)n);
-  for (int32_t j = 0; j < n; ++j) {
-    const int32_t i = lanes > 1 ? order[j] : j;
-    /* the shuffled order visits the records at random: fetch ahead (order
-     * has PREFETCH valid entries past cap: busca_road_internal.h) */
-    if (lanes > 1) __builtin_prefetch(&lv[order[j + PREFETCH]], 1, 3);
+  /* a branch on boarding (a few per cent of the buses a step) costs less
+   * than doing its books without one */
+  for (int32_t b = 0; b < n_bus; ++b) {
+    const int32_t i = list[b];
     busca_lane_vehicle *veh = &lv[i];
-    const int32_t x = veh->cell, l = veh->lane, vp = veh->speed;
+    const int32_t x = veh->cell, vp = veh->speed;
     veh->vprev = (uint8_t)vp;
     int32_t v = busca_min32(vp + 1, vmax);
-    if (limited) { /* cars never dwell */
+    if (limited) {
       int32_t d = veh->dwell;
       veh->dwell = d - (d > 0);
       v = d > 0 ? 0 : v;
     }
-    if (veh->kind & side8[x] & !(limited && (cap > 0) & (veh->load >= cap))) {
+    if (side8[x] && !(limited && (cap > 0) & (veh->load >= cap))) {
       board(r, veh, x);
       v = 0;
     }
     veh->speed = (uint8_t)v;
-    w.now[l][x] = (uint8_t)(v + 1);
-    if (two_sure) {
-      int32_t ch = changes_two(w.now[l], w.now[1 - l], k->L, x, v, vmax, k->a_dec, small);
-      if (ch & (veh->kind == BUSCA_CAR)) change_two(r, i, l, x, v);
-    } else if (lanes > 1) {
-      int32_t dx = gap_ahead_k(w.now[l], x, vmax, small);
-      if ((veh->kind == BUSCA_CAR) & (v > dx)) lane_change(r, i, v, dx);
-    }
+    if (multi) at[x] = i;
   }
+}
+
+static inline __attribute__((always_inline)) void speeds_cars(busca_road *r,
+                                                              const busca_rules *k, int small,
+                                                              int tight, int multi) {
+  const int32_t n = r->n, vmax = k->vmax, L = k->L, S = r->o8_stride;
+  const int32_t lanes = tight ? 2 : r->N;
+  int32_t lo_of[BUSCA_MAX_LANES], hi_of[BUSCA_MAX_LANES]; /* row offsets */
+  for (int32_t l = 0; l < BUSCA_MAX_LANES; ++l) {
+    int32_t lo = l > 0 ? l - 1 : l + 1, hi = l + 1 < lanes ? l + 1 : l - 1;
+    lo_of[l] = (lo >= 0 && lo < lanes ? lo : 0) * S;
+    hi_of[l] = (hi >= 0 && hi < lanes ? hi : 0) * S;
+  }
+  const uint8_t *restrict now = row_of(r->o8, S, 0);
+  busca_lane_vehicle *restrict lv = r->lv;
+  const int32_t *restrict list = r->by_kind, *restrict rank = r->scratch;
+  int32_t *restrict at = r->occ;
+  uint64_t *restrict cand = r->cand;
+  for (int32_t c = r->n_bus; c < n; ++c) {
+    const int32_t i = list[c];
+    busca_lane_vehicle *veh = &lv[i];
+    const int32_t x = veh->cell, l = veh->lane, vp = veh->speed;
+    veh->vprev = (uint8_t)vp;
+    const int32_t v = busca_min32(vp + 1, vmax);
+    veh->speed = (uint8_t)v;
+    if (!multi) continue;
+    at[l * L + x] = i;
+    const int32_t lo = tight ? (1 - l) * S : lo_of[l], hi = tight ? lo : hi_of[l];
+    uint64_t m = (uint64_t)may_change(now + l * S, now + lo, now + hi, x, v, vmax, small, tight);
+    int32_t q = rank[i];
+    cand[q >> 6] |= m << (q & 63);
+  }
+}
+
+static inline __attribute__((always_inline)) void phase_three_speeds(busca_road *r,
+                                                                     const busca_rules *k,
+                                                                     int small, int limited,
+                                                                     int tight) {
+  const int32_t n = r->n;
+  if (n <= 0) return;
+  memset(r->changed, 0, (size_t)n);
+  int multi = r->N > 1;
+  if (multi) memset(r->cand, 0, (size_t)((n + 63) / 64) * sizeof *r->cand);
+  speeds_buses(r, k, limited, multi);
+  speeds_cars(r, k, small, tight, multi);
+}
+
+/* MODEL.md's safety rule in the parallel update at the turn of rank
+ * `turn`: the trailing vehicle's speed is the new one when it came
+ * earlier in the order (r->occ names it, r->scratch ranks it). */
+static inline int safe_ranked(const busca_road *r, const uint8_t *row, int32_t lane, int32_t x,
+                              int32_t v, int32_t turn) {
+  int32_t vmax = r->def.vmax, g = gap_behind(row, x, vmax);
+  if (g >= vmax) return 1;
+  int32_t c = x - 1 - g;
+  c += (c >> 31) & r->L;
+  int32_t j = r->occ[lane * r->L + c];
+  const busca_lane_vehicle *t = &r->lv[j];
+  int32_t vj = r->scratch[j] < turn ? t->speed : t->vprev;
+  return g + v >= vj - r->def.a_dec;
+}
+
+/* Step 2 for candidate i of rank `turn`: lane_change's rule. */
+static void change_ranked(busca_road *r, int32_t i, int32_t turn, int small) {
+  const int32_t L = r->L, S = r->o8_stride, vmax = r->def.vmax;
+  busca_lane_vehicle *veh = &r->lv[i];
+  const int32_t l = veh->lane, x = veh->cell, v = veh->speed;
+  uint8_t *own = row_of(r->o8, S, l);
+  int32_t dx = gap_ahead_k(own, x, vmax, small);
+  if (v <= dx) return;
+  if (!busca_rng_bernoulli(&r->rng, r->thr_lane)) return;
+  int32_t target, h;
+  if (l > 0 && l + 1 < r->N) {
+    int32_t h_lo = headway_true(own - S, L, x), h_hi = headway_true(own + S, L, x);
+    target = busca_pick_lane(&r->rng, l, h_lo, h_hi, &h);
+  } else {
+    target = l > 0 ? l - 1 : l + 1;
+    h = gap_ahead_k(row_of(r->o8, S, target), x, vmax, small);
+  }
+  uint8_t *row = row_of(r->o8, S, target);
+  if (h <= dx || row[x] || !safe_ranked(r, row, target, x, v, turn)) return;
+  cell_put(own, L, x, 0);
+  cell_put(row, L, x, (uint8_t)(v + 1));
+  r->occ[target * L + x] = i;
+  veh->lane = (uint8_t)target;
+  r->lane_count[l]--;
+  r->lane_count[target]++;
+  r->changed[i] = 1;
+  r->stats.lane_changes++;
+}
+
+/* Step 2 with two lanes and p_l = 1 (no draws): every candidate in rank
+ * order, change_ranked's rule without branches but the one on the outcome
+ * (masks, not selects: the compiler turned those into branches that
+ * mispredicted). */
+static inline __attribute__((always_inline)) void changes_two_ranked(busca_road *r,
+                                                                     const busca_rules *k,
+                                                                     int small) {
+  const int32_t n = r->n, L = k->L, vmax = k->vmax, a_dec = k->a_dec, S = r->o8_stride;
+  uint8_t *restrict now = row_of(r->o8, S, 0);
+  busca_lane_vehicle *restrict lv = r->lv;
+  const int32_t *restrict rank = r->scratch, *restrict order = r->order;
+  int32_t *restrict at = r->occ;
+  uint8_t *restrict changed = r->changed;
+  const uint64_t *restrict cand = r->cand;
+  int32_t moves = 0, to_one = 0;
+  for (int32_t q = 0; q < (n + 63) / 64; ++q)
+    for (uint64_t bits = cand[q]; bits; bits &= bits - 1) {
+      const int32_t turn = 64 * q + __builtin_ctzll(bits), i = order[turn];
+      busca_lane_vehicle *veh = &lv[i];
+      const int32_t l = veh->lane, x = veh->cell, v = veh->speed;
+      uint8_t *own = now + l * S, *oth = now + (1 - l) * S;
+      int32_t dx = gap_ahead_k(own, x, vmax, small), h = gap_ahead_k(oth, x, vmax, small);
+      int32_t g = gap_behind_k(oth, x, vmax, small);
+      int32_t c = x - 1 - g;
+      c += (c >> 31) & L;
+      int32_t far = g >= vmax;
+      int32_t *at_oth = at + (1 - l) * L;
+      int32_t j = at_oth[c] & (far - 1); /* beyond vmax: a stale entry, any vehicle will do */
+      int32_t earlier = -(int32_t)(rank[j] < turn);
+      int32_t vj = (lv[j].speed & earlier) | (lv[j].vprev & ~earlier);
+      int32_t ok = (v > dx) & (h > dx) & (oth[x] == 0) & (far | (g + v >= vj - a_dec));
+      if (!ok) continue;
+      cell_put(own, L, x, 0);
+      cell_put(oth, L, x, (uint8_t)(v + 1));
+      at_oth[x] = i;
+      veh->lane = (uint8_t)(1 - l);
+      changed[i] = 1;
+      moves++;
+      to_one += 1 - l;
+    }
+  r->lane_count[0] += moves - 2 * to_one;
+  r->lane_count[1] -= moves - 2 * to_one;
+  r->stats.lane_changes += moves;
+}
+
+static inline __attribute__((always_inline)) void phase_three_all(busca_road *r,
+                                                                  const busca_rules *k,
+                                                                  int small, int limited,
+                                                                  int tight) {
+  const int32_t n = r->n;
+  if (r->N > 1) {
+    const int32_t *order = r->order;
+    int32_t *rank = r->scratch;
+    for (int32_t j = 0; j < n; ++j) rank[order[j]] = j;
+  }
+  phase_three_speeds(r, k, small, limited, tight);
+  if (r->N == 1) return;
+  if (tight) {
+    changes_two_ranked(r, k, small);
+    return;
+  }
+  const uint64_t *cand = r->cand;
+  for (int32_t q = 0; q < (n + 63) / 64; ++q)
+    for (uint64_t m = cand[q]; m; m &= m - 1) {
+      int32_t turn = 64 * q + __builtin_ctzll(m);
+      change_ranked(r, r->order[turn], turn, small);
+    }
 }
 
 /* The slowdown bits of the parallel update: one per vehicle that did not
@@ -339,32 +519,69 @@ static void deal_slowdowns(busca_road *r) {
   r->rng = rng;
 }
 
+/* The bus rule of step 4 is v = min(lim, cap(v_prev, p)): every case of
+ * busca_bus_brake is lim or min(lim, something of v_prev and p alone). So
+ * one table lookup, r->brake_cap[v_prev * (look + 2) + p], with p = look + 1
+ * for "no passenger in reach" (the rule's 2 vmax + 1). */
+void busca_brake_caps(busca_road *r) {
+  const busca_rules k = busca_rules_of(r);
+  const int32_t w = k.look + 2;
+  for (int32_t vp = 0; vp <= k.vmax; ++vp)
+    for (int32_t p = 0; p < w; ++p)
+      r->brake_cap[vp * w + p] = (uint8_t)busca_bus_brake(&k, vp, k.vmax, p > k.look ? k.p_none : p);
+}
+
+/* Bytes 0..7 of w (each 0 or 1) as bits 0..7: the eight shifted copies of
+ * the multiplier put byte i's bit at bit 56 + i, no two terms on one bit. */
+static inline uint32_t pack_bytes(uint64_t w) {
+  return (uint32_t)((w * 0x0102040810204080u) >> 56);
+}
+
+/* Passengers in cells x+1 .. x+16 as bits 0..15 (look <= 14 uses them). */
+static inline uint32_t passengers16(const uint8_t *side8, int32_t x) {
+  return pack_bytes(busca_load_word(side8 + x + 1)) |
+         pack_bytes(busca_load_word(side8 + x + 9)) << 8;
+}
+
 /* Phases 4 and 5 of the buses (all in lane 0). */
 static inline __attribute__((always_inline)) void move_buses(busca_road *r,
-                                                             const busca_rules *k,
+                                                             const busca_rules *k_in,
                                                              int small, int limited) {
-  const int32_t L = k->L, vmax = k->vmax;
-  const rows w = rows_of(r);
+  const busca_rules k = *k_in;
+  const int32_t L = k.L, vmax = k.vmax, S = r->o8_stride, n_bus = r->n_bus, n1 = r->n - 1;
+  const uint8_t *restrict now = row_of(r->o8, S, 0);
+  uint8_t *restrict next = row_of(r->o8_next, S, 0);
   busca_lane_vehicle *restrict lv = r->lv;
   const int32_t *restrict list = r->by_kind;
   const uint8_t *restrict slow = r->slow_rev, *restrict side8 = r->side8;
-  const int32_t n1 = r->n - 1;
+  const uint8_t *restrict caps = r->brake_cap;
+  const int32_t look = k.look, cap_w = look + 2;
+  const uint32_t look_mask = ((uint32_t)1 << look) - 1, none_bit = (uint32_t)1 << look;
   int64_t moved = 0;
   int32_t crossings = 0;
-  for (int32_t b = 0; b < r->n_bus; ++b) {
-    int32_t i = list[b];
+  for (int32_t b = 0; b < n_bus; ++b) {
+    const int32_t i = list[b];
     busca_lane_vehicle *veh = &lv[i];
-    int32_t x = veh->cell;
-    int32_t lim = busca_min32(veh->speed, gap_ahead_k(w.now[0], x, vmax, small));
-    int32_t braked = busca_bus_brake(k, veh->vprev, lim, busca_passenger_ahead(side8, k, x));
-    int32_t v = !limited || busca_bus_brakes(k, veh->load) ? braked : lim;
+    const int32_t x = veh->cell;
+    const int32_t lim = busca_min32(veh->speed, gap_ahead_k(now, x, vmax, small));
+    int32_t v;
+    if (small) { /* look <= 14 */
+      int32_t p = __builtin_ctz((passengers16(side8, x) & look_mask) | none_bit) + 1;
+      if (limited) p = busca_bus_brakes(&k, veh->load) ? p : look + 1;
+      v = busca_min32(lim, caps[veh->vprev * cap_w + p]);
+    } else {
+      const int32_t braked =
+          busca_bus_brake(&k, veh->vprev, lim, busca_passenger_ahead(side8, &k, x));
+      v = !limited || busca_bus_brakes(&k, veh->load) ? braked : lim;
+    }
     v -= slow[n1 - i] & (v > 0);
     veh->speed = (uint8_t)v;
     moved += v;
-    crossings += x + v >= L;
-    int32_t to = x + v - (x + v >= L ? L : 0);
+    const int32_t over = x + v >= L;
+    crossings += over;
+    const int32_t to = x + v - (L & -over);
     veh->cell = to;
-    w.next[0][to] = (uint8_t)(v + 1);
+    next[to] = (uint8_t)(v + 1);
   }
   busca_step_stats *s = &r->stats;
   s->moved[0] += moved;
@@ -377,70 +594,80 @@ static inline __attribute__((always_inline)) void move_buses(busca_road *r,
 enum { FLUSH = 2048 };
 static inline __attribute__((always_inline)) void move_cars(busca_road *r, const busca_rules *k,
                                                             int small) {
-  const int32_t L = k->L, vmax = k->vmax;
-  const rows w = rows_of(r);
+  const int32_t L = k->L, vmax = k->vmax, S = r->o8_stride, n = r->n, n1 = r->n - 1;
+  const uint8_t *restrict now = row_of(r->o8, S, 0);
+  uint8_t *restrict next = row_of(r->o8_next, S, 0);
   busca_lane_vehicle *restrict lv = r->lv;
   const int32_t *restrict list = r->by_kind;
   const uint8_t *restrict slow = r->slow_rev;
-  const int32_t n1 = r->n - 1;
-  busca_step_stats *s = &r->stats;
-  int64_t moved_all = 0;
-  for (int32_t lo = r->n_bus; lo < r->n; lo += FLUSH) {
-    int32_t hi = busca_min32(lo + FLUSH, r->n);
+  int64_t moved_lane[BUSCA_MAX_LANES] = {0, 0, 0, 0}, moved_all = 0;
+  for (int32_t lo = r->n_bus; lo < n; lo += FLUSH) {
+    const int32_t hi = busca_min32(lo + FLUSH, n);
     uint64_t moved = 0;
     for (int32_t c = lo; c < hi; ++c) {
-      int32_t i = list[c];
+      const int32_t i = list[c];
       busca_lane_vehicle *veh = &lv[i];
-      int32_t l = veh->lane, x = veh->cell;
-      int32_t v = busca_min32(veh->speed, gap_ahead_k(w.now[l], x, vmax, small));
+      const int32_t l = veh->lane, x = veh->cell, off = l * S;
+      int32_t v = busca_min32(veh->speed, gap_ahead_k(now + off, x, vmax, small));
       v -= slow[n1 - i] & (v > 0);
       veh->speed = (uint8_t)v;
       moved += (uint64_t)v << (16 * l);
-      int32_t to = x + v - (x + v >= L ? L : 0);
+      const int32_t to = x + v - (L & -(int32_t)(x + v >= L));
       veh->cell = to;
-      w.next[l][to] = (uint8_t)(v + 1);
+      next[off + to] = (uint8_t)(v + 1);
     }
     for (int l = 0; l < BUSCA_MAX_LANES; ++l) {
       int64_t m = (int64_t)((moved >> (16 * l)) & 0xffffu);
-      s->moved[l] += m;
+      moved_lane[l] += m;
       moved_all += m;
     }
   }
+  busca_step_stats *s = &r->stats;
+  for (int l = 0; l < BUSCA_MAX_LANES; ++l) s->moved[l] += moved_lane[l];
   s->moved_car = moved_all;
 }
 
 /* small: vmax <= 7; limited: buses may be full and dwell past the boarding
  * step (capacity, T_wait > 1). Constants after inlining. */
 static inline __attribute__((always_inline)) void parallel_body(busca_road *r, int small,
-                                                                int limited, int two_sure) {
-  const busca_rules k = busca_rules_of(r);
+                                                                int limited, int tight,
+                                                                int paper) {
+  const busca_rules k = paper ? paper_rules(busca_rules_of(r)) : busca_rules_of(r);
   if (r->N > 1) busca_step_shuffle(r);
-  phase_three_all(r, &k, small, limited, two_sure);
+  phase_three_all(r, &k, small, limited, tight);
   deal_slowdowns(r);
   memset(r->o8_next, 0, (size_t)r->N * (size_t)r->o8_stride);
   move_buses(r, &k, small, limited);
   move_cars(r, &k, small);
 }
 
-/* two_sure: two lanes and p_l = 1, the lane-change rule without branches */
-#define PARALLEL_VARIANT(name, small, limited, two_sure)      \
+/* tight: two lanes and p_l = 1, the narrower candidate test; paper:
+ * MODEL.md's vmax = 5 and a_dec = 2 */
+#define PARALLEL_VARIANT(name, small, limited, tight, paper)  \
   static __attribute__((noinline)) void name(busca_road *r) { \
-    parallel_body(r, small, limited, two_sure);               \
+    parallel_body(r, small, limited, tight, paper);           \
   }
-PARALLEL_VARIANT(parallel_small, 1, 0, 0)
-PARALLEL_VARIANT(parallel_small_two, 1, 0, 1)
-PARALLEL_VARIANT(parallel_small_limited, 1, 1, 0)
-PARALLEL_VARIANT(parallel_any, 0, 1, 0)
+PARALLEL_VARIANT(parallel_small, 1, 0, 0, 0)
+PARALLEL_VARIANT(parallel_small_two, 1, 0, 1, 0)
+PARALLEL_VARIANT(parallel_paper, 1, 0, 0, 1)
+PARALLEL_VARIANT(parallel_paper_two, 1, 0, 1, 1)
+PARALLEL_VARIANT(parallel_small_limited, 1, 1, 0, 0)
+PARALLEL_VARIANT(parallel_small_limited_two, 1, 1, 1, 0)
+PARALLEL_VARIANT(parallel_any, 0, 1, 0, 0)
 #undef PARALLEL_VARIANT
 
 void busca_lanes_parallel(busca_road *r) {
   prepare(r);
   busca_step_spawn_map(r, row_of(r->o8, r->o8_stride, 0));
   int limited = r->def.capacity > 0 || r->def.dwell > 1;
+  int two = r->N == 2 && r->thr_lane == UINT64_MAX;
   if (r->def.vmax > 7) parallel_any(r);
-  else if (limited) parallel_small_limited(r);
-  else if (r->N == 2 && r->thr_lane == UINT64_MAX) parallel_small_two(r);
-  else parallel_small(r);
+  else if (limited) two ? parallel_small_limited_two(r) : parallel_small_limited(r);
+  else {
+    const busca_rules k = busca_rules_of(r);
+    if (paper_applies(&k)) two ? parallel_paper_two(r) : parallel_paper(r);
+    else two ? parallel_small_two(r) : parallel_small(r);
+  }
   for (int32_t l = 0; l < r->N; ++l) {
     r->stats.in_lane[l] = r->lane_count[l];
     copy_mirrors(row_of(r->o8_next, r->o8_stride, l), r->L);
