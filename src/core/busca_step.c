@@ -25,33 +25,54 @@ void busca_step_board(busca_road *r, int32_t i, int32_t x) {
 /* A passenger appears at stop cell x unless one waits there or a vehicle
  * stands beside it (lane-1 occupancy from occ8, a byte map, when given,
  * else from occ); without branches on the outcome (it is hard to predict
- * at high densities). */
-static inline void try_spawn(busca_road *r, const uint8_t *occ8, int32_t x) {
-  int32_t empty = occ8 ? occ8[x] == 0 : r->occ[x] < 0;
-  int32_t ok = (r->side[x] < 0) & empty;
-  r->side[x] = ok ? r->t : r->side[x];
-  r->side8[x] = (uint8_t)(r->side8[x] | ok);
-  int32_t mirror = x < r->look ? r->L + x : x;
-  r->side8[mirror] = (uint8_t)(r->side8[mirror] | ok);
-  r->waiting += ok;
-  r->stats.spawned += ok;
+ * at high densities). The road's fields come in as locals: the byte-map
+ * stores could alias them otherwise, and they were reloaded per cell. */
+typedef struct spawn_ctx {
+  int64_t *restrict side;
+  uint8_t *restrict side8;
+  const uint8_t *occ8;
+  const int32_t *occ;
+  int64_t t;
+  int32_t L, look, added;
+} spawn_ctx;
+
+static inline __attribute__((always_inline)) void try_spawn(spawn_ctx *c, int use_map,
+                                                            int32_t x) {
+  int32_t empty = use_map ? c->occ8[x] == 0 : c->occ[x] < 0;
+  int64_t s = c->side[x];
+  int32_t ok = (s < 0) & empty;
+  c->side[x] = ok ? c->t : s;
+  c->side8[x] = (uint8_t)(c->side8[x] | ok);
+  int32_t mirror = x < c->look ? c->L + x : x;
+  c->side8[mirror] = (uint8_t)(c->side8[mirror] | ok);
+  c->added += ok;
+}
+
+static inline __attribute__((always_inline)) void spawn_with(busca_road *r, const uint8_t *occ8,
+                                                             int use_map) {
+  double alpha = r->def.alpha;
+  const int32_t d = r->def.stop_spacing, n_stops = r->n_stops;
+  if (!(alpha > 0.0)) return;
+  spawn_ctx c = {r->side, r->side8, occ8, r->occ, r->t, r->L, r->look, 0};
+  if (alpha >= 1.0) {
+    for (int32_t j = 0; j < n_stops; ++j) try_spawn(&c, use_map, j * d);
+  } else {
+    busca_rng rng = r->rng;
+    const busca_geometric *g = &r->spawn_gaps;
+    int64_t j = busca_geometric_draw(g, &rng, n_stops);
+    while (j < n_stops) {
+      try_spawn(&c, use_map, (int32_t)j * d);
+      j += 1 + busca_geometric_draw(g, &rng, n_stops - j - 1);
+    }
+    r->rng = rng;
+  }
+  r->waiting += c.added;
+  r->stats.spawned += c.added;
 }
 
 static inline __attribute__((always_inline)) void spawn(busca_road *r, const uint8_t *occ8) {
-  double alpha = r->def.alpha;
-  int32_t d = r->def.stop_spacing;
-  if (!(alpha > 0.0)) return;
-  if (alpha >= 1.0) {
-    for (int32_t j = 0; j < r->n_stops; ++j) try_spawn(r, occ8, j * d);
-    return;
-  }
-  busca_rng rng = r->rng;
-  int64_t j = busca_geometric_draw(&r->spawn_gaps, &rng, r->n_stops);
-  while (j < r->n_stops) {
-    try_spawn(r, occ8, (int32_t)j * d);
-    j += 1 + busca_geometric_draw(&r->spawn_gaps, &rng, r->n_stops - j - 1);
-  }
-  r->rng = rng;
+  if (occ8) spawn_with(r, occ8, 1);
+  else spawn_with(r, NULL, 0);
 }
 
 void busca_step_spawn(busca_road *r) { spawn(r, NULL); }
