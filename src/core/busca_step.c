@@ -91,6 +91,21 @@ void busca_step_shuffle(busca_road *r) {
   r->rng = rng;
 }
 
+void busca_step_shuffle_ranked(busca_road *r, int32_t *restrict rank) {
+  int32_t *restrict order = r->order;
+  busca_rng rng = r->rng;
+  const int32_t n = r->n;
+  for (int32_t k = n - 1; k > 0; --k) {
+    int32_t j = (int32_t)busca_rng_below(&rng, (uint32_t)(k + 1));
+    int32_t tmp = order[k], put = order[j];
+    order[k] = put; /* final: later swaps stay below k */
+    order[j] = tmp;
+    rank[put] = k;
+  }
+  if (n > 0) rank[order[0]] = 0;
+  r->rng = rng;
+}
+
 /* Single-lane roads need vehicles in ring order; explicit states may add
  * them in any order. Re-numbers indices by cell (ids are kept). Runs once,
  * before the first step after additions; uses only preallocated scratch. */

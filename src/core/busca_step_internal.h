@@ -169,6 +169,10 @@ void busca_step_spawn_map(busca_road *r, const uint8_t *occ8);
 /* Fisher-Yates shuffle of r->order with busca_rng_below, from the top. */
 void busca_step_shuffle(busca_road *r);
 
+/* The same shuffle (same draws, same order), also writing each vehicle's
+ * place in it: rank[order[j]] = j. */
+void busca_step_shuffle_ranked(busca_road *r, int32_t *rank);
+
 /* MODEL.md step 3's first two rules for vehicle i: acceleration (a dwelling
  * bus counts down and stays at 0), then bus loading. Returns the new speed;
  * records v_prev. */

@@ -427,11 +427,6 @@ static inline __attribute__((always_inline)) void phase_three_all(busca_road *r,
                                                                   int small, int limited,
                                                                   int tight) {
   const int32_t n = r->n;
-  if (r->N > 1) {
-    const int32_t *order = r->order;
-    int32_t *rank = r->scratch;
-    for (int32_t j = 0; j < n; ++j) rank[order[j]] = j;
-  }
   phase_three_speeds(r, k, small, limited, tight);
   if (r->N == 1) return;
   if (tight) {
@@ -633,7 +628,7 @@ static inline __attribute__((always_inline)) void parallel_body(busca_road *r, i
                                                                 int limited, int tight,
                                                                 int paper) {
   const busca_rules k = paper ? paper_rules(busca_rules_of(r)) : busca_rules_of(r);
-  if (r->N > 1) busca_step_shuffle(r);
+  if (r->N > 1) busca_step_shuffle_ranked(r, r->scratch);
   phase_three_all(r, &k, small, limited, tight);
   deal_slowdowns(r);
   memset(r->o8_next, 0, (size_t)r->N * (size_t)r->o8_stride);

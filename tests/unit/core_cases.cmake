@@ -19,6 +19,7 @@ set(BUSCA_CORE_CASES
   bus_stop_go_limit
   invariants
   kernels_agree
+  lanes_agree
   batch_agree
   trials_rows
   determinism

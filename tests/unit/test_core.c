@@ -647,6 +647,57 @@ static void test_kernels_agree(void) {
   CHECK(compared >= 400);
 }
 
+/* The lanes kernel against the reference on multi-lane roads only (2-4
+ * lanes), every rule parameter drawn (f_B, alpha, d, c, T_wait, p_l, a_dec,
+ * vmax, full_bus, p_slow, density up to jammed, both updates), L down to the
+ * kernel's minimum (the byte maps' mirrors overlap there); the kernel's
+ * phase 3 (candidates in rank order, the trailing vehicle's speed by rank)
+ * must give the reference's rows step by step. Every fourth road switches
+ * between the two kernels every few steps (the lanes kernel keeps its own
+ * records and uses occ as scratch). */
+static void test_lanes_agree(void) {
+  busca_rng g;
+  busca_rng_seed(&g, 31337, 3);
+  int compared = 0;
+  for (int c = 0; c < 360; ++c) {
+    busca_road_def d = random_def(&g);
+    d.lanes = 2 + (int)busca_rng_below(&g, 3);
+    if (c % 3 == 0) d.lanes = 2; /* the two-lane loops */
+    if (c % 5 == 0) d.density = 0.5 + 0.45 * busca_rng_uniform(&g);
+    if (c % 7 == 0) d.cells = 32 + (int)busca_rng_below(&g, 40);
+    if (c % 2 == 0) d.p_lane = 1.0;
+    d.bus_fraction = (double[]){0.0, 1.0, 0.5, 0.25, -1.0}[busca_rng_below(&g, 5)];
+    if (d.bus_fraction < 0) d.bus_fraction = busca_rng_uniform(&g);
+    d.bus_fraction /= d.lanes;
+    busca_road *ref = make(d), *a = make(d);
+    CHECK(busca_road_force_kernel(ref, BUSCA_KERNEL_REFERENCE, NULL) == BUSCA_OK);
+    CHECK(busca_road_force_kernel(a, BUSCA_KERNEL_LANES, NULL) == BUSCA_OK);
+    busca_road_seed(ref, 5, (uint64_t)c);
+    busca_road_seed(a, 5, (uint64_t)c);
+    CHECK(busca_road_place_random(ref, NULL) == BUSCA_OK);
+    CHECK(busca_road_place_random(a, NULL) == BUSCA_OK);
+    int switching = c % 4 == 3, agree = 1, t;
+    busca_diag diag;
+    for (t = 0; t < 250 && agree; ++t) {
+      if (switching && t % 7 == 0)
+        CHECK(busca_road_force_kernel(a, (t / 7) % 2 ? BUSCA_KERNEL_REFERENCE : BUSCA_KERNEL_LANES,
+                                      NULL) == BUSCA_OK);
+      busca_road_step(ref);
+      busca_road_step(a);
+      agree = same_roads(ref, a) && busca_road_check(a, &diag) == BUSCA_OK;
+    }
+    if (!agree) {
+      fprintf(stderr, "  case %d: the lanes kernel differs from the reference at step %d\n", c, t);
+      describe(&d);
+    }
+    CHECK(agree);
+    compared++;
+    busca_road_destroy(a);
+    busca_road_destroy(ref);
+  }
+  CHECK(compared == 360);
+}
+
 /* A random def that the batch's vector kernel covers (one lane, parallel
  * update, vmax <= 12), with every other rule parameter drawn. */
 static busca_road_def random_lockstep_def(busca_rng *g) {
@@ -1008,6 +1059,7 @@ static const check_case cases[] = {
     {"bus_stop_go_limit", test_bus_stop_go_limit},
     {"invariants", test_invariants},
     {"kernels_agree", test_kernels_agree},
+    {"lanes_agree", test_lanes_agree},
     {"batch_agree", test_batch_agree},
     {"trials_rows", test_trials_rows},
     {"determinism", test_determinism},
