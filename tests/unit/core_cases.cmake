@@ -21,6 +21,7 @@ set(BUSCA_CORE_CASES
   kernels_agree
   lanes_agree
   batch_agree
+  batch_agree_buses
   trials_rows
   determinism
   floor_guard
