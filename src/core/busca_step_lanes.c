@@ -12,10 +12,12 @@
  * kernel, so the same trajectories (tests/unit/test_core.c, kernels_agree).
  *
  * Parallel update, in passes that each do one thing with few branches:
- * phase 3 without a walk in the shuffled order (new speeds and a test that
- * finds the few cars that may change lanes in any order, in index order;
- * then only those in rank order, the safety rule's "already updated if
- * earlier in the order" decided by rank: see "Phase 3" below); the slowdown
+ * phase 3 (two lanes: without a walk in the shuffled order, new speeds and
+ * a test that finds the few cars that may change lanes in any order, in
+ * index order, then only those in rank order, the safety rule's "already
+ * updated if earlier in the order" decided by rank: see "Phase 3" below;
+ * three or four lanes: every vehicle in the shuffled order, its new speed
+ * published in the map at its turn, phase_three_walk); the slowdown
  * bits of every vehicle that did not change lanes, in reverse index order as
  * the reference draws them; then deceleration and movement, buses and cars
  * in separate loops (by_kind), into the next step's maps. Sequential
@@ -422,11 +424,56 @@ static inline __attribute__((always_inline)) void changes_two_ranked(busca_road 
   r->stats.lane_changes += moves;
 }
 
+/* Phase 3 with three or four lanes: every vehicle in the shuffled order
+ * (acceleration, loading, the new speed published in the map at its turn,
+ * lane changes tried). The candidate test above lets through more than half
+ * of the cars there (two neighbouring lanes can move in ahead of one), and
+ * the rank-order pass then cost more than this walk (bench, 4 lanes). */
+static inline __attribute__((always_inline)) void phase_three_walk(busca_road *r,
+                                                                   const busca_rules *k,
+                                                                   int small, int limited) {
+  const int32_t n = r->n, vmax = k->vmax, cap = k->capacity, S = r->o8_stride;
+  uint8_t *now = row_of(r->o8, S, 0);
+  busca_lane_vehicle *restrict lv = r->lv;
+  const int32_t *restrict order = r->order;
+  const uint8_t *side8 = r->side8; /* boarding writes it: not restrict */
+  if (n <= 0) return;
+  memset(r->changed, 0, (size_t)n);
+  for (int32_t j = 0; j < n; ++j) {
+    const int32_t i = order[j];
+    /* the records come at random: fetch ahead (order has BUSCA_ORDER_PAD
+     * valid entries past cap: busca_road_internal.h) */
+    __builtin_prefetch(&lv[order[j + BUSCA_ORDER_PAD]], 1, 3);
+    busca_lane_vehicle *veh = &lv[i];
+    const int32_t x = veh->cell, l = veh->lane, vp = veh->speed;
+    veh->vprev = (uint8_t)vp;
+    int32_t v = busca_min32(vp + 1, vmax);
+    if (limited) { /* cars never dwell */
+      int32_t d = veh->dwell;
+      veh->dwell = d - (d > 0);
+      v = d > 0 ? 0 : v;
+    }
+    if (veh->kind & side8[x] & !(limited && (cap > 0) & (veh->load >= cap))) {
+      board(r, veh, x);
+      v = 0;
+    }
+    veh->speed = (uint8_t)v;
+    uint8_t *own = now + l * S;
+    own[x] = (uint8_t)(v + 1);
+    int32_t dx = gap_ahead_k(own, x, vmax, small);
+    if ((veh->kind == BUSCA_CAR) & (v > dx)) lane_change(r, i, v, dx);
+  }
+}
+
 static inline __attribute__((always_inline)) void phase_three_all(busca_road *r,
                                                                   const busca_rules *k,
                                                                   int small, int limited,
                                                                   int tight) {
   const int32_t n = r->n;
+  if (r->N > 2) {
+    phase_three_walk(r, k, small, limited);
+    return;
+  }
   phase_three_speeds(r, k, small, limited, tight);
   if (r->N == 1) return;
   if (tight) {
@@ -628,7 +675,8 @@ static inline __attribute__((always_inline)) void parallel_body(busca_road *r, i
                                                                 int limited, int tight,
                                                                 int paper) {
   const busca_rules k = paper ? paper_rules(busca_rules_of(r)) : busca_rules_of(r);
-  if (r->N > 1) busca_step_shuffle_ranked(r, r->scratch);
+  if (r->N == 2) busca_step_shuffle_ranked(r, r->scratch);
+  else if (r->N > 2) busca_step_shuffle(r);
   phase_three_all(r, &k, small, limited, tight);
   deal_slowdowns(r);
   memset(r->o8_next, 0, (size_t)r->N * (size_t)r->o8_stride);
