@@ -24,6 +24,12 @@
 #   DIR/sumo/sumo-alpha-star-M.csv       busca sumo scenarios/sumo-alpha-star.xml --car-following M
 #   DIR/sumo/sumo-capacity-M.csv         busca sumo scenarios/sumo-capacity.xml --car-following M
 #                                        (M = Krauss, IDM)
+#   DIR/sumo/sumo-alpha-star-fine-M.csv  sh scenarios/sumo-alpha-star-fine.sh DIR (alpha*(rho), rho =
+#                                        0.2 ... 0.6, the fine pass; rows 6-9 use it instead of
+#                                        sumo-alpha-star-M.csv when it is there)
+#   DIR/sumo/sumo-multilane-M.csv        busca sweep scenarios/sumo-multilane.xml --model M (two
+#                                        lanes, f_B = 0.5, reduced: L = 250; rows 19, 20)
+#   DIR/sumo/sumo-waiting-time-IDM.csv   busca sweep scenarios/sumo-waiting-time.xml --model IDM
 #   DIR/sumo/sumo-native-alpha-star-Krauss.csv   busca sweep scenarios/sumo-native-alpha-star.xml
 #   DIR/sumo/sumo-native-capacity-Krauss.csv     busca sweep scenarios/sumo-native-capacity.xml
 #                                        (pickup = sumo: SUMO's own persons and stops, Krauss,
@@ -238,7 +244,7 @@ if [ -n "$SVA" ]; then
     [ -n "$c" ] && c="$c ($(ntr "$F") trials; fine pass)"
     if [ $m = K ]; then s7=${c:-$na}; else i7=${c:-$na}; fi
   done
-  row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$s7" "$i7" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "differs" : "agrees" }' "$T/c")"
+  row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$s7" "$i7" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "CA differs" : "CA agrees" }' "$T/c")$(echo "$s7$i7" | grep -q found && echo "; SUMO differs: a drop at ρ = 0.6 (its platoon, 0.21, is far slower than its free traffic there; the CA's is not; COMPARISON.md)")"
 fi
 
 # 8. alpha* increases monotonically with rho; 9. slope
@@ -264,11 +270,12 @@ if [ -n "$ASA" ]; then
   [ -n "$fit" ] || fit="fewer than 3 crossovers found"
   if [ -n "$FK$FI" ]; then
     # the CA over the densities of the SUMO fine pass (0.2-0.6; the CA has none at 0.6)
-    f2=$("$B" analyze fit "$T/sf.csv" -x density_requested -y x_star --log10-y --xmin 0.199 --xmax 0.601 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
-      { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities 0.2–0.6)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"] }' || true)
+    rc=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { r = $h["density_requested"]; if (r < 0.199 || r > 0.601) next; if (lo == "" || r < lo) lo = r; if (hi == "" || r > hi) hi = r } END { print lo "–" hi }' "$T/sf.csv")
+    f2=$("$B" analyze fit "$T/sf.csv" -x density_requested -y x_star --log10-y --xmin 0.199 --xmax 0.601 2>/dev/null | awk -F, -v rc="$rc" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+      { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities, ρ = %s)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"], rc }' || true)
     [ -n "$f2" ] && fit="$fit; over SUMO's range: $f2"
   fi
-  fk=$na; fi2=$na
+  fk=$na; fi2=$na; v9=""
   for m in K I; do
     eval "F=\$F$m"
     [ -n "$F" ] || eval "F=\$S$m"
@@ -280,8 +287,19 @@ if [ -n "$ASA" ]; then
       { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities, ρ = %s)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"], rr }' || true)
     [ -n "$ff" ] || ff="fewer than 3 crossovers found"
     if [ $m = K ]; then fk=$ff; else fi2=$ff; fi
+    # SUMO's slope against the CA's over the same densities (log10 slopes)
+    if [ -n "$FK$FI" ]; then
+      rm -f "$T/cafit.csv" "$T/smfit.csv"
+      "$B" analyze fit "$T/sf.csv" -x density_requested -y x_star --log10-y --xmin 0.199 --xmax 0.601 -o "$T/cafit.csv" 2>/dev/null || true
+      "$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y -o "$T/smfit.csv" 2>/dev/null || true
+      if [ -s "$T/cafit.csv" ] && [ -s "$T/smfit.csv" ]; then
+        cmp9=$(awk -F, -v name="$([ $m = K ] && echo Krauss || echo IDM)" 'FNR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+          NR == FNR { clo = $h["slope_lo"]; chi = $h["slope_hi"]; next } { if ($h["slope_hi"] < clo) w = "smaller than the CA'"'"'s beyond both intervals"; else if ($h["slope_lo"] > chi) w = "larger than the CA'"'"'s beyond both intervals"; else w = "not resolved from the CA'"'"'s"; printf "%s slope %s", name, w }' "$T/cafit.csv" "$T/smfit.csv")
+        v9="${v9:+$v9; }$cmp9"
+      fi
+    fi
   done
-  row 9 "fig:lambda_crossovers (b)" "α* ~ exp(ρ + c) up to ρ = 0.56: slope of ln α* vs ρ" "1 (taken literally)" "$fit" "$fk" "$fi2" "log α* is linear in ρ, but its slope is not 1 (the paper's own α* values imply about 9–10)"
+  row 9 "fig:lambda_crossovers (b)" "α* ~ exp(ρ + c) up to ρ = 0.56: slope of ln α* vs ρ" "1 (taken literally)" "$fit" "$fk" "$fi2" "log α* is linear in ρ, but its slope is not 1 (the paper's own α* values imply about 9–10)${v9:+; SUMO linear too (r² above); over the same densities $v9}"
 fi
 
 # 10. lower f_B shifts the crossover to higher densities
