@@ -19,8 +19,10 @@ set(BUSCA_CORE_CASES
   bus_stop_go_limit
   invariants
   kernels_agree
+  lanes_agree
   batch_agree
   batch_agree_buses
+  batch_agree_passengers
   trials_rows
   determinism
   floor_guard
