@@ -447,8 +447,9 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
        * buses only and no limits every one leaves (as a constant: faster) */
       vi goes = all_leave ? all : ~v_load(ROW(g->pb, i)) | bd;
       vi leaves = ((vi)(w & 1) != 0) & goes;
-      ne += k_compress_store(g->list + ne, (lanes + (lane0 + i * 16)) | (bd & EVENT_BOARDS),
-                             k_movemask(leaves));
+      /* buses only, no limits: bd is pb, read again (AVX2: fewer live registers) */
+      vi flag = (all_leave ? v_load(ROW(g->pb, i)) : bd) & EVENT_BOARDS;
+      ne += k_compress_store(g->list + ne, (lanes + (lane0 + i * 16)) | flag, k_movemask(leaves));
       gone = (gone << (vu)v_min(gap + 1, (vi){0} + 31)) | ((vu)goes & 1);
       w &= ~gone; /* bit 0 also serves pb_next at v = 0 */
     }
