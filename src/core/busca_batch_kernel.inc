@@ -376,9 +376,12 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
    * mask (bit k: a passenger k cells ahead leaves) follows from row
    * i + 1's and the headway, as the rows go down from n - 1; row n - 1's
    * from the rows ahead of it across the ring's end, the E done early.
-   * Cars only without spawning: nothing to list. */
+   * Without spawning and no passenger waiting on any member (or cars
+   * only without spawning): nothing to list. */
   const double alpha = b->def.alpha;
-  const int listed = kinds != K_CARS || alpha > 0.0;
+  int waiting = 0;
+  for (int32_t j = 0; j < 16; ++j) waiting |= b->roads[(g - b->group) * 16 + j]->waiting > 0;
+  const int listed = alpha > 0.0 || (kinds != K_CARS && waiting);
   const int all_leave = kinds == K_BUSES && !limited;
   const k_rules k = *kr;
   const int32_t n = b->n, L = b->L;
