@@ -198,6 +198,15 @@ const std::string &vehicle(int handle) {
   return g.vehicles[static_cast<size_t>(handle)];
 }
 
+/* Checks every handle first (as vehicle() does, without its call per
+ * handle: the bulk reads check the whole fleet every step). */
+void check_handles(int n, const int *handles) {
+  int size = static_cast<int>(g.vehicles.size());
+  for (int k = 0; k < n; k++)
+    if (handles[k] < 0 || handles[k] >= size) vehicle(handles[k]); /* throws */
+}
+
+
 const std::string &edge(int index) {
   if (index < 0 || index >= static_cast<int>(g.edges.size()))
     throw Error{BUSCA_ERR_RANGE, "edge index " + std::to_string(index) + " not in 0.." +
@@ -721,14 +730,15 @@ int fast_handle(const std::string &id) {
   }
   size_t p;
   long v;
+  /* a table whose prefix has the id's length and first letter; the id
+   * compared in full at the end (no prefix compare first) */
   if (split_numbered(id, &p, &v))
-    for (const auto &t : g.numbered)
-      if (t.first.size() == p && id.compare(0, p, t.first) == 0) {
-        if (static_cast<size_t>(v) >= t.second.size()) break;
-        int h = t.second[static_cast<size_t>(v)];
-        if (h >= 0 && g.vehicles[static_cast<size_t>(h)] == id) return h;
-        break;
-      }
+    for (const auto &t : g.numbered) {
+      if (t.first.size() != p || t.first[0] != id[0] || static_cast<size_t>(v) >= t.second.size())
+        continue;
+      int h = t.second[static_cast<size_t>(v)];
+      if (h >= 0 && g.vehicles[static_cast<size_t>(h)] == id) return h;
+    }
   return handle_of(id);
 }
 
@@ -755,6 +765,40 @@ int lanes_from_lists(int n, const int *handles, int *lane) {
     m += lane[h] < 0;
   }
   return m;
+}
+
+/* busca_sumo_read_lanes_fleet in getter mode: the vehicle lists of lanes
+ * 1, 2, ... and the vehicle count of lane 0, the unlisted vehicles in lane
+ * 0; the full lists (lanes_from_lists) when the counts do not add up to the
+ * fleet or a listed vehicle is not registered. */
+int lanes_of_fleet(int *lane) {
+  if (g.lane_ids.size() != g.edges.size()) {
+    g.lane_ids.assign(g.edges.size(), {});
+    for (size_t e = 0; e < g.edges.size(); e++) {
+      int k = sumo::Edge::getLaneNumber(g.edges[e]);
+      for (int l = 0; l < k; l++) g.lane_ids[e].push_back(g.edges[e] + "_" + std::to_string(l));
+    }
+  }
+  size_t n = g.vehicles.size(), counted = 0;
+  bool unknown = false;
+  std::fill(lane, lane + n, 0);
+  for (const std::vector<std::string> &lanes : g.lane_ids)
+    for (size_t l = 0; l < lanes.size(); l++) {
+      if (l == 0) {
+        counted += static_cast<size_t>(sumo::Lane::getLastStepVehicleNumber(lanes[0]));
+        continue;
+      }
+      for (const std::string &id : sumo::Lane::getLastStepVehicleIDs(lanes[l])) {
+        int h = fast_handle(id);
+        if (h < 0) unknown = true;
+        else lane[h] = static_cast<int>(l);
+        counted++;
+      }
+    }
+  if (counted == n && !unknown) return 0;
+  std::vector<int> all(n);
+  for (size_t h = 0; h < n; h++) all[h] = static_cast<int>(h);
+  return lanes_from_lists(static_cast<int>(n), all.data(), lane);
 }
 
 /* The same from subscription results (over libtraci they come with the step's
@@ -1193,7 +1237,7 @@ busca_status busca_sumo_read_subset(int n, const int *handles, double *distance,
     require_running();
     if (n < 0) throw Error{BUSCA_ERR_RANGE, "subset size " + std::to_string(n) + " < 0"};
     if (n > 0) require_out(handles, "handles");
-    for (int k = 0; k < n; k++) vehicle(handles[k]); /* checks every handle first */
+    check_handles(n, handles);
     int m = g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS
                 ? subset_subscriptions(n, handles, distance, lane)
                 : subset_getters(n, handles, distance, lane);
@@ -1210,10 +1254,27 @@ busca_status busca_sumo_read_lanes(int n, const int *handles, int *lane, int *mi
       require_out(handles, "handles");
       require_out(lane, "lane");
     }
-    for (int k = 0; k < n; k++) vehicle(handles[k]); /* checks every handle first */
+    check_handles(n, handles);
     int m = g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS
                 ? subset_subscriptions(n, handles, nullptr, lane)
                 : lanes_from_lists(n, handles, lane);
+    if (missing) *missing = m;
+  });
+}
+
+busca_status busca_sumo_read_lanes_fleet(int *lane, int *missing, busca_diag *diag) noexcept {
+  return run(diag, "busca_sumo_read_lanes_fleet", [&] {
+    require_running();
+    int n = static_cast<int>(g.vehicles.size());
+    if (n > 0) require_out(lane, "lane");
+    int m = 0;
+    if (g.read_mode == BUSCA_SUMO_READ_SUBSCRIPTIONS) {
+      std::vector<int> all(static_cast<size_t>(n));
+      for (int h = 0; h < n; h++) all[static_cast<size_t>(h)] = h;
+      m = subset_subscriptions(n, all.data(), nullptr, lane);
+    } else {
+      m = lanes_of_fleet(lane);
+    }
     if (missing) *missing = m;
   });
 }
