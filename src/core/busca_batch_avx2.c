@@ -45,10 +45,6 @@ KT vq k_gather_u64(const uint64_t *base, vh index) {
   return (vq)_mm256_i32gather_epi64((const long long *)base, (__m128i)index, 8);
 }
 
-KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {
-  for (int j = 0; j < VW; ++j) base[index[j]] = value;
-}
-
 /* k_compress_store's permutations: for lane mask m, nibble k holds the
  * k-th lane set in m (generated: lanes in increasing order, 0 past them). */
 static const uint32_t k_pack_nibbles[256] = {

@@ -45,10 +45,6 @@ KT vq k_gather_u64(const uint64_t *base, vh index) {
   return (vq)_mm512_i32gather_epi64((__m256i)index, base, 8);
 }
 
-KT void k_scatter_u32(uint32_t *base, vi index, uint32_t value) {
-  _mm512_i32scatter_epi32(base, (__m512i)index, _mm512_set1_epi32((int)value), 4);
-}
-
 /* The lanes of v in m, packed to the front, stored at dst (VW entries
  * written); returns their number. */
 KT int32_t k_compress_store(int32_t *dst, vi v, uint32_t m) {

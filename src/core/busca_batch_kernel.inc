@@ -6,7 +6,6 @@
  *   KERNEL_TARGET      the target attribute of the exported function;
  *   KERNEL_NAME        its name;
  *   k_gather_bytes(base, offsets)    16 x 32-bit loads at byte offsets;
- *   k_scatter_u32(base, index, v)    16 x 32-bit stores of v at indices;
  *   k_gather_u16, k_gather_u32, k_gather_f64 (VW lanes), k_gather_u64 (VW/2 lanes);
  *   k_any(mask), k_movemask(mask), k_anyq(mask64), k_nonzero(v) (the
  *   movemask of v != 0), k_min, k_max (lane-wise signed 32-bit);
