@@ -723,54 +723,85 @@ void busca_lanes_parallel(busca_road *r) {
 
 /* ---- random-sequential ------------------------------------------------------ */
 
-void busca_lanes_sequential(busca_road *r) {
-  prepare(r);
-  busca_step_spawn_map(r, row_of(r->o8, r->o8_stride, 0));
+/* One pass in the shuffled order, each vehicle moving before the next one
+ * starts. Kinds come at random in this order, so a branch on the kind
+ * mispredicted about every other vehicle: the rules are written for both
+ * kinds at once (a car has no dwell, never boards, and with `small` gets
+ * the bus rule's "no passenger" cap, which leaves lim), with branches only
+ * on boarding and on a lane-change attempt. */
+static inline __attribute__((always_inline)) void sequential_body(busca_road *r, int small) {
   const busca_rules k = busca_rules_of(r);
-  const int32_t n = r->n, L = r->L, S = r->o8_stride;
-  busca_step_shuffle(r);
+  const int32_t n = r->n, L = r->L, S = r->o8_stride, lanes = r->N;
+  const int32_t look = k.look, cap_w = look + 2;
+  const uint32_t look_mask = ((uint32_t)1 << look) - 1, none_bit = (uint32_t)1 << look;
+  const uint8_t *caps = r->brake_cap;
+  uint8_t *now = row_of(r->o8, S, 0);
+  busca_lane_vehicle *lv = r->lv;
+  const int32_t *order = r->order;
+  int64_t moved[BUSCA_MAX_LANES] = {0, 0, 0, 0}, moved_bus = 0, moved_car = 0;
+  int32_t in_lane[BUSCA_MAX_LANES] = {0, 0, 0, 0}, crossings = 0;
   for (int32_t j = 0; j < n; ++j) {
-    int32_t i = r->order[j];
-    busca_lane_vehicle *veh = &r->lv[i];
+    const int32_t i = order[j];
+    busca_lane_vehicle *veh = &lv[i];
     r->changed[i] = 0;
-    int32_t x = veh->cell, vp = veh->speed, v = busca_accelerate(vp, k.vmax);
+    const int32_t x = veh->cell, vp = veh->speed, bus = veh->kind == BUSCA_BUS;
+    int32_t v = busca_accelerate(vp, k.vmax);
     veh->vprev = (uint8_t)vp;
-    if (veh->kind == BUSCA_BUS) {
-      if (veh->dwell > 0) {
-        veh->dwell--;
-        v = 0;
-      }
-      if (r->side8[x] && !busca_is_full(veh->load, k.capacity)) {
-        board(r, veh, x);
-        v = 0;
-      }
+    const int32_t d = veh->dwell; /* 0 for a car */
+    veh->dwell = d - (d > 0);
+    v = d > 0 ? 0 : v;
+    if (bus & r->side8[x] & !busca_is_full(veh->load, k.capacity)) {
+      board(r, veh, x);
+      v = 0;
     }
     veh->speed = (uint8_t)v;
-    row_of(r->o8, S, veh->lane)[x] = (uint8_t)(v + 1);
-    if (veh->kind == BUSCA_CAR) {
-      int32_t dx = gap_ahead(row_of(r->o8, S, veh->lane), x, k.vmax);
-      if (r->N > 1 && v > dx) lane_change(r, i, v, dx);
+    now[veh->lane * S + x] = (uint8_t)(v + 1);
+    if (!bus & (lanes > 1)) {
+      int32_t dx = gap_ahead_k(now + veh->lane * S, x, k.vmax, small);
+      if (v > dx) lane_change(r, i, v, dx);
     }
-    uint8_t *row = row_of(r->o8, S, veh->lane);
-    int32_t lim = busca_min32(v, gap_ahead(row, x, k.vmax));
-    v = lim;
-    if (veh->kind == BUSCA_BUS && busca_bus_brakes(&k, veh->load))
-      v = busca_bus_brake(&k, vp, lim, busca_passenger_ahead(r->side8, &k, x));
+    const int32_t l = veh->lane;
+    uint8_t *row = now + l * S;
+    const int32_t lim = busca_min32(v, gap_ahead_k(row, x, k.vmax, small));
+    if (small) {
+      int32_t p = __builtin_ctz((passengers16(r->side8, x) & look_mask) | none_bit) + 1;
+      p = bus & busca_bus_brakes(&k, veh->load) ? p : look + 1;
+      v = busca_min32(lim, caps[vp * cap_w + p]);
+    } else {
+      v = lim;
+      if (bus && busca_bus_brakes(&k, veh->load))
+        v = busca_bus_brake(&k, vp, lim, busca_passenger_ahead(r->side8, &k, x));
+    }
     if (!r->changed[i]) v = busca_slow_down(&r->slow_bits, &r->rng, v);
     veh->speed = (uint8_t)v;
-    busca_step_stats *s = &r->stats;
-    s->moved[veh->lane] += v;
-    s->in_lane[veh->lane]++;
-    if (veh->kind == BUSCA_BUS) {
-      s->moved_bus += v;
-      s->bus_crossings += x + v >= L;
-    } else {
-      s->moved_car += v;
-    }
-    int32_t to = busca_advance(L, x, v);
+    moved[l] += v;
+    in_lane[l]++;
+    moved_bus += v & -bus;
+    moved_car += v & (bus - 1);
+    crossings += bus & (x + v >= L);
+    const int32_t to = busca_advance(L, x, v);
     veh->cell = to;
     cell_put(row, L, x, 0);
     cell_put(row, L, to, (uint8_t)(v + 1));
   }
+  busca_step_stats *s = &r->stats;
+  for (int32_t l = 0; l < BUSCA_MAX_LANES; ++l) {
+    s->moved[l] += moved[l];
+    s->in_lane[l] += in_lane[l];
+  }
+  s->moved_bus += moved_bus;
+  s->moved_car += moved_car;
+  s->bus_crossings += crossings;
+}
+
+static __attribute__((noinline)) void sequential_small(busca_road *r) { sequential_body(r, 1); }
+static __attribute__((noinline)) void sequential_any(busca_road *r) { sequential_body(r, 0); }
+
+void busca_lanes_sequential(busca_road *r) {
+  prepare(r);
+  busca_step_spawn_map(r, row_of(r->o8, r->o8_stride, 0));
+  busca_step_shuffle(r);
+  if (r->def.vmax <= 7) sequential_small(r);
+  else sequential_any(r);
   r->vehicles_stale = BUSCA_STALE_LANES;
 }
