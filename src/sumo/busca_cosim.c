@@ -68,6 +68,7 @@ struct busca_cosim {
   /* sidewalk */
   int64_t *appeared;
   uint64_t *waiting_bits; /* bit x set iff appeared[x] >= 0 (bus_look's quick test) */
+  int64_t n_waiting;      /* cells x with appeared[x] >= 0 */
   int32_t *claimed;
   uint8_t *occupied;
   busca_rng rng;
@@ -172,9 +173,12 @@ static int nearest_cell(const busca_cosim *c, double s) {
   return x >= c->cells ? x - c->cells : x;
 }
 
-/* Ring distance from a ahead to b, in [0, ring). */
+/* Ring distance from a ahead to b, in [0, ring). For a, b in [0, ring)
+ * (positions), |b - a| < ring and fmod would return b - a unchanged: it is
+ * called only otherwise. */
 static double ahead(const busca_cosim *c, double a, double b) {
-  double g = fmod(b - a, c->ring);
+  double g = b - a;
+  if (!(g < c->ring && g > -c->ring)) g = fmod(g, c->ring);
   return g < 0 ? g + c->ring : g;
 }
 
@@ -200,9 +204,12 @@ static const char *veh_name(const busca_cosim *c, int32_t i, char *buf, size_t s
   return buf;
 }
 
-/* waiting_bits mirrors the sidewalk: bit x iff a passenger waits at cell x. */
+/* waiting_bits mirrors the sidewalk: bit x iff a passenger waits at cell x;
+ * n_waiting counts them. */
 static void set_waiting(busca_cosim *c, int x, int on) {
   uint64_t bit = 1ull << (x & 63);
+  int was = (c->waiting_bits[x >> 6] & bit) != 0;
+  c->n_waiting += on - was;
   if (on) c->waiting_bits[x >> 6] |= bit;
   else c->waiting_bits[x >> 6] &= ~bit;
 }
@@ -727,12 +734,14 @@ static void record_crossing(busca_cosim *c, double when) {
 static busca_status spawn_ptsim(busca_cosim *c, int64_t t, busca_diag *diag) {
   int d = c->p.road.stop_spacing;
   busca_status st = BUSCA_OK;
+  busca_rng rng = c->rng; /* a local copy: its state stays in registers */
   for (int x = 0; x < c->cells && st == BUSCA_OK; x += d) {
-    if (!busca_rng_bernoulli(&c->rng, c->alpha_threshold)) continue;
+    if (!busca_rng_bernoulli(&rng, c->alpha_threshold)) continue;
     st = busca_ptsim_arrive(c->pt, x / d, t, diag);
     c->totals.spawned++;
     c->rec.spawned++;
   }
+  c->rng = rng;
   return st;
 }
 
@@ -741,14 +750,17 @@ static void spawn(busca_cosim *c, int64_t t) {
   for (int32_t i = 0; i < c->n; ++i)
     if (c->lane[i] == 0) c->occupied[nearest_cell(c, c->s[i])] = 1;
   int d = c->p.road.stop_spacing;
+  busca_rng rng = c->rng; /* a local copy: its state stays in registers */
+  uint64_t threshold = c->alpha_threshold;
   for (int x = 0; x < c->cells; x += d) {
-    if (!busca_rng_bernoulli(&c->rng, c->alpha_threshold)) continue;
+    if (!busca_rng_bernoulli(&rng, threshold)) continue;
     if (c->appeared[x] >= 0 || c->occupied[x]) continue;
     c->appeared[x] = t;
     set_waiting(c, x, 1);
     c->totals.spawned++;
     c->rec.spawned++;
   }
+  c->rng = rng;
 }
 
 static busca_status lost_vehicle(busca_cosim *c, const char *what, busca_diag *diag) {
@@ -814,9 +826,12 @@ static busca_status check_counters(busca_cosim *c, busca_diag *diag) {
 static busca_status read_vehicles(busca_cosim *c, busca_diag *diag) {
   int missing = 0, off = 0;
   busca_status st = busca_sumo_read_subset(c->n, c->handles, c->dist, NULL, &missing, diag);
-  /* lanes from the lanes' vehicle lists: one call per lane, not per vehicle */
+  /* lanes from the lanes' vehicle lists: one call per lane, not per vehicle
+   * (lanes above 0 only when the registered vehicles are all of the ring's) */
   if (st == BUSCA_OK && c->lanes > 1)
-    st = busca_sumo_read_lanes(c->n, c->handles, c->lane, &off, diag);
+    st = busca_sumo_vehicle_count() == c->n
+             ? busca_sumo_read_lanes_fleet(c->lane, &off, diag)
+             : busca_sumo_read_lanes(c->n, c->handles, c->lane, &off, diag);
   if (st != BUSCA_OK) return st;
   if (missing || off) return lost_vehicle(c, "left the network", diag);
   for (int32_t i = 0; i < c->n; ++i) {
@@ -1157,9 +1172,7 @@ static busca_status record_end(busca_cosim *c, busca_diag *diag) {
   r->cars = c->n - c->n_bus;
   r->waits = c->rec_waits;
   r->crossing_times = c->rec_crossings;
-  int64_t waiting = 0, full = 0, load = 0;
-  for (int x = 0; x < c->cells; ++x) waiting += c->appeared[x] >= 0;
-  if (c->pt) waiting = busca_ptsim_waiting(c->pt);
+  int64_t waiting = c->pt ? busca_ptsim_waiting(c->pt) : c->n_waiting, full = 0, load = 0;
   for (int32_t i = 0; i < c->n; ++i)
     if (c->kind[i] == BUSCA_BUS) {
       full += bus_full(c, i);
