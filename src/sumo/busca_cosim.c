@@ -982,7 +982,10 @@ static void bus_look(busca_cosim *c, int32_t i) {
   int x = (int)ceil(c->s[i] / BUSCA_CELL_METRES - 1e-9) % c->cells;
   int d = c->p.road.stop_spacing;
   int r = x % d;
-  if (r) x = (x + d - r) % c->cells;
+  /* the stop cells are x = 0 mod d below L (MODEL.md): after the last one
+   * comes cell 0, also when d does not divide L */
+  if (r) x += d - r;
+  if (x >= c->cells) x = 0;
   /* the loop below visits cells x .. x + window (mod L) only: with nobody
    * waiting there it would do nothing */
   if (!any_waiting(c, x, c->window + 1)) return;
@@ -992,7 +995,8 @@ static void bus_look(busca_cosim *c, int32_t i) {
     int32_t next = c->bus_order[(c->bus_rank[i] + 1) % c->n_bus];
     before = ahead(c, c->s[i], c->s[next]);
   }
-  for (int k = 0; k <= c->window; k += d, x = x + d < c->cells ? x + d : x + d - c->cells) {
+  for (int k = 0; k <= c->window;
+       k += x + d < c->cells ? d : c->cells - x, x = x + d < c->cells ? x + d : 0) {
     if (c->appeared[x] < 0) continue;
     double g = ahead(c, c->s[i], cell_pos(x));
     if (g > c->ring / 2) g -= c->ring; /* just behind the front: passed */

@@ -483,6 +483,39 @@ static void test_first_bus_boards(void) {
   busca_state_free(&s);
 }
 
+/* Stops every 7 cells on 200 (d does not divide L): the stop cells are
+ * 0, 7, ..., 196, and after 196 a bus looks at cell 0, four cells on (it used
+ * to look at cell 3, no stop, and never served cell 0 from behind it). */
+static void test_stop_wrap(void) {
+  busca_diag diag;
+  busca_cosim_def d = small_def(200, 1, 0.165);
+  d.params.road.stop_spacing = 7;
+  busca_state s = parse_state("kind,lane,cell,speed\nbus,1,180,5\npassenger,,0,\n");
+  resolve(&d);
+  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag.message);
+    busca_state_free(&s);
+    return;
+  }
+  double stop_pos = -1;
+  for (int k = 0; k < 40; ++k) {
+    CHECK_OK(busca_cosim_step(c, &diag), &diag);
+    busca_cosim_vehicle v;
+    busca_cosim_vehicle_get(c, 0, &v);
+    if (v.phase == BUSCA_COSIM_DWELL && stop_pos < 0) stop_pos = fmod(v.stop_pos, 1100.0);
+  }
+  busca_cosim_totals t;
+  busca_cosim_totals_get(c, &t);
+  printf("d = 7 on L = 200: boarded %lld, stops %lld, passed %lld, stood at %.2f m\n",
+         (long long)t.boarded, (long long)t.stops, (long long)t.passed, stop_pos);
+  CHECK(t.boarded == 1 && t.stops == 1);
+  CHECK(stop_pos >= 0 && (stop_pos < 5.5 || stop_pos > 1100.0 - 5.5));
+  CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+  busca_state_free(&s);
+}
+
 /* The benchmark's reference: plain SUMO replaying the coupled run's
  * commands drives every vehicle exactly as the coupled run did. */
 static void test_replay(void) {
@@ -630,7 +663,7 @@ int main(int argc, char **argv) {
                {"spacing", test_spacing},   {"long_run", test_long_run},
                {"fcd", test_fcd},           {"reproducible", test_reproducible},
                {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control},
-               {"first_bus_boards", test_first_bus_boards}, {"replay", test_replay},
+               {"first_bus_boards", test_first_bus_boards}, {"stop_wrap", test_stop_wrap}, {"replay", test_replay},
                {"records", test_records},
                {"lanes_bulk", test_lanes_bulk}};
   if (argc != 2) {
