@@ -6,7 +6,6 @@
  *   KERNEL_TARGET      the target attribute of the exported function;
  *   KERNEL_NAME        its name;
  *   k_gather_bytes(base, offsets)    16 x 32-bit loads at byte offsets;
- *   k_scatter_u32(base, index, v)    16 x 32-bit stores of v at indices;
  *   k_gather_u16, k_gather_u32, k_gather_f64 (VW lanes), k_gather_u64 (VW/2 lanes);
  *   k_any(mask), k_movemask(mask), k_anyq(mask64), k_nonzero(v) (the
  *   movemask of v != 0), k_min, k_max (lane-wise signed 32-bit);
@@ -376,9 +375,12 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
    * mask (bit k: a passenger k cells ahead leaves) follows from row
    * i + 1's and the headway, as the rows go down from n - 1; row n - 1's
    * from the rows ahead of it across the ring's end, the E done early.
-   * Cars only without spawning: nothing to list. */
+   * Without spawning and no passenger waiting on any member (or cars
+   * only without spawning): nothing to list. */
   const double alpha = b->def.alpha;
-  const int listed = kinds != K_CARS || alpha > 0.0;
+  int waiting = 0;
+  for (int32_t j = 0; j < 16; ++j) waiting |= b->roads[(g - b->group) * 16 + j]->waiting > 0;
+  const int listed = alpha > 0.0 || (kinds != K_CARS && waiting);
   const int all_leave = kinds == K_BUSES && !limited;
   const k_rules k = *kr;
   const int32_t n = b->n, L = b->L;
@@ -447,8 +449,9 @@ KT void part_step(busca_batch *b, busca_batch_group *g, const k_rules *kr, int32
        * buses only and no limits every one leaves (as a constant: faster) */
       vi goes = all_leave ? all : ~v_load(ROW(g->pb, i)) | bd;
       vi leaves = ((vi)(w & 1) != 0) & goes;
-      ne += k_compress_store(g->list + ne, (lanes + (lane0 + i * 16)) | (bd & EVENT_BOARDS),
-                             k_movemask(leaves));
+      /* buses only, no limits: bd is pb, read again (AVX2: fewer live registers) */
+      vi flag = (all_leave ? v_load(ROW(g->pb, i)) : bd) & EVENT_BOARDS;
+      ne += k_compress_store(g->list + ne, (lanes + (lane0 + i * 16)) | flag, k_movemask(leaves));
       gone = (gone << (vu)v_min(gap + 1, (vi){0} + 31)) | ((vu)goes & 1);
       w &= ~gone; /* bit 0 also serves pb_next at v = 0 */
     }
