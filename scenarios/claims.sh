@@ -229,7 +229,7 @@ sk=$na; si=$na
 [ -n "$FI" ] && si=$(fine6 "$FI")
 sn=$na
 [ -n "$SN" ] && sn="midpoint: $(cross "$SN" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SN") trials; d = 2)"
-row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (its platoon is slower; COMPARISON.md). SUMO-native: no platoon; its drop is an overload collapse (queues outgrow boarding; COMPARISON.md)" "$sn"
+row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (at ρ = 0.4, 0.6 decade (Krauss) and 0.9 (IDM) below the CA: about 0.6 decade from its slower platoon, 0.3 from faster free traffic, measured with Krauss σ = 0; COMPARISON.md). SUMO-native: no platoon; its drop is an overload collapse (queues outgrow boarding; COMPARISON.md)" "$sn"
 
 # 7. no clear transition for rho >= 0.6
 if [ -n "$SVA" ]; then
@@ -402,7 +402,7 @@ for m in K I; do
   eval "F=\$M$m"
   [ -n "$F" ] || continue
   cross "$F" -- -x density_requested -y speed_bus --by alpha --where bus_fraction=0.5 >"$T/m"
-  c19="ρ*: $(rlist "α=" <"$T/m") ($(ntr "$F") trials; L = 250, 1000 + 3000, ρ grid 0.08)"
+  c19="ρ*: $(rlist "α=" <"$T/m") ($(ntr "$F") trials; L = 250, 500 + 2000 steps, ρ = 0.02–0.74)"
   c20="$(ml20 "$F") ($(ntr "$F") trials; L = 250)"
   if [ $m = K ]; then mk19=$c19; mk20=$c20; else mi19=$c19; mi20=$c20; fi
 done
@@ -410,11 +410,11 @@ for F in "$ML" "$MLA"; do
   [ -n "$F" ] || continue
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
   cross "$F" -- -x density_requested -y speed_bus --by alpha --where bus_fraction=0.5 >"$T/c"
-  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the buses' speed jump (platoon → traffic): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$mk19" "$mi19" "$(awk -F'\t' '$1 == 0.001 && $5 == "found" { a = 1 } $1 == 0.01 && $5 == "found" { b = 1 } END { print (a && b) ? "agrees (jumps at 10^-3 and 10^-2)" : "differs" }' "$T/c")"
+  row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the buses' speed jump (platoon → traffic): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$mk19" "$mi19" "$(awk -F'\t' '$1 == 0.001 && $5 == "found" { a = 1 } $1 == 0.01 && $5 == "found" { b = 1 } END { print (a && b) ? "CA agrees (jumps at 10^-3 and 10^-2)" : "CA differs" }' "$T/c")$(for c in "Krauss:$mk19" "IDM:$mi19"; do v=${c#*:}; [ "$v" = "$na" ] && continue; a=$(echo "$v" | grep -q 'α=0.001: 0' && echo 1 || true); b=$(echo "$v" | grep -q 'α=0.01: 0' && echo 1 || true); printf '; SUMO %s: %s' "${c%%:*}" "$(if [ -n "$a" ] && [ -n "$b" ]; then echo 'jumps at both'; elif [ -n "$a" ]; then echo 'a jump at 10^-3 only'; elif [ -n "$b" ]; then echo 'a jump at 10^-2 only'; else echo 'no jump'; fi)"; done)"
   r=$("$B" plot "$F" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
   l2=$(argmax "$F" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
   bs=$("$B" plot "$F" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
-  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$mk20" "$mi20" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (f_B = 0.5 is ours)"
+  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$mk20" "$mi20" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (f_B = 0.5 is ours)${MK:+; SUMO: cars overtake at low ρ too, and the slower SUMO platoon (0.2 cells/step) keeps its speed to a higher ρ (its cells; COMPARISON.md)}"
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$mk19${MK:+; $mk20}" "$mi19${MI:+; $mi20}" "—"
 
