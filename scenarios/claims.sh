@@ -27,6 +27,9 @@
 #   DIR/sumo/sumo-alpha-star-fine-M.csv  sh scenarios/sumo-alpha-star-fine.sh DIR (alpha*(rho), rho =
 #                                        0.2 ... 0.6, the fine pass; rows 6-9 use it instead of
 #                                        sumo-alpha-star-M.csv when it is there)
+#   DIR/sumo/sumo-alpha-star-fine40-M-0.4.csv   busca sweep scenarios/sumo-alpha-star-fine-M-0.4.xml
+#                                        --trials 40 (rho = 0.4 only; row 6 uses it when it is there;
+#                                        its trials 0-3 are the fine pass's rows byte for byte)
 #   DIR/sumo/sumo-multilane-M.csv        busca sweep scenarios/sumo-multilane.xml --model M (two
 #                                        lanes, f_B = 0.5, reduced: L = 250; rows 19, 20)
 #   DIR/sumo/sumo-waiting-time-IDM.csv   busca sweep scenarios/sumo-waiting-time.xml --model IDM
@@ -227,6 +230,10 @@ sk=$na; si=$na
 [ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SI") trials)"
 [ -n "$FK" ] && sk=$(fine6 "$FK")
 [ -n "$FI" ] && si=$(fine6 "$FI")
+# rho = 0.4 again with 40 trials (the fine pass's alpha points): where present, row 6 uses it
+FK40=$(f sumo/sumo-alpha-star-fine40-Krauss-0.4.csv); FI40=$(f sumo/sumo-alpha-star-fine40-IDM-0.4.csv)
+[ -n "$FK40" ] && sk=$(fine6 "$FK40")
+[ -n "$FI40" ] && si=$(fine6 "$FI40")
 sn=$na
 [ -n "$SN" ] && sn="midpoint: $(cross "$SN" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SN") trials; d = 2)"
 row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (at ρ = 0.4, 0.6 decade (Krauss) and 0.9 (IDM) below the CA: about 0.6 decade from its slower platoon, 0.3 from faster free traffic, measured with Krauss σ = 0; COMPARISON.md). SUMO-native: no platoon; its drop is an overload collapse (queues outgrow boarding; COMPARISON.md)" "$sn"
