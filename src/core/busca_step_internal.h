@@ -50,6 +50,25 @@ static inline busca_rules busca_rules_of(const busca_road *r) {
   return k;
 }
 
+/* MODEL.md's vmax = 5, a_dec = 2 as compile-time constants, for the kernels'
+ * specialised loops (fewer live registers); busca_paper_rules_apply says
+ * whether a road has them. */
+static inline busca_rules busca_paper_rules(busca_rules k) {
+  k.vmax = 5;
+  k.a_dec = 2;
+  k.K = 2;
+  k.S_const = 6;
+  k.look = 10;
+  k.p_none = 11;
+  k.mask0 = ~(uint64_t)0;
+  k.mask1 = 0xffff;
+  return k;
+}
+
+static inline int busca_paper_rules_apply(const busca_rules *k) {
+  return k->vmax == 5 && k->a_dec == 2 && k->look == 10;
+}
+
 static inline int32_t busca_accelerate(int32_t v, int32_t vmax) {
   return v < vmax ? v + 1 : vmax;
 }

@@ -189,23 +189,6 @@ static __attribute__((noinline)) void board(busca_road *r, busca_lane_vehicle *v
   v->dwell = r->def.dwell - 1;
 }
 
-/* MODEL.md's vmax = 5, a_dec = 2 as constants (as the ring kernel's). */
-static inline busca_rules paper_rules(busca_rules k) {
-  k.vmax = 5;
-  k.a_dec = 2;
-  k.K = 2;
-  k.S_const = 6;
-  k.look = 10;
-  k.p_none = 11;
-  k.mask0 = ~(uint64_t)0;
-  k.mask1 = 0xffff;
-  return k;
-}
-
-static inline int paper_applies(const busca_rules *k) {
-  return k->vmax == 5 && k->a_dec == 2 && k->look == 10;
-}
-
 /* ---- parallel ------------------------------------------------------------ */
 
 /* Phase 3 of the parallel update, without walking every vehicle in the
@@ -674,7 +657,7 @@ static inline __attribute__((always_inline)) void move_cars(busca_road *r, const
 static inline __attribute__((always_inline)) void parallel_body(busca_road *r, int small,
                                                                 int limited, int tight,
                                                                 int paper) {
-  const busca_rules k = paper ? paper_rules(busca_rules_of(r)) : busca_rules_of(r);
+  const busca_rules k = paper ? busca_paper_rules(busca_rules_of(r)) : busca_rules_of(r);
   if (r->N == 2) busca_step_shuffle_ranked(r, r->scratch);
   else if (r->N > 2) busca_step_shuffle(r);
   phase_three_all(r, &k, small, limited, tight);
@@ -708,7 +691,7 @@ void busca_lanes_parallel(busca_road *r) {
   else if (limited) two ? parallel_small_limited_two(r) : parallel_small_limited(r);
   else {
     const busca_rules k = busca_rules_of(r);
-    if (paper_applies(&k)) two ? parallel_paper_two(r) : parallel_paper(r);
+    if (busca_paper_rules_apply(&k)) two ? parallel_paper_two(r) : parallel_paper(r);
     else two ? parallel_small_two(r) : parallel_small(r);
   }
   for (int32_t l = 0; l < r->N; ++l) {

@@ -26,23 +26,6 @@ typedef struct ring_arrays {
   int32_t *restrict cell, *restrict speed, *restrict occ;
 } ring_arrays;
 
-/* MODEL.md's vmax = 5, a_dec = 2 as constants: fewer live registers. */
-static inline busca_rules paper_rules(busca_rules k) {
-  k.vmax = 5;
-  k.a_dec = 2;
-  k.K = 2;
-  k.S_const = 6;
-  k.look = 10;
-  k.p_none = 11;
-  k.mask0 = ~(uint64_t)0;
-  k.mask1 = 0xffff;
-  return k;
-}
-
-static inline int paper_applies(const busca_rules *k) {
-  return k->vmax == 5 && k->a_dec == 2 && k->look == 10;
-}
-
 /* The specialised loops, one of each per update: name, kinds, limited,
  * MODEL.md's constants (in the order of variant_of's answers). */
 #define RING_VARIANTS(X)                 \
@@ -58,7 +41,7 @@ enum { V_LIMITED, V_CARS, V_BUSES_PAPER, V_MIXED_PAPER, V_BUSES, V_MIXED };
 static int variant_of(const busca_road *r, const busca_rules *k) {
   if (k->capacity > 0 || r->def.dwell > 1) return V_LIMITED;
   if (r->n_bus == 0) return V_CARS;
-  if (paper_applies(k)) return r->n_bus == r->n ? V_BUSES_PAPER : V_MIXED_PAPER;
+  if (busca_paper_rules_apply(k)) return r->n_bus == r->n ? V_BUSES_PAPER : V_MIXED_PAPER;
   return r->n_bus == r->n ? V_BUSES : V_MIXED;
 }
 
@@ -131,7 +114,7 @@ static inline __attribute__((always_inline)) void ring_vehicle(
 static inline __attribute__((always_inline)) int32_t ring_main(
     busca_road *r, const busca_rules *rules_in, busca_rng *rng, busca_bits *bits_io,
     ring_sums *sums_io, int32_t early, int kinds, int limited, int paper) {
-  const busca_rules k = paper ? paper_rules(*rules_in) : *rules_in;
+  const busca_rules k = paper ? busca_paper_rules(*rules_in) : *rules_in;
   const ring_arrays a = {r->cell, r->speed, r->occ};
   busca_bits bits = *bits_io;
   ring_sums sums = *sums_io;
@@ -202,7 +185,7 @@ static inline __attribute__((always_inline)) void sequential_main(busca_road *r,
                                                                   const busca_rules *rules_in,
                                                                   int kinds, int limited,
                                                                   int paper) {
-  const busca_rules k = paper ? paper_rules(*rules_in) : *rules_in;
+  const busca_rules k = paper ? busca_paper_rules(*rules_in) : *rules_in;
   const int32_t n = r->n, L = k.L;
   int32_t *restrict cell = r->cell, *restrict speed = r->speed, *restrict occ = r->occ;
   int32_t *restrict dwell = r->dwell;
