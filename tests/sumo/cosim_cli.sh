@@ -109,9 +109,13 @@ PY
   cmp -s "$W/stdout.csv" "$W/g.csv" || fail "stdout table differs from -o"
   ;;
 grid_resume)
-  "$B" sumo "$D/grid.xml" -o "$W/ref.csv" 2>"$W/err" || fail "reference run: $(cat "$W/err")"
+  # 3000 steps: a realisation takes long enough (about 0.1-0.3 s) that the SIGINT below,
+  # sent once three rows are in, lands before the eighth ends even on a busy machine
+  # (with the grid's 80 steps all eight took 0.3 s and the run could end first)
+  long="--steps 3000"
+  "$B" sumo "$D/grid.xml" $long -o "$W/ref.csv" 2>"$W/err" || fail "reference run: $(cat "$W/err")"
   # SIGINT once three rows are in: stops after the realisation in progress, exit 130
-  "$B" sumo "$D/grid.xml" -o "$W/i.csv" 2>"$W/err" &
+  "$B" sumo "$D/grid.xml" $long -o "$W/i.csv" 2>"$W/err" &
   pid=$!
   n=0
   while [ "$(cat "$W/i.csv.partial" 2>/dev/null | wc -l)" -lt 4 ] && [ $n -lt 1200 ]; do
@@ -128,7 +132,7 @@ grid_resume)
   [ "$rows" -ge 3 ] && [ "$rows" -lt 8 ] || fail "interrupted run kept $rows rows"
   # a cut-off last line, as a hard kill mid-write leaves, is dropped on resume
   printf 'sumo,Krauss,1.65,3,1,15' >>"$W/i.csv.partial"
-  "$B" sumo "$D/grid.xml" -o "$W/i.csv" 2>"$W/err" || fail "resume: $(cat "$W/err")"
+  "$B" sumo "$D/grid.xml" $long -o "$W/i.csv" 2>"$W/err" || fail "resume: $(cat "$W/err")"
   grep -q "resuming .*i.csv.partial after $rows of 8" "$W/err" || fail "resume message: $(cat "$W/err")"
   cmp -s "$W/i.csv" "$W/ref.csv" || fail "resumed table differs from an uninterrupted run"
   [ ! -e "$W/i.csv.partial" ] || fail "resume left its .partial"
