@@ -27,9 +27,11 @@
 #   DIR/sumo/sumo-alpha-star-fine-M.csv  sh scenarios/sumo-alpha-star-fine.sh DIR (alpha*(rho), rho =
 #                                        0.2 ... 0.6, the fine pass; rows 6-9 use it instead of
 #                                        sumo-alpha-star-M.csv when it is there)
-#   DIR/sumo/sumo-alpha-star-fine40-M-0.4.csv   busca sweep scenarios/sumo-alpha-star-fine-M-0.4.xml
-#                                        --trials 40 (rho = 0.4 only; row 6 uses it when it is there;
-#                                        its trials 0-3 are the fine pass's rows byte for byte)
+#   DIR/sumo/sumo-alpha-star-fine40-M-R.csv     busca sweep scenarios/sumo-alpha-star-fine-M-R.xml
+#                                        --trials 40 (one density R; rows 6-9 use it for R instead
+#                                        of the fine pass's rows at R: results-stage.sh's fine_merge;
+#                                        its first trials are the fine pass's rows byte for byte);
+#                                        each value says its number of trials
 #   DIR/sumo/sumo-multilane-M.csv        busca sweep scenarios/sumo-multilane.xml --model M (two
 #                                        lanes, f_B = 0.5, reduced: L = 250; rows 19, 20)
 #   DIR/sumo/sumo-waiting-time-IDM.csv   busca sweep scenarios/sumo-waiting-time.xml --model IDM
@@ -98,9 +100,15 @@ ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; 
 # g12 FILE OUT: the rows of FILE whose alpha is on the authors' grid (1/12 decade)
 g12() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next }
   { e = 12 * log($h["alpha"]) / log(10); if ((e - int(e < 0 ? e - 0.5 : e + 0.5)) ^ 2 < 1e-8) print }' "$1" >"$2"; }
-# fine M FILE: row 6's cell of a SUMO fine pass at rho = 0.4 (midpoint; authors' rule on its 1/12 points)
+# tlist PRE: "N trials at PRE a, b; M trials at PRE c" from cross lines on stdin: the
+# number of trials of each group (the SUMO alpha* rows mix 40-trial densities and the
+# fine pass's 3-4 trials)
+tlist() { awk -F'\t' -v pre="$1" '{ if (!($6 in g)) o[++n] = $6; g[$6] = (g[$6] == "" ? "" : g[$6] ", ") $1 }
+  END { for (i = 1; i <= n; i++) printf "%s%s trials at %s%s", (i > 1 ? "; " : ""), o[i], pre, g[o[i]] }'; }
+# fine6 FILE: row 6's cell of a SUMO alpha* file at rho = 0.4 (midpoint; authors' rule on its 1/12 points)
 fine6() { g12 "$1" "$T/g.csv"
-  echo "midpoint: $(cross "$1" -- -x alpha -y speed --where density_requested=0.4 | alist ""); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(ntr "$1") trials; fine pass)"; }
+  cross "$1" -- -x alpha -y speed --where density_requested=0.4 >"$T/f6"
+  echo "midpoint: $(alist "" <"$T/f6"); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(awk -F'\t' '{ print $6; exit }' "$T/f6") trials$(awk -F'\t' '$6 < 40 { f = 1 } END { if (f) printf "; fine pass" }' "$T/f6"))"; }
 # xtab NAME KEY: the crossover table of the alpha grid NAME (fig-alpha-critical: KEY =
 # bus_fraction; fig-dwell-critical: KEY = dwell), i.e. busca analyze crossover -x alpha
 # -y speed --by KEY --by density_requested (midpoint rule), from the rows DIR/NAME.csv if
@@ -134,8 +142,10 @@ MLA=$(f fig-multilane-authors.csv); [ -n "$MLA" ] || MLA=$(f fig-multilane-bus-a
 WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
-# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model
-FK=$(f sumo/sumo-alpha-star-fine-Krauss.csv); FI=$(f sumo/sumo-alpha-star-fine-IDM.csv)
+# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model, with the
+# densities that have a 40-trial file taken from it (fine_merge, results-stage.sh)
+fine_merge "$D" Krauss "$T/fine-Krauss.csv"; fine_merge "$D" IDM "$T/fine-IDM.csv"
+FK=$([ -f "$T/fine-Krauss.csv" ] && echo "$T/fine-Krauss.csv" || true); FI=$([ -f "$T/fine-IDM.csv" ] && echo "$T/fine-IDM.csv" || true)
 MK=$(f sumo/sumo-multilane-Krauss.csv); MI=$(f sumo/sumo-multilane-IDM.csv)
 WI=$(f sumo/sumo-waiting-time-IDM.csv)
 CK=$(f sumo/sumo-capacity-Krauss.csv); CI=$(f sumo/sumo-capacity-IDM.csv)
@@ -230,10 +240,6 @@ sk=$na; si=$na
 [ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SI") trials)"
 [ -n "$FK" ] && sk=$(fine6 "$FK")
 [ -n "$FI" ] && si=$(fine6 "$FI")
-# rho = 0.4 again with 40 trials (the fine pass's alpha points): where present, row 6 uses it
-FK40=$(f sumo/sumo-alpha-star-fine40-Krauss-0.4.csv); FI40=$(f sumo/sumo-alpha-star-fine40-IDM-0.4.csv)
-[ -n "$FK40" ] && sk=$(fine6 "$FK40")
-[ -n "$FI40" ] && si=$(fine6 "$FI40")
 sn=$na
 [ -n "$SN" ] && sn="midpoint: $(cross "$SN" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SN") trials; d = 2)"
 row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (at ρ = 0.4, 0.6 decade (Krauss) and 0.9 (IDM) below the CA: about 0.6 decade from its slower platoon, 0.3 from faster free traffic, measured with Krauss σ = 0; COMPARISON.md). SUMO-native: no platoon; its drop is an overload collapse (queues outgrow boarding; COMPARISON.md)" "$sn"
@@ -247,8 +253,7 @@ if [ -n "$SVA" ]; then
     eval "F=\$F$m"
     [ -n "$F" ] || continue
     cross "$F" -- -x alpha -y speed --by density_requested >"$T/f7"
-    c=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s%s (change %.3f)", (n++ ? "; " : ""), $1, $5, ($5 == "found" ? sprintf(" at 10^%.3f", log($2) / log(10)) : ""), $7 }' "$T/f7")
-    [ -n "$c" ] && c="$c ($(ntr "$F") trials; fine pass)"
+    c=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s%s (change %.3f; %d trials)", (n++ ? "; " : ""), $1, $5, ($5 == "found" ? sprintf(" at 10^%.3f", log($2) / log(10)) : ""), $7, $6 }' "$T/f7")
     if [ $m = K ]; then s7=${c:-$na}; else i7=${c:-$na}; fi
   done
   row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$s7" "$i7" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "CA differs" : "CA agrees" }' "$T/c")$(echo "$s7$i7" | grep -q found && echo "; SUMO differs: a drop at ρ = 0.6 (its platoon, 0.21, is far slower than its free traffic there; the CA's is not; COMPARISON.md)")"
@@ -266,7 +271,7 @@ if [ -n "$ASA" ]; then
     cross "$F" -- -x alpha -y speed --by density_requested >"$T/f8"
     g12 "$F" "$T/g.csv"
     cross "$T/g.csv" -- -x alpha -y speed --by density_requested --rule authors >"$T/a8"
-    c="midpoint, fine pass: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($(ntr "$F") trials); $(vmono increasing "α* in ρ:" <"$T/f8")"
+    c="midpoint: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($(tlist "ρ = " <"$T/f8")); $(vmono increasing "α* in ρ:" <"$T/f8")"
     if [ $m = K ]; then sk=$c; else si=$c; fi
   done
   row 8 "fig:lambda_crossovers (b)" "α* increases monotonically with ρ (f_B = 1)" "monotonic" "midpoint, authors' grid and window: $(alist "ρ=" <"$T/c8")" "$sk" "$si" "CA $(vmono increasing "α* in ρ:" <"$T/c8")"
@@ -293,6 +298,7 @@ if [ -n "$ASA" ]; then
     ff=$("$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y 2>/dev/null | awk -F, -v rr="$rr" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
       { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities, ρ = %s)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"], rr }' || true)
     [ -n "$ff" ] || ff="fewer than 3 crossovers found"
+    ff="$ff; $(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "%s\t\t\t\t\t%s\n", $1, $h["trials"] }' "$T/sf$m.csv" | tlist "ρ = ")"
     if [ $m = K ]; then fk=$ff; else fi2=$ff; fi
     # SUMO's slope against the CA's over the same densities (log10 slopes)
     if [ -n "$FK$FI" ]; then

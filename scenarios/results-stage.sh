@@ -1,5 +1,5 @@
-# Sourced by claims.sh and figures.sh (not run on its own).
-# stage_results SRC DST: makes DST a flat directory of result CSVs, the layout the two
+# Sourced by claims.sh, figures.sh and sumo-figures.sh (not run on its own).
+# stage_results SRC DST: makes DST a flat directory of result CSVs, the layout the
 # scripts read (DST/NAME.csv for the CA, DST/sumo/NAME.csv, DST/platoon/NAME.csv), from
 # either a run directory of that layout (run-figures.sh's) or the repo's
 # scenarios/results/ (ca/NAME.csv.gz, sumo/NAME.csv.gz, sumo/platoon/NAME.csv.gz).
@@ -22,4 +22,32 @@ stage_results() {
     done
   done
   echo "$_dst"
+}
+
+# fine_merge D M OUT: alpha*(rho) rows of SUMO model M for CLAIMS.md rows 6-9 and
+# sumo-figures.sh: for each density, the rows of the 40-trial file
+# D/sumo/sumo-alpha-star-fine40-M-R.csv (busca sweep scenarios/sumo-alpha-star-fine-M-R.xml
+# --trials 40) when there is one, else that density's rows of the fine pass
+# D/sumo/sumo-alpha-star-fine-M.csv; columns by name, in the fine pass's order (without
+# one, the first 40-trial file's in name order), in increasing density. Writes OUT
+# (removes it when neither exists).
+fine_merge() {
+  _d=$1; _m=$2; _out=$3
+  set --
+  for _p in "$_d/sumo/sumo-alpha-star-fine-$_m.csv" "$_d/sumo/sumo-alpha-star-fine40-$_m-"*.csv; do
+    if [ -f "$_p" ]; then set -- "$@" "$_p"; fi
+  done
+  [ $# -gt 0 ] || { rm -f "$_out"; return 0; }
+  awk -F, -v OFS=, -v fine="$_d/sumo/sumo-alpha-star-fine-$_m.csv" '
+    FNR == 1 { nf++; for (i = 1; i <= NF; i++) h[nf, $i] = i
+      if (nf == 1) { nh = NF; for (i = 1; i <= NF; i++) H[i] = $i; print }
+      is40[nf] = (FILENAME != fine); next }
+    { r = $h[nf, "density_requested"] + 0
+      if (is40[nf]) has40[r] = 1
+      line = ""; for (i = 1; i <= nh; i++) line = line (i > 1 ? "," : "") ((nf, H[i]) in h ? $h[nf, H[i]] : "")
+      n++; L[n] = line; R[n] = r; F[n] = is40[nf] }
+    END { for (i = 1; i <= n; i++) if (!(R[i] in seen)) { seen[R[i]] = 1; U[++nu] = R[i] }
+      for (i = 2; i <= nu; i++) for (j = i; j > 1 && U[j] < U[j - 1]; j--) { t = U[j]; U[j] = U[j - 1]; U[j - 1] = t }
+      for (k = 1; k <= nu; k++) for (i = 1; i <= n; i++)
+        if (R[i] == U[k] && (F[i] || !(R[i] in has40))) print L[i] }' "$@" >"$_out"
 }

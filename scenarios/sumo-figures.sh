@@ -2,7 +2,8 @@
 # Draws the SUMO figures of scenarios/COMPARISON.md (issue 7 point 3) from the result CSVs:
 #   FIGDIR/alpha-star-vs-rho-sumo.svg   alpha*(rho) at f_B = 1, one lane, L = 500, the
 #       authors' window 1000 + 3000: the CA (fig-alpha-star-authors.csv, 50 trials) and
-#       SUMO Krauss and IDM (sumo/sumo-alpha-star-fine-M.csv, sumo-alpha-star-fine.sh);
+#       SUMO Krauss and IDM (sumo/sumo-alpha-star-fine-M.csv, sumo-alpha-star-fine.sh; a density
+#       with sumo/sumo-alpha-star-fine40-M-R.csv, 40 trials, from that file);
 #       midpoint rule, solid: alpha*, dashed: its 95 % bootstrap interval
 #   FIGDIR/multilane-sumo.svg          flow vs rho on two lanes, f_B = 0.5 (sumo-multilane.xml):
 #       the CA on the same reduced grid (sumo/sumo-multilane-CA.csv), Krauss, IDM
@@ -28,8 +29,15 @@ f() { [ -f "$D/$1" ] && echo "$D/$1" || true; }
 skip() { echo "sumo-figures.sh: $1 missing, skipped" >&2; }
 
 # alpha*(rho): one CSV of (family, bound, density_requested, alpha) rows
+# SUMO: the fine pass, with each density that has a 40-trial file taken from that
+# (fine_merge, results-stage.sh)
 ASA=$(f fig-alpha-star-authors.csv); FK=$(f sumo/sumo-alpha-star-fine-Krauss.csv); FI=$(f sumo/sumo-alpha-star-fine-IDM.csv)
+if command -v fine_merge >/dev/null 2>&1; then
+  fine_merge "$D" Krauss "$T/fine-Krauss.csv"; fine_merge "$D" IDM "$T/fine-IDM.csv"
+  FK=$([ -f "$T/fine-Krauss.csv" ] && echo "$T/fine-Krauss.csv" || true); FI=$([ -f "$T/fine-IDM.csv" ] && echo "$T/fine-IDM.csv" || true)
+fi
 if [ -n "$ASA$FK$FI" ]; then
+  trials=""
   echo "family,bound,density_requested,alpha" >"$T/as.csv"
   for p in "CA:$ASA" "SUMO Krauss:$FK" "SUMO IDM:$FI"; do
     fam=${p%%:*}; F=${p#*:}
@@ -38,10 +46,16 @@ if [ -n "$ASA$FK$FI" ]; then
     awk -F, -v fam="$fam" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
       $h["status"] == "found" && $h["density_requested"] >= 0.15 && $h["density_requested"] <= 0.65 {
         printf "%s,α*,%s,%s\n%s,95 %% lower,%s,%s\n%s,95 %% upper,%s,%s\n", fam, $1, $h["x_star"], fam, $1, $h["x_star_lo"], fam, $1, $h["x_star_hi"] }' "$T/x.csv" >>"$T/as.csv"
+    # the trials of the family, for the title: "Krauss 4, 40 at ρ = 0.4"
+    tr=$(awk -F, -v fam="${fam#SUMO }" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+      $h["density_requested"] >= 0.15 && $h["density_requested"] <= 0.65 { t = $h["trials"]; if (!(t in c)) o[++n] = t; c[t]++; g[t] = (c[t] > 1 ? g[t] ", " : "") $1 }
+      END { m = 1; for (i = 2; i <= n; i++) if (c[o[i]] > c[o[m]]) m = i
+        printf "%s %s", fam, o[m]; for (i = 1; i <= n; i++) if (i != m) printf ", %s at ρ = %s", o[i], g[o[i]] }' "$T/x.csv")
+    trials="${trials:+$trials; }$tr"
   done
   "$B" plot "$T/as.csv" -x density_requested -y alpha --by family --by bound --raw --logy \
     --dashed "bound=95 % lower" --dashed "bound=95 % upper" --name family= --name bound= --label "bound=α*=" \
-    --ylabel "α* (midpoint rule)" --title "α*(ρ), f_B = 1, one lane, L = 500, 1000 + 3000 steps" \
+    --ylabel "α* (midpoint rule)" --title "α*(ρ), f_B = 1, one lane, L = 500, 1000 + 3000 steps (trials: $trials)" \
     -o "$G/alpha-star-vs-rho-sumo.${EXT:-svg}"
 else skip "fig-alpha-star-authors.csv and sumo/sumo-alpha-star-fine-*.csv"; fi
 
