@@ -18,8 +18,10 @@
 #                                        fig-alpha-critical[-authors], fig-dwell-critical[-authors]):
 #                                        busca analyze crossover DIR/NAME.csv -x alpha -y speed
 #                                        --by bus_fraction (or dwell) --by density_requested
-#   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing
-#                                        (REPRODUCTION.md gives the sed lines of both)
+#   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing (23 of the
+#                                        49 densities; rows 21 and 25 say how many they had;
+#                                        REPRODUCTION.md gives its sed line)
+#   DIR/fig-waiting-time-authors.csv     the authors window of fig-waiting-time.xml: rows 21b-25b
 #   DIR/full-bus.csv                     sh scenarios/run-figures.sh DIR paper scenarios/full-bus.xml
 #   DIR/sumo/sumo-alpha-star-M.csv       busca sumo scenarios/sumo-alpha-star.xml --car-following M
 #   DIR/sumo/sumo-capacity-M.csv         busca sumo scenarios/sumo-capacity.xml --car-following M
@@ -139,7 +141,7 @@ DW=$(f fig-dwell.csv); DWA=$(f fig-dwell-authors.csv)
 DWC=$(xtab fig-dwell-critical dwell); [ -n "$DWC" ] || DWC=$(xtab fig-dwell-critical-t10 dwell); DWCA=$(xtab fig-dwell-critical-authors dwell)
 ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus-t10.csv)
 MLA=$(f fig-multilane-authors.csv); [ -n "$MLA" ] || MLA=$(f fig-multilane-bus-authors.csv)
-WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
+WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv); WTA=$(f fig-waiting-time-authors.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
 # alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model, with the
@@ -431,9 +433,14 @@ for F in "$ML" "$MLA"; do
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$mk19${MK:+; $mk20}" "$mi19${MI:+; $mi20}" "—"
 
-# 21-26. periodic stops
-if [ -n "$WT" ]; then
+# 21-26. periodic stops: Table 1's window (with the SUMO cells), then the authors window
+# (rows 21b-25b, when DIR/fig-waiting-time-authors.csv is there)
+for WF in "$WT" "$WTA"; do
+  [ -n "$WF" ] || continue
+  case $WF in *-authors.csv) w=" (authors window)"; first=""; b=b ;; *) w=""; first=1; b="" ;; esac
+  WT=$WF
   n=$(col "$WT" trials | head -1)
+  nd=$(col "$WT" density_requested | sort -u | grep -c .)
   # 21: larger d faster below 0.12
   w21() { "$B" plot "$1" -x density_requested -y speed --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 < 0.12 { v[$2, $1] = $3; r[$2] = 1; d[$1] = 1 }
     END { ok = 1; nd = 0; for (k in d) D[++nd] = k + 0
@@ -453,22 +460,26 @@ if [ -n "$WT" ]; then
     c22="ρ* for ρ ≤ 0.26: $(rlist "d=" <"$T/k") (L = 512; $nk trials)"
     c23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$1" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, 'NR > 1 && ($1 == 1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials; censored)"
     c24="$("$B" plot "$1" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials)"; }
-  if [ -n "$WK" ]; then wcells "$WK"; k21=$c21; k22=$c22; k23=$c23; k24=$c24; fi
-  if [ -n "$WI" ]; then wcells "$WI"; i21=$c21; i22=$c22; i23=$c23; i24=$c24; fi
-  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
+  if [ -n "$WK" ] && [ -n "$first" ]; then wcells "$WK"; k21=$c21; k22=$c22; k23=$c23; k24=$c24; fi
+  if [ -n "$WI" ] && [ -n "$first" ]; then wcells "$WI"; i21=$c21; i22=$c22; i23=$c23; i24=$c24; fi
+  row "21$b" fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12$w" "qualitative" "$t ($n trials; $nd densities)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
   cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 --xmax 0.2 >"$T/c"
-  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
+  row "22$b" fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256$w" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { printf "%sf_B = %s, d = %s: %.1f", (n++ ? "; " : ""), $1, $2, $4 }')
-  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
+  row "23$b" fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ$w" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }')
-  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)"
+  row "24$b" fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step$w" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 { k = $1 SUBSEP $3; if (!(k in mn) || $4 < mn[k]) mn[k] = $4; if ($4 > mx[k]) mx[k] = $4; f[$1] = 1; r[$3] = 1 }
     END { for (b in f) { last = ""; for (x in r) { k = b SUBSEP x; if ((k in mn) && mn[k] > 0 && mx[k] / mn[k] > 1.5 && (last == "" || x + 0 > last + 0)) last = x }
           printf "%sf_B = %s: %s", (n++ ? "; " : ""), b, (last == "" ? "none" : last) } }')
-  row 25 fig:waiting_time "the stop spacing d matters for ρ < 0.2 (f_B ≥ 0.25) and ρ < 0.32 (f_B = 0.03)" "0.2; 0.32" "largest ρ where the mean waits over d differ by more than a factor 1.5: $t ($n trials)" "$na" "$na" "see REPRODUCTION.md"
-  nb=$(col "$WT" buses density_requested=0.18 bus_fraction=1 | head -1)
-  row 26 fig:waiting_time "ρ > 0.18: more than 921 buses (L = 5120, f_B = 1)" "921" "$nb buses at ρ = 0.18" "$na" "$na" "$([ "$nb" = 921 ] && echo agrees || echo differs)"
-else
+  row "25$b" fig:waiting_time "the stop spacing d matters for ρ < 0.2 (f_B ≥ 0.25) and ρ < 0.32 (f_B = 0.03)$w" "0.2; 0.32" "largest ρ where the mean waits over d differ by more than a factor 1.5: $t ($n trials; $nd densities)" "$na" "$na" "see REPRODUCTION.md"
+  if [ -n "$first" ]; then
+    nb=$(col "$WT" buses density_requested=0.18 bus_fraction=1 | head -1)
+    row 26 fig:waiting_time "ρ > 0.18: more than 921 buses (L = 5120, f_B = 1)" "921" "$nb buses at ρ = 0.18" "$na" "$na" "$([ "$nb" = 921 ] && echo agrees || echo differs)"
+  fi
+  k21=$na; k22=$na; k23=$na; k24=$na; i21=$na; i22=$na; i23=$na; i24=$na
+done
+if [ -z "$WT$WTA" ]; then
   row 21 "fig:fd_stations, fig:waiting_time" "periodic stops (six claims)" "see REPRODUCTION.md" "$nr" "$na" "$na" "—"
 fi
 cat <<'EOF'

@@ -106,21 +106,29 @@ if [ -f "$cap" ]; then
   "$B" plot "$cap" -x capacity -y t_cap --by alpha --by density_requested \
     --title "fig:time_to_fill, f_{B} = 1, L = 500 ($(ntr "$cap") trials)" -o "$G/full-time-to-fill.svg"
 else skip "$cap"; fi
-wt=$D/fig-waiting-time.csv
-[ -f "$wt" ] || wt=$D/fig-waiting-time-reduced.csv
-bl=$D/fig-periodic-baseline.csv
-[ -f "$bl" ] || bl=$D/fig-periodic-baseline-reduced.csv
-if [ -f "$wt" ] && [ -f "$bl" ]; then
-  for fb in 1 0.03; do
-    "$B" plot "$wt" "$bl" -x density_requested -y speed --where bus_fraction=$fb --where bus_fraction=0 \
-      --by bus_fraction --by stop_spacing --dashed bus_fraction=0 --label bus_fraction=0="NaSch (no buses)" \
-      --label bus_fraction=$fb= \
-      --title "fig:fd_stations, f_{B} = $fb, L = 5120, A = 2 ($(ntr "$wt") trials)" -o "$G/full-fd-stations-fB$fb.svg" ||
-      echo "figures.sh: no rows for f_B = $fb in $wt, skipped" >&2
-  done
-  for fb in 1 0.5 0.25 0.03; do
-    "$B" plot "$wt" -x density_requested -y wait_mean_min --where bus_fraction=$fb --by stop_spacing --logy \
-      --title "fig:waiting_time, f_{B} = $fb, L = 5120, A = 2 ($(ntr "$wt") trials)" -o "$G/full-waiting-time-fB$fb.svg" ||
-      echo "figures.sh: no rows for f_B = $fb in $wt, skipped" >&2
-  done
-else skip "$wt or $bl"; fi
+# the periodic stops: Table 1's window (fig-waiting-time.csv, else the 23-density
+# fig-waiting-time-reduced.csv), then the authors window (fig-waiting-time-authors.csv,
+# with fig-periodic-baseline-authors.csv, else the Table 1 baseline)
+for w in "" -authors; do
+  wt=$D/fig-waiting-time$w.csv
+  [ -f "$wt" ] || [ -n "$w" ] || wt=$D/fig-waiting-time-reduced.csv
+  bl=$D/fig-periodic-baseline$w.csv
+  [ -f "$bl" ] || bl=$D/fig-periodic-baseline.csv
+  [ -f "$bl" ] || bl=$D/fig-periodic-baseline-reduced.csv
+  case $w in "") win="" ;; *) win=", 1000 + 3000 steps" ;; esac
+  if [ -f "$wt" ] && [ -f "$bl" ]; then
+    nd=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "density_requested") c = i; next } !($c in s) { s[$c] = 1; n++ } END { print n }' "$wt")
+    for fb in 1 0.03; do
+      "$B" plot "$wt" "$bl" -x density_requested -y speed --where bus_fraction=$fb --where bus_fraction=0 \
+        --by bus_fraction --by stop_spacing --dashed bus_fraction=0 --label bus_fraction=0="NaSch (no buses)" \
+        --label bus_fraction=$fb= \
+        --title "fig:fd_stations, f_{B} = $fb, L = 5120, A = 2$win ($(ntr "$wt") trials, $nd densities)" -o "$G/full-fd-stations-fB$fb$w.svg" ||
+        echo "figures.sh: no rows for f_B = $fb in $wt, skipped" >&2
+    done
+    for fb in 1 0.5 0.25 0.03; do
+      "$B" plot "$wt" -x density_requested -y wait_mean_min --where bus_fraction=$fb --by stop_spacing --logy \
+        --title "fig:waiting_time, f_{B} = $fb, L = 5120, A = 2$win ($(ntr "$wt") trials, $nd densities)" -o "$G/full-waiting-time-fB$fb$w.svg" ||
+        echo "figures.sh: no rows for f_B = $fb in $wt, skipped" >&2
+    done
+  else skip "$wt or $bl"; fi
+done
