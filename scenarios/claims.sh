@@ -29,11 +29,11 @@
 #   DIR/sumo/sumo-alpha-star-fine-M.csv  sh scenarios/sumo-alpha-star-fine.sh DIR (alpha*(rho), rho =
 #                                        0.2 ... 0.6, the fine pass; rows 6-9 use it instead of
 #                                        sumo-alpha-star-M.csv when it is there)
-#   DIR/sumo/sumo-alpha-star-fine40-M-R.csv     busca sweep scenarios/sumo-alpha-star-fine-M-R.xml
-#                                        --trials 40 (one density R; rows 6-9 use it for R instead
-#                                        of the fine pass's rows at R: results-stage.sh's fine_merge;
-#                                        its first trials are the fine pass's rows byte for byte);
-#                                        each value says its number of trials
+#   DIR/sumo/sumo-alpha-star-fineN-M-R.csv      busca sweep scenarios/sumo-alpha-star-fine-M-R.xml
+#                                        --trials N (N = 40 or 24; one density R; rows 6-9 use, per
+#                                        density, the file with the most trials there, results-stage.sh's
+#                                        fine_merge; its first trials are the fine pass's rows byte
+#                                        for byte); each value says its number of trials
 #   DIR/sumo/sumo-multilane-M.csv        busca sweep scenarios/sumo-multilane.xml --model M (two
 #                                        lanes, f_B = 0.5, reduced: L = 250; rows 19, 20)
 #   DIR/sumo/sumo-waiting-time-IDM.csv   busca sweep scenarios/sumo-waiting-time.xml --model IDM
@@ -110,7 +110,7 @@ tlist() { awk -F'\t' -v pre="$1" '{ if (!($6 in g)) o[++n] = $6; g[$6] = (g[$6] 
 # fine6 FILE: row 6's cell of a SUMO alpha* file at rho = 0.4 (midpoint; authors' rule on its 1/12 points)
 fine6() { g12 "$1" "$T/g.csv"
   cross "$1" -- -x alpha -y speed --where density_requested=0.4 >"$T/f6"
-  echo "midpoint: $(alist "" <"$T/f6"); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(awk -F'\t' '{ print $6; exit }' "$T/f6") trials$(awk -F'\t' '$6 < 40 { f = 1 } END { if (f) printf "; fine pass" }' "$T/f6"))"; }
+  echo "midpoint: $(alist "" <"$T/f6"); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(awk -F'\t' '{ print $6; exit }' "$T/f6") trials$(awk -F'\t' '$6 < 10 { f = 1 } END { if (f) printf "; fine pass" }' "$T/f6"))"; }
 # xtab NAME KEY: the crossover table of the alpha grid NAME (fig-alpha-critical: KEY =
 # bus_fraction; fig-dwell-critical: KEY = dwell), i.e. busca analyze crossover -x alpha
 # -y speed --by KEY --by density_requested (midpoint rule), from the rows DIR/NAME.csv if
@@ -144,8 +144,9 @@ MLA=$(f fig-multilane-authors.csv); [ -n "$MLA" ] || MLA=$(f fig-multilane-bus-a
 WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv); WTA=$(f fig-waiting-time-authors.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
-# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model, with the
-# densities that have a 40-trial file taken from it (fine_merge, results-stage.sh)
+# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model, each
+# density from the file with the most trials there (fine pass, fine24, fine40: fine_merge,
+# results-stage.sh)
 fine_merge "$D" Krauss "$T/fine-Krauss.csv"; fine_merge "$D" IDM "$T/fine-IDM.csv"
 FK=$([ -f "$T/fine-Krauss.csv" ] && echo "$T/fine-Krauss.csv" || true); FI=$([ -f "$T/fine-IDM.csv" ] && echo "$T/fine-IDM.csv" || true)
 MK=$(f sumo/sumo-multilane-Krauss.csv); MI=$(f sumo/sumo-multilane-IDM.csv)

@@ -25,29 +25,30 @@ stage_results() {
 }
 
 # fine_merge D M OUT: alpha*(rho) rows of SUMO model M for CLAIMS.md rows 6-9 and
-# sumo-figures.sh: for each density, the rows of the 40-trial file
-# D/sumo/sumo-alpha-star-fine40-M-R.csv (busca sweep scenarios/sumo-alpha-star-fine-M-R.xml
-# --trials 40) when there is one, else that density's rows of the fine pass
-# D/sumo/sumo-alpha-star-fine-M.csv; columns by name, in the fine pass's order (without
-# one, the first 40-trial file's in name order), in increasing density. Writes OUT
-# (removes it when neither exists).
+# sumo-figures.sh, from the fine pass D/sumo/sumo-alpha-star-fine-M.csv and the reruns with
+# more trials D/sumo/sumo-alpha-star-fineN-M-R.csv (busca sweep
+# scenarios/sumo-alpha-star-fine-M-R.xml --trials N; N = 40 or 24, one density R each): for
+# each density, the rows of the file that has the most rows there (the most trials: the
+# alpha points are the same). Columns by name, in the fine pass's order (without one, the
+# first rerun's in name order); increasing density. Writes OUT (removes it when there is
+# no file).
 fine_merge() {
   _d=$1; _m=$2; _out=$3
   set --
-  for _p in "$_d/sumo/sumo-alpha-star-fine-$_m.csv" "$_d/sumo/sumo-alpha-star-fine40-$_m-"*.csv; do
+  for _p in "$_d/sumo/sumo-alpha-star-fine-$_m.csv" "$_d/sumo/sumo-alpha-star-fine"[0-9]*"-$_m-"*.csv; do
     if [ -f "$_p" ]; then set -- "$@" "$_p"; fi
   done
   [ $# -gt 0 ] || { rm -f "$_out"; return 0; }
-  awk -F, -v OFS=, -v fine="$_d/sumo/sumo-alpha-star-fine-$_m.csv" '
+  awk -F, '
     FNR == 1 { nf++; for (i = 1; i <= NF; i++) h[nf, $i] = i
       if (nf == 1) { nh = NF; for (i = 1; i <= NF; i++) H[i] = $i; print }
-      is40[nf] = (FILENAME != fine); next }
+      next }
     { r = $h[nf, "density_requested"] + 0
-      if (is40[nf]) has40[r] = 1
       line = ""; for (i = 1; i <= nh; i++) line = line (i > 1 ? "," : "") ((nf, H[i]) in h ? $h[nf, H[i]] : "")
-      n++; L[n] = line; R[n] = r; F[n] = is40[nf] }
+      n++; L[n] = line; R[n] = r; F[n] = nf; c[nf, r]++
+      if (c[nf, r] > best[r]) { best[r] = c[nf, r]; bf[r] = nf } }
     END { for (i = 1; i <= n; i++) if (!(R[i] in seen)) { seen[R[i]] = 1; U[++nu] = R[i] }
       for (i = 2; i <= nu; i++) for (j = i; j > 1 && U[j] < U[j - 1]; j--) { t = U[j]; U[j] = U[j - 1]; U[j - 1] = t }
       for (k = 1; k <= nu; k++) for (i = 1; i <= n; i++)
-        if (R[i] == U[k] && (F[i] || !(R[i] in has40))) print L[i] }' "$@" >"$_out"
+        if (R[i] == U[k] && F[i] == bf[R[i]]) print L[i] }' "$@" >"$_out"
 }

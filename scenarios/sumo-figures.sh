@@ -3,7 +3,7 @@
 #   FIGDIR/alpha-star-vs-rho-sumo.svg   alpha*(rho) at f_B = 1, one lane, L = 500, the
 #       authors' window 1000 + 3000: the CA (fig-alpha-star-authors.csv, 50 trials) and
 #       SUMO Krauss and IDM (sumo/sumo-alpha-star-fine-M.csv, sumo-alpha-star-fine.sh; a density
-#       with sumo/sumo-alpha-star-fine40-M-R.csv, 40 trials, from that file);
+#       with a rerun sumo/sumo-alpha-star-fineN-M-R.csv, N = 24 or 40 trials, from that file);
 #       midpoint rule, solid: alpha*, dashed: its 95 % bootstrap interval
 #   FIGDIR/multilane-sumo.svg          flow vs rho on two lanes, f_B = 0.5 (sumo-multilane.xml):
 #       the CA on the same reduced grid (sumo/sumo-multilane-CA.csv), Krauss, IDM
@@ -29,8 +29,8 @@ f() { [ -f "$D/$1" ] && echo "$D/$1" || true; }
 skip() { echo "sumo-figures.sh: $1 missing, skipped" >&2; }
 
 # alpha*(rho): one CSV of (family, bound, density_requested, alpha) rows
-# SUMO: the fine pass, with each density that has a 40-trial file taken from that
-# (fine_merge, results-stage.sh)
+# SUMO: the fine pass, each density from the file with the most trials there (fine_merge,
+# results-stage.sh)
 ASA=$(f fig-alpha-star-authors.csv); FK=$(f sumo/sumo-alpha-star-fine-Krauss.csv); FI=$(f sumo/sumo-alpha-star-fine-IDM.csv)
 if command -v fine_merge >/dev/null 2>&1; then
   fine_merge "$D" Krauss "$T/fine-Krauss.csv"; fine_merge "$D" IDM "$T/fine-IDM.csv"
