@@ -76,6 +76,12 @@ busca_status busca_batch_force_isa(busca_batch *batch, busca_isa isa, busca_diag
  * when the def is outside what the vector kernel covers. */
 busca_isa busca_batch_isa(const busca_batch *batch);
 
+/* Testing hook: the path the lanes kernel takes on this road (SCALAR, or
+ * AVX512 for the two-lane parallel update it covers: p_l = 1, vmax <= 7,
+ * no capacity, T_wait = 1). BUSCA_ERR_UNSUPPORTED (no change) when the CPU
+ * lacks it. Results never depend on it. */
+busca_status busca_road_force_isa(busca_road *road, busca_isa isa, busca_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

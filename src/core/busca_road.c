@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "busca_batch.h"
 #include "busca_limits.h"
 #include "busca_road_internal.h"
 
@@ -110,6 +111,13 @@ static int lanes_alloc(busca_road *r) {
   r->cand = xcalloc(cap / 64 + 2, sizeof(uint64_t), &failed);
   r->brake_cap = xcalloc((size_t)(r->def.vmax + 1) * (size_t)(r->look + 2), 1, &failed);
   if (r->brake_cap) busca_brake_caps(r);
+  /* + 2 words each: bit windows read past the last one stay inside */
+  r->vb_row = (r->L + 2 * BUSCA_O8_MIRROR + 64) / 64 * 64 + 64;
+  r->vb_occ = xcalloc((size_t)r->N * (size_t)(r->vb_row / 64) + 2, sizeof(uint64_t), &failed);
+  r->vb_side = xcalloc((size_t)(r->L + BUSCA_SIDE_PAD) / 64 + 3, sizeof(uint64_t), &failed);
+  r->vb_crev = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
+  r->vb_rev = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
+  r->vb_fwd = xcalloc(cap / 64 + 3, sizeof(uint64_t), &failed);
   r->o8_stale = r->kinds_stale = 1;
   r->lv_valid = 0;
   if (failed) {
@@ -121,6 +129,12 @@ static int lanes_alloc(busca_road *r) {
     free(r->slow_stream);
     free(r->cand);
     free(r->brake_cap);
+    free(r->vb_occ);
+    free(r->vb_side);
+    free(r->vb_crev);
+    free(r->vb_rev);
+    free(r->vb_fwd);
+    r->vb_occ = r->vb_side = r->vb_crev = r->vb_rev = r->vb_fwd = NULL;
     r->o8 = r->o8_next = r->slow_rev = r->brake_cap = NULL;
     r->cand = NULL;
     r->by_kind = NULL;
@@ -163,6 +177,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->K = def->vmax / def->a_dec;
   r->S_const = def->a_dec * r->K * (r->K + 1) / 2;
   r->look = 2 * def->vmax < r->L - 1 ? 2 * def->vmax : r->L - 1;
+  r->lanes_isa = r->lanes_isa_best = busca_lanes_isa_detect();
   if (r->N > 1 && r->L >= BUSCA_LANES_MIN_CELLS && !lanes_alloc(r)) failed = 1;
   if (failed) {
     busca_road_destroy(r);
@@ -207,6 +222,11 @@ void busca_road_destroy(busca_road *r) {
   free(r->slow_stream);
   free(r->cand);
   free(r->brake_cap);
+  free(r->vb_occ);
+  free(r->vb_side);
+  free(r->vb_crev);
+  free(r->vb_rev);
+  free(r->vb_fwd);
   free(r);
 }
 
@@ -416,6 +436,15 @@ busca_status busca_road_force_kernel(busca_road *r, busca_kernel k, busca_diag *
   if (k == BUSCA_KERNEL_LANES && !lanes_alloc(r))
     return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory for the lanes kernel");
   r->forced = k;
+  return BUSCA_OK;
+}
+
+busca_status busca_road_force_isa(busca_road *r, busca_isa isa, busca_diag *diag) {
+  if ((int)isa < 0 || (int)isa > r->lanes_isa_best || (isa != BUSCA_ISA_SCALAR && isa != BUSCA_ISA_AVX512))
+    return busca_diag_set(diag, BUSCA_ERR_UNSUPPORTED,
+                          "the lanes kernel has no %s path on this CPU (best: %s)",
+                          busca_isa_name(isa), busca_isa_name((busca_isa)r->lanes_isa_best));
+  r->lanes_isa = (int)isa;
   return BUSCA_OK;
 }
 

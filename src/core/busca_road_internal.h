@@ -71,6 +71,15 @@ struct busca_road {
   uint8_t *brake_cap;     /* [v_prev * (look + 2) + p]: the speed cap of the bus
                              rule for a passenger at distance p (look + 1: none) */
   int kinds_stale;        /* by_kind must be rebuilt */
+  /* The vector path of the lanes kernel (two lanes, busca_step_lanes_avx512.c):
+   * occupancy bitmaps of both lanes (bit M + c of a row = cell c, with M
+   * mirrored cells on each side, as in o8), the sidewalk as bits (side8's
+   * cells 0 .. L + look - 1), this step's changed cars by reverse index, and
+   * the slowdown bits by reverse and by forward index. */
+  uint64_t *vb_occ, *vb_side, *vb_crev, *vb_rev, *vb_fwd;
+  int32_t vb_row;         /* bits per bitmap row (a multiple of 64) */
+  int lanes_isa;          /* busca_isa the lanes kernel uses (SCALAR or AVX512) */
+  int lanes_isa_best;     /* what this CPU offers it */
 
   busca_rng rng;
   busca_bits slow_bits; /* random slowdown draws, Bernoulli(p_slow) */
@@ -107,6 +116,10 @@ enum { BUSCA_STALE_BATCH = 1, BUSCA_STALE_LANES = 2 };
  * (busca_batch.c) or the lanes kernel's records (busca_step_lanes.c). */
 void busca_batch_sync_member(struct busca_batch *b, int32_t member);
 void busca_lanes_sync_out(struct busca_road *r);
+
+/* The lanes kernel's best path on this CPU: BUSCA_ISA_AVX512 (with BMI2)
+ * or BUSCA_ISA_SCALAR (busca_step_lanes_avx512.c). */
+int busca_lanes_isa_detect(void);
 
 /* Fills r->brake_cap from the rules (busca_step_lanes.c). */
 void busca_brake_caps(struct busca_road *r);

@@ -162,7 +162,6 @@ void busca_road_step(busca_road *r) {
       else busca_ref_parallel(r);
       break;
   }
-  if (kernel != BUSCA_KERNEL_LANES) r->o8_stale = 1;
-  else r->occ_stale = 1;
+  if (kernel != BUSCA_KERNEL_LANES) r->o8_stale = 1; /* the lanes kernel says what it left stale */
   busca_road_end_step(r);
 }

@@ -225,4 +225,13 @@ void busca_ring_sequential(busca_road *r);
 void busca_lanes_parallel(busca_road *r);
 void busca_lanes_sequential(busca_road *r);
 
+/* The lanes kernel's vector path (busca_step_lanes_avx512.c): the parallel
+ * update of two lanes with p_l = 1, vmax <= 7, no capacity and T_wait = 1,
+ * on the road's own arrays (r->cell, r->speed, ...; occ kept exact), with
+ * the same draws in the same order as the reference. Only called when
+ * busca_lanes_isa_detect found AVX-512 and BMI2. BUSCA_ISA_AVX512_ is
+ * busca_batch.h's BUSCA_ISA_AVX512 (not included here). */
+enum { BUSCA_ISA_AVX512_ = 2 };
+void busca_lanes_two_avx512(busca_road *r);
+
 #endif

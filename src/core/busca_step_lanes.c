@@ -22,7 +22,12 @@
  * the reference draws them; then deceleration and movement, buses and cars
  * in separate loops (by_kind), into the next step's maps. Sequential
  * update: each vehicle in the shuffled order moves in the maps before the
- * next one starts. Never allocates. */
+ * next one starts. Never allocates.
+ *
+ * Two lanes with p_l = 1, vmax <= 7, no capacity and T_wait = 1 (the
+ * bench's and the paper's two-lane case) take the vector path of
+ * busca_step_lanes_avx512.c instead when the CPU has AVX-512 and BMI2
+ * (r->lanes_isa; busca_road_force_isa for the tests). */
 #include "busca_step_internal.h"
 
 enum { M = BUSCA_O8_MIRROR };
@@ -683,6 +688,11 @@ PARALLEL_VARIANT(parallel_any, 0, 1, 0, 0)
 #undef PARALLEL_VARIANT
 
 void busca_lanes_parallel(busca_road *r) {
+  if (r->lanes_isa == BUSCA_ISA_AVX512_ && r->N == 2 && r->thr_lane == UINT64_MAX &&
+      r->def.vmax <= 7 && r->def.capacity == 0 && r->def.dwell <= 1) {
+    busca_lanes_two_avx512(r);
+    return;
+  }
   prepare(r);
   busca_step_spawn_map(r, row_of(r->o8, r->o8_stride, 0));
   int limited = r->def.capacity > 0 || r->def.dwell > 1;
@@ -702,6 +712,7 @@ void busca_lanes_parallel(busca_road *r) {
   r->o8 = r->o8_next;
   r->o8_next = swap;
   r->vehicles_stale = BUSCA_STALE_LANES;
+  r->occ_stale = 1;
 }
 
 /* ---- random-sequential ------------------------------------------------------ */
@@ -787,4 +798,5 @@ void busca_lanes_sequential(busca_road *r) {
   if (r->def.vmax <= 7) sequential_small(r);
   else sequential_any(r);
   r->vehicles_stale = BUSCA_STALE_LANES;
+  r->occ_stale = 1;
 }

@@ -655,10 +655,22 @@ static void test_kernels_agree(void) {
  * must give the reference's rows step by step. Every fourth road switches
  * between the two kernels every few steps (the lanes kernel keeps its own
  * records and uses occ as scratch). */
+/* The def's road takes the lanes kernel's vector path when the CPU has it
+ * (busca_step_lanes.c's condition). */
+static int lanes_vector_covers(const busca_road_def *d) {
+  return d->lanes == 2 && d->update == BUSCA_UPDATE_PARALLEL && d->p_lane >= 1.0 &&
+         d->vmax <= 7 && d->capacity == 0 && d->dwell <= 1;
+}
+
+/* The lanes kernel against the reference on both of its paths (scalar and,
+ * when the CPU has it, AVX-512: forced through busca_road_force_isa), on
+ * 360 random roads of 2-4 lanes, every rule parameter drawn; a third of
+ * them made what the vector path covers. Some cases switch kernels (and
+ * paths) every few steps. */
 static void test_lanes_agree(void) {
   busca_rng g;
   busca_rng_seed(&g, 31337, 3);
-  int compared = 0;
+  int compared = 0, vector_runs = 0, vector_best = 0;
   for (int c = 0; c < 360; ++c) {
     busca_road_def d = random_def(&g);
     d.lanes = 2 + (int)busca_rng_below(&g, 3);
@@ -669,33 +681,60 @@ static void test_lanes_agree(void) {
     d.bus_fraction = (double[]){0.0, 1.0, 0.5, 0.25, -1.0}[busca_rng_below(&g, 5)];
     if (d.bus_fraction < 0) d.bus_fraction = busca_rng_uniform(&g);
     d.bus_fraction /= d.lanes;
-    busca_road *ref = make(d), *a = make(d);
-    CHECK(busca_road_force_kernel(ref, BUSCA_KERNEL_REFERENCE, NULL) == BUSCA_OK);
-    CHECK(busca_road_force_kernel(a, BUSCA_KERNEL_LANES, NULL) == BUSCA_OK);
-    busca_road_seed(ref, 5, (uint64_t)c);
-    busca_road_seed(a, 5, (uint64_t)c);
-    CHECK(busca_road_place_random(ref, NULL) == BUSCA_OK);
-    CHECK(busca_road_place_random(a, NULL) == BUSCA_OK);
-    int switching = c % 4 == 3, agree = 1, t;
-    busca_diag diag;
-    for (t = 0; t < 250 && agree; ++t) {
-      if (switching && t % 7 == 0)
-        CHECK(busca_road_force_kernel(a, (t / 7) % 2 ? BUSCA_KERNEL_REFERENCE : BUSCA_KERNEL_LANES,
-                                      NULL) == BUSCA_OK);
-      busca_road_step(ref);
-      busca_road_step(a);
-      agree = same_roads(ref, a) && busca_road_check(a, &diag) == BUSCA_OK;
+    if (c % 3 == 1) { /* what the vector path covers */
+      d.lanes = 2;
+      d.update = BUSCA_UPDATE_PARALLEL;
+      d.p_lane = 1.0;
+      if (d.vmax > 7) d.vmax = 1 + (int)busca_rng_below(&g, 7);
+      d.capacity = 0;
+      d.dwell = 1;
+      if (d.bus_fraction > 0.5) d.bus_fraction = 0.5;
     }
-    if (!agree) {
-      fprintf(stderr, "  case %d: the lanes kernel differs from the reference at step %d\n", c, t);
-      describe(&d);
+    for (int isa = BUSCA_ISA_SCALAR; isa <= BUSCA_ISA_AVX512; isa += BUSCA_ISA_AVX512) {
+      busca_road *ref = make(d), *a = make(d);
+      CHECK(busca_road_force_kernel(ref, BUSCA_KERNEL_REFERENCE, NULL) == BUSCA_OK);
+      CHECK(busca_road_force_kernel(a, BUSCA_KERNEL_LANES, NULL) == BUSCA_OK);
+      if (busca_road_force_isa(a, (busca_isa)isa, NULL) != BUSCA_OK) {
+        CHECK(isa != BUSCA_ISA_SCALAR);
+        busca_road_destroy(a);
+        busca_road_destroy(ref);
+        continue;
+      }
+      int vector = isa != BUSCA_ISA_SCALAR && lanes_vector_covers(&d);
+      vector_runs += vector;
+      if (vector) vector_best = 1;
+      busca_road_seed(ref, 5, (uint64_t)c);
+      busca_road_seed(a, 5, (uint64_t)c);
+      CHECK(busca_road_place_random(ref, NULL) == BUSCA_OK);
+      CHECK(busca_road_place_random(a, NULL) == BUSCA_OK);
+      int switching = c % 4 == 3, agree = 1, t;
+      busca_diag diag;
+      for (t = 0; t < 250 && agree; ++t) {
+        if (switching && t % 7 == 0)
+          CHECK(busca_road_force_kernel(a, (t / 7) % 2 ? BUSCA_KERNEL_REFERENCE : BUSCA_KERNEL_LANES,
+                                        NULL) == BUSCA_OK);
+        if (switching && isa != BUSCA_ISA_SCALAR && t % 5 == 0)
+          CHECK(busca_road_force_isa(a, (t / 5) % 2 ? BUSCA_ISA_SCALAR : (busca_isa)isa, NULL) ==
+                BUSCA_OK);
+        busca_road_step(ref);
+        busca_road_step(a);
+        agree = same_roads(ref, a) && busca_road_check(a, &diag) == BUSCA_OK;
+      }
+      if (!agree) {
+        fprintf(stderr, "  case %d (%s path): the lanes kernel differs from the reference at step %d\n",
+                c, busca_isa_name((busca_isa)isa), t);
+        describe(&d);
+      }
+      CHECK(agree);
+      compared++;
+      busca_road_destroy(a);
+      busca_road_destroy(ref);
     }
-    CHECK(agree);
-    compared++;
-    busca_road_destroy(a);
-    busca_road_destroy(ref);
   }
-  CHECK(compared == 360);
+  CHECK(compared >= 360);
+  /* a third of the cases, when the CPU has the path */
+  if (vector_best) CHECK(vector_runs >= 120);
+  fprintf(stderr, "  lanes_agree: %d runs, %d on the vector path\n", compared, vector_runs);
 }
 
 /* A random def that the batch's vector kernel covers (one lane, parallel
