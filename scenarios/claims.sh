@@ -14,6 +14,8 @@
 #                                        fig-multilane-bus-t10.csv: its f_B = 0.5 rows only
 #   DIR/fig-multilane-bus[-authors].csv  used when DIR/fig-multilane[-authors].csv is missing:
 #                                        fig-multilane.xml with f_B = 0.5 only (REPRODUCTION.md)
+#   DIR/multilane-boundary-fb.csv        busca sweep scenarios/multilane-boundary-fb.xml (row 20's
+#   DIR/multilane-boundary-sequential.csv  probes: f_B = 0.1, 0.25; the random-sequential update)
 #   DIR/NAME-crossover.csv               used when DIR/NAME.csv is missing (NAME =
 #                                        fig-alpha-critical[-authors], fig-dwell-critical[-authors]):
 #                                        busca analyze crossover DIR/NAME.csv -x alpha -y speed
@@ -131,6 +133,7 @@ DW=$(f fig-dwell.csv); DWA=$(f fig-dwell-authors.csv)
 DWC=$(xtab fig-dwell-critical dwell); [ -n "$DWC" ] || DWC=$(xtab fig-dwell-critical-t10 dwell); DWCA=$(xtab fig-dwell-critical-authors dwell)
 ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus-t10.csv)
 MLA=$(f fig-multilane-authors.csv); [ -n "$MLA" ] || MLA=$(f fig-multilane-bus-authors.csv)
+MLF=$(f multilane-boundary-fb.csv); MLS=$(f multilane-boundary-sequential.csv)
 WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
@@ -399,11 +402,28 @@ done
 [ -n "$DWC$DWCA" ] || row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α; the slope of log α* vs ρ changes" "qualitative" "$nr" "$na" "$na" "—"
 
 # 19. multi-lane jumps; 20. the three regions at alpha = 0.1
-# ml20 FILE: row 20's numbers (car speed at low rho, lane-2 flow peak, where the buses slow)
+# ml20 FILE: row 20's numbers (car speed at low rho, lane-2 flow peak, where the buses slow),
+# then (ml20x) where the platoons dissolve and where alpha = 0.1 joins alpha = 10^-2
+# (REPRODUCTION.md, two lanes): the midpoint of the drop of the bus-headway CV (rho >= 0.3),
+# and, for rho >= 0.5, where the mean bus speeds of alpha = 0.1 and 10^-2 become equal and
+# from where their flows stay within 1 % (joins.awk: paired bootstrap over trials)
 ml20() { r=$("$B" plot "$1" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
   l2=$(argmax "$1" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
   bs=$("$B" plot "$1" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
-  echo "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs"; }
+  echo "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs$(ml20x "$1")"; }
+JOINS="$(dirname "$0")/joins.awk"
+ml20x() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["density_requested"] >= 0.3' "$1" >"$T/ml.csv"
+  xm=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } $h["density_requested"] + 0 > m { m = $h["density_requested"] + 0 } END { print m }' "$1")
+  cv=$(cross "$T/ml.csv" -- -x density_requested -y headway_cv --where bus_fraction=0.5 --where alpha=0.1 | awk -F'\t' '$5 == "found" { printf "%.3f [%.3f, %.3f]", $2, $3, $4 } $5 != "found" { printf "none (%s)", $5 }')
+  eq=$(awk -F, -v x=density_requested -v y=speed_bus -v col=alpha -v a=0.01 -v b=0.1 -v xmin=0.5 -v where=bus_fraction=0.5 -f "$JOINS" "$1" | awk -F, -v m="$xm" 'NR == 2 { if ($7 == "") print "none up to " m; else printf "%.3f [%s, %s]", $7, ($8 == "" ? "—" : sprintf("%.3f", $8)), ($9 == "" ? "—" : sprintf("%.3f", $9)) }')
+  w1=$(awk -F, -v x=density_requested -v y=flow -v col=alpha -v a=0.01 -v b=0.1 -v xmin=0.5 -v where=bus_fraction=0.5 -f "$JOINS" "$1" | awk -F, -v m="$xm" 'NR == 2 { print ($10 == "" ? "none up to " m : $10 " [" $11 ", " $12 "]") }')
+  echo "; the bus-headway CV drops (platoons dissolve) at ρ* = $cv; α = 0.1 joins α = 10^-2: bus speeds equal at ρ = $eq, flow within 1 % from ρ = $w1"; }
+# on95 FILE [KEY=VALUE...]: the first rho where the buses fall below 95 % of their speed at the first rho
+on95() { file=$1; shift; "$B" plot "$file" -x density_requested -y speed_bus $(for w in "$@"; do printf ' --where %s' "$w"; done) --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }'; }
+# the probes of row 20 (REPRODUCTION.md): f_B = 0.1, 0.25 and the random-sequential update
+p20=""
+if [ -n "$MLF" ]; then p20="; for f_B = 0.25 and 0.1 the onset stays at ρ = $(on95 "$MLF" bus_fraction=0.25 alpha=0.1) and $(on95 "$MLF" bus_fraction=0.1 alpha=0.1) ($(ntr "$MLF") trials, ρ ≥ 0.3)"; fi
+if [ -n "$MLS" ]; then p20="$p20; the random-sequential update (the paper's text; the authors ran the parallel one) moves the onset to ρ = $(on95 "$MLS" alpha=0.1), but its α = 0.1 flow comes within 1 % of α = 10^-2's only from ρ = $(awk -F, -v x=density_requested -v y=flow -v col=alpha -v a=0.01 -v b=0.1 -v xmin=0.5 -v boot=0 -f "$JOINS" "$MLS" | awk -F, 'NR == 2 { print ($10 == "" ? "none" : $10) }') ($(ntr "$MLS") trials)"; fi
 mk19=$na; mi19=$na; mk20=$na; mi20=$na
 for m in K I; do
   eval "F=\$M$m"
@@ -418,10 +438,10 @@ for F in "$ML" "$MLA"; do
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
   cross "$F" -- -x density_requested -y speed_bus --by alpha --where bus_fraction=0.5 >"$T/c"
   row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the buses' speed jump (platoon → traffic): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$mk19" "$mi19" "$(awk -F'\t' '$1 == 0.001 && $5 == "found" { a = 1 } $1 == 0.01 && $5 == "found" { b = 1 } END { print (a && b) ? "CA agrees (jumps at 10^-3 and 10^-2)" : "CA differs" }' "$T/c")$(for c in "Krauss:$mk19" "IDM:$mi19"; do v=${c#*:}; [ "$v" = "$na" ] && continue; a=$(echo "$v" | grep -q 'α=0.001: 0' && echo 1 || true); b=$(echo "$v" | grep -q 'α=0.01: 0' && echo 1 || true); printf '; SUMO %s: %s' "${c%%:*}" "$(if [ -n "$a" ] && [ -n "$b" ]; then echo 'jumps at both'; elif [ -n "$a" ]; then echo 'a jump at 10^-3 only'; elif [ -n "$b" ]; then echo 'a jump at 10^-2 only'; else echo 'no jump'; fi)"; done)"
-  r=$("$B" plot "$F" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
-  l2=$(argmax "$F" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
-  bs=$("$B" plot "$F" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
-  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$mk20" "$mi20" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (the same for f_B = 0.1, 0.25, 0.5: REPRODUCTION.md)${MK:+; SUMO: cars overtake at low ρ too, and the slower SUMO platoon (0.2 cells/step) keeps its speed to a higher ρ (its cells; COMPARISON.md)}"
+  c20=$(ml20 "$F")
+  l2=$(echo "$c20" | sed 's/.*lane-2 flow peaks at ρ = \([0-9.]*\);.*/\1/'); bs=$(echo "$c20" | sed 's/.*platoon speed from ρ = \([0-9.]*\);.*/\1/')
+  cv=$(echo "$c20" | sed 's/.*dissolve) at ρ\* = \([0-9.]*\).*/\1/'); eq=$(echo "$c20" | sed 's/.*bus speeds equal at ρ = \([0-9.]*\).*/\1/')
+  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve; both lanes as in congested NaSch) ($w)" "boundaries 0.12, 0.66" "$c20 ($(ntr "$F") trials)" "$mk20" "$mi20" "the first boundary agrees; the second $(awk -v e="$eq" 'BEGIN { if (e ~ /^[0-9.]+$/ && (e - 0.66) ^ 2 <= 0.05 ^ 2) print "agrees (within 0.05) where α = 0.1 becomes indistinguishable from α = 10^-2, as the paper describes ρ > 0.66 (bus speeds equal at ρ = " e ")"; else print "differs (bus speeds of α = 0.1 and 10^-2 equal at ρ = " e ")" }'); the change starts at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') (lane-2 flow peak, buses slow down) and the bunching ends at $cv: the paper's 0.66 is where region (iii) is complete$p20 (REPRODUCTION.md)${MK:+; SUMO: cars overtake at low ρ too, and the slower SUMO platoon (0.2 cells/step) keeps its speed to a higher ρ (its cells; COMPARISON.md)}"
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$mk19${MK:+; $mk20}" "$mi19${MI:+; $mi20}" "—"
 

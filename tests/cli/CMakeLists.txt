@@ -31,6 +31,14 @@ foreach(case IN ITEMS help crossover fit errors paper_rho04 real_sweep)
   set_tests_properties(analyze_${case} PROPERTIES LABELS "cli;analysis")
 endforeach()
 
+# The helper scripts of scenarios/ (joins.awk) on synthetic CSVs with known answers.
+foreach(case IN ITEMS joins)
+  add_test(NAME scripts_${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts_test.sh ${case} $<TARGET_FILE:busca>
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(scripts_${case} PROPERTIES LABELS cli)
+endforeach()
+
 # busca run --fcd and busca fcd: round trip, errors, SUMO's schema (skipped, 77,
 # without xmllint from libxml2-utils).
 foreach(case IN ITEMS help roundtrip bad_values truncated schema loads)
