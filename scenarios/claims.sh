@@ -20,8 +20,10 @@
 #                                        fig-alpha-critical[-authors], fig-dwell-critical[-authors]):
 #                                        busca analyze crossover DIR/NAME.csv -x alpha -y speed
 #                                        --by bus_fraction (or dwell) --by density_requested
-#   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing
-#                                        (REPRODUCTION.md gives the sed lines of both)
+#   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing (23 of the
+#                                        49 densities; rows 21 and 25 say how many they had;
+#                                        REPRODUCTION.md gives its sed line)
+#   DIR/fig-waiting-time-authors.csv     the authors window of fig-waiting-time.xml: rows 21b-25b
 #   DIR/full-bus.csv                     sh scenarios/run-figures.sh DIR paper scenarios/full-bus.xml
 #   DIR/sumo/sumo-alpha-star-M.csv       busca sumo scenarios/sumo-alpha-star.xml --car-following M
 #   DIR/sumo/sumo-capacity-M.csv         busca sumo scenarios/sumo-capacity.xml --car-following M
@@ -29,9 +31,11 @@
 #   DIR/sumo/sumo-alpha-star-fine-M.csv  sh scenarios/sumo-alpha-star-fine.sh DIR (alpha*(rho), rho =
 #                                        0.2 ... 0.6, the fine pass; rows 6-9 use it instead of
 #                                        sumo-alpha-star-M.csv when it is there)
-#   DIR/sumo/sumo-alpha-star-fine40-M-0.4.csv   busca sweep scenarios/sumo-alpha-star-fine-M-0.4.xml
-#                                        --trials 40 (rho = 0.4 only; row 6 uses it when it is there;
-#                                        its trials 0-3 are the fine pass's rows byte for byte)
+#   DIR/sumo/sumo-alpha-star-fine40-M-R.csv     busca sweep scenarios/sumo-alpha-star-fine-M-R.xml
+#                                        --trials 40 (one density R; rows 6-9 use it for R instead
+#                                        of the fine pass's rows at R: results-stage.sh's fine_merge;
+#                                        its first trials are the fine pass's rows byte for byte);
+#                                        each value says its number of trials
 #   DIR/sumo/sumo-multilane-M.csv        busca sweep scenarios/sumo-multilane.xml --model M (two
 #                                        lanes, f_B = 0.5, reduced: L = 250; rows 19, 20)
 #   DIR/sumo/sumo-waiting-time-IDM.csv   busca sweep scenarios/sumo-waiting-time.xml --model IDM
@@ -100,9 +104,15 @@ ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; 
 # g12 FILE OUT: the rows of FILE whose alpha is on the authors' grid (1/12 decade)
 g12() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next }
   { e = 12 * log($h["alpha"]) / log(10); if ((e - int(e < 0 ? e - 0.5 : e + 0.5)) ^ 2 < 1e-8) print }' "$1" >"$2"; }
-# fine M FILE: row 6's cell of a SUMO fine pass at rho = 0.4 (midpoint; authors' rule on its 1/12 points)
+# tlist PRE: "N trials at PRE a, b; M trials at PRE c" from cross lines on stdin: the
+# number of trials of each group (the SUMO alpha* rows mix 40-trial densities and the
+# fine pass's 3-4 trials)
+tlist() { awk -F'\t' -v pre="$1" '{ if (!($6 in g)) o[++n] = $6; g[$6] = (g[$6] == "" ? "" : g[$6] ", ") $1 }
+  END { for (i = 1; i <= n; i++) printf "%s%s trials at %s%s", (i > 1 ? "; " : ""), o[i], pre, g[o[i]] }'; }
+# fine6 FILE: row 6's cell of a SUMO alpha* file at rho = 0.4 (midpoint; authors' rule on its 1/12 points)
 fine6() { g12 "$1" "$T/g.csv"
-  echo "midpoint: $(cross "$1" -- -x alpha -y speed --where density_requested=0.4 | alist ""); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(ntr "$1") trials; fine pass)"; }
+  cross "$1" -- -x alpha -y speed --where density_requested=0.4 >"$T/f6"
+  echo "midpoint: $(alist "" <"$T/f6"); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(awk -F'\t' '{ print $6; exit }' "$T/f6") trials$(awk -F'\t' '$6 < 40 { f = 1 } END { if (f) printf "; fine pass" }' "$T/f6"))"; }
 # xtab NAME KEY: the crossover table of the alpha grid NAME (fig-alpha-critical: KEY =
 # bus_fraction; fig-dwell-critical: KEY = dwell), i.e. busca analyze crossover -x alpha
 # -y speed --by KEY --by density_requested (midpoint rule), from the rows DIR/NAME.csv if
@@ -134,11 +144,13 @@ DWC=$(xtab fig-dwell-critical dwell); [ -n "$DWC" ] || DWC=$(xtab fig-dwell-crit
 ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus-t10.csv)
 MLA=$(f fig-multilane-authors.csv); [ -n "$MLA" ] || MLA=$(f fig-multilane-bus-authors.csv)
 MLF=$(f multilane-boundary-fb.csv); MLS=$(f multilane-boundary-sequential.csv)
-WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
+WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv); WTA=$(f fig-waiting-time-authors.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
-# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model
-FK=$(f sumo/sumo-alpha-star-fine-Krauss.csv); FI=$(f sumo/sumo-alpha-star-fine-IDM.csv)
+# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model, with the
+# densities that have a 40-trial file taken from it (fine_merge, results-stage.sh)
+fine_merge "$D" Krauss "$T/fine-Krauss.csv"; fine_merge "$D" IDM "$T/fine-IDM.csv"
+FK=$([ -f "$T/fine-Krauss.csv" ] && echo "$T/fine-Krauss.csv" || true); FI=$([ -f "$T/fine-IDM.csv" ] && echo "$T/fine-IDM.csv" || true)
 MK=$(f sumo/sumo-multilane-Krauss.csv); MI=$(f sumo/sumo-multilane-IDM.csv)
 WI=$(f sumo/sumo-waiting-time-IDM.csv)
 CK=$(f sumo/sumo-capacity-Krauss.csv); CI=$(f sumo/sumo-capacity-IDM.csv)
@@ -233,10 +245,6 @@ sk=$na; si=$na
 [ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SI") trials)"
 [ -n "$FK" ] && sk=$(fine6 "$FK")
 [ -n "$FI" ] && si=$(fine6 "$FI")
-# rho = 0.4 again with 40 trials (the fine pass's alpha points): where present, row 6 uses it
-FK40=$(f sumo/sumo-alpha-star-fine40-Krauss-0.4.csv); FI40=$(f sumo/sumo-alpha-star-fine40-IDM-0.4.csv)
-[ -n "$FK40" ] && sk=$(fine6 "$FK40")
-[ -n "$FI40" ] && si=$(fine6 "$FI40")
 sn=$na
 [ -n "$SN" ] && sn="midpoint: $(cross "$SN" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SN") trials; d = 2)"
 row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (at ρ = 0.4, 0.6 decade (Krauss) and 0.9 (IDM) below the CA: about 0.6 decade from its slower platoon, 0.3 from faster free traffic, measured with Krauss σ = 0; COMPARISON.md). SUMO-native: no platoon; its drop is an overload collapse (queues outgrow boarding; COMPARISON.md)" "$sn"
@@ -250,8 +258,7 @@ if [ -n "$SVA" ]; then
     eval "F=\$F$m"
     [ -n "$F" ] || continue
     cross "$F" -- -x alpha -y speed --by density_requested >"$T/f7"
-    c=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s%s (change %.3f)", (n++ ? "; " : ""), $1, $5, ($5 == "found" ? sprintf(" at 10^%.3f", log($2) / log(10)) : ""), $7 }' "$T/f7")
-    [ -n "$c" ] && c="$c ($(ntr "$F") trials; fine pass)"
+    c=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s%s (change %.3f; %d trials)", (n++ ? "; " : ""), $1, $5, ($5 == "found" ? sprintf(" at 10^%.3f", log($2) / log(10)) : ""), $7, $6 }' "$T/f7")
     if [ $m = K ]; then s7=${c:-$na}; else i7=${c:-$na}; fi
   done
   row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$s7" "$i7" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "CA differs" : "CA agrees" }' "$T/c")$(echo "$s7$i7" | grep -q found && echo "; SUMO differs: a drop at ρ = 0.6 (its platoon, 0.21, is far slower than its free traffic there; the CA's is not; COMPARISON.md)")"
@@ -269,7 +276,7 @@ if [ -n "$ASA" ]; then
     cross "$F" -- -x alpha -y speed --by density_requested >"$T/f8"
     g12 "$F" "$T/g.csv"
     cross "$T/g.csv" -- -x alpha -y speed --by density_requested --rule authors >"$T/a8"
-    c="midpoint, fine pass: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($(ntr "$F") trials); $(vmono increasing "α* in ρ:" <"$T/f8")"
+    c="midpoint: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($(tlist "ρ = " <"$T/f8")); $(vmono increasing "α* in ρ:" <"$T/f8")"
     if [ $m = K ]; then sk=$c; else si=$c; fi
   done
   row 8 "fig:lambda_crossovers (b)" "α* increases monotonically with ρ (f_B = 1)" "monotonic" "midpoint, authors' grid and window: $(alist "ρ=" <"$T/c8")" "$sk" "$si" "CA $(vmono increasing "α* in ρ:" <"$T/c8")"
@@ -296,6 +303,7 @@ if [ -n "$ASA" ]; then
     ff=$("$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y 2>/dev/null | awk -F, -v rr="$rr" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
       { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities, ρ = %s)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"], rr }' || true)
     [ -n "$ff" ] || ff="fewer than 3 crossovers found"
+    ff="$ff; $(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "%s\t\t\t\t\t%s\n", $1, $h["trials"] }' "$T/sf$m.csv" | tlist "ρ = ")"
     if [ $m = K ]; then fk=$ff; else fi2=$ff; fi
     # SUMO's slope against the CA's over the same densities (log10 slopes)
     if [ -n "$FK$FI" ]; then
@@ -445,9 +453,14 @@ for F in "$ML" "$MLA"; do
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$mk19${MK:+; $mk20}" "$mi19${MI:+; $mi20}" "—"
 
-# 21-26. periodic stops
-if [ -n "$WT" ]; then
+# 21-26. periodic stops: Table 1's window (with the SUMO cells), then the authors window
+# (rows 21b-25b, when DIR/fig-waiting-time-authors.csv is there)
+for WF in "$WT" "$WTA"; do
+  [ -n "$WF" ] || continue
+  case $WF in *-authors.csv) w=" (authors window)"; first=""; b=b ;; *) w=""; first=1; b="" ;; esac
+  WT=$WF
   n=$(col "$WT" trials | head -1)
+  nd=$(col "$WT" density_requested | sort -u | grep -c .)
   # 21: larger d faster below 0.12
   w21() { "$B" plot "$1" -x density_requested -y speed --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 < 0.12 { v[$2, $1] = $3; r[$2] = 1; d[$1] = 1 }
     END { ok = 1; nd = 0; for (k in d) D[++nd] = k + 0
@@ -467,22 +480,26 @@ if [ -n "$WT" ]; then
     c22="ρ* for ρ ≤ 0.26: $(rlist "d=" <"$T/k") (L = 512; $nk trials)"
     c23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$1" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, 'NR > 1 && ($1 == 1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials; censored)"
     c24="$("$B" plot "$1" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials)"; }
-  if [ -n "$WK" ]; then wcells "$WK"; k21=$c21; k22=$c22; k23=$c23; k24=$c24; fi
-  if [ -n "$WI" ]; then wcells "$WI"; i21=$c21; i22=$c22; i23=$c23; i24=$c24; fi
-  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
+  if [ -n "$WK" ] && [ -n "$first" ]; then wcells "$WK"; k21=$c21; k22=$c22; k23=$c23; k24=$c24; fi
+  if [ -n "$WI" ] && [ -n "$first" ]; then wcells "$WI"; i21=$c21; i22=$c22; i23=$c23; i24=$c24; fi
+  row "21$b" fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12$w" "qualitative" "$t ($n trials; $nd densities)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
   cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 --xmax 0.2 >"$T/c"
-  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
+  row "22$b" fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256$w" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { printf "%sf_B = %s, d = %s: %.1f", (n++ ? "; " : ""), $1, $2, $4 }')
-  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
+  row "23$b" fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ$w" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }')
-  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)"
+  row "24$b" fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step$w" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 { k = $1 SUBSEP $3; if (!(k in mn) || $4 < mn[k]) mn[k] = $4; if ($4 > mx[k]) mx[k] = $4; f[$1] = 1; r[$3] = 1 }
     END { for (b in f) { last = ""; for (x in r) { k = b SUBSEP x; if ((k in mn) && mn[k] > 0 && mx[k] / mn[k] > 1.5 && (last == "" || x + 0 > last + 0)) last = x }
           printf "%sf_B = %s: %s", (n++ ? "; " : ""), b, (last == "" ? "none" : last) } }')
-  row 25 fig:waiting_time "the stop spacing d matters for ρ < 0.2 (f_B ≥ 0.25) and ρ < 0.32 (f_B = 0.03)" "0.2; 0.32" "largest ρ where the mean waits over d differ by more than a factor 1.5: $t ($n trials)" "$na" "$na" "see REPRODUCTION.md"
-  nb=$(col "$WT" buses density_requested=0.18 bus_fraction=1 | head -1)
-  row 26 fig:waiting_time "ρ > 0.18: more than 921 buses (L = 5120, f_B = 1)" "921" "$nb buses at ρ = 0.18" "$na" "$na" "$([ "$nb" = 921 ] && echo agrees || echo differs)"
-else
+  row "25$b" fig:waiting_time "the stop spacing d matters for ρ < 0.2 (f_B ≥ 0.25) and ρ < 0.32 (f_B = 0.03)$w" "0.2; 0.32" "largest ρ where the mean waits over d differ by more than a factor 1.5: $t ($n trials; $nd densities)" "$na" "$na" "see REPRODUCTION.md"
+  if [ -n "$first" ]; then
+    nb=$(col "$WT" buses density_requested=0.18 bus_fraction=1 | head -1)
+    row 26 fig:waiting_time "ρ > 0.18: more than 921 buses (L = 5120, f_B = 1)" "921" "$nb buses at ρ = 0.18" "$na" "$na" "$([ "$nb" = 921 ] && echo agrees || echo differs)"
+  fi
+  k21=$na; k22=$na; k23=$na; k24=$na; i21=$na; i22=$na; i23=$na; i24=$na
+done
+if [ -z "$WT$WTA" ]; then
   row 21 "fig:fd_stations, fig:waiting_time" "periodic stops (six claims)" "see REPRODUCTION.md" "$nr" "$na" "$na" "—"
 fi
 cat <<'EOF'
