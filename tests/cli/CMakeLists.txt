@@ -23,17 +23,17 @@ foreach(case IN ITEMS help table_means stored_tables missing_values filters sepa
 endforeach()
 
 # busca analyze: crossover and fit on synthetic CSVs with known answers,
-# errors, the paper's alpha* from stored rows, and a small real sweep; and
-# results-stage.sh's fine_merge (the SUMO alpha* rows of claims.sh).
-foreach(case IN ITEMS help crossover fit errors paper_rho04 real_sweep fine_merge)
+# errors, the paper's alpha* from stored rows, and a small real sweep.
+foreach(case IN ITEMS help crossover fit errors paper_rho04 real_sweep)
   add_test(NAME analyze_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/analyze_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})
   set_tests_properties(analyze_${case} PROPERTIES LABELS "cli;analysis")
 endforeach()
 
-# The helper scripts of scenarios/ (joins.awk) on synthetic CSVs with known answers.
-foreach(case IN ITEMS joins)
+# The helper scripts of scenarios/ (joins.awk, results-stage.sh's fine_merge) on
+# synthetic CSVs with known answers.
+foreach(case IN ITEMS joins fine_merge)
   add_test(NAME scripts_${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts_test.sh ${case} $<TARGET_FILE:busca>
                    ${CMAKE_SOURCE_DIR})

@@ -2,6 +2,7 @@
 # scripts_test.sh CASE BUSCA SOURCE_DIR - the helper scripts of scenarios/ on
 # synthetic CSVs with known answers.
 #   joins: scenarios/joins.awk (where one curve joins a reference curve)
+#   fine_merge: scenarios/results-stage.sh's fine_merge (the SUMO alpha* rows of claims.sh)
 set -u
 case_name=$1
 B=$2
@@ -51,6 +52,32 @@ joins)
   if awk -F, -v x=nope -v y=y -v col=alpha -v a=a -v b=b -f "$J" j.csv >o4.csv 2>e.txt; then fail "a missing column was accepted"; fi
   [ "$(wc -l <e.txt)" -eq 1 ] && grep -q "column" e.txt || fail "error message: $(cat e.txt)"
   echo "ok: joins.awk finds x_equal 0.85 and x_within 0.8 / 0.7, deterministic intervals, no crossing, errors"
+  ;;
+fine_merge)
+  # scenarios/results-stage.sh's fine_merge (claims.sh rows 6-9, sumo-figures.sh): per
+  # density the rows of the file with the most trials there (fine pass, fine24, fine40);
+  # columns by name in the fine pass's order; increasing density
+  . "$SRC/scenarios/results-stage.sh"
+  mkdir -p d/sumo
+  printf 'density_requested,alpha,trial,speed\n0.2,0.1,0,1\n0.4,0.1,0,2\n0.6,0.1,0,3\n' >d/sumo/sumo-alpha-star-fine-K.csv
+  printf 'speed,trial,density_requested,alpha,extra\n9,0,0.4,0.1,x\n8,1,0.4,0.1,y\n' >d/sumo/sumo-alpha-star-fine40-K-0.4.csv
+  printf 'density_requested,alpha,trial,speed\n0.1,0.1,0,5\n' >d/sumo/sumo-alpha-star-fine40-K-0.1.csv
+  # a 24-trial rerun at 0.6 (more rows than the fine pass there) and one at 0.4 (fewer than
+  # the 40-trial file there)
+  printf 'density_requested,alpha,trial,speed\n0.6,0.1,0,6\n0.6,0.1,1,7\n' >d/sumo/sumo-alpha-star-fine24-K-0.6.csv
+  printf 'density_requested,alpha,trial,speed\n0.4,0.1,0,4\n' >d/sumo/sumo-alpha-star-fine24-K-0.4.csv
+  : >d/sumo/sumo-alpha-star-fine40-K-0.6.csv.partial
+  fine_merge d K m.csv
+  printf 'density_requested,alpha,trial,speed\n0.1,0.1,0,5\n0.2,0.1,0,1\n0.4,0.1,0,9\n0.4,0.1,1,8\n0.6,0.1,0,6\n0.6,0.1,1,7\n' >want.csv
+  cmp m.csv want.csv || fail "fine_merge: $(cat m.csv)"
+  fine_merge d none n.csv
+  [ ! -e n.csv ] || fail "fine_merge wrote $(cat n.csv) for a model without files"
+  rm d/sumo/sumo-alpha-star-fine-K.csv d/sumo/sumo-alpha-star-fine24-K-*.csv
+  fine_merge d K o.csv
+  # the first rerun in name order (fine40-K-0.1) gives the columns
+  [ "$(head -1 o.csv)" = "density_requested,alpha,trial,speed" ] && [ "$(sed -n 3p o.csv)" = "0.4,0.1,0,9" ] && [ "$(wc -l <o.csv)" -eq 4 ] ||
+    fail "fine_merge without a fine pass: $(cat o.csv)"
+  echo "ok: fine_merge takes each density from the file with the most trials there"
   ;;
 *)
   fail "unknown case $case_name"
