@@ -166,7 +166,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->load = xcalloc(cap, sizeof(int32_t), &failed);
   r->dwell = xcalloc(cap, sizeof(int32_t), &failed);
   r->ncell = xcalloc(cap, sizeof(int32_t), &failed);
-  r->kind = xcalloc(cap, sizeof(uint8_t), &failed);
+  r->kind = xcalloc(cap + 4, sizeof(uint8_t), &failed); /* + 4: 32-bit gathers */
   r->changed = xcalloc(cap, sizeof(uint8_t), &failed);
   r->order = xcalloc((size_t)cap + BUSCA_ORDER_PAD, sizeof(int32_t), &failed); /* zeros past n */
   r->scratch = xcalloc(cap, sizeof(int32_t), &failed);

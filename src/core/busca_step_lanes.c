@@ -689,7 +689,7 @@ PARALLEL_VARIANT(parallel_any, 0, 1, 0, 0)
 
 void busca_lanes_parallel(busca_road *r) {
   if (r->lanes_isa == BUSCA_ISA_AVX512_ && r->N == 2 && r->thr_lane == UINT64_MAX &&
-      r->def.vmax <= 7 && r->def.capacity == 0 && r->def.dwell <= 1) {
+      r->def.vmax <= 7 && r->def.capacity == 0 && r->def.dwell <= 1 && r->cap < (1 << 25)) {
     busca_lanes_two_avx512(r);
     return;
   }

@@ -12,19 +12,30 @@
  * into it) and reads occupancy from bitmaps built from occ each step (a
  * row per lane, bit M + c for cell c, M cells mirrored on each side as in
  * the byte maps), so a headway is one 32-bit gather, a shift and a count
- * of zeros for 16 vehicles. A step:
+ * of zeros for 16 vehicles. On this CPU (Zen) a gather costs about the
+ * same whatever its mask, and a branch on a gather's result waits for it
+ * at each misprediction: the passes below do few gathers and branch on
+ * none of their results but one that is rarely taken. A step:
  * 1. spawn (occ) and the shuffle with ranks, as the scalar kernel;
  * 2. bitmaps of occ and of the sidewalk;
- * 3. new speeds for all vehicles; buses beside a passenger board (scalar
- *    books); cars that may change lanes in some order (the scalar kernel's
- *    test for two lanes and p_l = 1) set their rank's bit in r->cand;
- * 4. those in rank order with MODEL.md's rule on the bitmaps and occ as
- *    they stand (scalar: a few per cent of the vehicles);
+ * 3. new speeds of all vehicles; boardings found from the bitmaps (buses
+ *    in lane 1 beside a passenger: scalar books); for every car, whether
+ *    it may change lanes in some order (the scalar kernel's test for two
+ *    lanes and p_l = 1) and whether it changes when no change before its
+ *    turn comes within vmax cells (MODEL.md's rule on the state before any
+ *    change; the trailing vehicle's speed by rank), as bitmaps by rank;
+ * 4. the first kind in rank order: a car with no earlier change within
+ *    vmax cells does what step 3 found, the others are decided on the
+ *    bitmaps and occ as they stand (changes_two_ranked's rule);
  * 5. the slowdown bits: the stream drawn as deal_slowdowns does, dealt to
  *    the vehicles that did not change lanes with PDEP, then reversed into
  *    index order;
- * 6. deceleration (bus rule from the int32 cap table by gather), slowdown
- *    and movement, 16 at a time, the new cells scattered into occ.
+ * 6. deceleration (the bus rule by masks), slowdown and movement, 16 at a
+ *    time, the new cells scattered into occ.
+ * The bus boardings' books are kept in cell order (the scalar kernel: bus
+ * index order; the reference: the shuffled order): only the order of this
+ * step's waits differs. Memory beyond the scalar kernel's: the bitmaps,
+ * about (2 L + 2 L + 3 n) / 8 bytes.
  * Never allocates. */
 #include "busca_step_internal.h"
 
@@ -132,40 +143,51 @@ static __attribute__((noinline)) void board(busca_road *r, int32_t i, int32_t x)
   if (x < r->look) bit_put(sb, r->L + x, 0);
 }
 
-/* Step 3, new speeds. */
+/* Step 3, new speeds, and each vehicle's rank, new and old speed in one
+ * word (r->by_kind as scratch: rank << 6 | v_prev << 3 | v) for step 3's
+ * safety rule, one gather instead of three. Then the boardings: the lane-1
+ * cells beside a passenger, from the bitmaps (no gather: on this CPU a
+ * gather costs about as much for 1 lane as for 16). */
 PASS void speeds(busca_road *r) {
-  const int32_t n = r->n, vmax = r->def.vmax;
-  const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
-  const __m512i vvmax = _mm512_set1_epi32(vmax);
+  const int32_t n = r->n, vmax = r->def.vmax, L = r->L;
+  const __m512i one = _mm512_set1_epi32(1), vvmax = _mm512_set1_epi32(vmax);
+  int32_t *packed = r->by_kind;
+  const int32_t *rank = r->scratch;
   for (int32_t i0 = 0; i0 < n; i0 += 16) {
     const __mmask16 k = head_mask(n - i0);
     const __m512i vp = _mm512_maskz_loadu_epi32(k, r->speed + i0);
     _mm512_mask_storeu_epi32(r->vprev + i0, k, vp);
-    __m512i v = _mm512_min_epi32(_mm512_add_epi32(vp, one), vvmax);
-    const __m128i kinds = _mm_maskz_loadu_epi8(k, r->kind + i0);
-    const __mmask16 kbus = _mm_mask_cmpeq_epi8_mask(k, kinds, _mm_set1_epi8(BUSCA_BUS));
-    if (kbus) {
-      const __m512i x = _mm512_maskz_loadu_epi32(k, r->cell + i0);
-      __m512i s = gather_bits(kbus, r->vb_side, x);
-      __mmask16 kb = _mm512_mask_test_epi32_mask(kbus, s, one);
-      if (kb) {
-        for (uint32_t m = kb; m; m &= m - 1) {
-          int32_t i = i0 + __builtin_ctz(m);
-          board(r, i, r->cell[i]);
-        }
-        v = _mm512_mask_mov_epi32(v, kb, zero);
-      }
-    }
+    const __m512i v = _mm512_min_epi32(_mm512_add_epi32(vp, one), vvmax);
     _mm512_mask_storeu_epi32(r->speed + i0, k, v);
+    const __m512i ri = _mm512_maskz_loadu_epi32(k, rank + i0);
+    const __m512i pk = _mm512_or_si512(_mm512_or_si512(_mm512_slli_epi32(ri, 6), _mm512_slli_epi32(vp, 3)), v);
+    _mm512_mask_storeu_epi32(packed + i0, k, pk);
+  }
+  const uint8_t *row0 = (const uint8_t *)r->vb_occ;
+  const uint64_t *sb = r->vb_side;
+  for (int32_t w = 0; w < (L + 63) / 64; ++w) {
+    uint64_t lane1; /* lane 1's cells 64 w .. 64 w + 63: row bits M + 64 w .. */
+    memcpy(&lane1, row0 + 8 * w + M / 8, sizeof lane1);
+    uint64_t m = sb[w] & lane1;
+    if (L - 64 * w < 64) m &= ((uint64_t)1 << (L - 64 * w)) - 1;
+    for (; m; m &= m - 1) {
+      const int32_t x = 64 * w + __builtin_ctzll(m), i = r->occ[x];
+      if (r->kind[i] != BUSCA_BUS) continue;
+      board(r, i, x);
+      r->speed[i] = 0;
+      packed[i] &= ~7;
+    }
   }
 }
 
-/* Step 3, the cars that change lanes if no change before their turn
- * comes within vmax cells of them: MODEL.md's rule on the bitmaps as they
- * stand before any change (the trailing vehicle's speed by rank), their
- * rank's bit set in r->cand. A car's rule reads only cells within vmax of
+/* Step 3, the cars step 4 looks at, by rank: bit 0 of r->ncell[rank] for
+ * a car that may change lanes in some order (the scalar kernel's test for
+ * two lanes and p_l = 1, changes_two_ranked's candidates), bit 1 for one
+ * that changes if no change before its turn comes within vmax cells of it
+ * (MODEL.md's rule on the bitmaps before any change, the trailing
+ * vehicle's speed by rank). A car's rule reads only cells within vmax of
  * its own, in both lanes, so with no earlier change there its outcome is
- * this one; step 4 re-decides the others. */
+ * bit 1. Then r->cand (bit 0) and r->vb_rev (bit 1) as bitmaps by rank. */
 PASS void candidates(busca_road *r) {
   const int32_t n = r->n, L = r->L, vmax = r->def.vmax, rbits = r->vb_row;
   const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
@@ -173,57 +195,81 @@ PASS void candidates(busca_road *r) {
   const __m512i vrb = _mm512_set1_epi32(rbits), vM = _mm512_set1_epi32(M), vL = _mm512_set1_epi32(L);
   const __m512i vvmax = _mm512_set1_epi32(vmax), va_dec = _mm512_set1_epi32(r->def.a_dec);
   const __m512i byte = _mm512_set1_epi32(0xff), c24 = _mm512_set1_epi32(24);
+  const __m512i three = _mm512_set1_epi32(3);
   const uint8_t *bm = (const uint8_t *)r->vb_occ;
   const int32_t *rank = r->scratch;
-  uint64_t *cand = r->cand;
+  int32_t *flags = r->ncell;
   for (int32_t i0 = 0; i0 < n; i0 += 16) {
     const __mmask16 k = head_mask(n - i0);
+    const __m512i ri = _mm512_maskz_loadu_epi32(k, rank + i0);
     const __m128i kinds = _mm_maskz_loadu_epi8(k, r->kind + i0);
     const __mmask16 kcar = _mm_mask_cmpeq_epi8_mask(k, kinds, _mm_set1_epi8(BUSCA_CAR));
-    if (!kcar) continue;
-    const __m512i x = _mm512_maskz_loadu_epi32(k, r->cell + i0);
-    const __m512i l = _mm512_maskz_loadu_epi32(k, r->lane + i0);
-    const __m512i v = _mm512_maskz_loadu_epi32(k, r->speed + i0);
-    const __m512i own_row = _mm512_and_si512(_mm512_sub_epi32(zero, l), vrb);
-    const __m512i oth_row = _mm512_sub_epi32(vrb, own_row);
-    const __m512i base = _mm512_add_epi32(x, vM);
-    const __m512i own = gather_bits(kcar, bm, _mm512_add_epi32(_mm512_add_epi32(own_row, base), one));
-    const __m512i oth = gather_bits(kcar, bm, _mm512_add_epi32(oth_row, base));
-    const __m512i dx = tz32(_mm512_or_si512(own, stop));
-    const __m512i h = tz32(_mm512_or_si512(_mm512_srli_epi32(oth, 1), stop));
-    __mmask16 kc = _mm512_mask_cmpgt_epi32_mask(kcar, v, dx);
-    kc = _mm512_mask_cmpgt_epi32_mask(kc, h, dx);
-    kc = _mm512_mask_testn_epi32_mask(kc, oth, one);
-    if (!kc) continue;
-    __m512i beh = gather_bits(kc, bm, _mm512_sub_epi32(_mm512_add_epi32(oth_row, base), _mm512_set1_epi32(8)));
-    beh = _mm512_or_si512(_mm512_and_si512(beh, byte), back_stop);
-    const __m512i g = _mm512_sub_epi32(_mm512_lzcnt_epi32(beh), c24);
-    const __mmask16 near = _mm512_mask_cmplt_epi32_mask(kc, g, vvmax);
-    if (near) {
-      __m512i c = _mm512_sub_epi32(_mm512_sub_epi32(x, one), g);
-      c = _mm512_mask_add_epi32(c, _mm512_cmplt_epi32_mask(c, zero), c, vL);
-      const __m512i oth_occ = _mm512_andnot_si512(_mm512_sub_epi32(zero, l), vL); /* (1 - l) L */
-      const __m512i j = _mm512_mask_i32gather_epi32(zero, near, _mm512_add_epi32(oth_occ, c), r->occ, 4);
-      const __m512i rj = _mm512_mask_i32gather_epi32(zero, near, j, rank, 4);
-      const __m512i ri = _mm512_maskz_loadu_epi32(k, rank + i0);
-      const __mmask16 earlier = _mm512_mask_cmplt_epi32_mask(near, rj, ri);
-      __m512i vj = _mm512_mask_i32gather_epi32(zero, near & (__mmask16)~earlier, j, r->vprev, 4);
-      vj = _mm512_mask_i32gather_epi32(vj, earlier, j, r->speed, 4);
-      const __mmask16 unsafe = _mm512_mask_cmplt_epi32_mask(near, _mm512_add_epi32(g, v),
-                                                            _mm512_sub_epi32(vj, va_dec));
-      kc &= (__mmask16)~unsafe;
+    __m512i f;
+    { /* no branch on kcar: it is rarely empty */
+      const __m512i x = _mm512_maskz_loadu_epi32(k, r->cell + i0);
+      const __m512i l = _mm512_maskz_loadu_epi32(k, r->lane + i0);
+      const __m512i v = _mm512_maskz_loadu_epi32(k, r->speed + i0);
+      const __m512i own_row = _mm512_and_si512(_mm512_sub_epi32(zero, l), vrb);
+      const __m512i oth_row = _mm512_sub_epi32(vrb, own_row);
+      const __m512i base = _mm512_add_epi32(x, vM);
+      const __m512i own = gather_bits(kcar, bm, _mm512_add_epi32(_mm512_add_epi32(own_row, base), one));
+      /* the other lane from x - 8 on: bits 0..7 behind, 8 beside, 9.. ahead */
+      const __m512i wide = gather_bits(kcar, bm, _mm512_add_epi32(oth_row, _mm512_sub_epi32(base, _mm512_set1_epi32(8))));
+      const __m512i oth = _mm512_srli_epi32(wide, 8), oth1 = _mm512_srli_epi32(oth, 1);
+      /* may change in some order */
+      const __m512i dlo = tz32(_mm512_or_si512(_mm512_or_si512(own, oth1), stop));
+      const __m512i hhi = tz32(_mm512_or_si512(_mm512_and_si512(own, oth1), stop));
+      __mmask16 kw = _mm512_mask_cmpgt_epi32_mask(kcar, v, dlo);
+      kw = _mm512_mask_cmpgt_epi32_mask(kw, hhi, dlo);
+      kw = _mm512_mask_testn_epi32_mask(kw, oth, one);
+      /* changes on the state before any change */
+      const __m512i dx = tz32(_mm512_or_si512(own, stop));
+      const __m512i h = tz32(_mm512_or_si512(oth1, stop));
+      __mmask16 kc = _mm512_mask_cmpgt_epi32_mask(kw, v, dx);
+      kc = _mm512_mask_cmpgt_epi32_mask(kc, h, dx);
+      const __m512i beh = _mm512_or_si512(_mm512_and_si512(wide, byte), back_stop);
+      const __m512i g = _mm512_sub_epi32(_mm512_lzcnt_epi32(beh), c24);
+      const __mmask16 near = _mm512_mask_cmplt_epi32_mask(kc, g, vvmax);
+      if (near) {
+        __m512i c = _mm512_sub_epi32(_mm512_sub_epi32(x, one), g);
+        c = _mm512_mask_add_epi32(c, _mm512_cmplt_epi32_mask(c, zero), c, vL);
+        const __m512i oth_occ = _mm512_andnot_si512(_mm512_sub_epi32(zero, l), vL); /* (1 - l) L */
+        const __m512i j = _mm512_mask_i32gather_epi32(zero, near, _mm512_add_epi32(oth_occ, c), r->occ, 4);
+        const __m512i pk = _mm512_mask_i32gather_epi32(zero, near, j, r->by_kind, 4);
+        const __mmask16 earlier = _mm512_mask_cmplt_epi32_mask(near, _mm512_srli_epi32(pk, 6), ri);
+        const __m512i seven = _mm512_set1_epi32(7);
+        const __m512i vj = _mm512_mask_mov_epi32(_mm512_and_si512(_mm512_srli_epi32(pk, 3), seven),
+                                                 earlier, _mm512_and_si512(pk, seven));
+        const __mmask16 unsafe = _mm512_mask_cmplt_epi32_mask(near, _mm512_add_epi32(g, v),
+                                                              _mm512_sub_epi32(vj, va_dec));
+        kc &= (__mmask16)~unsafe;
+      }
+      f = _mm512_mask_mov_epi32(_mm512_maskz_mov_epi32(kw, one), kc, three);
     }
-    for (uint32_t m = kc; m; m &= m - 1) {
-      int32_t q = rank[i0 + __builtin_ctz(m)];
-      cand[q >> 6] |= (uint64_t)1 << (q & 63);
-    }
+    _mm512_mask_i32scatter_epi32(flags, k, ri, f, 4);
+  }
+  uint8_t *visit = (uint8_t *)r->cand, *ok = (uint8_t *)r->vb_rev;
+  for (int32_t q0 = 0; q0 < n; q0 += 16) {
+    const __mmask16 k = head_mask(n - q0);
+    const __m512i f = _mm512_maskz_loadu_epi32(k, flags + q0);
+    const uint16_t mv = _mm512_mask_test_epi32_mask(k, f, one);
+    const uint16_t mo = _mm512_mask_test_epi32_mask(k, f, _mm512_set1_epi32(2));
+    memcpy(visit + q0 / 8, &mv, sizeof mv);
+    memcpy(ok + q0 / 8, &mo, sizeof mo);
   }
 }
 
-/* Step 4: the cars of r->cand in rank order. One that no earlier change
- * came near changes as step 3 found; after each change the later cars
- * within vmax cells (both lanes) are marked (r->slow_rev as scratch) and
- * added to r->cand, and re-decided at their turn with changes_two_ranked's
+/* Cells a .. b (0 <= a <= b < L) in a bitmap. */
+static inline void set_cells(uint64_t *bits, int32_t a, int32_t b) {
+  const uint64_t m = ((uint64_t)1 << (b - a + 1)) - 1; /* b - a < 63 */
+  const int32_t s = a & 63;
+  bits[a >> 6] |= m << s;
+  bits[(a >> 6) + 1] |= s ? m >> (64 - s) : 0;
+}
+
+/* Step 4: the cars of r->cand in rank order. One whose cell no earlier
+ * change came within vmax of (r->vb_fwd: those cells as a bitmap) does what
+ * step 3 found (r->vb_rev); the others are decided with changes_two_ranked's
  * rule on the bitmaps and occ as they stand. Returns the changes. */
 PASS int32_t changes(busca_road *r) {
   const int32_t n = r->n, L = r->L, vmax = r->def.vmax, a_dec = r->def.a_dec;
@@ -232,20 +278,22 @@ PASS int32_t changes(busca_road *r) {
   int32_t *occ = r->occ, *lane = r->lane;
   const int32_t *rank = r->scratch, *order = r->order, *speed = r->speed, *vprev = r->vprev;
   const int32_t *cell = r->cell;
-  const uint8_t *kind = r->kind;
-  uint8_t *changed = r->changed, *dirty = r->slow_rev;
-  uint64_t *crev = r->vb_crev;
-  uint64_t *cand = r->cand;
+  uint8_t *changed = r->changed;
+  uint64_t *crev = r->vb_crev, *near = r->vb_fwd;
+  const uint64_t *cand = r->cand, *ok0 = r->vb_rev;
   const uint64_t stop = (uint64_t)1 << vmax, back_stop = (uint64_t)1 << (7 - vmax);
-  const uint64_t window = ((uint64_t)1 << (2 * vmax + 1)) - 1;
+  memset(near, 0, (size_t)(L / 64 + 2) * sizeof *near);
   int32_t moves = 0;
   for (int32_t q = 0; q < (n + 63) / 64; ++q)
     for (uint64_t bits = cand[q]; bits; bits &= bits - 1) {
-      const int32_t turn = 64 * q + __builtin_ctzll(bits), i = order[turn];
-      const int32_t l = lane[i], x = cell[i], v = speed[i];
+      const int32_t t = __builtin_ctzll(bits), turn = 64 * q + t, i = order[turn];
+      const int32_t x = cell[i];
+      const int32_t fresh = !((near[x >> 6] >> (x & 63)) & 1);
+      if (fresh & !((ok0[q] >> t) & 1)) continue;
+      const int32_t l = lane[i], v = speed[i];
       uint8_t *own = bm + (size_t)l * (size_t)rb, *oth = bm + (size_t)(1 - l) * (size_t)rb;
       int32_t *occ_oth = occ + (size_t)(1 - l) * (size_t)L;
-      if (dirty[i]) {
+      if (!fresh) {
         const int32_t dx = __builtin_ctzll(bits_at(own, M + x + 1) | stop);
         const uint64_t ahead = bits_at(oth, M + x);
         const int32_t h = __builtin_ctzll((ahead >> 1) | stop);
@@ -255,8 +303,8 @@ PASS int32_t changes(busca_road *r) {
         const int32_t far = g >= vmax;
         const int32_t j = occ_oth[c] & (far - 1); /* beyond vmax: any vehicle will do */
         const int32_t vj = rank[j] < turn ? speed[j] : vprev[j];
-        const int32_t ok = (v > dx) & (h > dx) & !(ahead & 1) & (far | (g + v >= vj - a_dec));
-        if (!ok) continue;
+        const int32_t go = (v > dx) & (h > dx) & !(ahead & 1) & (far | (g + v >= vj - a_dec));
+        if (!go) continue;
       }
       cell_bit(own, L, x, 0);
       cell_bit(oth, L, x, 1);
@@ -267,21 +315,15 @@ PASS int32_t changes(busca_road *r) {
       const int32_t rv = n - 1 - i;
       crev[rv >> 6] |= (uint64_t)1 << (rv & 63);
       moves++;
-      for (int32_t ln = 0; ln < 2; ++ln) {
-        const int32_t *occ_ln = occ + (size_t)ln * (size_t)L;
-        for (uint64_t w = bits_at(bm + (size_t)ln * (size_t)rb, M + x - vmax) & window; w;
-             w &= w - 1) {
-          int32_t c = x - vmax + __builtin_ctzll(w);
-          c += (c >> 31) & L;
-          c -= c >= L ? L : 0;
-          /* without branches: they mispredicted */
-          const int32_t j = occ_ln[c], rj = rank[j];
-          const uint64_t later = (uint64_t)((rj > turn) & (kind[j] == BUSCA_CAR));
-          dirty[j] |= (uint8_t)later;
-          const uint64_t bit = later << (rj & 63);
-          cand[rj >> 6] |= bit;
-          bits |= bit & -(uint64_t)(rj >> 6 == q);
-        }
+      const int32_t a = x - vmax, b = x + vmax;
+      if (a < 0) {
+        set_cells(near, a + L, L - 1);
+        set_cells(near, 0, b);
+      } else if (b >= L) {
+        set_cells(near, a, L - 1);
+        set_cells(near, 0, b - L);
+      } else {
+        set_cells(near, a, b);
       }
     }
   return moves;
@@ -384,7 +426,7 @@ PASS void moves(busca_road *r) {
     const __m512i own_row = _mm512_and_si512(_mm512_sub_epi32(zero, l), vrb);
     const __m512i own = gather_bits(k, bm, _mm512_add_epi32(_mm512_add_epi32(own_row, x), vM1));
     v = _mm512_min_epi32(v, tz32(_mm512_or_si512(own, stop)));
-    if (kbus) {
+    { /* no branch on kbus: it is rarely empty */
       const __m512i vp = _mm512_maskz_loadu_epi32(k, r->vprev + i0);
       __m512i s = gather_bits(kbus, r->vb_side, _mm512_add_epi32(x, one));
       s = _mm512_or_si512(_mm512_and_si512(s, look_mask), none_bit);
@@ -439,7 +481,6 @@ KERNEL void busca_lanes_two_avx512(busca_road *r) {
   memset(r->cand, 0, (size_t)(words + 1) * sizeof *r->cand);
   memset(r->vb_crev, 0, (size_t)(words + 1) * sizeof *r->vb_crev);
   memset(r->changed, 0, (size_t)n);
-  memset(r->slow_rev, 0, (size_t)n);
   speeds(r);
   candidates(r);
   const int32_t changes_made = changes(r);
@@ -450,6 +491,7 @@ KERNEL void busca_lanes_two_avx512(busca_road *r) {
   r->o8_stale = 1;
   r->occ_stale = 0;
   r->vehicles_stale = 0;
+  r->kinds_stale = 1; /* by_kind was scratch */
 }
 
 #else
