@@ -187,7 +187,8 @@ PASS void speeds(busca_road *r) {
  * (MODEL.md's rule on the bitmaps before any change, the trailing
  * vehicle's speed by rank). A car's rule reads only cells within vmax of
  * its own, in both lanes, so with no earlier change there its outcome is
- * bit 1. Then r->cand (bit 0) and r->vb_rev (bit 1) as bitmaps by rank. */
+ * bit 1. The car's cell in the bits above (step 4 reads it in rank order,
+ * without following order[] and cell[]); r->cand: bit 0 by rank. */
 PASS void candidates(busca_road *r) {
   const int32_t n = r->n, L = r->L, vmax = r->def.vmax, rbits = r->vb_row;
   const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
@@ -245,17 +246,16 @@ PASS void candidates(busca_road *r) {
         kc &= (__mmask16)~unsafe;
       }
       f = _mm512_mask_mov_epi32(_mm512_maskz_mov_epi32(kw, one), kc, three);
+      f = _mm512_or_si512(f, _mm512_slli_epi32(x, 2)); /* the cell for step 4 */
     }
     _mm512_mask_i32scatter_epi32(flags, k, ri, f, 4);
   }
-  uint8_t *visit = (uint8_t *)r->cand, *ok = (uint8_t *)r->vb_rev;
+  uint8_t *visit = (uint8_t *)r->cand;
   for (int32_t q0 = 0; q0 < n; q0 += 16) {
     const __mmask16 k = head_mask(n - q0);
     const __m512i f = _mm512_maskz_loadu_epi32(k, flags + q0);
     const uint16_t mv = _mm512_mask_test_epi32_mask(k, f, one);
-    const uint16_t mo = _mm512_mask_test_epi32_mask(k, f, _mm512_set1_epi32(2));
     memcpy(visit + q0 / 8, &mv, sizeof mv);
-    memcpy(ok + q0 / 8, &mo, sizeof mo);
   }
 }
 
@@ -269,7 +269,7 @@ static inline void set_cells(uint64_t *bits, int32_t a, int32_t b) {
 
 /* Step 4: the cars of r->cand in rank order. One whose cell no earlier
  * change came within vmax of (r->vb_fwd: those cells as a bitmap) does what
- * step 3 found (r->vb_rev); the others are decided with changes_two_ranked's
+ * step 3 found (bit 1 of r->ncell[rank]); the others are decided with changes_two_ranked's
  * rule on the bitmaps and occ as they stand. Returns the changes. */
 PASS int32_t changes(busca_road *r) {
   const int32_t n = r->n, L = r->L, vmax = r->def.vmax, a_dec = r->def.a_dec;
@@ -277,20 +277,19 @@ PASS int32_t changes(busca_road *r) {
   uint8_t *bm = (uint8_t *)r->vb_occ;
   int32_t *occ = r->occ, *lane = r->lane;
   const int32_t *rank = r->scratch, *order = r->order, *speed = r->speed, *vprev = r->vprev;
-  const int32_t *cell = r->cell;
   uint8_t *changed = r->changed;
   uint64_t *crev = r->vb_crev, *near = r->vb_fwd;
-  const uint64_t *cand = r->cand, *ok0 = r->vb_rev;
+  const uint64_t *cand = r->cand;
+  const int32_t *flags = r->ncell;
   const uint64_t stop = (uint64_t)1 << vmax, back_stop = (uint64_t)1 << (7 - vmax);
   memset(near, 0, (size_t)(L / 64 + 2) * sizeof *near);
   int32_t moves = 0;
   for (int32_t q = 0; q < (n + 63) / 64; ++q)
     for (uint64_t bits = cand[q]; bits; bits &= bits - 1) {
-      const int32_t t = __builtin_ctzll(bits), turn = 64 * q + t, i = order[turn];
-      const int32_t x = cell[i];
+      const int32_t turn = 64 * q + __builtin_ctzll(bits), f = flags[turn], x = f >> 2;
       const int32_t fresh = !((near[x >> 6] >> (x & 63)) & 1);
-      if (fresh & !((ok0[q] >> t) & 1)) continue;
-      const int32_t l = lane[i], v = speed[i];
+      if (fresh & !(f & 2)) continue;
+      const int32_t i = order[turn], l = lane[i], v = speed[i];
       uint8_t *own = bm + (size_t)l * (size_t)rb, *oth = bm + (size_t)(1 - l) * (size_t)rb;
       int32_t *occ_oth = occ + (size_t)(1 - l) * (size_t)L;
       if (!fresh) {
