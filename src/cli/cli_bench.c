@@ -58,7 +58,10 @@ static void usage(void) {
       "random-sequential update (or --update). The single-lane parallel cases also\n"
       "run K trials in lockstep (--trials, default 16) through busca_batch on every\n"
       "path the CPU offers (scalar, avx2, avx512); --lockstep no skips them, only\n"
-      "runs nothing else.\n"
+      "runs nothing else. The path column names the code that ran: ring, lanes\n"
+      "(scalar), lanes512 (the lanes kernel's AVX-512 path: two lanes, parallel\n"
+      "update, p_l = 1, vmax <= 7, no capacity, T_wait = 1) or ref; for the\n"
+      "lockstep rows the instruction set.\n"
       "\n"
       "Exit status: 0 success, 1 run-time failure, 2 usage error.\n");
 }
@@ -128,7 +131,7 @@ static void print_row(const busca_road_def *d, int trials, const char *path, int
   char name[80];
   snprintf(name, sizeof name, "%d lane%s, L=%d, f_B=%.2g, alpha=%g, rho=%g", d->lanes,
            d->lanes > 1 ? "s" : "", d->cells, d->bus_fraction, d->alpha, d->density);
-  printf("%-46s %-10s %6d %-7s %9d %9.1f %9.1f %9.1f %6zu\n", name,
+  printf("%-46s %-10s %6d %-8s %9d %9.1f %9.1f %9.1f %6zu\n", name,
          d->update == BUSCA_UPDATE_SEQUENTIAL ? "sequential" : "parallel", trials, path,
          vehicles, r.wall / 1e6, r.cpu / 1e6, kib, r.growth);
   fflush(stdout);
@@ -149,7 +152,8 @@ static int bench_road(const busca_road_def *d, double seconds, int seed) {
   int32_t n = busca_road_vehicles(road).n;
   stepper s = {road, NULL};
   rates r = measure(&s, (double)n, seconds);
-  const char *path = busca_road_kernel(road) == BUSCA_KERNEL_RING    ? "ring"
+  const char *path = busca_road_kernel(road) == BUSCA_KERNEL_RING ? "ring"
+                     : busca_road_isa(road) == BUSCA_ISA_AVX512    ? "lanes512"
                      : busca_road_kernel(road) == BUSCA_KERNEL_LANES ? "lanes"
                                                                      : "ref";
   print_row(d, 1, path, n, r, (double)heap / 1024.0);
@@ -242,7 +246,7 @@ int cli_bench_main(int argc, char **argv) {
   if (p) return p;
   printf("busca bench: one thread, best of 3 rounds of %.2g s; CPU: %s\n", o.seconds / 3.0,
          busca_isa_name(busca_isa_detect()));
-  printf("%-46s %-10s %6s %-7s %9s %9s %9s %9s %6s\n", "case", "update", "trials", "path",
+  printf("%-46s %-10s %6s %-8s %9s %9s %9s %9s %6s\n", "case", "update", "trials", "path",
          "vehicles", "M/s wall", "M/s CPU", "KiB/real", "allocs");
   const int sizes[] = {500, 5120};
   for (int si = 0; si < 2; ++si) {

@@ -82,6 +82,10 @@ busca_isa busca_batch_isa(const busca_batch *batch);
  * lacks it. Results never depend on it. */
 busca_status busca_road_force_isa(busca_road *road, busca_isa isa, busca_diag *diag);
 
+/* The path the road's next step takes: AVX512 when it is the lanes
+ * kernel's vector path, else SCALAR. */
+busca_isa busca_road_isa(const busca_road *road);
+
 #ifdef __cplusplus
 }
 #endif

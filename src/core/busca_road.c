@@ -448,6 +448,11 @@ busca_status busca_road_force_isa(busca_road *r, busca_isa isa, busca_diag *diag
   return BUSCA_OK;
 }
 
+busca_isa busca_road_isa(const busca_road *r) {
+  return busca_road_kernel(r) == BUSCA_KERNEL_LANES && busca_lanes_vector(r) ? BUSCA_ISA_AVX512
+                                                                               : BUSCA_ISA_SCALAR;
+}
+
 busca_kernel busca_road_kernel(const busca_road *r) {
   if (r->forced != BUSCA_KERNEL_AUTO) return r->forced;
   if (r->N == 1) return BUSCA_KERNEL_RING;

@@ -121,6 +121,10 @@ void busca_lanes_sync_out(struct busca_road *r);
  * or BUSCA_ISA_SCALAR (busca_step_lanes_avx512.c). */
 int busca_lanes_isa_detect(void);
 
+/* Whether busca_lanes_parallel takes that path on r (busca_step_lanes.c;
+ * the rank << 6 packing of its safety rule needs fewer than 2^25 cells). */
+int busca_lanes_vector(const struct busca_road *r);
+
 /* Fills r->brake_cap from the rules (busca_step_lanes.c). */
 void busca_brake_caps(struct busca_road *r);
 static inline void busca_road_sync_vehicles(struct busca_road *r) {

@@ -687,9 +687,14 @@ PARALLEL_VARIANT(parallel_small_limited_two, 1, 1, 1, 0)
 PARALLEL_VARIANT(parallel_any, 0, 1, 0, 0)
 #undef PARALLEL_VARIANT
 
+int busca_lanes_vector(const busca_road *r) {
+  return r->lanes_isa == BUSCA_ISA_AVX512_ && r->N == 2 &&
+         r->def.update == BUSCA_UPDATE_PARALLEL && r->thr_lane == UINT64_MAX &&
+         r->def.vmax <= 7 && r->def.capacity == 0 && r->def.dwell <= 1 && r->cap < (1 << 25);
+}
+
 void busca_lanes_parallel(busca_road *r) {
-  if (r->lanes_isa == BUSCA_ISA_AVX512_ && r->N == 2 && r->thr_lane == UINT64_MAX &&
-      r->def.vmax <= 7 && r->def.capacity == 0 && r->def.dwell <= 1 && r->cap < (1 << 25)) {
+  if (busca_lanes_vector(r)) {
     busca_lanes_two_avx512(r);
     return;
   }

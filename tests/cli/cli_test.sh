@@ -240,7 +240,7 @@ full_bus)
 bench_cases)
   # figures are not checked (speed is never a test): the cases run, no allocations
   "$B" bench --case 3 --cells 500 --seconds 0.03 --lockstep no >b.txt || fail "bench 2 lanes"
-  grep -q "2 lanes, L=500.*parallel .* lanes " b.txt || fail "2-lane parallel row: $(cat b.txt)"
+  grep -Eq "2 lanes, L=500.*parallel .* lanes(512)? " b.txt || fail "2-lane parallel row: $(cat b.txt)"
   grep -q "2 lanes, L=500.*sequential" b.txt || fail "2-lane sequential row"
   "$B" bench --case 1 --cells 500 --seconds 0.03 --lockstep only --trials 16 >l.txt ||
     fail "bench lockstep"
