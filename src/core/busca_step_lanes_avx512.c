@@ -19,7 +19,9 @@
  * 1. spawn (occ) and the shuffle with ranks, as the scalar kernel;
  * 2. bitmaps of occ and of the sidewalk;
  * 3. new speeds of all vehicles; boardings found from the bitmaps (buses
- *    in lane 1 beside a passenger: scalar books); for every car, whether
+ *    in lane 1 beside a passenger: scalar books); the cars' cells, lanes,
+ *    speeds and ranks compressed into arrays of their own (r->lv as
+ *    scratch: the gathers then serve only cars); for every car, whether
  *    it may change lanes in some order (the scalar kernel's test for two
  *    lanes and p_l = 1) and whether it changes when no change before its
  *    turn comes within vmax cells (MODEL.md's rule on the state before any
@@ -148,11 +150,12 @@ static __attribute__((noinline)) void board(busca_road *r, int32_t i, int32_t x)
  * safety rule, one gather instead of three. Then the boardings: the lane-1
  * cells beside a passenger, from the bitmaps (no gather: on this CPU a
  * gather costs about as much for 1 lane as for 16). */
-PASS void speeds(busca_road *r) {
+PASS int32_t speeds(busca_road *r) {
   const int32_t n = r->n, vmax = r->def.vmax, L = r->L;
   const __m512i one = _mm512_set1_epi32(1), vvmax = _mm512_set1_epi32(vmax);
   int32_t *packed = r->by_kind;
   const int32_t *rank = r->scratch;
+  int32_t *cars = (int32_t *)(void *)r->lv, n_cars = 0;
   for (int32_t i0 = 0; i0 < n; i0 += 16) {
     const __mmask16 k = head_mask(n - i0);
     const __m512i vp = _mm512_maskz_loadu_epi32(k, r->speed + i0);
@@ -162,6 +165,15 @@ PASS void speeds(busca_road *r) {
     const __m512i ri = _mm512_maskz_loadu_epi32(k, rank + i0);
     const __m512i pk = _mm512_or_si512(_mm512_or_si512(_mm512_slli_epi32(ri, 6), _mm512_slli_epi32(vp, 3)), v);
     _mm512_mask_storeu_epi32(packed + i0, k, pk);
+    /* the cars apart (cell | lane << 28, speed, rank), for candidates() */
+    const __m128i kinds = _mm_maskz_loadu_epi8(k, r->kind + i0);
+    const __mmask16 kcar = _mm_mask_cmpeq_epi8_mask(k, kinds, _mm_set1_epi8(BUSCA_CAR));
+    const __m512i xl = _mm512_or_si512(_mm512_maskz_loadu_epi32(k, r->cell + i0),
+                                       _mm512_slli_epi32(_mm512_maskz_loadu_epi32(k, r->lane + i0), 28));
+    _mm512_storeu_si512(cars + n_cars, _mm512_maskz_compress_epi32(kcar, xl));
+    _mm512_storeu_si512(cars + (n + 16) + n_cars, _mm512_maskz_compress_epi32(kcar, v));
+    _mm512_storeu_si512(cars + 2 * (n + 16) + n_cars, _mm512_maskz_compress_epi32(kcar, ri));
+    n_cars += __builtin_popcount(kcar);
   }
   const uint8_t *row0 = (const uint8_t *)r->vb_occ;
   const uint64_t *sb = r->vb_side;
@@ -178,6 +190,7 @@ PASS void speeds(busca_road *r) {
       packed[i] &= ~7;
     }
   }
+  return n_cars;
 }
 
 /* Step 3, the cars step 4 looks at, by rank: bit 0 of r->ncell[rank] for
@@ -189,7 +202,7 @@ PASS void speeds(busca_road *r) {
  * its own, in both lanes, so with no earlier change there its outcome is
  * bit 1. The car's cell in the bits above (step 4 reads it in rank order,
  * without following order[] and cell[]); r->cand: bit 0 by rank. */
-PASS void candidates(busca_road *r) {
+PASS void candidates(busca_road *r, int32_t n_cars) {
   const int32_t n = r->n, L = r->L, vmax = r->def.vmax, rbits = r->vb_row;
   const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
   const __m512i stop = _mm512_set1_epi32(1 << vmax), back_stop = _mm512_set1_epi32(1 << (7 - vmax));
@@ -198,18 +211,18 @@ PASS void candidates(busca_road *r) {
   const __m512i byte = _mm512_set1_epi32(0xff), c24 = _mm512_set1_epi32(24);
   const __m512i three = _mm512_set1_epi32(3);
   const uint8_t *bm = (const uint8_t *)r->vb_occ;
-  const int32_t *rank = r->scratch;
   int32_t *flags = r->ncell;
-  for (int32_t i0 = 0; i0 < n; i0 += 16) {
-    const __mmask16 k = head_mask(n - i0);
-    const __m512i ri = _mm512_maskz_loadu_epi32(k, rank + i0);
-    const __m128i kinds = _mm_maskz_loadu_epi8(k, r->kind + i0);
-    const __mmask16 kcar = _mm_mask_cmpeq_epi8_mask(k, kinds, _mm_set1_epi8(BUSCA_CAR));
+  const int32_t *cars = (const int32_t *)(const void *)r->lv;
+  memset(flags, 0, (size_t)n * sizeof *flags);
+  for (int32_t c0 = 0; c0 < n_cars; c0 += 16) {
+    const __mmask16 k = head_mask(n_cars - c0), kcar = k;
+    const __m512i xl = _mm512_maskz_loadu_epi32(k, cars + c0);
+    const __m512i v = _mm512_maskz_loadu_epi32(k, cars + (n + 16) + c0);
+    const __m512i ri = _mm512_maskz_loadu_epi32(k, cars + 2 * (n + 16) + c0);
     __m512i f;
-    { /* no branch on kcar: it is rarely empty */
-      const __m512i x = _mm512_maskz_loadu_epi32(k, r->cell + i0);
-      const __m512i l = _mm512_maskz_loadu_epi32(k, r->lane + i0);
-      const __m512i v = _mm512_maskz_loadu_epi32(k, r->speed + i0);
+    {
+      const __m512i x = _mm512_and_si512(xl, _mm512_set1_epi32((1 << 28) - 1));
+      const __m512i l = _mm512_srli_epi32(xl, 28);
       const __m512i own_row = _mm512_and_si512(_mm512_sub_epi32(zero, l), vrb);
       const __m512i oth_row = _mm512_sub_epi32(vrb, own_row);
       const __m512i base = _mm512_add_epi32(x, vM);
@@ -480,8 +493,7 @@ KERNEL void busca_lanes_two_avx512(busca_road *r) {
   memset(r->cand, 0, (size_t)(words + 1) * sizeof *r->cand);
   memset(r->vb_crev, 0, (size_t)(words + 1) * sizeof *r->vb_crev);
   memset(r->changed, 0, (size_t)n);
-  speeds(r);
-  candidates(r);
+  candidates(r, speeds(r));
   const int32_t changes_made = changes(r);
   r->stats.lane_changes += changes_made;
   slowdowns(r, changes_made);
@@ -490,7 +502,7 @@ KERNEL void busca_lanes_two_avx512(busca_road *r) {
   r->o8_stale = 1;
   r->occ_stale = 0;
   r->vehicles_stale = 0;
-  r->kinds_stale = 1; /* by_kind was scratch */
+  r->kinds_stale = 1; /* by_kind was scratch, and lv (lv_valid = 0 above) */
 }
 
 #else
