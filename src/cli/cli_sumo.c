@@ -674,6 +674,7 @@ static busca_status run_one(run_ctx *rc, int64_t r, first_outputs *f, progress_c
   def.fcd_output = r == 0 && o->fcd ? f->fcd_tmp : NULL;
   prog->steps = (double)(def.params.transient + def.params.steps);
   step_ctx sc = {prog, r == 0 ? f->series : NULL};
+  def.lazy = sc.series == NULL; /* reads on demand unless a time series wants every step */
   busca_cosim_hooks hooks = {&sc, step_hook};
   busca_observables obs;
   st = busca_cosim_run(&def, trial, rc->state, r == 0 ? f->st : NULL,

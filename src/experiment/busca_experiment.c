@@ -319,6 +319,7 @@ busca_status busca_experiment_row(busca_experiment *e, int64_t r, char **row,
       def.sigma = p->sigma;
       def.pickup = p->pickup;
       def.work_dir = e->work_dir;
+      def.lazy = 1; /* rows only: reads on demand (busca_cosim.h) */
       static char cache[4096]; /* the network cache of this process (busca_net_cache.h) */
       static int cache_known;
       if (!cache_known && !busca_net_cache_env_dir(cache, sizeof cache)) cache[0] = '\0';

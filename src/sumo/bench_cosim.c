@@ -2,7 +2,10 @@
  * vehicles, steps) with and without the controller.
  *
  * Two scenarios: L = 5120, one lane, rho = 0.2, f_B = 1, alpha = 0.01; and
- * L = 5120, two lanes, rho = 0.3, f_B = 0.5, alpha = 0.1. For each:
+ * L = 5120, two lanes, rho = 0.3, f_B = 0.5, alpha = 0.1 (case 3, only when
+ * asked: one lane, rho = 0.2, f_B = 0.5, alpha = 0.01). The controller reads
+ * on demand (busca_cosim_def.lazy, one lane), or after every SUMO step with
+ * BENCH_COSIM_READS=step in the environment. For each:
  * - plain SUMO: stepping only, no controller (its buses never stop: other
  *   traffic than the coupled run, so not the reference);
  * - replay: plain SUMO stepping that issues, at the same SUMO steps, the
@@ -30,7 +33,9 @@
  * and first step: the `sumo` program on the kept ring.sumocfg (--end one
  * step), and libsumo in this process (start with the same options, one
  * step). Minimum and median of the repeats. Usage:
- * bench_cosim [CA steps, default 1000] [repeats, default 3] [case: 1 or 2, default both]. */
+ * bench_cosim [CA steps, default 1000] [repeats, default 3] [case: 1, 2 or 3; default 1 and 2]
+ * [only mode: 0 plain, 1 replay, 2 replay + reads, 3 controller alpha 0, 4 controller; the
+ * others and the set-up part skipped: for callgrind --toggle-collect=bench_stepping]. */
 #define _POSIX_C_SOURCE 200809L
 
 #include "busca_cosim.h"
@@ -58,10 +63,28 @@ static int cmp_double(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
+/* The timed stepping, a function of its own so that callgrind can count
+ * its instructions alone (--toggle-collect=bench_stepping). */
+__attribute__((noinline)) busca_status bench_stepping(busca_cosim *c, int64_t steps, int n,
+                                                      const int *handles, double *dist,
+                                                      int *lane, int lanes, busca_diag *diag);
+__attribute__((noinline)) busca_status bench_stepping(busca_cosim *c, int64_t steps, int n,
+                                                      const int *handles, double *dist,
+                                                      int *lane, int lanes, busca_diag *diag) {
+  busca_status st = BUSCA_OK;
+  for (int64_t k = 0; k < steps && st == BUSCA_OK; ++k) {
+    st = busca_cosim_step(c, diag);
+    if (st == BUSCA_OK && handles) st = busca_sumo_read_subset(n, handles, dist, NULL, NULL, diag);
+    if (st == BUSCA_OK && handles && lanes > 1) st = busca_sumo_read_lanes_fleet(lane, NULL, diag);
+  }
+  return st;
+}
+
 /* Wall and CPU time (s) of `steps` CA steps after set-up, -1 on error;
- * odo (n entries, or NULL) receives the odometers at the end. */
+ * odo (n entries, or NULL) receives the odometers at the end; untimed runs
+ * (the recording one) step outside bench_stepping. */
 static double time_run(const busca_cosim_def *def, int64_t steps, int *n, double *odo,
-                       double *cpu, int reads) {
+                       double *cpu, int reads, int timed) {
   busca_diag diag;
   busca_cosim *c = busca_cosim_create(def, 0, NULL, &diag);
   if (!c) {
@@ -83,16 +106,20 @@ static double time_run(const busca_cosim_def *def, int64_t steps, int *n, double
   for (int i = 0; reads && i < *n; ++i) handles[i] = i; /* registered in vehicle order */
   double t0 = clock_s(CLOCK_MONOTONIC), u0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
   busca_status st = BUSCA_OK;
-  for (int64_t k = 0; k < steps && st == BUSCA_OK; ++k) {
-    st = busca_cosim_step(c, &diag); /* one SUMO step: the step length is 1.65 s */
-    if (st == BUSCA_OK && reads)
-      st = busca_sumo_read_subset(*n, handles, dist, NULL, NULL, &diag);
-    if (st == BUSCA_OK && reads && def->params.road.lanes > 1)
-      st = busca_sumo_read_lanes_fleet(lane, NULL, &diag);
-  }
+  if (timed)
+    st = bench_stepping(c, steps, *n, reads ? handles : NULL, dist, lane, def->params.road.lanes,
+                        &diag);
+  else
+    for (int64_t k = 0; k < steps && st == BUSCA_OK; ++k) st = busca_cosim_step(c, &diag);
   double wall = clock_s(CLOCK_MONOTONIC) - t0;
   *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - u0;
   if (st == BUSCA_OK && odo) st = busca_cosim_odometers(c, odo, &diag);
+  busca_cosim_totals tot;
+  busca_cosim_totals_get(c, &tot);
+  if (st == BUSCA_OK && def->control && timed)
+    printf("  (controller%s: %.3f odometer reads per vehicle and SUMO step)\n",
+           def->params.road.alpha == 0 ? ", alpha 0" : "",
+           (double)tot.reads / ((double)*n * (double)(tot.sumo_steps - 1)));
   if (st != BUSCA_OK) fprintf(stderr, "bench_cosim: %s\n", diag.message);
   busca_cosim_destroy(c, NULL);
   free(handles);
@@ -201,7 +228,7 @@ enum { PLAIN, REPLAY, READS, ALPHA0, CONTROL, MODES };
  * next), so that a change of machine load affects them alike; medians and
  * minima over the repeats. */
 static int bench(const char *name, int lanes, double rho, double f_b, double alpha,
-                 int64_t steps, int repeats, const char *dir) {
+                 int64_t steps, int repeats, const char *dir, int only, int lazy) {
   busca_cosim_def def = busca_cosim_def_default();
   busca_diag diag;
   def.params.road.cells = 5120;
@@ -233,6 +260,7 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
       busca_cosim_def d = def;
       d.params.road.alpha = mode == ALPHA0 ? 0.0 : alpha;
       d.control = mode == ALPHA0 || mode == CONTROL;
+      d.lazy = lazy; /* the controller's reads: on demand (one lane), or every step */
       d.record = r < 0 ? &log : NULL;
       d.replay = mode == REPLAY || mode == READS ? &log : NULL;
       if (busca_params_resolve(&d.params, &diag) != BUSCA_OK) {
@@ -241,7 +269,11 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
       }
       double *o = r < 0 ? odo[0] : r == 0 && mode == REPLAY ? odo[1] : NULL;
       double w, u;
-      w = time_run(&d, steps, &n, o, &u, mode == READS);
+      if (r >= 0 && only >= 0 && mode != only) {
+        walls[mode][r] = cpus[mode][r] = 1;
+        continue;
+      }
+      w = time_run(&d, steps, &n, o, &u, mode == READS, r >= 0);
       if (w < 0) goto done;
       if (r < 0) continue;
       walls[mode][r] = w;
@@ -263,7 +295,10 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
          "median of %d\n",
          name, lanes, rho, f_b, alpha, n, (long long)steps, repeats);
   printf("  replayed %zu commands; largest odometer difference, coupled vs replay: %.3g m%s\n",
-         log.count, worst, worst < 1e-6 ? " (the same run)" : " (NOT the same run)");
+         log.count, worst,
+         only >= 0 && only != REPLAY ? " (replay not run: not compared)"
+         : worst < 1e-6              ? " (the same run)"
+                                     : " (NOT the same run)");
   printf("  %-22s %8s %8s %11s %17s %12s %12s %12s %12s\n", "", "wall s", "CPU s", "SUMO st/s",
          "M veh-updates/s", "wall extra", "CPU extra", "min wall", "min CPU");
   for (int mode = 0; mode < MODES; ++mode)
@@ -285,9 +320,15 @@ int main(int argc, char **argv) {
   int64_t steps = argc > 1 ? atoll(argv[1]) : 1000;
   int repeats = argc > 2 ? atoi(argv[2]) : 3;
   int which = argc > 3 ? atoi(argv[3]) : 0;
-  if (steps < 1 || repeats < 1 || repeats > MAX_REPEATS || argc > 4 || which < 0 || which > 2) {
-    fprintf(stderr, "usage: bench_cosim [CA steps >= 1] [repeats 1..%d] [case 1 or 2]\n",
-            MAX_REPEATS);
+  int only = argc > 4 ? atoi(argv[4]) : -1;
+  const char *reads = getenv("BENCH_COSIM_READS"); /* "step": the per-step reads */
+  int lazy = !(reads && !strcmp(reads, "step"));
+  if (steps < 1 || repeats < 1 || repeats > MAX_REPEATS || argc > 5 || which < 0 || which > 3 ||
+      only < -1 || only >= MODES) {
+    fprintf(stderr,
+            "usage: bench_cosim [CA steps >= 1] [repeats 1..%d] [case 1, 2 or 3] [only mode 0..%d: "
+            "plain, replay, replay + reads, alpha 0, controller; no set-up part]\n",
+            MAX_REPEATS, MODES - 1);
     return 2;
   }
   char dir[] = "/tmp/bench_cosim.XXXXXX";
@@ -296,10 +337,16 @@ int main(int argc, char **argv) {
     return 1;
   }
   int rc = 0;
-  if (which != 2) rc = bench("single lane, all buses", 1, 0.2, 1.0, 0.01, steps, repeats, dir);
-  if (!rc && which != 1) rc = bench("two lanes, mixed", 2, 0.3, 0.5, 0.1, steps, repeats, dir);
-  if (!rc && which != 2) rc = bench_setup("single lane, all buses", 1, 0.2, 1.0, 0.01, repeats, dir);
-  if (!rc && which != 1) rc = bench_setup("two lanes, mixed", 2, 0.3, 0.5, 0.1, repeats, dir);
+  if (which == 3)
+    rc = bench("single lane, half buses", 1, 0.2, 0.5, 0.01, steps, repeats, dir, only, lazy);
+  if (which == 0 || which == 1)
+    rc = bench("single lane, all buses", 1, 0.2, 1.0, 0.01, steps, repeats, dir, only, lazy);
+  if (!rc && (which == 0 || which == 2))
+    rc = bench("two lanes, mixed", 2, 0.3, 0.5, 0.1, steps, repeats, dir, only, lazy);
+  if (!rc && (which == 0 || which == 1) && only < 0)
+    rc = bench_setup("single lane, all buses", 1, 0.2, 1.0, 0.01, repeats, dir);
+  if (!rc && (which == 0 || which == 2) && only < 0)
+    rc = bench_setup("two lanes, mixed", 2, 0.3, 0.5, 0.1, repeats, dir);
   char path[256];
   snprintf(path, sizeof path, "%s/ring.sumocfg", dir);
   unlink(path);

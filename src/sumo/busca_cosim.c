@@ -58,6 +58,7 @@ struct busca_cosim {
   uint8_t *kind_bus; /* 1 for a bus (busca_ptsim) */
   int *handles, *lane, *lane_prev;
   double *s0, *dist, *dist_prev, *s, *speed, *refresh_at;
+  double *lap; /* whole laps in s0 + dist (a multiple of ring): s = s0 + dist - lap */
   /* buses (indexed by vehicle; unused for cars) */
   int *load, *target;
   int32_t *bus_order; /* buses by initial ring position: they never overtake */
@@ -91,6 +92,19 @@ struct busca_cosim {
   busca_ptsim *pt;    /* pickup = sumo: SUMO's persons and stops */
   size_t replay_next; /* next command of def.replay */
   int log_failed;     /* def.record could not grow */
+  /* lazy reads (busca_cosim_def.lazy): vehicle i was last read after
+   * seen[i] SUMO steps, when its odometer was dist[i]; since then it moved at
+   * most bound x (SUMO steps) metres */
+  int lazy;
+  double bound;
+  int64_t *seen;
+  double *d_start;   /* odometers at the window's start */
+  double *fresh;     /* a bulk read's odometers, by handle */
+  int *pick;         /* handles of a bulk read */
+  int32_t *pick_veh; /* their vehicles */
+  uint8_t *look;     /* bus_look due this SUMO step */
+  uint64_t *drawn_bits; /* spawn: cells drawn this CA step, nobody waiting */
+  int32_t *drawn;
 };
 
 /* ---- definitions ---------------------------------------------------------- */
@@ -134,6 +148,11 @@ busca_status busca_cosim_check_step_length(double step_length, busca_diag *diag)
   return busca_params_check_step_length(step_length, diag);
 }
 
+int busca_cosim_lazy(const busca_cosim_def *def) {
+  return def->lazy && def->control && def->pickup != BUSCA_PICKUP_SUMO && !def->fcd_output &&
+         def->params.road.lanes == 1;
+}
+
 busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag) {
   if (isnan(def->params.road.alpha))
     return busca_diag_set(diag, BUSCA_ERR_INVALID,
@@ -167,6 +186,18 @@ busca_status busca_cosim_def_check(const busca_cosim_def *def, busca_diag *diag)
 /* ---- small helpers ---------------------------------------------------------- */
 
 static double cell_pos(int cell) { return BUSCA_CELL_METRES * cell; }
+
+/* fmod(s0[i] + d, ring) for an odometer d >= the last one, without the
+ * division: the laps so far are kept, and x - lap is exact (both multiples
+ * of x's ulp, ring being a multiple of 0.5 m), so the bits are fmod's. */
+static double ring_pos(busca_cosim *c, int32_t i, double d) {
+  double x = c->s0[i] + d, s = x - c->lap[i];
+  if (s >= c->ring || s < 0) {
+    c->lap[i] = x - fmod(x, c->ring);
+    s = x - c->lap[i];
+  }
+  return s;
+}
 
 static int nearest_cell(const busca_cosim *c, double s) {
   int x = (int)floor(s / BUSCA_CELL_METRES + 0.5);
@@ -215,7 +246,7 @@ static void set_waiting(busca_cosim *c, int x, int on) {
 }
 
 /* Whether a passenger waits in cells from, from+1, ..., from+len-1 (mod L). */
-static int any_waiting(const busca_cosim *c, int from, int len) {
+static int any_bit(const busca_cosim *c, const uint64_t *bits, int from, int len) {
   if (len >= c->cells) len = c->cells;
   while (len > 0) {
     int room = c->cells - from, n = len < room ? len : room; /* up to the ring's end */
@@ -223,13 +254,17 @@ static int any_waiting(const busca_cosim *c, int from, int len) {
     while (lo < hi) {
       int w = lo >> 6, b = lo & 63, m = hi - lo < 64 - b ? hi - lo : 64 - b;
       uint64_t mask = (m == 64 ? ~0ull : ((1ull << m) - 1)) << b;
-      if (c->waiting_bits[w] & mask) return 1;
+      if (bits[w] & mask) return 1;
       lo += m;
     }
     len -= n;
     from = 0;
   }
   return 0;
+}
+
+static int any_waiting(const busca_cosim *c, int from, int len) {
+  return any_bit(c, c->waiting_bits, from, len);
 }
 
 /* ---- set-up ------------------------------------------------------------------ */
@@ -255,6 +290,7 @@ static busca_status alloc_arrays(busca_cosim *c, busca_diag *diag) {
   c->s = xcalloc(n, sizeof(double), &ok);
   c->speed = xcalloc(n, sizeof(double), &ok);
   c->refresh_at = xcalloc(n, sizeof(double), &ok);
+  c->lap = xcalloc(n, sizeof(double), &ok);
   c->load = xcalloc(n, sizeof(int), &ok);
   c->target = xcalloc(n, sizeof(int), &ok);
   c->bus_order = xcalloc(n ? n : 1, sizeof(int32_t), &ok);
@@ -273,6 +309,16 @@ static busca_status alloc_arrays(busca_cosim *c, busca_diag *diag) {
   c->waits_cap = c->crossings_cap = 2 * (int64_t)(n ? n : 1);
   c->rec_waits = xcalloc((size_t)c->waits_cap, sizeof(int32_t), &ok);
   c->rec_crossings = xcalloc((size_t)c->crossings_cap, sizeof(double), &ok);
+  if (c->lazy) {
+    c->seen = xcalloc(n, sizeof(int64_t), &ok);
+    c->d_start = xcalloc(n, sizeof(double), &ok);
+    c->fresh = xcalloc(n, sizeof(double), &ok);
+    c->pick = xcalloc(n, sizeof(int), &ok);
+    c->pick_veh = xcalloc(n, sizeof(int32_t), &ok);
+    c->look = xcalloc(n, 1, &ok);
+    c->drawn_bits = xcalloc((L + 63) / 64, sizeof(uint64_t), &ok);
+    c->drawn = xcalloc(L, sizeof(int32_t), &ok);
+  }
   if (!ok) return busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory for %d vehicles", c->n);
   return BUSCA_OK;
 }
@@ -577,6 +623,10 @@ static busca_status setup_vehicles(busca_cosim *c, busca_diag *diag) {
   }
   for (int32_t i = 0; st == BUSCA_OK && i < c->n; ++i) {
     c->dist_prev[i] = c->dist[i];
+    if (c->lazy) {
+      c->seen[i] = c->substeps;
+      c->d_start[i] = c->dist[i]; /* the window's start when transient = 0 */
+    }
     c->refresh_at[i] = (c->laps - 2) * c->ring;
     c->target[i] = -1;
     c->last_passed[i] = -1;
@@ -635,6 +685,7 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
   c->lanes = c->p.road.lanes;
   c->dt = def->step_length;
   c->k = substeps_of(def->step_length);
+  c->lazy = busca_cosim_lazy(def);
   c->a_ms = c->p.road.a_dec * BUSCA_CELL_METRES / (BUSCA_STEP_SECONDS * BUSCA_STEP_SECONDS);
   c->net = busca_net_def_default();
   c->net.cells = c->cells;
@@ -647,6 +698,9 @@ busca_cosim *busca_cosim_create(const busca_cosim_def *def, int32_t trial,
   c->edges = busca_net_edge_count(&c->net);
   c->ring = busca_net_ring_length(&c->net);
   double vmax_ms = c->p.road.vmax * BUSCA_CELL_METRES / BUSCA_STEP_SECONDS;
+  /* the vTypes' maxSpeed (speedFactor 1, speedDev 0) x step, with room for
+   * SUMO's rounding of positions */
+  c->bound = vmax_ms * c->dt * (1 + 1e-9) + 1e-6;
   double reach = vmax_ms * vmax_ms / (2 * c->a_ms) + vmax_ms * c->dt;
   c->window = (int)ceil(reach / BUSCA_CELL_METRES) + 1;
   if (c->window < 2 * c->p.road.vmax) c->window = 2 * c->p.road.vmax;
@@ -692,7 +746,8 @@ busca_status busca_cosim_destroy(busca_cosim *c, busca_diag *diag) {
                     c->refresh_at, c->load,      c->target,    c->bus_order, c->bus_rank,    c->phase,     c->boarded,
                     c->passed,     c->last_passed, c->stop_pos, c->stop_time, c->leave_time,
                     c->appeared,   c->waiting_bits, c->claimed, c->occupied, c->rec_waits,
-                    c->rec_crossings};
+                    c->rec_crossings, c->seen, c->d_start, c->fresh, c->pick,
+                    c->pick_veh,      c->look,    c->drawn_bits, c->drawn, c->lap};
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; ++i) free(arrays[i]);
   free(c);
   return st;
@@ -826,6 +881,7 @@ static busca_status check_counters(busca_cosim *c, busca_diag *diag) {
 static busca_status read_vehicles(busca_cosim *c, busca_diag *diag) {
   int missing = 0, off = 0;
   busca_status st = busca_sumo_read_subset(c->n, c->handles, c->dist, NULL, &missing, diag);
+  c->totals.reads += c->n;
   /* lanes from the lanes' vehicle lists: one call per lane, not per vehicle
    * (lanes above 0 only when the registered vehicles are all of the ring's) */
   if (st == BUSCA_OK && c->lanes > 1)
@@ -837,7 +893,7 @@ static busca_status read_vehicles(busca_cosim *c, busca_diag *diag) {
   for (int32_t i = 0; i < c->n; ++i) {
     c->speed[i] = (c->dist[i] - c->dist_prev[i]) / c->dt;
     c->dist_prev[i] = c->dist[i];
-    double s = fmod(c->s0[i] + c->dist[i], c->ring);
+    double s = ring_pos(c, i, c->dist[i]);
     if (c->kind[i] == BUSCA_BUS && s < c->s[i]) {
       /* crossing ring position 0 (the cell boundary L-1 -> 0) */
       double frac = c->speed[i] > 0 ? s / (c->speed[i] * c->dt) : 0;
@@ -978,7 +1034,9 @@ static void note_passed(busca_cosim *c, int32_t i, int x) {
  * first bus to come is the one that boards, as in the CA, and buses never
  * overtake) that it can stop for braking at most a_dec; nearer ones are
  * passed by. */
-static void bus_look(busca_cosim *c, int32_t i) {
+static busca_status lazy_fresh(busca_cosim *c, int32_t i, busca_diag *diag);
+
+static busca_status bus_look(busca_cosim *c, int32_t i, busca_diag *diag) {
   int x = (int)ceil(c->s[i] / BUSCA_CELL_METRES - 1e-9) % c->cells;
   int d = c->p.road.stop_spacing;
   int r = x % d;
@@ -988,11 +1046,13 @@ static void bus_look(busca_cosim *c, int32_t i) {
   if (x >= c->cells) x = 0;
   /* the loop below visits cells x .. x + window (mod L) only: with nobody
    * waiting there it would do nothing */
-  if (!any_waiting(c, x, c->window + 1)) return;
+  if (!any_waiting(c, x, c->window + 1)) return BUSCA_OK;
   double v = c->speed[i], brake = v * v / (2 * c->a_ms);
   double before = c->ring; /* the next bus's front */
   if (c->n_bus > 1) {
     int32_t next = c->bus_order[(c->bus_rank[i] + 1) % c->n_bus];
+    busca_status st = lazy_fresh(c, next, diag); /* lazy reads: its position now */
+    if (st != BUSCA_OK) return st;
     before = ahead(c, c->s[i], c->s[next]);
   }
   for (int k = 0; k <= c->window;
@@ -1000,15 +1060,16 @@ static void bus_look(busca_cosim *c, int32_t i) {
     if (c->appeared[x] < 0) continue;
     double g = ahead(c, c->s[i], cell_pos(x));
     if (g > c->ring / 2) g -= c->ring; /* just behind the front: passed */
-    if (g > c->window * BUSCA_CELL_METRES || g >= before) return;
+    if (g > c->window * BUSCA_CELL_METRES || g >= before) return BUSCA_OK;
     if (c->claimed[x] >= 0) continue;
     if (g < brake || (g < 0.5 && v >= STANDING) || g < -0.5) {
       if (g >= -0.5) note_passed(c, i, x);
       continue;
     }
-    if (give_stop(c, i, x)) return;
+    if (give_stop(c, i, x)) return BUSCA_OK;
     note_passed(c, i, x);
   }
+  return BUSCA_OK;
 }
 
 /* Whether bus i stands at its stop. The odometer tells first: a bus that
@@ -1048,15 +1109,12 @@ static busca_status report_load(busca_cosim *c, int32_t i, busca_diag *diag) {
 }
 
 static busca_status bus_substep(busca_cosim *c, int32_t i, int64_t t, busca_diag *diag) {
-  if (c->phase[i] == BUSCA_COSIM_FREE) {
-    if (!bus_full(c, i)) bus_look(c, i);
-    return BUSCA_OK;
-  }
+  if (c->phase[i] == BUSCA_COSIM_FREE) return bus_full(c, i) ? BUSCA_OK : bus_look(c, i, diag);
   if (c->phase[i] == BUSCA_COSIM_DWELL) {
     if (c->speed[i] >= STANDING) { /* SUMO ended the stop after T_wait x 1.65 s */
       c->phase[i] = BUSCA_COSIM_FREE;
       c->leave_time[i] = c->time - c->dt;
-      if (!bus_full(c, i)) bus_look(c, i);
+      if (!bus_full(c, i)) return bus_look(c, i, diag);
     }
     return BUSCA_OK;
   }
@@ -1132,7 +1190,183 @@ static busca_status refresh_routes(busca_cosim *c, busca_diag *diag) {
   return BUSCA_OK;
 }
 
-static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
+/* ---- lazy reads (busca_cosim_def.lazy) --------------------------------------- */
+
+/* Vehicle i's odometer d, read after now = c->substeps SUMO steps: its
+ * speed over the last SUMO step when the read before was one step earlier
+ * (NaN otherwise), its position, a bus's crossing of ring position 0 (as
+ * read_vehicles has them). */
+static busca_status lazy_take(busca_cosim *c, int32_t i, double d, busca_diag *diag) {
+  int64_t gap = c->substeps - c->seen[i];
+  char name[32];
+  if (gap == 0) return BUSCA_OK;
+  if (isnan(d)) return lost_vehicle(c, "left the network", diag);
+  double moved = d - c->dist[i], most = (double)gap * c->bound;
+  if (!(moved <= most && moved >= -1e-6))
+    return busca_diag_set(diag, BUSCA_ERR_STATE,
+                          "vehicle %s moved %.17g m in %lld SUMO steps at t=%.2f s, outside "
+                          "[0, %.17g] (maxSpeed x step length): lazy reads cannot follow it",
+                          veh_name(c, i, name, sizeof name), moved, (long long)gap, c->time, most);
+  c->speed[i] = gap == 1 ? moved / c->dt : NAN;
+  double s = ring_pos(c, i, d);
+  if (c->kind[i] == BUSCA_BUS && s < c->s[i]) {
+    if (gap != 1)
+      return busca_diag_set(diag, BUSCA_ERR_STATE,
+                            "bus %s crossed ring position 0 unseen (reads %lld SUMO steps apart, "
+                            "t=%.2f s)",
+                            veh_name(c, i, name, sizeof name), (long long)gap, c->time);
+    double frac = c->speed[i] > 0 ? s / (c->speed[i] * c->dt) : 0;
+    record_crossing(c, (c->time - frac * c->dt) / BUSCA_STEP_SECONDS);
+  }
+  c->s[i] = s;
+  c->dist[i] = c->dist_prev[i] = d;
+  c->seen[i] = c->substeps;
+  return BUSCA_OK;
+}
+
+/* Reads the m vehicles of pick_veh (handles in pick) now. */
+static busca_status lazy_read(busca_cosim *c, int m, busca_diag *diag) {
+  if (m == 0) return BUSCA_OK;
+  busca_status st = busca_sumo_read_subset(m, c->pick, c->fresh, NULL, NULL, diag);
+  c->totals.reads += m;
+  for (int k = 0; st == BUSCA_OK && k < m; ++k)
+    st = lazy_take(c, c->pick_veh[k], c->fresh[c->pick[k]], diag);
+  return st;
+}
+
+static void lazy_pick(busca_cosim *c, int *m, int32_t i) {
+  c->pick[*m] = c->handles[i];
+  c->pick_veh[(*m)++] = i;
+}
+
+/* Vehicle i read now unless it was (no-op without lazy reads). */
+static busca_status lazy_fresh(busca_cosim *c, int32_t i, busca_diag *diag) {
+  if (!c->lazy || c->seen[i] == c->substeps) return BUSCA_OK;
+  int m = 0;
+  lazy_pick(c, &m, i);
+  return lazy_read(c, m, diag);
+}
+
+/* Whether free bus i could find a waiting passenger in bus_look after
+ * `when` SUMO steps: in the cells from its last read position s to the
+ * farthest its look-ahead can then reach (window cells past the farthest it
+ * can be: bus_look stops at g > window cells), and before the farthest the
+ * next bus can be (bus_look stops at g >= the next bus's front). Cells
+ * counted from floor(s / 5.5), one more each way for rounding. */
+static int lazy_need_look(const busca_cosim *c, int32_t i, int64_t when) {
+  const double per_cell = 1 / BUSCA_CELL_METRES;
+  /* positions >= 0: truncation is floor; a cell more each way covers rounding */
+  double s = c->s[i], far = s + (double)(when - c->seen[i]) * c->bound;
+  int64_t from = (int64_t)(s * per_cell);
+  int64_t last = (int64_t)(far * per_cell) + c->window + 1; /* farthest cell, unrolled */
+  if (c->n_bus > 1) {
+    int32_t r = c->bus_rank[i], next = c->bus_order[(r + 1) % c->n_bus];
+    /* positions unrolled: the next bus is ahead, less than a lap (no overtaking) */
+    double front = s + c->s0[next] + c->dist[next] + (r + 1 == c->n_bus ? c->ring : 0) +
+                   (double)(when - c->seen[next]) * c->bound - (c->s0[i] + c->dist[i]);
+    int64_t before = front > s ? (int64_t)(front * per_cell) + 1 : from; /* cells below it */
+    if (before < last) last = before;
+  }
+  int64_t len = last - from + 2;
+  int x = (int)(from >= c->cells ? from - c->cells : from);
+  return any_waiting(c, x, len >= c->cells ? c->cells : (int)len);
+}
+
+/* Whether bus i with a stop can be within a cell of its target (where
+ * at_stop asks SUMO, and past which it cancels) after `when` SUMO steps. */
+static int lazy_near_target(const busca_cosim *c, int32_t i, int64_t when) {
+  double g = ahead(c, c->s[i], cell_pos(c->target[i]));
+  return g > c->ring / 2 ||
+         (double)(when - c->seen[i]) * c->bound + BUSCA_CELL_METRES + 1.0 >= g;
+}
+
+/* MODEL.md step 1 as spawn, reading only the vehicles that could have a
+ * drawn cell as their nearest one; then the free buses that could see a
+ * new passenger in the next SUMO step, so that they have a speed then. */
+static busca_status spawn_lazy(busca_cosim *c, int64_t t, busca_diag *diag) {
+  int d = c->p.road.stop_spacing, m = 0;
+  int32_t drawn = 0, placed = 0;
+  busca_rng rng = c->rng; /* a local copy: its state stays in registers */
+  uint64_t threshold = c->alpha_threshold;
+  for (int x = 0; x < c->cells; x += d) {
+    if (!busca_rng_bernoulli(&rng, threshold) || c->appeared[x] >= 0) continue;
+    c->drawn[drawn++] = x;
+    c->drawn_bits[x >> 6] |= 1ull << (x & 63);
+  }
+  c->rng = rng;
+  int64_t now = c->substeps;
+  busca_status st = BUSCA_OK;
+  if (drawn == 0) return BUSCA_OK;
+  for (int32_t i = 0; i < c->n; ++i) {
+    if (c->seen[i] == now) continue;
+    /* nearest cells of the positions it can have: round(s / 5.5) and on */
+    int from = (int)floor(c->s[i] / BUSCA_CELL_METRES + 0.5);
+    double len = ceil((double)(now - c->seen[i]) * c->bound / BUSCA_CELL_METRES) + 2;
+    if (from >= c->cells) from -= c->cells;
+    if (any_bit(c, c->drawn_bits, from, len >= c->cells ? c->cells : (int)len))
+      lazy_pick(c, &m, i);
+  }
+  st = lazy_read(c, m, diag);
+  memset(c->occupied, 0, (size_t)c->cells);
+  for (int32_t i = 0; i < c->n; ++i)
+    if (c->seen[i] == now) c->occupied[nearest_cell(c, c->s[i])] = 1;
+  for (int32_t k = 0; k < drawn; ++k) {
+    int x = c->drawn[k];
+    c->drawn_bits[x >> 6] = 0;
+    if (st != BUSCA_OK || c->occupied[x]) continue;
+    c->appeared[x] = t;
+    set_waiting(c, x, 1);
+    c->totals.spawned++;
+    c->rec.spawned++;
+    placed++;
+  }
+  if (st != BUSCA_OK || placed == 0) return st;
+  m = 0;
+  for (int32_t i = 0; i < c->n; ++i)
+    if (c->kind[i] == BUSCA_BUS && c->seen[i] != now && c->phase[i] == BUSCA_COSIM_FREE &&
+        !bus_full(c, i) && lazy_need_look(c, i, now + 1))
+      lazy_pick(c, &m, i);
+  return lazy_read(c, m, diag);
+}
+
+/* After a SUMO step: reads what this step and the next may need (all
+ * vehicles when `all`: the window's edges), then the bus rules for the
+ * buses read. */
+static busca_status lazy_substep(busca_cosim *c, int64_t t, int all, busca_diag *diag) {
+  int64_t now = c->substeps;
+  int m = 0;
+  for (int32_t i = 0; i < c->n; ++i) {
+    double ext = (double)(now - c->seen[i]) * c->bound;
+    int need = all || c->dist[i] + ext >= c->refresh_at[i];
+    /* a bus: the rules could act on it now or next (they are no-ops otherwise) */
+    c->look[i] = 0;
+    if (c->kind[i] == BUSCA_BUS) {
+      if (c->phase[i] == BUSCA_COSIM_DWELL) need = c->look[i] = 1;
+      else if (c->phase[i] == BUSCA_COSIM_APPROACH) {
+        if (lazy_near_target(c, i, now + 1)) need = c->look[i] = 1;
+      } else if (!bus_full(c, i) && lazy_need_look(c, i, now + 1)) {
+        need = c->look[i] = 1;
+      }
+      if (c->s[i] + ext + c->bound + 1.0 >= c->ring) need = 1; /* may cross 0 now or next */
+    }
+    if (need) lazy_pick(c, &m, i);
+  }
+  busca_status st = lazy_read(c, m, diag);
+  /* A bus without a speed (not read a step earlier) is one the rules
+   * cannot act on now: it was not due a step ago, when its read was decided */
+  for (int32_t i = 0; i < c->n && st == BUSCA_OK; ++i) {
+    if (!c->look[i]) continue;
+    if (!isnan(c->speed[i])) st = bus_substep(c, i, t, diag);
+    else if (c->phase[i] == BUSCA_COSIM_APPROACH ? lazy_near_target(c, i, now)
+             : c->phase[i] == BUSCA_COSIM_FREE   ? lazy_need_look(c, i, now)
+                                                 : 1)
+      st = busca_diag_set(diag, BUSCA_ERR_STATE, "lazy reads: bus %d has no speed at t=%.2f s",
+                          (int)c->id[i], c->time);
+  }
+  return st;
+}
+
+static busca_status substep(busca_cosim *c, int64_t t, int all, busca_diag *diag) {
   busca_status st = busca_sumo_step(diag);
   c->substeps++;
   c->totals.sumo_steps = c->substeps;
@@ -1140,6 +1374,13 @@ static busca_status substep(busca_cosim *c, int64_t t, busca_diag *diag) {
   if (st != BUSCA_OK) return st;
   if (!c->def.control) return c->def.replay ? replay_commands(c, diag) : BUSCA_OK;
   st = check_counters(c, diag);
+  if (st == BUSCA_OK && c->lazy) {
+    st = lazy_substep(c, t, all, diag);
+    if (st == BUSCA_OK) st = refresh_routes(c, diag);
+    if (st == BUSCA_OK && c->log_failed)
+      st = busca_diag_set(diag, BUSCA_ERR_NOMEM, "out of memory recording SUMO commands");
+    return st;
+  }
   if (st == BUSCA_OK) st = read_vehicles(c, diag);
   if (st != BUSCA_OK) return st;
   measure_substep(c);
@@ -1171,6 +1412,21 @@ static busca_status record_end(busca_cosim *c, busca_diag *diag) {
   for (int l = 0; l < c->lanes; ++l) r->rate_lane[l] = c->sub_lane[l] / k;
   r->rate_bus = c->sub_bus / k;
   r->rate_car = c->sub_car / k;
+  if (c->lazy && r->step == c->p.transient + c->p.steps) {
+    /* the window's speeds: each vehicle's odometer difference over it (the
+     * per-step sums telescope), in cells per CA step, over the substeps */
+    const double to_cells = BUSCA_STEP_SECONDS / BUSCA_CELL_METRES;
+    double lane_sum[BUSCA_MAX_LANES] = {0}, bus = 0, car = 0;
+    for (int32_t i = 0; i < c->n; ++i) {
+      double v = (c->dist[i] - c->d_start[i]) / c->dt * to_cells;
+      lane_sum[c->lane[i]] += v;
+      if (c->kind[i] == BUSCA_BUS) bus += v;
+      else car += v;
+    }
+    for (int l = 0; l < c->lanes; ++l) r->rate_lane[l] = lane_sum[l] / k;
+    r->rate_bus = bus / k;
+    r->rate_car = car / k;
+  }
   r->vehicles = c->n;
   r->buses = c->n_bus;
   r->cars = c->n - c->n_bus;
@@ -1194,10 +1450,15 @@ busca_status busca_cosim_step(busca_cosim *c, busca_diag *diag) {
   int64_t t = c->step + 1;
   busca_status st = BUSCA_OK;
   record_begin(c, t);
+  int64_t total = c->p.transient + c->p.steps;
   if (c->def.control && c->pt) st = spawn_ptsim(c, t, diag);
+  else if (c->lazy) st = spawn_lazy(c, t, diag);
   else if (c->def.control) spawn(c, t);
-  for (int j = 0; j < c->k && st == BUSCA_OK; ++j) st = substep(c, t, diag);
+  /* lazy reads: every odometer at the window's edges */
+  int edge = c->lazy && ((t == c->p.transient) || t == total);
+  for (int j = 0; j < c->k && st == BUSCA_OK; ++j) st = substep(c, t, edge && j == c->k - 1, diag);
   if (st != BUSCA_OK) return st;
+  if (c->lazy && t == c->p.transient) memcpy(c->d_start, c->dist, sizeof(double) * (size_t)c->n);
   c->step = t;
   return c->def.control ? record_end(c, diag) : BUSCA_OK; /* plain SUMO: nothing measured */
 }
@@ -1255,7 +1516,7 @@ void busca_cosim_spacetime_record(const busca_cosim *c, busca_spacetime *st) {
 }
 
 const busca_step_record *busca_cosim_last_record(const busca_cosim *c) {
-  return c->step > 0 ? &c->rec : NULL;
+  return c->step > 0 && !c->lazy ? &c->rec : NULL;
 }
 
 void busca_cosim_result(const busca_cosim *c, busca_observables *o) {
@@ -1266,7 +1527,9 @@ busca_status busca_cosim_run(const busca_cosim_def *def, int32_t trial,
                              const busca_state *initial, busca_spacetime *st,
                              const busca_cosim_hooks *hooks, busca_observables *out,
                              busca_diag *diag) {
-  busca_cosim *c = busca_cosim_create(def, trial, initial, diag);
+  busca_cosim_def d = *def;
+  if (st) d.lazy = 0; /* the space-time diagram needs the state of every step */
+  busca_cosim *c = busca_cosim_create(&d, trial, initial, diag);
   if (!c) return diag ? diag->status : BUSCA_ERR_SUMO;
   int64_t total = c->p.transient + c->p.steps;
   busca_status s = BUSCA_OK;

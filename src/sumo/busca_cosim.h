@@ -92,7 +92,29 @@ typedef struct busca_cosim_def {
   int pickup;                /* busca_pickup (busca_ptsim.h): BUSCA_PICKUP_BUSCA, the
                                 controller above (default), or BUSCA_PICKUP_SUMO,
                                 SUMO's own persons and onDemand stops (d >= 2) */
+  int lazy;                  /* 1: read a vehicle only when the rules or the window's
+                                rows need it (see below); 0 (default): every vehicle
+                                after every SUMO step */
 } busca_cosim_def;
+
+/* Lazy reads (def.lazy = 1; used on one lane with pickup = busca, the
+ * controller and no FCD output, else ignored). SUMO moves a vehicle at most
+ * maxSpeed x step length per SUMO step, so from its last read the
+ * controller knows an interval for its position, and reads it only when
+ * that interval could matter this SUMO step or the next: a bus with a stop
+ * or standing at one; a free bus below capacity with a waiting passenger
+ * between it and the next bus within its look-ahead; a bus that could cross
+ * ring position 0 (headways); a vehicle due for a route refresh; a vehicle
+ * that could stand in a cell where a passenger is drawn; and every vehicle
+ * at the two edges of the window. Speeds of the window come from odometers
+ * at its edges (their differences telescope), so a row's speeds and flows
+ * are the same sums added in another order: they may differ from the
+ * per-step path's in the last bits (the other columns are equal). The views
+ * (busca_cosim_vehicle_get, the sidewalk, busca_cosim_spacetime_record) and
+ * busca_cosim_last_record are not kept per step: busca_cosim_run turns lazy
+ * off when it records a space-time diagram. A vehicle moving faster than
+ * the bound fails the run (BUSCA_ERR_STATE) rather than giving wrong rows. */
+int busca_cosim_lazy(const busca_cosim_def *def);
 
 /* Defaults above, params = busca_params_default() (resolve before use),
  * work_dir NULL (must be set). */
@@ -143,7 +165,7 @@ void busca_cosim_result(const busca_cosim *c, busca_observables *out);
 /* The record of the last CA step (busca_observe.h: speeds averaged over its
  * substeps, bus crossings at their interpolated times, the state at its
  * end), valid until the next busca_cosim_step; NULL before the first. For
- * time series. */
+ * time series; NULL with lazy reads (busca_cosim_def.lazy). */
 const busca_step_record *busca_cosim_last_record(const busca_cosim *c);
 
 /* Bus phases. */
@@ -187,6 +209,7 @@ typedef struct busca_cosim_totals {
   int64_t stops_refused;  /* stops SUMO refused (counted as passed) */
   int64_t route_refreshes;
   int64_t sumo_steps;     /* SUMO steps done, the first (t = 0) included */
+  int64_t reads;          /* odometers read after SUMO steps (one getter each) */
 } busca_cosim_totals;
 void busca_cosim_totals_get(const busca_cosim *c, busca_cosim_totals *out);
 
@@ -205,14 +228,16 @@ void busca_cosim_spacetime_record(const busca_cosim *c, busca_spacetime *st);
  * = busca. */
 struct busca_ptsim *busca_cosim_ptsim(busca_cosim *c);
 
-/* Called after set-up (CA step 0) and after every CA step. */
+/* Called after set-up (CA step 0) and after every CA step (with lazy
+ * reads the views and records are not per step: see busca_cosim_def). */
 typedef struct busca_cosim_hooks {
   void *user;
   busca_status (*on_step)(void *user, const busca_cosim *c, busca_diag *diag);
 } busca_cosim_hooks;
 
 /* The whole realisation: create, transient + steps CA steps (hooks after
- * each, st recorded when non-NULL), result, destroy. */
+ * each, st recorded when non-NULL: then with per-step reads), result,
+ * destroy. */
 busca_status busca_cosim_run(const busca_cosim_def *def, int32_t trial,
                              const busca_state *initial, busca_spacetime *st,
                              const busca_cosim_hooks *hooks, busca_observables *out,

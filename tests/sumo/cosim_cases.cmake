@@ -3,7 +3,7 @@
 # CMakeLists.txt (SUMO_HOME, LSan suppressions for SUMO's own leaks).
 set(BUSCA_COSIM_CASES
   board board_coarse too_close full spacing long_run routes fcd reproducible errors no_control
-  first_bus_boards stop_wrap replay records lanes_bulk)
+  first_bus_boards stop_wrap replay records lanes_bulk lazy)
 
 add_executable(test_cosim ${CMAKE_CURRENT_SOURCE_DIR}/test_cosim.c)
 target_link_libraries(test_cosim PRIVATE busca_sumo busca_io)

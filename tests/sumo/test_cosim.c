@@ -654,6 +654,121 @@ static void test_lanes_bulk(void) {
   CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
 }
 
+/* Lazy reads (busca_cosim_def.lazy) against the per-step reads on one
+ * lane: the same SUMO commands at the same SUMO steps (hence the same
+ * run: the odometers at the end are equal), the same totals, and the same
+ * rows: integer columns equal, speeds and flows (other summation order)
+ * equal or within 1e-12 relative; how many printed digits (10 significant)
+ * moved is counted and printed. Configurations: d = 1, 2, 3, 7 (7 and 3 do
+ * not divide L = 200), capacity filling, dwell 2, steps of 1.65 and 0.55 s,
+ * f_B < 1, alpha from 0.002 to 0.3, with and without a transient, Krauss
+ * and IDM, two trials each. */
+static void test_lazy(void) {
+  static const struct {
+    int cells, d, capacity, dwell, transient;
+    double step, rho, f_b, alpha;
+    const char *model;
+  } cfg[] = {{200, 1, 0, 1, 40, 1.65, 0.2, 1.0, 0.05, "Krauss"},
+             {200, 3, 3, 1, 20, 1.65, 0.25, 1.0, 0.1, "Krauss"},
+             {240, 2, 0, 1, 30, 0.55, 0.2, 0.5, 0.02, "Krauss"},
+             {300, 1, 0, 1, 0, 1.65, 0.1, 1.0, 0.002, "Krauss"},
+             {200, 1, 5, 2, 30, 1.65, 0.3, 1.0, 0.3, "Krauss"},
+             {200, 7, 0, 1, 30, 0.55, 0.5, 0.3, 0.05, "Krauss"},
+             {250, 1, 4, 1, 25, 1.65, 0.15, 0.6, 0.08, "IDM"},
+             {200, 2, 0, 3, 10, 0.55, 0.35, 1.0, 0.15, "IDM"}};
+  busca_diag diag;
+  size_t ncol = 0;
+  const busca_obs_info *t = busca_obs_table(&ncol);
+  int moved_digits = 0, compared = 0, bit_equal = 0;
+  for (size_t k = 0; k < sizeof cfg / sizeof cfg[0]; ++k)
+    for (int trial = 0; trial < 2; ++trial) {
+      busca_cosim_def d = small_def(cfg[k].cells, 1, cfg[k].step);
+      d.params.road.stop_spacing = cfg[k].d;
+      d.params.road.capacity = cfg[k].capacity;
+      d.params.road.dwell = cfg[k].dwell;
+      d.params.road.density = cfg[k].rho;
+      d.params.road.bus_fraction = cfg[k].f_b;
+      d.params.road.alpha = cfg[k].alpha;
+      d.params.transient = cfg[k].transient;
+      d.params.steps = 120;
+      d.sigma = 0.5;
+      d.car_following = cfg[k].model;
+      resolve(&d);
+      busca_cosim_log log[2] = {{0}, {0}};
+      busca_cosim_totals tot[2];
+      busca_observables o[2];
+      double *odo[2] = {NULL, NULL};
+      int32_t n = 0;
+      for (int lazy = 0; lazy < 2; ++lazy) {
+        busca_cosim_def r = d;
+        r.lazy = lazy;
+        r.record = &log[lazy];
+        busca_cosim *c = busca_cosim_create(&r, trial, NULL, &diag);
+        CHECK(c != NULL);
+        if (!c) {
+          fprintf(stderr, "create: %s\n", diag.message);
+          return;
+        }
+        n = busca_cosim_vehicle_count(c);
+        odo[lazy] = calloc((size_t)n, sizeof(double));
+        busca_status st = BUSCA_OK;
+        for (int64_t s = 0; s < d.params.transient + d.params.steps && st == BUSCA_OK; ++s)
+          st = busca_cosim_step(c, &diag);
+        CHECK_OK(st, &diag);
+        busca_cosim_result(c, &o[lazy]);
+        busca_cosim_totals_get(c, &tot[lazy]);
+        if (odo[lazy]) CHECK_OK(busca_cosim_odometers(c, odo[lazy], &diag), &diag);
+        CHECK_OK(busca_cosim_destroy(c, &diag), &diag);
+      }
+      int same_log = log[0].count == log[1].count;
+      for (size_t j = 0; same_log && j < log[0].count; ++j) {
+        const busca_cosim_command *a = &log[0].items[j], *b = &log[1].items[j];
+        same_log = a->substep == b->substep && a->kind == b->kind && a->handle == b->handle &&
+                   a->index == b->index && a->pos == b->pos && a->duration == b->duration;
+      }
+      if (!same_log) fprintf(stderr, "config %zu trial %d: other SUMO commands\n", k, trial);
+      CHECK(same_log);
+      for (int32_t i = 0; odo[0] && odo[1] && i < n; ++i) CHECK(odo[0][i] == odo[1][i]);
+      CHECK(tot[0].spawned == tot[1].spawned && tot[0].boarded == tot[1].boarded &&
+            tot[0].passed == tot[1].passed && tot[0].stops == tot[1].stops &&
+            tot[0].sumo_steps == tot[1].sumo_steps);
+      CHECK(tot[0].boarded > 0 || cfg[k].alpha < 0.01);
+      for (size_t j = 0; j < ncol; ++j) {
+        if (t[j].type == BUSCA_OBS_INT) {
+          int64_t a = busca_obs_int(&t[j], &o[0]), b = busca_obs_int(&t[j], &o[1]);
+          if (a != b) fprintf(stderr, "config %zu trial %d %s: %lld vs %lld\n", k, trial,
+                              t[j].column, (long long)a, (long long)b);
+          CHECK(a == b);
+          continue;
+        }
+        double a = busca_obs_double(&t[j], &o[0], 1), b = busca_obs_double(&t[j], &o[1], 1);
+        if (isnan(a) && isnan(b)) continue;
+        char pa[32], pb[32];
+        snprintf(pa, sizeof pa, "%.10g", a);
+        snprintf(pb, sizeof pb, "%.10g", b);
+        compared++;
+        bit_equal += a == b;
+        if (strcmp(pa, pb)) {
+          moved_digits++;
+          printf("config %zu trial %d %s: %s vs %s (%.17g vs %.17g)\n", k, trial, t[j].column, pa,
+                 pb, a, b);
+        }
+        if (!(fabs(a - b) <= 1e-12 * fabs(a))) {
+          fprintf(stderr, "config %zu trial %d %s: %.17g vs %.17g\n", k, trial, t[j].column, a, b);
+          failures++;
+        }
+      }
+      printf("config %zu trial %d: %d vehicles, %lld spawned, %lld boarded, %zu commands\n", k,
+             trial, (int)n, (long long)tot[0].spawned, (long long)tot[0].boarded, log[0].count);
+      busca_cosim_log_free(&log[0]);
+      busca_cosim_log_free(&log[1]);
+      free(odo[0]);
+      free(odo[1]);
+    }
+  printf("double columns compared: %d, bit for bit %d, a printed digit moved in %d\n", compared,
+         bit_equal, moved_digits);
+}
+
 int main(int argc, char **argv) {
   static const struct {
     const char *name;
@@ -665,7 +780,7 @@ int main(int argc, char **argv) {
                {"errors", test_errors},     {"routes", test_routes},     {"no_control", test_no_control},
                {"first_bus_boards", test_first_bus_boards}, {"stop_wrap", test_stop_wrap}, {"replay", test_replay},
                {"records", test_records},
-               {"lanes_bulk", test_lanes_bulk}};
+               {"lanes_bulk", test_lanes_bulk}, {"lazy", test_lazy}};
   if (argc != 2) {
     fprintf(stderr, "usage: test_cosim CASE\n");
     return 2;
