@@ -84,7 +84,7 @@ __attribute__((noinline)) busca_status bench_stepping(busca_cosim *c, int64_t st
  * odo (n entries, or NULL) receives the odometers at the end; untimed runs
  * (the recording one) step outside bench_stepping. */
 static double time_run(const busca_cosim_def *def, int64_t steps, int *n, double *odo,
-                       double *cpu, int reads, int timed) {
+                       double *cpu, int reads, int timed, double *per_step) {
   busca_diag diag;
   busca_cosim *c = busca_cosim_create(def, 0, NULL, &diag);
   if (!c) {
@@ -116,10 +116,7 @@ static double time_run(const busca_cosim_def *def, int64_t steps, int *n, double
   if (st == BUSCA_OK && odo) st = busca_cosim_odometers(c, odo, &diag);
   busca_cosim_totals tot;
   busca_cosim_totals_get(c, &tot);
-  if (st == BUSCA_OK && def->control && timed)
-    printf("  (controller%s: %.3f odometer reads per vehicle and SUMO step)\n",
-           def->params.road.alpha == 0 ? ", alpha 0" : "",
-           (double)tot.reads / ((double)*n * (double)(tot.sumo_steps - 1)));
+  if (per_step) *per_step = (double)tot.reads / ((double)*n * (double)(tot.sumo_steps - 1));
   if (st != BUSCA_OK) fprintf(stderr, "bench_cosim: %s\n", diag.message);
   busca_cosim_destroy(c, NULL);
   free(handles);
@@ -243,6 +240,7 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
   const int order[MODES] = {REPLAY, CONTROL, READS, PLAIN, ALPHA0};
   double walls[MODES][MAX_REPEATS], cpus[MODES][MAX_REPEATS], wall[MODES], cpu[MODES];
   int n = 0, rc = 1;
+  double per_step[MODES] = {0};
   busca_cosim_log log = {0};
   double *odo[2] = {calloc(5120 * 4, sizeof(double)), calloc(5120 * 4, sizeof(double))};
   double worst = 0;
@@ -273,7 +271,7 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
         walls[mode][r] = cpus[mode][r] = 1;
         continue;
       }
-      w = time_run(&d, steps, &n, o, &u, mode == READS, r >= 0);
+      w = time_run(&d, steps, &n, o, &u, mode == READS, r >= 0, &per_step[mode]);
       if (w < 0) goto done;
       if (r < 0) continue;
       walls[mode][r] = w;
@@ -299,6 +297,8 @@ static int bench(const char *name, int lanes, double rho, double f_b, double alp
          only >= 0 && only != REPLAY ? " (replay not run: not compared)"
          : worst < 1e-6              ? " (the same run)"
                                      : " (NOT the same run)");
+  printf("  controller reads %s: %.3f odometers per vehicle and SUMO step (alpha 0: %.3f)\n",
+         lazy ? "on demand" : "every step", per_step[CONTROL], per_step[ALPHA0]);
   printf("  %-22s %8s %8s %11s %17s %12s %12s %12s %12s\n", "", "wall s", "CPU s", "SUMO st/s",
          "M veh-updates/s", "wall extra", "CPU extra", "min wall", "min CPU");
   for (int mode = 0; mode < MODES; ++mode)

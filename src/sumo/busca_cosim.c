@@ -32,6 +32,8 @@
 /* Vehicle body and gap (m): length 5 + minGap 0.5 = one cell. */
 #define VEH_LENGTH 5.0
 #define VEH_MIN_GAP 0.5
+/* Lazy reads: CA steps reading every vehicle after one that needed 3/4 of them. */
+#define LAZY_RETRY 20
 /* A vehicle slower than this (m/s) counts as standing. */
 #define STANDING 0.1
 
@@ -96,6 +98,7 @@ struct busca_cosim {
    * seen[i] SUMO steps, when its odometer was dist[i]; since then it moved at
    * most bound x (SUMO steps) metres */
   int lazy;
+  int64_t all_left;  /* CA steps left that read every vehicle (the rules needed most) */
   double bound;
   int64_t *seen;
   double *d_start;   /* odometers at the window's start */
@@ -199,8 +202,15 @@ static double ring_pos(busca_cosim *c, int32_t i, double d) {
   return s;
 }
 
+/* floor of q >= 0 and ceil of q > -1 (positions / 5.5) without libm calls */
+static int floor_pos(double q) { return (int)q; }
+static int ceil_pos(double q) {
+  int x = (int)q;
+  return (double)x < q ? x + 1 : x;
+}
+
 static int nearest_cell(const busca_cosim *c, double s) {
-  int x = (int)floor(s / BUSCA_CELL_METRES + 0.5);
+  int x = floor_pos(s / BUSCA_CELL_METRES + 0.5);
   return x >= c->cells ? x - c->cells : x;
 }
 
@@ -248,6 +258,12 @@ static void set_waiting(busca_cosim *c, int x, int on) {
 /* Whether a passenger waits in cells from, from+1, ..., from+len-1 (mod L). */
 static int any_bit(const busca_cosim *c, const uint64_t *bits, int from, int len) {
   if (len >= c->cells) len = c->cells;
+  if (len <= 64 && from + len <= c->cells) { /* within two words, no wrap: the usual case */
+    int w = from >> 6, b = from & 63;
+    uint64_t v = bits[w] >> b;
+    if (b + len > 64) v |= bits[w + 1] << (64 - b); /* b > 0; word w + 1 holds cell from + len - 1 */
+    return (v & (len == 64 ? ~0ull : (1ull << len) - 1)) != 0;
+  }
   while (len > 0) {
     int room = c->cells - from, n = len < room ? len : room; /* up to the ring's end */
     int lo = from, hi = from + n; /* [lo, hi) */
@@ -1037,7 +1053,7 @@ static void note_passed(busca_cosim *c, int32_t i, int x) {
 static busca_status lazy_fresh(busca_cosim *c, int32_t i, busca_diag *diag);
 
 static busca_status bus_look(busca_cosim *c, int32_t i, busca_diag *diag) {
-  int x = (int)ceil(c->s[i] / BUSCA_CELL_METRES - 1e-9) % c->cells;
+  int x = ceil_pos(c->s[i] / BUSCA_CELL_METRES - 1e-9) % c->cells;
   int d = c->p.road.stop_spacing;
   int r = x % d;
   /* the stop cells are x = 0 mod d below L (MODEL.md): after the last one
@@ -1300,8 +1316,8 @@ static busca_status spawn_lazy(busca_cosim *c, int64_t t, busca_diag *diag) {
   for (int32_t i = 0; i < c->n; ++i) {
     if (c->seen[i] == now) continue;
     /* nearest cells of the positions it can have: round(s / 5.5) and on */
-    int from = (int)floor(c->s[i] / BUSCA_CELL_METRES + 0.5);
-    double len = ceil((double)(now - c->seen[i]) * c->bound / BUSCA_CELL_METRES) + 2;
+    int from = floor_pos(c->s[i] / BUSCA_CELL_METRES + 0.5);
+    double len = ceil_pos((double)(now - c->seen[i]) * c->bound / BUSCA_CELL_METRES) + 2.0;
     if (from >= c->cells) from -= c->cells;
     if (any_bit(c, c->drawn_bits, from, len >= c->cells ? c->cells : (int)len))
       lazy_pick(c, &m, i);
@@ -1335,7 +1351,11 @@ static busca_status spawn_lazy(busca_cosim *c, int64_t t, busca_diag *diag) {
 static busca_status lazy_substep(busca_cosim *c, int64_t t, int all, busca_diag *diag) {
   int64_t now = c->substeps;
   int m = 0;
-  for (int32_t i = 0; i < c->n; ++i) {
+  for (int32_t i = 0; all && i < c->n; ++i) { /* every vehicle, the rules for every bus */
+    lazy_pick(c, &m, i);
+    c->look[i] = c->kind[i] == BUSCA_BUS;
+  }
+  for (int32_t i = 0; !all && i < c->n; ++i) {
     double ext = (double)(now - c->seen[i]) * c->bound;
     int need = all || c->dist[i] + ext >= c->refresh_at[i];
     /* a bus: the rules could act on it now or next (they are no-ops otherwise) */
@@ -1358,7 +1378,7 @@ static busca_status lazy_substep(busca_cosim *c, int64_t t, int all, busca_diag 
     if (!c->look[i]) continue;
     if (!isnan(c->speed[i])) st = bus_substep(c, i, t, diag);
     else if (c->phase[i] == BUSCA_COSIM_APPROACH ? lazy_near_target(c, i, now)
-             : c->phase[i] == BUSCA_COSIM_FREE   ? lazy_need_look(c, i, now)
+             : c->phase[i] == BUSCA_COSIM_FREE   ? !bus_full(c, i) && lazy_need_look(c, i, now)
                                                  : 1)
       st = busca_diag_set(diag, BUSCA_ERR_STATE, "lazy reads: bus %d has no speed at t=%.2f s",
                           (int)c->id[i], c->time);
@@ -1454,10 +1474,17 @@ busca_status busca_cosim_step(busca_cosim *c, busca_diag *diag) {
   if (c->def.control && c->pt) st = spawn_ptsim(c, t, diag);
   else if (c->lazy) st = spawn_lazy(c, t, diag);
   else if (c->def.control) spawn(c, t);
-  /* lazy reads: every odometer at the window's edges */
+  /* lazy reads: every odometer at the window's edges; every vehicle for a
+   * while when a CA step needed more than 3/4 of them (picking costs more
+   * than it saves then), and on demand again once in LAZY_RETRY steps */
   int edge = c->lazy && ((t == c->p.transient) || t == total);
-  for (int j = 0; j < c->k && st == BUSCA_OK; ++j) st = substep(c, t, edge && j == c->k - 1, diag);
+  int64_t reads = c->totals.reads;
+  for (int j = 0; j < c->k && st == BUSCA_OK; ++j)
+    st = substep(c, t, c->all_left > 0 || (edge && j == c->k - 1), diag);
   if (st != BUSCA_OK) return st;
+  if (c->lazy && c->all_left > 0) c->all_left--;
+  else if (c->lazy && 4 * (c->totals.reads - reads) > 3 * (int64_t)c->n * c->k)
+    c->all_left = LAZY_RETRY;
   if (c->lazy && t == c->p.transient) memcpy(c->d_start, c->dist, sizeof(double) * (size_t)c->n);
   c->step = t;
   return c->def.control ? record_end(c, diag) : BUSCA_OK; /* plain SUMO: nothing measured */

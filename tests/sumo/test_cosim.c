@@ -662,20 +662,23 @@ static void test_lanes_bulk(void) {
  * moved is counted and printed. Configurations: d = 1, 2, 3, 7 (7 and 3 do
  * not divide L = 200), capacity filling, dwell 2, steps of 1.65 and 0.55 s,
  * f_B < 1, alpha from 0.002 to 0.3, with and without a transient, Krauss
- * and IDM, two trials each. */
+ * and IDM, two trials each; and one run stepped past its window (planned 50
+ * steps, 1000 run) on a short ring, so that routes are refreshed. */
 static void test_lazy(void) {
   static const struct {
     int cells, d, capacity, dwell, transient;
     double step, rho, f_b, alpha;
     const char *model;
-  } cfg[] = {{200, 1, 0, 1, 40, 1.65, 0.2, 1.0, 0.05, "Krauss"},
-             {200, 3, 3, 1, 20, 1.65, 0.25, 1.0, 0.1, "Krauss"},
-             {240, 2, 0, 1, 30, 0.55, 0.2, 0.5, 0.02, "Krauss"},
-             {300, 1, 0, 1, 0, 1.65, 0.1, 1.0, 0.002, "Krauss"},
-             {200, 1, 5, 2, 30, 1.65, 0.3, 1.0, 0.3, "Krauss"},
-             {200, 7, 0, 1, 30, 0.55, 0.5, 0.3, 0.05, "Krauss"},
-             {250, 1, 4, 1, 25, 1.65, 0.15, 0.6, 0.08, "IDM"},
-             {200, 2, 0, 3, 10, 0.55, 0.35, 1.0, 0.15, "IDM"}};
+    int steps, run; /* the window's steps; CA steps run (0: transient + steps) */
+  } cfg[] = {{200, 1, 0, 1, 40, 1.65, 0.2, 1.0, 0.05, "Krauss", 120, 0},
+             {200, 3, 3, 1, 20, 1.65, 0.25, 1.0, 0.1, "Krauss", 120, 0},
+             {240, 2, 0, 1, 30, 0.55, 0.2, 0.5, 0.02, "Krauss", 120, 0},
+             {300, 1, 0, 1, 0, 1.65, 0.1, 1.0, 0.002, "Krauss", 120, 0},
+             {200, 1, 5, 2, 30, 1.65, 0.3, 1.0, 0.3, "Krauss", 120, 0},
+             {200, 7, 0, 1, 30, 0.55, 0.5, 0.3, 0.05, "Krauss", 120, 0},
+             {250, 1, 4, 1, 25, 1.65, 0.15, 0.6, 0.08, "IDM", 120, 0},
+             {200, 2, 0, 3, 10, 0.55, 0.35, 1.0, 0.15, "IDM", 120, 0},
+             {100, 1, 0, 1, 10, 1.65, 0.1, 0.5, 0.002, "Krauss", 40, 1000}};
   busca_diag diag;
   size_t ncol = 0;
   const busca_obs_info *t = busca_obs_table(&ncol);
@@ -690,7 +693,7 @@ static void test_lazy(void) {
       d.params.road.bus_fraction = cfg[k].f_b;
       d.params.road.alpha = cfg[k].alpha;
       d.params.transient = cfg[k].transient;
-      d.params.steps = 120;
+      d.params.steps = cfg[k].steps;
       d.sigma = 0.5;
       d.car_following = cfg[k].model;
       resolve(&d);
@@ -712,7 +715,8 @@ static void test_lazy(void) {
         n = busca_cosim_vehicle_count(c);
         odo[lazy] = calloc((size_t)n, sizeof(double));
         busca_status st = BUSCA_OK;
-        for (int64_t s = 0; s < d.params.transient + d.params.steps && st == BUSCA_OK; ++s)
+        int64_t run = cfg[k].run ? cfg[k].run : d.params.transient + d.params.steps;
+        for (int64_t s = 0; s < run && st == BUSCA_OK; ++s)
           st = busca_cosim_step(c, &diag);
         CHECK_OK(st, &diag);
         busca_cosim_result(c, &o[lazy]);
@@ -731,7 +735,9 @@ static void test_lazy(void) {
       for (int32_t i = 0; odo[0] && odo[1] && i < n; ++i) CHECK(odo[0][i] == odo[1][i]);
       CHECK(tot[0].spawned == tot[1].spawned && tot[0].boarded == tot[1].boarded &&
             tot[0].passed == tot[1].passed && tot[0].stops == tot[1].stops &&
-            tot[0].sumo_steps == tot[1].sumo_steps);
+            tot[0].sumo_steps == tot[1].sumo_steps &&
+            tot[0].route_refreshes == tot[1].route_refreshes);
+      CHECK(tot[0].route_refreshes > 0 || !cfg[k].run);
       CHECK(tot[0].boarded > 0 || cfg[k].alpha < 0.01);
       for (size_t j = 0; j < ncol; ++j) {
         if (t[j].type == BUSCA_OBS_INT) {
@@ -758,8 +764,11 @@ static void test_lazy(void) {
           failures++;
         }
       }
-      printf("config %zu trial %d: %d vehicles, %lld spawned, %lld boarded, %zu commands\n", k,
-             trial, (int)n, (long long)tot[0].spawned, (long long)tot[0].boarded, log[0].count);
+      printf("config %zu trial %d: %d vehicles, %lld spawned, %lld boarded, %zu commands (%lld "
+             "route refreshes), lazy reads %.3f per vehicle and SUMO step\n",
+             k, trial, (int)n, (long long)tot[0].spawned, (long long)tot[0].boarded, log[0].count,
+             (long long)tot[0].route_refreshes,
+             (double)tot[1].reads / ((double)n * (double)tot[1].sumo_steps));
       busca_cosim_log_free(&log[0]);
       busca_cosim_log_free(&log[1]);
       free(odo[0]);
