@@ -5,7 +5,8 @@
  * L = 5120, two lanes, rho = 0.3, f_B = 0.5, alpha = 0.1 (case 3, only when
  * asked: one lane, rho = 0.2, f_B = 0.5, alpha = 0.01). The controller reads
  * on demand (busca_cosim_def.lazy, one lane), or after every SUMO step with
- * BENCH_COSIM_READS=step in the environment. For each:
+ * BENCH_COSIM_READS=step in the environment (BENCH_COSIM_ALPHA sets case 1's
+ * alpha). For each:
  * - plain SUMO: stepping only, no controller (its buses never stop: other
  *   traffic than the coupled run, so not the reference);
  * - replay: plain SUMO stepping that issues, at the same SUMO steps, the
@@ -339,8 +340,10 @@ int main(int argc, char **argv) {
   int rc = 0;
   if (which == 3)
     rc = bench("single lane, half buses", 1, 0.2, 0.5, 0.01, steps, repeats, dir, only, lazy);
+  const char *alpha1 = getenv("BENCH_COSIM_ALPHA"); /* case 1's alpha (default 0.01) */
   if (which == 0 || which == 1)
-    rc = bench("single lane, all buses", 1, 0.2, 1.0, 0.01, steps, repeats, dir, only, lazy);
+    rc = bench("single lane, all buses", 1, 0.2, 1.0, alpha1 ? atof(alpha1) : 0.01, steps, repeats,
+               dir, only, lazy);
   if (!rc && (which == 0 || which == 2))
     rc = bench("two lanes, mixed", 2, 0.3, 0.5, 0.1, steps, repeats, dir, only, lazy);
   if (!rc && (which == 0 || which == 1) && only < 0)
