@@ -166,7 +166,7 @@ busca_road *busca_road_create(const busca_road_def *def, busca_diag *diag) {
   r->load = xcalloc(cap, sizeof(int32_t), &failed);
   r->dwell = xcalloc(cap, sizeof(int32_t), &failed);
   r->ncell = xcalloc(cap, sizeof(int32_t), &failed);
-  r->kind = xcalloc(cap, sizeof(uint8_t), &failed);
+  r->kind = xcalloc(cap + 4, sizeof(uint8_t), &failed); /* + 4: 32-bit gathers */
   r->changed = xcalloc(cap, sizeof(uint8_t), &failed);
   r->order = xcalloc((size_t)cap + BUSCA_ORDER_PAD, sizeof(int32_t), &failed); /* zeros past n */
   r->scratch = xcalloc(cap, sizeof(int32_t), &failed);
@@ -446,6 +446,11 @@ busca_status busca_road_force_isa(busca_road *r, busca_isa isa, busca_diag *diag
                           busca_isa_name(isa), busca_isa_name((busca_isa)r->lanes_isa_best));
   r->lanes_isa = (int)isa;
   return BUSCA_OK;
+}
+
+busca_isa busca_road_isa(const busca_road *r) {
+  return busca_road_kernel(r) == BUSCA_KERNEL_LANES && busca_lanes_vector(r) ? BUSCA_ISA_AVX512
+                                                                               : BUSCA_ISA_SCALAR;
 }
 
 busca_kernel busca_road_kernel(const busca_road *r) {
