@@ -39,6 +39,13 @@
 #                                        step 0.55 s, d = 2; the SUMO-native column)
 #   DIR/sumo/sumo-waiting-time-Krauss.csv        busca sweep scenarios/sumo-waiting-time.xml
 #                                        (periodic stops, busca's controller, Krauss, L = 512)
+#   DIR/sumo/sumo-native-waiting-time-Krauss.csv busca sweep scenarios/sumo-native-waiting-time.xml
+#                                        (the same with pickup = sumo, step 0.55 s, d = 2 for 1;
+#                                        rows 21-24, SUMO-native column)
+#   DIR/sumo/sumo-native-alpha-star-fine-Krauss.csv  sh scenarios/sumo-native-alpha-star-fine.sh DIR
+#                                        (pickup = sumo, rho = 0.2, 0.3, 0.5, 0.6, the fine pass;
+#                                        rows 7-9 join it with sumo-native-alpha-star-Krauss.csv's
+#                                        rho = 0.4)
 #   DIR/platoon/platoon-*.csv            sh scenarios/sumo-platoon.sh DIR/platoon
 # A claim whose CSV is missing says "not run". Intervals: 95 % bootstrap over trials for
 # crossovers (busca analyze crossover, 1000 replicates, seed 1), Student-t for fits,
@@ -140,7 +147,16 @@ MK=$(f sumo/sumo-multilane-Krauss.csv); MI=$(f sumo/sumo-multilane-IDM.csv)
 WI=$(f sumo/sumo-waiting-time-IDM.csv)
 CK=$(f sumo/sumo-capacity-Krauss.csv); CI=$(f sumo/sumo-capacity-IDM.csv)
 SN=$(f sumo/sumo-native-alpha-star-Krauss.csv); CN=$(f sumo/sumo-native-capacity-Krauss.csv)
+# SUMO-native alpha*(rho): the fine pass (rho = 0.2, 0.3, 0.5, 0.6) and SN's rho = 0.4 rows, one table
+NF=$(f sumo/sumo-native-alpha-star-fine-Krauss.csv); FN=""
+if [ -n "$NF" ]; then
+  FN=$T/native-alpha.csv
+  if [ -n "$SN" ] && [ "$(head -1 "$NF")" = "$(head -1 "$SN")" ]; then
+    { cat "$NF"; tail -n +2 "$SN"; } >"$FN"
+  else cp "$NF" "$FN"; fi
+fi
 WK=$(f sumo/sumo-waiting-time-Krauss.csv)
+NW=$(f sumo/sumo-native-waiting-time-Krauss.csv)
 PK=$(f platoon/platoon-Krauss-1.65-0.5.csv); PI=$(f platoon/platoon-IDM-1.65-0.csv)
 
 {
@@ -251,7 +267,13 @@ if [ -n "$SVA" ]; then
     [ -n "$c" ] && c="$c ($(ntr "$F") trials; fine pass)"
     if [ $m = K ]; then s7=${c:-$na}; else i7=${c:-$na}; fi
   done
-  row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$s7" "$i7" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "CA differs" : "CA agrees" }' "$T/c")$(echo "$s7$i7" | grep -q found && echo "; SUMO differs: a drop at ρ = 0.6 (its platoon, 0.21, is far slower than its free traffic there; the CA's is not; COMPARISON.md)")"
+  n7=$na
+  if [ -n "$NF" ]; then
+    cross "$NF" -- -x alpha -y speed --by density_requested >"$T/n7"
+    c=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s%s (change %.3f)", (n++ ? "; " : ""), $1, $5, ($5 == "found" ? sprintf(" at 10^%.3f", log($2) / log(10)) : ""), $7 }' "$T/n7")
+    [ -n "$c" ] && n7="$c ($(ntr "$NF") trials; fine pass; d = 2)"
+  fi
+  row 7 "fig:lambda_crossovers (a)" "no clear transition for ρ ≥ 0.6" "none" "$t" "$s7" "$i7" "$(awk -F'\t' '$1 >= 0.6 && $5 == "found" { f = 1 } END { print f ? "CA differs" : "CA agrees" }' "$T/c")$(echo "$s7$i7" | grep -q found && echo "; SUMO differs: a drop at ρ = 0.6 (its platoon, 0.21, is far slower than its free traffic there; the CA's is not; COMPARISON.md)")$(echo "$n7" | grep -q found && echo "; SUMO-native: a drop at ρ = 0.6 too (an overload collapse; COMPARISON.md)")" "$n7"
 fi
 
 # 8. alpha* increases monotonically with rho; 9. slope
@@ -260,16 +282,19 @@ if [ -n "$ASA" ]; then
   sk=$na; si=$na
   if [ -n "$SK" ]; then cross "$SK" -- -x alpha -y speed --by density_requested >"$T/k8"; sk="$(alist "ρ=" <"$T/k8")"; fi
   if [ -n "$SI" ]; then cross "$SI" -- -x alpha -y speed --by density_requested >"$T/i8"; si="$(alist "ρ=" <"$T/i8")"; fi
-  for m in K I; do
+  sn8=$na
+  for m in K I N; do
     eval "F=\$F$m"
     [ -n "$F" ] || continue
     cross "$F" -- -x alpha -y speed --by density_requested >"$T/f8"
     g12 "$F" "$T/g.csv"
     cross "$T/g.csv" -- -x alpha -y speed --by density_requested --rule authors >"$T/a8"
-    c="midpoint, fine pass: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($(ntr "$F") trials); $(vmono increasing "α* in ρ:" <"$T/f8")"
-    if [ $m = K ]; then sk=$c; else si=$c; fi
+    tr8="$(ntr "$F") trials"
+    [ $m = N ] && tr8="$tr8; ρ = 0.4: sumo-native-alpha-star.xml, $(col "$F" trials density_requested=0.4 | head -1) trials on a 1/6-decade grid; d = 2"
+    c="midpoint, fine pass: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($tr8); $(vmono increasing "α* in ρ:" <"$T/f8")"
+    case $m in K) sk=$c ;; I) si=$c ;; N) sn8=$c ;; esac
   done
-  row 8 "fig:lambda_crossovers (b)" "α* increases monotonically with ρ (f_B = 1)" "monotonic" "midpoint, authors' grid and window: $(alist "ρ=" <"$T/c8")" "$sk" "$si" "CA $(vmono increasing "α* in ρ:" <"$T/c8")"
+  row 8 "fig:lambda_crossovers (b)" "α* increases monotonically with ρ (f_B = 1)" "monotonic" "midpoint, authors' grid and window: $(alist "ρ=" <"$T/c8")" "$sk" "$si" "CA $(vmono increasing "α* in ρ:" <"$T/c8")" "$sn8"
   "$B" analyze crossover "$ASA" -x alpha -y speed --by density_requested -o "$T/s.csv"
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["status"] == "found"' "$T/s.csv" >"$T/sf.csv"
   fit=$("$B" analyze fit "$T/sf.csv" -x density_requested -y x_star --log10-y --xmax 0.56 2>/dev/null | awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
@@ -282,9 +307,10 @@ if [ -n "$ASA" ]; then
       { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities, ρ = %s)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"], rc }' || true)
     [ -n "$f2" ] && fit="$fit; over SUMO's range: $f2"
   fi
-  fk=$na; fi2=$na; v9=""
-  for m in K I; do
+  fk=$na; fi2=$na; fn9=$na; v9=""
+  for m in K I N; do
     eval "F=\$F$m"
+    [ $m = N ] && [ -z "$F" ] && continue
     [ -n "$F" ] || eval "F=\$S$m"
     [ -n "$F" ] || continue
     "$B" analyze crossover "$F" -x alpha -y speed --by density_requested -o "$T/s$m.csv"
@@ -293,20 +319,20 @@ if [ -n "$ASA" ]; then
     ff=$("$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y 2>/dev/null | awk -F, -v rr="$rr" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
       { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities, ρ = %s)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"], rr }' || true)
     [ -n "$ff" ] || ff="fewer than 3 crossovers found"
-    if [ $m = K ]; then fk=$ff; else fi2=$ff; fi
+    case $m in K) fk=$ff ;; I) fi2=$ff ;; N) fn9="$ff; d = 2" ;; esac
     # SUMO's slope against the CA's over the same densities (log10 slopes)
     if [ -n "$FK$FI" ]; then
       rm -f "$T/cafit.csv" "$T/smfit.csv"
       "$B" analyze fit "$T/sf.csv" -x density_requested -y x_star --log10-y --xmin 0.199 --xmax 0.601 -o "$T/cafit.csv" 2>/dev/null || true
       "$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y -o "$T/smfit.csv" 2>/dev/null || true
       if [ -s "$T/cafit.csv" ] && [ -s "$T/smfit.csv" ]; then
-        cmp9=$(awk -F, -v name="$([ $m = K ] && echo Krauss || echo IDM)" 'FNR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+        cmp9=$(awk -F, -v name="$(case $m in K) echo Krauss ;; I) echo IDM ;; N) echo SUMO-native ;; esac)" 'FNR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
           NR == FNR { clo = $h["slope_lo"]; chi = $h["slope_hi"]; next } { if ($h["slope_hi"] < clo) w = "smaller than the CA'"'"'s beyond both intervals"; else if ($h["slope_lo"] > chi) w = "larger than the CA'"'"'s beyond both intervals"; else w = "not resolved from the CA'"'"'s"; printf "%s slope %s", name, w }' "$T/cafit.csv" "$T/smfit.csv")
         v9="${v9:+$v9; }$cmp9"
       fi
     fi
   done
-  row 9 "fig:lambda_crossovers (b)" "α* ~ exp(ρ + c) up to ρ = 0.56: slope of ln α* vs ρ" "1 (taken literally)" "$fit" "$fk" "$fi2" "log α* is linear in ρ, but its slope is not 1 (the paper's own α* values imply about 9–10)${v9:+; SUMO linear too (r² above); over the same densities $v9}"
+  row 9 "fig:lambda_crossovers (b)" "α* ~ exp(ρ + c) up to ρ = 0.56: slope of ln α* vs ρ" "1 (taken literally)" "$fit" "$fk" "$fi2" "log α* is linear in ρ, but its slope is not 1 (the paper's own α* values imply about 9–10)${v9:+; SUMO linear too (r² above); over the same densities $v9}" "$fn9"
 fi
 
 # 10. lower f_B shifts the crossover to higher densities
@@ -438,24 +464,29 @@ if [ -n "$WT" ]; then
   # the SUMO Krauss cells (busca's controller; L = 512, f_B = 1, d <= 64: sumo-waiting-time.xml)
   k21=$na; k22=$na; k23=$na; k24=$na; k25=$na
   i21=$na; i22=$na; i23=$na; i24=$na
-  # wcells FILE: the SUMO cells of rows 21-24 into c21..c24
+  # wcells FILE [D1 NOTE]: the SUMO cells of rows 21-24 into c21..c24 (D1: the smallest
+  # stop spacing, default 1; SUMO-native has 2; NOTE goes after the trials)
   wcells() {
     nk=$(col "$1" trials | head -1)
-    c21="$(w21 "$1") (L = 512; $nk trials)"
+    d1=${2:-1}; nt=${3:-}
+    c21="$(w21 "$1") (L = 512; $nk trials$nt)"
     # --xmax 0.26: the grid is 0.04 here, and a plateau takes 3 points (0.18, 0.22, 0.26)
     cross "$1" -- -x density_requested -y speed --by stop_spacing --xmax 0.26 >"$T/k"
-    c22="ρ* for ρ ≤ 0.26: $(rlist "d=" <"$T/k") (L = 512; $nk trials)"
-    c23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$1" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, 'NR > 1 && ($1 == 1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials; censored)"
-    c24="$("$B" plot "$1" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials)"; }
+    c22="ρ* for ρ ≤ 0.26: $(rlist "d=" <"$T/k") (L = 512; $nk trials$nt)"
+    c23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$1" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, -v d1="$d1" 'NR > 1 && ($1 == d1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials$nt; censored)"
+    c24="$("$B" plot "$1" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials$nt)"; }
   if [ -n "$WK" ]; then wcells "$WK"; k21=$c21; k22=$c22; k23=$c23; k24=$c24; fi
   if [ -n "$WI" ]; then wcells "$WI"; i21=$c21; i22=$c22; i23=$c23; i24=$c24; fi
-  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)"
+  # SUMO-native (pickup = sumo, step 0.55 s): d = 2 in place of 1 (sumo-native-waiting-time.xml)
+  n21=$na; n22=$na; n23=$na; n24=$na
+  if [ -n "$NW" ]; then wcells "$NW" 2 "; d = 2 for 1"; n21=$c21; n22=$c22; n23=$c23; n24=$c24; fi
+  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)" "$n21"
   cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 --xmax 0.2 >"$T/c"
-  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64"
+  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64" "$n22"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { printf "%sf_B = %s, d = %s: %.1f", (n++ ? "; " : ""), $1, $2, $4 }')
-  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')"
+  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')" "$n23"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }')
-  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)"
+  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)" "$n24"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 { k = $1 SUBSEP $3; if (!(k in mn) || $4 < mn[k]) mn[k] = $4; if ($4 > mx[k]) mx[k] = $4; f[$1] = 1; r[$3] = 1 }
     END { for (b in f) { last = ""; for (x in r) { k = b SUBSEP x; if ((k in mn) && mn[k] > 0 && mx[k] / mn[k] > 1.5 && (last == "" || x + 0 > last + 0)) last = x }
           printf "%sf_B = %s: %s", (n++ ? "; " : ""), b, (last == "" ? "none" : last) } }')
@@ -477,9 +508,12 @@ Notes:
 - SUMO cells give their trials (L = 500; rows 21–24: L = 512, f_B = 1, d ≤ 64, a
   reduced `scenarios/sumo-waiting-time.xml`, busca's controller, Krauss); the intervals
   say how well so few trials place the values. Rows 21–26's verdicts are the CA's.
-- SUMO-native cells (rows 6, 12, 13) have stops every d = 2 cells (d = 1 has no SUMO
-  counterpart) and a SUMO step of 0.55 s; T_cap counts only the trials in which every
-  bus filled (the cell says how many). Rows whose CA cell says "10 trials" ran with 10 instead of 50 (a
+- SUMO-native cells (rows 6–9, 12, 13, 21–24) have stops every d = 2 cells where the CA
+  has d = 1 (d = 1 has no SUMO counterpart) and a SUMO step of 0.55 s; T_cap counts only
+  the trials in which every bus filled (the cell says how many). Their waits (rows 23,
+  24) are the CA's: boarding CA step − appearance step, the step in which the person
+  entered the bus, not SUMO's own ride `waitingTime`, which runs until the bus leaves
+  the stop (COMPARISON.md); every arrival counts (a SUMO stop keeps a queue). Rows whose CA cell says "10 trials" ran with 10 instead of 50 (a
   shared machine; REPRODUCTION.md, full-scale section).
 EOF
 } >"$T/claims.md"
