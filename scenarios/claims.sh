@@ -43,7 +43,7 @@
 #                                        (the same with pickup = sumo, step 0.55 s, d = 2 for 1;
 #                                        rows 21-24, SUMO-native column)
 #   DIR/sumo/sumo-native-alpha-star-fine-Krauss.csv  sh scenarios/sumo-native-alpha-star-fine.sh DIR
-#                                        (pickup = sumo, rho = 0.2, 0.3, 0.5, 0.6, the fine pass;
+#                                        (pickup = sumo, rho = 0.2, 0.3, 0.5, the fine pass;
 #                                        rows 7-9 join it with sumo-native-alpha-star-Krauss.csv's
 #                                        rho = 0.4)
 #   DIR/platoon/platoon-*.csv            sh scenarios/sumo-platoon.sh DIR/platoon
@@ -147,7 +147,7 @@ MK=$(f sumo/sumo-multilane-Krauss.csv); MI=$(f sumo/sumo-multilane-IDM.csv)
 WI=$(f sumo/sumo-waiting-time-IDM.csv)
 CK=$(f sumo/sumo-capacity-Krauss.csv); CI=$(f sumo/sumo-capacity-IDM.csv)
 SN=$(f sumo/sumo-native-alpha-star-Krauss.csv); CN=$(f sumo/sumo-native-capacity-Krauss.csv)
-# SUMO-native alpha*(rho): the fine pass (rho = 0.2, 0.3, 0.5, 0.6) and SN's rho = 0.4 rows, one table
+# SUMO-native alpha*(rho): the fine pass (rho = 0.2, 0.3, 0.5) and SN's rho = 0.4 rows, one table
 NF=$(f sumo/sumo-native-alpha-star-fine-Krauss.csv); FN=""
 if [ -n "$NF" ]; then
   FN=$T/native-alpha.csv
@@ -180,8 +180,9 @@ SUMO-native is SUMO's own public transport (`pickup = sumo`: SUMO's persons, bus
 and onDemand stops, `personCapacity`, `boardingDuration`), Krauss σ = 0.5 at a SUMO step
 of 0.55 s (at 1.65 s its buses brake for empty onDemand stops; COMPARISON.md). It needs
 stops every d ≥ 2 cells, so its α* and T_cap problems have stops every d = 2 cells (α per
-stop cell, half the CA's arrivals per unit road) where the CA has d = 1, and a SUMO stop
-keeps a queue of persons where a CA cell holds one passenger.
+stop cell, half the CA's arrivals per unit road) where the CA has d = 1, its periodic-stop
+rows d = 2 where the CA has d = 1, and a SUMO stop keeps a queue of persons where a CA
+cell holds one passenger.
 
 | # | figure | claim | paper | CA (busca) | SUMO Krauss | SUMO IDM | SUMO-native | verdict |
 | --- | --- | --- | --- | --- | --- | --- | --- | --- |

@@ -10,8 +10,12 @@
      every 1/4 decade from 10^-3 to 10^-1.25 (8 values; at rho = 0.4 the
      speed is flat from 10^-4 to 10^-2 and drops by 10^-1.67; beyond the
      drop persons pile up by the thousand and a realisation gets dearer),
-     rho = 0.2, 0.3, 0.5, 0.6. Run: nice -n 19 busca sweep FILE, jobs 2,
-     output sumo-native-alpha-star-coarse-Krauss.csv. -->
+     rho = 0.2, 0.3, 0.5, 0.6. Run: nice -n 19 busca sweep FILE, jobs 1,
+     output sumo-native-alpha-star-coarse-Krauss.csv. STOPPED (CPU) after 36
+     of the 64 realisations: rho = 0.2 and 0.3 complete, rho = 0.5 up to
+     alpha = 10^-2.75 (flat); rho = 0.5 and 0.6 got wider fine windows
+     instead (sumo-native-alpha-star-fine.sh). The committed CSV holds the
+     36 rows (the same command resumes the rest). -->
 <busca-scenario name="sumo-native-alpha-star-coarse" seed="1" trials="2">
   <param key="cells" value="500"/>
   <param key="lanes" value="1"/>
