@@ -14,12 +14,16 @@
 #                                        fig-multilane-bus-t10.csv: its f_B = 0.5 rows only
 #   DIR/fig-multilane-bus[-authors].csv  used when DIR/fig-multilane[-authors].csv is missing:
 #                                        fig-multilane.xml with f_B = 0.5 only (REPRODUCTION.md)
+#   DIR/multilane-boundary-fb.csv        busca sweep scenarios/multilane-boundary-fb.xml (row 20's
+#   DIR/multilane-boundary-sequential.csv  probes: f_B = 0.1, 0.25; the random-sequential update)
 #   DIR/NAME-crossover.csv               used when DIR/NAME.csv is missing (NAME =
 #                                        fig-alpha-critical[-authors], fig-dwell-critical[-authors]):
 #                                        busca analyze crossover DIR/NAME.csv -x alpha -y speed
 #                                        --by bus_fraction (or dwell) --by density_requested
-#   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing
-#                                        (REPRODUCTION.md gives the sed lines of both)
+#   DIR/fig-waiting-time-reduced.csv     used when DIR/fig-waiting-time.csv is missing (23 of the
+#                                        49 densities; rows 21 and 25 say how many they had;
+#                                        REPRODUCTION.md gives its sed line)
+#   DIR/fig-waiting-time-authors.csv     the authors window of fig-waiting-time.xml: rows 21b-25b
 #   DIR/full-bus.csv                     sh scenarios/run-figures.sh DIR paper scenarios/full-bus.xml
 #   DIR/sumo/sumo-alpha-star-M.csv       busca sumo scenarios/sumo-alpha-star.xml --car-following M
 #   DIR/sumo/sumo-capacity-M.csv         busca sumo scenarios/sumo-capacity.xml --car-following M
@@ -27,9 +31,11 @@
 #   DIR/sumo/sumo-alpha-star-fine-M.csv  sh scenarios/sumo-alpha-star-fine.sh DIR (alpha*(rho), rho =
 #                                        0.2 ... 0.6, the fine pass; rows 6-9 use it instead of
 #                                        sumo-alpha-star-M.csv when it is there)
-#   DIR/sumo/sumo-alpha-star-fine40-M-0.4.csv   busca sweep scenarios/sumo-alpha-star-fine-M-0.4.xml
-#                                        --trials 40 (rho = 0.4 only; row 6 uses it when it is there;
-#                                        its trials 0-3 are the fine pass's rows byte for byte)
+#   DIR/sumo/sumo-alpha-star-fineN-M-R.csv      busca sweep scenarios/sumo-alpha-star-fine-M-R.xml
+#                                        --trials N (N = 40 or 24; one density R; rows 6-9 use, per
+#                                        density, the file with the most trials there, results-stage.sh's
+#                                        fine_merge; its first trials are the fine pass's rows byte
+#                                        for byte); each value says its number of trials
 #   DIR/sumo/sumo-multilane-M.csv        busca sweep scenarios/sumo-multilane.xml --model M (two
 #                                        lanes, f_B = 0.5, reduced: L = 250; rows 19, 20)
 #   DIR/sumo/sumo-waiting-time-IDM.csv   busca sweep scenarios/sumo-waiting-time.xml --model IDM
@@ -105,9 +111,15 @@ ntr() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "trials") c = i; 
 # g12 FILE OUT: the rows of FILE whose alpha is on the authors' grid (1/12 decade)
 g12() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next }
   { e = 12 * log($h["alpha"]) / log(10); if ((e - int(e < 0 ? e - 0.5 : e + 0.5)) ^ 2 < 1e-8) print }' "$1" >"$2"; }
-# fine M FILE: row 6's cell of a SUMO fine pass at rho = 0.4 (midpoint; authors' rule on its 1/12 points)
+# tlist PRE: "N trials at PRE a, b; M trials at PRE c" from cross lines on stdin: the
+# number of trials of each group (the SUMO alpha* rows mix 40-trial densities and the
+# fine pass's 3-4 trials)
+tlist() { awk -F'\t' -v pre="$1" '{ if (!($6 in g)) o[++n] = $6; g[$6] = (g[$6] == "" ? "" : g[$6] ", ") $1 }
+  END { for (i = 1; i <= n; i++) printf "%s%s trials at %s%s", (i > 1 ? "; " : ""), o[i], pre, g[o[i]] }'; }
+# fine6 FILE: row 6's cell of a SUMO alpha* file at rho = 0.4 (midpoint; authors' rule on its 1/12 points)
 fine6() { g12 "$1" "$T/g.csv"
-  echo "midpoint: $(cross "$1" -- -x alpha -y speed --where density_requested=0.4 | alist ""); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(ntr "$1") trials; fine pass)"; }
+  cross "$1" -- -x alpha -y speed --where density_requested=0.4 >"$T/f6"
+  echo "midpoint: $(alist "" <"$T/f6"); authors' rule (its 1/12-decade points): $(cross "$T/g.csv" -- -x alpha -y speed --where density_requested=0.4 --rule authors | alist "") ($(awk -F'\t' '{ print $6; exit }' "$T/f6") trials$(awk -F'\t' '$6 < 10 { f = 1 } END { if (f) printf "; fine pass" }' "$T/f6"))"; }
 # xtab NAME KEY: the crossover table of the alpha grid NAME (fig-alpha-critical: KEY =
 # bus_fraction; fig-dwell-critical: KEY = dwell), i.e. busca analyze crossover -x alpha
 # -y speed --by KEY --by density_requested (midpoint rule), from the rows DIR/NAME.csv if
@@ -138,11 +150,15 @@ DW=$(f fig-dwell.csv); DWA=$(f fig-dwell-authors.csv)
 DWC=$(xtab fig-dwell-critical dwell); [ -n "$DWC" ] || DWC=$(xtab fig-dwell-critical-t10 dwell); DWCA=$(xtab fig-dwell-critical-authors dwell)
 ML=$(f fig-multilane.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus.csv); [ -n "$ML" ] || ML=$(f fig-multilane-t10.csv); [ -n "$ML" ] || ML=$(f fig-multilane-bus-t10.csv)
 MLA=$(f fig-multilane-authors.csv); [ -n "$MLA" ] || MLA=$(f fig-multilane-bus-authors.csv)
-WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv)
+MLF=$(f multilane-boundary-fb.csv); MLS=$(f multilane-boundary-sequential.csv)
+WT=$(f fig-waiting-time.csv); [ -n "$WT" ] || WT=$(f fig-waiting-time-reduced.csv); WTA=$(f fig-waiting-time-authors.csv)
 BL=$(f fig-periodic-baseline.csv); [ -n "$BL" ] || BL=$(f fig-periodic-baseline-reduced.csv)
 SK=$(f sumo/sumo-alpha-star-Krauss.csv); SI=$(f sumo/sumo-alpha-star-IDM.csv)
-# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model
-FK=$(f sumo/sumo-alpha-star-fine-Krauss.csv); FI=$(f sumo/sumo-alpha-star-fine-IDM.csv)
+# alpha*(rho) in SUMO: the fine pass (sumo-alpha-star-fine.sh), one CSV per model, each
+# density from the file with the most trials there (fine pass, fine24, fine40: fine_merge,
+# results-stage.sh)
+fine_merge "$D" Krauss "$T/fine-Krauss.csv"; fine_merge "$D" IDM "$T/fine-IDM.csv"
+FK=$([ -f "$T/fine-Krauss.csv" ] && echo "$T/fine-Krauss.csv" || true); FI=$([ -f "$T/fine-IDM.csv" ] && echo "$T/fine-IDM.csv" || true)
 MK=$(f sumo/sumo-multilane-Krauss.csv); MI=$(f sumo/sumo-multilane-IDM.csv)
 WI=$(f sumo/sumo-waiting-time-IDM.csv)
 CK=$(f sumo/sumo-capacity-Krauss.csv); CI=$(f sumo/sumo-capacity-IDM.csv)
@@ -247,10 +263,6 @@ sk=$na; si=$na
 [ -n "$SI" ] && si="midpoint: $(cross "$SI" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SI") trials)"
 [ -n "$FK" ] && sk=$(fine6 "$FK")
 [ -n "$FI" ] && si=$(fine6 "$FI")
-# rho = 0.4 again with 40 trials (the fine pass's alpha points): where present, row 6 uses it
-FK40=$(f sumo/sumo-alpha-star-fine40-Krauss-0.4.csv); FI40=$(f sumo/sumo-alpha-star-fine40-IDM-0.4.csv)
-[ -n "$FK40" ] && sk=$(fine6 "$FK40")
-[ -n "$FI40" ] && si=$(fine6 "$FI40")
 sn=$na
 [ -n "$SN" ] && sn="midpoint: $(cross "$SN" -- -x alpha -y speed --where density_requested=0.4 | alist "") ($(ntr "$SN") trials; d = 2)"
 row 6 "fig:lambda_crossovers (a)" "α* at ρ = 0.4 (f_B = 1)" "10^-1.91" "${c6:-$nr} (50 trials)" "$sk" "$si" "CA agrees with the authors' procedure; the halfway point is lower (two definitions). SUMO: a lower α* (at ρ = 0.4, 0.6 decade (Krauss) and 0.9 (IDM) below the CA: about 0.6 decade from its slower platoon, 0.3 from faster free traffic, measured with Krauss σ = 0; COMPARISON.md). SUMO-native: no platoon; its drop is an overload collapse (queues outgrow boarding; COMPARISON.md)" "$sn"
@@ -264,8 +276,7 @@ if [ -n "$SVA" ]; then
     eval "F=\$F$m"
     [ -n "$F" ] || continue
     cross "$F" -- -x alpha -y speed --by density_requested >"$T/f7"
-    c=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s%s (change %.3f)", (n++ ? "; " : ""), $1, $5, ($5 == "found" ? sprintf(" at 10^%.3f", log($2) / log(10)) : ""), $7 }' "$T/f7")
-    [ -n "$c" ] && c="$c ($(ntr "$F") trials; fine pass)"
+    c=$(awk -F'\t' '$1 >= 0.6 { printf "%sρ = %s: %s%s (change %.3f; %d trials)", (n++ ? "; " : ""), $1, $5, ($5 == "found" ? sprintf(" at 10^%.3f", log($2) / log(10)) : ""), $7, $6 }' "$T/f7")
     if [ $m = K ]; then s7=${c:-$na}; else i7=${c:-$na}; fi
   done
   n7=$na
@@ -290,9 +301,9 @@ if [ -n "$ASA" ]; then
     cross "$F" -- -x alpha -y speed --by density_requested >"$T/f8"
     g12 "$F" "$T/g.csv"
     cross "$T/g.csv" -- -x alpha -y speed --by density_requested --rule authors >"$T/a8"
-    tr8="$(ntr "$F") trials"
-    [ $m = N ] && tr8="$tr8; ρ = 0.4: sumo-native-alpha-star.xml, $(col "$F" trials density_requested=0.4 | head -1) trials on a 1/6-decade grid; d = 2"
-    c="midpoint, fine pass: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($tr8); $(vmono increasing "α* in ρ:" <"$T/f8")"
+    tr8="$(tlist "ρ = " <"$T/f8")"
+    if [ $m = N ]; then tr8="$tr8; ρ = 0.4: sumo-native-alpha-star.xml, a 1/6-decade grid; d = 2"; fi
+    c="midpoint: $(alist "ρ=" <"$T/f8"); authors' rule (its 1/12-decade points): $(alist "ρ=" <"$T/a8") ($tr8); $(vmono increasing "α* in ρ:" <"$T/f8")"
     case $m in K) sk=$c ;; I) si=$c ;; N) sn8=$c ;; esac
   done
   row 8 "fig:lambda_crossovers (b)" "α* increases monotonically with ρ (f_B = 1)" "monotonic" "midpoint, authors' grid and window: $(alist "ρ=" <"$T/c8")" "$sk" "$si" "CA $(vmono increasing "α* in ρ:" <"$T/c8")" "$sn8"
@@ -320,6 +331,7 @@ if [ -n "$ASA" ]; then
     ff=$("$B" analyze fit "$T/sf$m.csv" -x density_requested -y x_star --log10-y 2>/dev/null | awk -F, -v rr="$rr" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
       { l = log(10); printf "ln α* = %.2f [%.2f, %.2f] + %.2f [%.2f, %.2f] ρ (r² = %.3f, %d densities, ρ = %s)", $h["intercept"] * l, $h["intercept_lo"] * l, $h["intercept_hi"] * l, $h["slope"] * l, $h["slope_lo"] * l, $h["slope_hi"] * l, $h["r2"], $h["n"], rr }' || true)
     [ -n "$ff" ] || ff="fewer than 3 crossovers found"
+    ff="$ff; $(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } { printf "%s\t\t\t\t\t%s\n", $1, $h["trials"] }' "$T/sf$m.csv" | tlist "ρ = ")"
     case $m in K) fk=$ff ;; I) fi2=$ff ;; N) fn9="$ff; d = 2" ;; esac
     # SUMO's slope against the CA's over the same densities (log10 slopes)
     if [ -n "$FK$FI" ]; then
@@ -426,11 +438,28 @@ done
 [ -n "$DWC$DWCA" ] || row 17 "fig:bus_waiting (b)" "shorter T_wait: the transition at higher α; the slope of log α* vs ρ changes" "qualitative" "$nr" "$na" "$na" "—"
 
 # 19. multi-lane jumps; 20. the three regions at alpha = 0.1
-# ml20 FILE: row 20's numbers (car speed at low rho, lane-2 flow peak, where the buses slow)
+# ml20 FILE: row 20's numbers (car speed at low rho, lane-2 flow peak, where the buses slow),
+# then (ml20x) where the platoons dissolve and where alpha = 0.1 joins alpha = 10^-2
+# (REPRODUCTION.md, two lanes): the midpoint of the drop of the bus-headway CV (rho >= 0.3),
+# and, for rho >= 0.5, where the mean bus speeds of alpha = 0.1 and 10^-2 become equal and
+# from where their flows stay within 1 % (joins.awk: paired bootstrap over trials)
 ml20() { r=$("$B" plot "$1" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
   l2=$(argmax "$1" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
   bs=$("$B" plot "$1" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
-  echo "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs"; }
+  echo "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs$(ml20x "$1")"; }
+JOINS="$(dirname "$0")/joins.awk"
+ml20x() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; print; next } $h["density_requested"] >= 0.3' "$1" >"$T/ml.csv"
+  xm=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next } $h["density_requested"] + 0 > m { m = $h["density_requested"] + 0 } END { print m }' "$1")
+  cv=$(cross "$T/ml.csv" -- -x density_requested -y headway_cv --where bus_fraction=0.5 --where alpha=0.1 | awk -F'\t' '$5 == "found" { printf "%.3f [%.3f, %.3f]", $2, $3, $4 } $5 != "found" { printf "none (%s)", $5 }')
+  eq=$(awk -F, -v x=density_requested -v y=speed_bus -v col=alpha -v a=0.01 -v b=0.1 -v xmin=0.5 -v where=bus_fraction=0.5 -f "$JOINS" "$1" | awk -F, -v m="$xm" 'NR == 2 { if ($7 == "") print "none up to " m; else printf "%.3f [%s, %s]", $7, ($8 == "" ? "—" : sprintf("%.3f", $8)), ($9 == "" ? "—" : sprintf("%.3f", $9)) }')
+  w1=$(awk -F, -v x=density_requested -v y=flow -v col=alpha -v a=0.01 -v b=0.1 -v xmin=0.5 -v where=bus_fraction=0.5 -f "$JOINS" "$1" | awk -F, -v m="$xm" 'NR == 2 { print ($10 == "" ? "none up to " m : $10 " [" $11 ", " $12 "]") }')
+  echo "; the bus-headway CV drops (platoons dissolve) at ρ* = $cv; α = 0.1 joins α = 10^-2: bus speeds equal at ρ = $eq, flow within 1 % from ρ = $w1"; }
+# on95 FILE [KEY=VALUE...]: the first rho where the buses fall below 95 % of their speed at the first rho
+on95() { file=$1; shift; "$B" plot "$file" -x density_requested -y speed_bus $(for w in "$@"; do printf ' --where %s' "$w"; done) --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }'; }
+# the probes of row 20 (REPRODUCTION.md): f_B = 0.1, 0.25 and the random-sequential update
+p20=""
+if [ -n "$MLF" ]; then p20="; for f_B = 0.25 and 0.1 the onset stays at ρ = $(on95 "$MLF" bus_fraction=0.25 alpha=0.1) and $(on95 "$MLF" bus_fraction=0.1 alpha=0.1) ($(ntr "$MLF") trials, ρ ≥ 0.3)"; fi
+if [ -n "$MLS" ]; then p20="$p20; the random-sequential update (the paper's text; the authors ran the parallel one) moves the onset to ρ = $(on95 "$MLS" alpha=0.1), but its α = 0.1 flow comes within 1 % of α = 10^-2's only from ρ = $(awk -F, -v x=density_requested -v y=flow -v col=alpha -v a=0.01 -v b=0.1 -v xmin=0.5 -v boot=0 -f "$JOINS" "$MLS" | awk -F, 'NR == 2 { print ($10 == "" ? "none" : $10) }') ($(ntr "$MLS") trials)"; fi
 mk19=$na; mi19=$na; mk20=$na; mi20=$na
 for m in K I; do
   eval "F=\$M$m"
@@ -445,16 +474,21 @@ for F in "$ML" "$MLA"; do
   case $F in *-authors.csv) w="authors window" ;; *) w="paper window" ;; esac
   cross "$F" -- -x density_requested -y speed_bus --by alpha --where bus_fraction=0.5 >"$T/c"
   row 19 fig:fd_multi_alpha "two lanes, f_B = 0.5 (ours): jumps in q not as obvious as on one lane, but seen for α = 10^-3, 10^-2 ($w)" "jumps at α = 10^-3, 10^-2" "ρ* of the buses' speed jump (platoon → traffic): $(rlist "α=" <"$T/c") ($(ntr "$F") trials)" "$mk19" "$mi19" "$(awk -F'\t' '$1 == 0.001 && $5 == "found" { a = 1 } $1 == 0.01 && $5 == "found" { b = 1 } END { print (a && b) ? "CA agrees (jumps at 10^-3 and 10^-2)" : "CA differs" }' "$T/c")$(for c in "Krauss:$mk19" "IDM:$mi19"; do v=${c#*:}; [ "$v" = "$na" ] && continue; a=$(echo "$v" | grep -q 'α=0.001: 0' && echo 1 || true); b=$(echo "$v" | grep -q 'α=0.01: 0' && echo 1 || true); printf '; SUMO %s: %s' "${c%%:*}" "$(if [ -n "$a" ] && [ -n "$b" ]; then echo 'jumps at both'; elif [ -n "$a" ]; then echo 'a jump at 10^-3 only'; elif [ -n "$b" ]; then echo 'a jump at 10^-2 only'; else echo 'no jump'; fi)"; done)"
-  r=$("$B" plot "$F" -x density_requested -y speed_car --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR > 1 && ($1 == 0.1 || $1 == 0.12 || $1 == 0.18) { printf "%s%.2f (ρ = %s)", (n++ ? ", " : ""), $2, $1 }')
-  l2=$(argmax "$F" density_requested flow_lane2 bus_fraction=0.5 alpha=0.1)
-  bs=$("$B" plot "$F" -x density_requested -y speed_bus --where bus_fraction=0.5 --where alpha=0.1 --table | awk -F, 'NR == 2 { v0 = $2 } NR > 2 && $2 < 0.95 * v0 && x == "" { x = $1 } END { print x }')
-  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve) ($w)" "boundaries 0.12, 0.66" "α = 0.1: car speed $r; lane-2 flow peaks at ρ = $l2; the buses fall below 95 % of their platoon speed from ρ = $bs ($(ntr "$F") trials)" "$mk20" "$mi20" "the first boundary agrees; the second is at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') here, not 0.66 (the same for f_B = 0.1, 0.25, 0.5: REPRODUCTION.md)${MK:+; SUMO: cars overtake at low ρ too, and the slower SUMO platoon (0.2 cells/step) keeps its speed to a higher ρ (its cells; COMPARISON.md)}"
+  c20=$(ml20 "$F")
+  l2=$(echo "$c20" | sed 's/.*lane-2 flow peaks at ρ = \([0-9.]*\);.*/\1/'); bs=$(echo "$c20" | sed 's/.*platoon speed from ρ = \([0-9.]*\);.*/\1/')
+  cv=$(echo "$c20" | sed 's/.*dissolve) at ρ\* = \([0-9.]*\).*/\1/'); eq=$(echo "$c20" | sed 's/.*bus speeds equal at ρ = \([0-9.]*\).*/\1/')
+  row 20 fig:fd_multi_alpha "α ≥ 10^-1: three regions, ρ < 0.12 (cars overtake the platoons), 0.12–0.66 (lanes coupled), > 0.66 (platoons dissolve; both lanes as in congested NaSch) ($w)" "boundaries 0.12, 0.66" "$c20 ($(ntr "$F") trials)" "$mk20" "$mi20" "the first boundary agrees; the second $(awk -v e="$eq" 'BEGIN { if (e ~ /^[0-9.]+$/ && (e - 0.66) ^ 2 <= 0.05 ^ 2) print "agrees (within 0.05) where α = 0.1 becomes indistinguishable from α = 10^-2, as the paper describes ρ > 0.66 (bus speeds equal at ρ = " e ")"; else print "differs (bus speeds of α = 0.1 and 10^-2 equal at ρ = " e ")" }'); the change starts at ρ ≈ $(awk -v a="$bs" -v b="$l2" 'BEGIN { if (a + 0 > b + 0) { t = a; a = b; b = t } print (a == b ? a : a "–" b) }') (lane-2 flow peak, buses slow down) and the bunching ends at $cv: the paper's 0.66 is where region (iii) is complete$p20 (REPRODUCTION.md)${MK:+; SUMO: cars overtake at low ρ too, and the slower SUMO platoon (0.2 cells/step) keeps its speed to a higher ρ (its cells; COMPARISON.md)}"
 done
 [ -n "$ML$MLA" ] || row 19 fig:fd_multi_alpha "two lanes: jumps for α = 10^-3, 10^-2; three regions for α ≥ 0.1" "0.12, 0.66" "$nr" "$mk19${MK:+; $mk20}" "$mi19${MI:+; $mi20}" "—"
 
-# 21-26. periodic stops
-if [ -n "$WT" ]; then
+# 21-26. periodic stops: Table 1's window (with the SUMO cells), then the authors window
+# (rows 21b-25b, when DIR/fig-waiting-time-authors.csv is there)
+for WF in "$WT" "$WTA"; do
+  [ -n "$WF" ] || continue
+  case $WF in *-authors.csv) w=" (authors window)"; first=""; b=b ;; *) w=""; first=1; b="" ;; esac
+  WT=$WF
   n=$(col "$WT" trials | head -1)
+  nd=$(col "$WT" density_requested | sort -u | grep -c .)
   # 21: larger d faster below 0.12
   w21() { "$B" plot "$1" -x density_requested -y speed --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 < 0.12 { v[$2, $1] = $3; r[$2] = 1; d[$1] = 1 }
     END { ok = 1; nd = 0; for (k in d) D[++nd] = k + 0
@@ -476,25 +510,29 @@ if [ -n "$WT" ]; then
     c22="ρ* for ρ ≤ 0.26: $(rlist "d=" <"$T/k") (L = 512; $nk trials$nt)"
     c23="minutes at ρ = 0.02, f_B = 1: $("$B" plot "$1" -x density_requested -y wait_mean_min --where density_requested=0.02 --by stop_spacing --table | awk -F, -v d1="$d1" 'NR > 1 && ($1 == d1 || $1 == 4) { printf "%sd = %s: %.1f", (n++ ? "; " : ""), $1, $3 }') (L = 512; $nk trials$nt; censored)"
     c24="$("$B" plot "$1" -x density_requested -y wait_mean --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }') (L = 512; $nk trials$nt)"; }
-  if [ -n "$WK" ]; then wcells "$WK"; k21=$c21; k22=$c22; k23=$c23; k24=$c24; fi
-  if [ -n "$WI" ]; then wcells "$WI"; i21=$c21; i22=$c22; i23=$c23; i24=$c24; fi
+  if [ -n "$WK" ] && [ -n "$first" ]; then wcells "$WK"; k21=$c21; k22=$c22; k23=$c23; k24=$c24; fi
+  if [ -n "$WI" ] && [ -n "$first" ]; then wcells "$WI"; i21=$c21; i22=$c22; i23=$c23; i24=$c24; fi
   # SUMO-native (pickup = sumo, step 0.55 s): d = 2 in place of 1 (sumo-native-waiting-time.xml)
   n21=$na; n22=$na; n23=$na; n24=$na
-  if [ -n "$NW" ]; then wcells "$NW" 2 "; d = 2 for 1"; n21=$c21; n22=$c22; n23=$c23; n24=$c24; fi
-  row 21 fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12" "qualitative" "$t ($n trials)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)" "$n21"
+  if [ -n "$NW" ] && [ -n "$first" ]; then wcells "$NW" 2 "; d = 2 for 1"; n21=$c21; n22=$c22; n23=$c23; n24=$c24; fi
+  row "21$b" fig:fd_stations "f_B = 1: larger d gives higher speeds for ρ < 0.12$w" "qualitative" "$t ($n trials; $nd densities)" "$k21" "$i21" "$(echo "$t" | grep -q '^speed rises' && echo agrees || echo differs)" "$n21"
   cross "$WT" -- -x density_requested -y speed --by stop_spacing --where bus_fraction=1 --xmax 0.2 >"$T/c"
-  row 22 fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64" "$n22"
+  row "22$b" fig:fd_stations "f_B = 1: inflection (crossover) at ρ ≈ 0.12 for d ≤ 64, none for d = 256$w" "0.12; none at d = 256" "ρ* of the speed for ρ ≤ 0.2: $(rlist "d=" <"$T/c") ($n trials)" "$k22" "$i22" "partly: compare the ρ* (a jump) with 0.12; REPRODUCTION.md discusses d = 64" "$n22"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { printf "%sf_B = %s, d = %s: %.1f", (n++ ? "; " : ""), $1, $2, $4 }')
-  row 23 fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')" "$n23"
+  row "23$b" fig:waiting_time "waits over 30 min for d ∈ {1, 4} at low ρ$w" "> 30 min" "minutes at ρ = 0.02: $t ($n trials; censored: lower bounds)" "$k23" "$i23" "$("$B" plot "$WT" -x density_requested -y wait_mean_min --where density_requested=0.02 --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 && ($2 == 1 || $2 == 4) { if ($4 <= 30) near = 1; if ($4 <= 20) bad = 1 } END { print bad ? "differs for some f_B" : near ? "agrees roughly (about 30 min; the means are lower bounds)" : "agrees" }')" "$n23"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --where bus_fraction=1 --by stop_spacing --table | awk -F, 'NR > 1 && $2 > 0.16 { if (min == "" || $3 < min) min = $3; if ($3 > max) max = $3 } END { printf "%.2f–%.2f steps over all d and ρ > 0.16", min, max }')
-  row 24 fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)" "$n24"
+  row "24$b" fig:waiting_time "f_B = 1, ρ > 0.16: a constant wait of about one step$w" "1 step" "$t ($n trials)" "$k24" "$i24" "agrees (busca's minimum wait is 1 step)" "$n24"
   t=$("$B" plot "$WT" -x density_requested -y wait_mean --by bus_fraction --by stop_spacing --table | awk -F, 'NR > 1 { k = $1 SUBSEP $3; if (!(k in mn) || $4 < mn[k]) mn[k] = $4; if ($4 > mx[k]) mx[k] = $4; f[$1] = 1; r[$3] = 1 }
     END { for (b in f) { last = ""; for (x in r) { k = b SUBSEP x; if ((k in mn) && mn[k] > 0 && mx[k] / mn[k] > 1.5 && (last == "" || x + 0 > last + 0)) last = x }
           printf "%sf_B = %s: %s", (n++ ? "; " : ""), b, (last == "" ? "none" : last) } }')
-  row 25 fig:waiting_time "the stop spacing d matters for ρ < 0.2 (f_B ≥ 0.25) and ρ < 0.32 (f_B = 0.03)" "0.2; 0.32" "largest ρ where the mean waits over d differ by more than a factor 1.5: $t ($n trials)" "$na" "$na" "see REPRODUCTION.md"
-  nb=$(col "$WT" buses density_requested=0.18 bus_fraction=1 | head -1)
-  row 26 fig:waiting_time "ρ > 0.18: more than 921 buses (L = 5120, f_B = 1)" "921" "$nb buses at ρ = 0.18" "$na" "$na" "$([ "$nb" = 921 ] && echo agrees || echo differs)"
-else
+  row "25$b" fig:waiting_time "the stop spacing d matters for ρ < 0.2 (f_B ≥ 0.25) and ρ < 0.32 (f_B = 0.03)$w" "0.2; 0.32" "largest ρ where the mean waits over d differ by more than a factor 1.5: $t ($n trials; $nd densities)" "$na" "$na" "see REPRODUCTION.md"
+  if [ -n "$first" ]; then
+    nb=$(col "$WT" buses density_requested=0.18 bus_fraction=1 | head -1)
+    row 26 fig:waiting_time "ρ > 0.18: more than 921 buses (L = 5120, f_B = 1)" "921" "$nb buses at ρ = 0.18" "$na" "$na" "$([ "$nb" = 921 ] && echo agrees || echo differs)"
+  fi
+  k21=$na; k22=$na; k23=$na; k24=$na; i21=$na; i22=$na; i23=$na; i24=$na
+done
+if [ -z "$WT$WTA" ]; then
   row 21 "fig:fd_stations, fig:waiting_time" "periodic stops (six claims)" "see REPRODUCTION.md" "$nr" "$na" "$na" "—"
 fi
 cat <<'EOF'
