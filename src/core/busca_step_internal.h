@@ -225,6 +225,46 @@ void busca_ring_sequential(busca_road *r);
 void busca_lanes_parallel(busca_road *r);
 void busca_lanes_sequential(busca_road *r);
 
+
+/* Step 5's slowdown draws for the lanes kernels: the bits of the `takers`
+ * vehicles that did not change lanes, drawn from r->rng in the reference's
+ * order, into r->slow_stream (bit p is the p-th taker's; two words past the
+ * last one are readable), then r->slow_bits and r->rng advanced past them.
+ * The scalar kernel and the AVX-512 path deal the stream out differently. */
+static inline void busca_slow_stream_draw(busca_road *r, int32_t takers) {
+  busca_bits b = r->slow_bits;
+  busca_rng rng = r->rng;
+  uint64_t *stream = r->slow_stream;
+  int32_t need = takers > b.left ? (takers - b.left + 63) / 64 : 0;
+  int32_t fill = b.left, q = 0; /* bits of cur that belong to the stream */
+  uint64_t cur = b.left ? b.bits : 0, last = 0;
+  for (int32_t t = 0; t < need; ++t) {
+    last = busca_rng_bernoulli_mask(&rng, b.threshold);
+    if (fill == 0) {
+      cur = last;
+      fill = 64;
+    } else if (fill == 64) {
+      stream[q++] = cur;
+      cur = last;
+    } else {
+      stream[q++] = cur | (last << fill);
+      cur = last >> (64 - fill);
+    }
+  }
+  stream[q] = cur;
+  stream[q + 1] = 0;
+  if (need == 0) {
+    b.bits = takers >= 64 ? 0 : b.bits >> takers;
+    b.left -= takers;
+  } else {
+    int32_t used = takers - b.left - 64 * (need - 1); /* of the last word: 1..64 */
+    b.bits = used >= 64 ? 0 : last >> used;
+    b.left = 64 - used;
+  }
+  r->slow_bits = b;
+  r->rng = rng;
+}
+
 /* The lanes kernel's vector path (busca_step_lanes_avx512.c): the parallel
  * update of two lanes with p_l = 1, vmax <= 7, no capacity and T_wait = 1,
  * on the road's own arrays (r->cell, r->speed, ...; occ kept exact), with

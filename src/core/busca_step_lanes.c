@@ -495,27 +495,8 @@ static inline uint64_t spread_bits(uint64_t b) {
 
 static void deal_slowdowns(busca_road *r) {
   const int32_t n = r->n, takers = n - r->stats.lane_changes;
-  busca_bits b = r->slow_bits;
-  busca_rng rng = r->rng;
-  uint64_t *stream = r->slow_stream;
-  int32_t need = takers > b.left ? (takers - b.left + 63) / 64 : 0;
-  int32_t fill = b.left, q = 0; /* bits of cur that belong to the stream */
-  uint64_t cur = b.left ? b.bits : 0, last = 0;
-  for (int32_t t = 0; t < need; ++t) {
-    last = busca_rng_bernoulli_mask(&rng, b.threshold);
-    if (fill == 0) {
-      cur = last;
-      fill = 64;
-    } else if (fill == 64) {
-      stream[q++] = cur;
-      cur = last;
-    } else {
-      stream[q++] = cur | (last << fill);
-      cur = last >> (64 - fill);
-    }
-  }
-  stream[q] = cur;
-  stream[q + 1] = 0;
+  busca_slow_stream_draw(r, takers);
+  const uint64_t *stream = r->slow_stream;
   const uint8_t *changed = r->changed;
   uint8_t *slow = r->slow_rev;
   int32_t p = 0, k = 0;
@@ -537,16 +518,6 @@ static void deal_slowdowns(busca_road *r) {
     slow[k] = (uint8_t)(stream_bits(stream, p) & (uint64_t)take);
     p += take;
   }
-  if (need == 0) {
-    b.bits = takers >= 64 ? 0 : b.bits >> takers;
-    b.left -= takers;
-  } else {
-    int32_t used = takers - b.left - 64 * (need - 1); /* of the last word: 1..64 */
-    b.bits = used >= 64 ? 0 : last >> used;
-    b.left = 64 - used;
-  }
-  r->slow_bits = b;
-  r->rng = rng;
 }
 
 /* The bus rule of step 4 is v = min(lim, cap(v_prev, p)): every case of

@@ -358,27 +358,8 @@ static inline uint64_t reverse64(uint64_t x) {
  * i % 64 is vehicle i's bit. */
 PASS void slowdowns(busca_road *r, int32_t lane_changes) {
   const int32_t n = r->n, takers = n - lane_changes;
-  busca_bits b = r->slow_bits;
-  busca_rng rng = r->rng;
-  uint64_t *stream = r->slow_stream;
-  int32_t need = takers > b.left ? (takers - b.left + 63) / 64 : 0;
-  int32_t fill = b.left, q = 0;
-  uint64_t cur = b.left ? b.bits : 0, last = 0;
-  for (int32_t t = 0; t < need; ++t) {
-    last = busca_rng_bernoulli_mask(&rng, b.threshold);
-    if (fill == 0) {
-      cur = last;
-      fill = 64;
-    } else if (fill == 64) {
-      stream[q++] = cur;
-      cur = last;
-    } else {
-      stream[q++] = cur | (last << fill);
-      cur = last >> (64 - fill);
-    }
-  }
-  stream[q] = cur;
-  stream[q + 1] = 0;
+  busca_slow_stream_draw(r, takers);
+  const uint64_t *stream = r->slow_stream;
   const int32_t words = (n + 63) / 64;
   const uint64_t *crev = r->vb_crev;
   uint64_t *rev = r->vb_rev, *fwd = r->vb_fwd;
@@ -397,16 +378,6 @@ PASS void slowdowns(busca_road *r, int32_t lane_changes) {
     fwd[w] = reverse64(window);
   }
   fwd[words] = 0;
-  if (need == 0) {
-    b.bits = takers >= 64 ? 0 : b.bits >> takers;
-    b.left -= takers;
-  } else {
-    int32_t used = takers - b.left - 64 * (need - 1);
-    b.bits = used >= 64 ? 0 : last >> used;
-    b.left = 64 - used;
-  }
-  r->slow_bits = b;
-  r->rng = rng;
 }
 
 /* Step 6. */
