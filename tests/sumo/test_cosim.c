@@ -47,6 +47,19 @@ static void resolve(busca_cosim_def *d) {
   }
 }
 
+/* resolve(d) and busca_cosim_create with one trial from s; on failure a CHECK
+ * fails, the message is printed, s is freed and NULL comes back. */
+static busca_cosim *create_checked(busca_cosim_def *d, busca_state *s, busca_diag *diag) {
+  resolve(d);
+  busca_cosim *c = busca_cosim_create(d, 0, s, diag);
+  CHECK(c != NULL);
+  if (!c) {
+    fprintf(stderr, "create: %s\n", diag->message);
+    busca_state_free(s);
+  }
+  return c;
+}
+
 static busca_state parse_state(const char *text) {
   busca_state s;
   busca_diag diag;
@@ -79,14 +92,8 @@ static void board_case(double step_length) {
   busca_cosim_def d = small_def(200, 1, step_length);
   d.params.road.dwell = 3;
   busca_state s = parse_state("kind,lane,cell,speed\nbus,1,0,5\npassenger,,30,\n");
-  resolve(&d);
-  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
-  CHECK(c != NULL);
-  if (!c) {
-    fprintf(stderr, "create: %s\n", diag.message);
-    busca_state_free(&s);
-    return;
-  }
+  busca_cosim *c = create_checked(&d, &s, &diag);
+  if (!c) return;
   CHECK(busca_cosim_sidewalk(c)[30] == 0);
   busca_cosim_vehicle v;
   int steps = 0;
@@ -125,14 +132,8 @@ static void test_too_close(void) {
   busca_diag diag;
   busca_cosim_def d = small_def(200, 1, 0.165);
   busca_state s = parse_state("kind,lane,cell,speed\nbus,1,0,5\npassenger,,3,\n");
-  resolve(&d);
-  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
-  CHECK(c != NULL);
-  if (!c) {
-    fprintf(stderr, "create: %s\n", diag.message);
-    busca_state_free(&s);
-    return;
-  }
+  busca_cosim *c = create_checked(&d, &s, &diag);
+  if (!c) return;
   busca_cosim_vehicle v;
   double slowest = 1e9;
   for (int k = 0; k < 5; ++k) {
@@ -164,14 +165,8 @@ static void test_full(void) {
   busca_cosim_def d = small_def(200, 1, 0.55);
   d.params.road.capacity = 1;
   busca_state s = parse_state("kind,lane,cell,speed\nbus,1,0,5\npassenger,,30,\npassenger,,70,\n");
-  resolve(&d);
-  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
-  CHECK(c != NULL);
-  if (!c) {
-    fprintf(stderr, "create: %s\n", diag.message);
-    busca_state_free(&s);
-    return;
-  }
+  busca_cosim *c = create_checked(&d, &s, &diag);
+  if (!c) return;
   busca_cosim_vehicle v;
   int stood_after_first = 0;
   for (int k = 0; k < 60; ++k) { /* > 1.5 laps */
@@ -458,14 +453,8 @@ static void test_first_bus_boards(void) {
   busca_cosim_def d = small_def(200, 1, 0.165);
   busca_state s =
       parse_state("kind,lane,cell,speed\nbus,1,21,5\nbus,1,26,0\npassenger,,30,\n");
-  resolve(&d);
-  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
-  CHECK(c != NULL);
-  if (!c) {
-    fprintf(stderr, "create: %s\n", diag.message);
-    busca_state_free(&s);
-    return;
-  }
+  busca_cosim *c = create_checked(&d, &s, &diag);
+  if (!c) return;
   for (int k = 0; k < 30; ++k) CHECK_OK(busca_cosim_step(c, &diag), &diag);
   busca_cosim_totals t;
   busca_cosim_totals_get(c, &t);
@@ -491,14 +480,8 @@ static void test_stop_wrap(void) {
   busca_cosim_def d = small_def(200, 1, 0.165);
   d.params.road.stop_spacing = 7;
   busca_state s = parse_state("kind,lane,cell,speed\nbus,1,180,5\npassenger,,0,\n");
-  resolve(&d);
-  busca_cosim *c = busca_cosim_create(&d, 0, &s, &diag);
-  CHECK(c != NULL);
-  if (!c) {
-    fprintf(stderr, "create: %s\n", diag.message);
-    busca_state_free(&s);
-    return;
-  }
+  busca_cosim *c = create_checked(&d, &s, &diag);
+  if (!c) return;
   double stop_pos = -1;
   for (int k = 0; k < 40; ++k) {
     CHECK_OK(busca_cosim_step(c, &diag), &diag);
